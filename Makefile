@@ -1,0 +1,35 @@
+# loadcalc: every target creates the virtual environment it needs by itself.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test bench lint clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+## run: the main job on the shipped example
+run: $(STAMP)
+	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
+	$(BIN)/loadcalc kinematics configs/machines/powerllel_loader.yaml --png out/powerllel_loader_poses.png
+
+## test: lint, then the whole test suite
+test: $(STAMP)
+	$(BIN)/ruff check loadcalc tests tools bench
+	$(BIN)/ruff format --check loadcalc tests tools bench
+	$(BIN)/pytest -q
+
+## bench: speed and memory figures, printed
+bench: $(STAMP)
+	$(BIN)/python bench/bench_core.py
+
+lint: $(STAMP)
+	$(BIN)/ruff check loadcalc tests tools bench
+	$(BIN)/ruff format --check loadcalc tests tools bench
+
+clean:
+	rm -rf $(VENV) out .pytest_cache

@@ -1,0 +1,1 @@
+"""Input files: schemas (pydantic), the YAML loader and cross-reference checks."""

@@ -1,0 +1,79 @@
+"""Read YAML input files into validated config objects; the only module that opens config files.
+
+Every problem is gathered and raised at once as :class:`loadcalc.errors.ConfigError`, each as one
+line naming the file, the dotted field and the reason.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, TypeVar
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from loadcalc.config.checks import check_machine
+from loadcalc.config.machine import Machine
+from loadcalc.errors import ConfigError, Issue
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def read_yaml(path: str | Path) -> Any:
+    """Parse a YAML file, turning a missing file or a syntax error into a ConfigError."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError([Issue(str(path), "", "file not found")]) from None
+    except OSError as exc:
+        raise ConfigError([Issue(str(path), "", f"cannot read: {exc.strerror}")]) from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ConfigError([Issue(str(path), where, f"malformed YAML: {problem}")]) from None
+
+
+def _dotted(loc: tuple[Any, ...]) -> str:
+    parts: list[str] = []
+    for item in loc:
+        if isinstance(item, int):
+            parts.append(f"[{item}]")
+        else:
+            parts.append(("." if parts else "") + str(item))
+    return "".join(parts)
+
+
+def pydantic_issues(file: str, error: ValidationError) -> list[Issue]:
+    """One Issue per pydantic error, with the dotted field path and a short reason."""
+    issues = []
+    for err in error.errors(include_url=False):
+        loc = tuple(x for x in err["loc"] if not str(x).startswith("function-after"))
+        msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            msg = "unknown field"
+        issues.append(Issue(file, _dotted(loc), msg))
+    return issues
+
+
+def parse_model(model: type[M], data: Any, file: str) -> M:
+    """Validate ``data`` against ``model``; raise ConfigError with every problem."""
+    if not isinstance(data, dict):
+        raise ConfigError([Issue(file, "", "expected a mapping at the top level")])
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        raise ConfigError(pydantic_issues(file, exc)) from None
+
+
+def load_machine(path: str | Path) -> Machine:
+    """Load and check a machine file: schema, names, mobility (assembly is checked later)."""
+    file = str(path)
+    machine = parse_model(Machine, read_yaml(path), file)
+    issues = check_machine(machine, file)
+    if issues:
+        raise ConfigError(issues)
+    return machine

@@ -1,0 +1,144 @@
+"""Machine file schema (pydantic v2): rigid bodies, ground points, revolute joints, cylinders.
+
+Every length is in metres, every mass in kilograms, every inertia in kg·m² (about the body's own
+mass centre, out of the plane), every angle in radians. The ground frame has x forward (towards the
+bucket) and y up; gravity acts along −y. A *point reference* is written ``body.point`` where
+``body`` is a body name or ``ground``.
+
+The structure checks here are per field (signs, ranges); cross-references (names that must
+exist, degree-of-freedom count, assembly) are checked by :mod:`loadcalc.config.checks`, which
+gathers every problem before reporting.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
+
+Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
+PointRef = Annotated[
+    str,
+    Field(
+        pattern=r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$",
+        description="point reference 'body.point' (body may be 'ground')",
+    ),
+]
+Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+
+GROUND = "ground"
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Ground(_Strict):
+    """Fixed points of the machine frame (the inertial frame)."""
+
+    points: dict[Name, Vec2] = Field(
+        default_factory=dict, description="named points in the ground frame [m]"
+    )
+
+
+class Body(_Strict):
+    """A rigid body of the linkage; its frame is fixed to it, points given in that frame."""
+
+    mass: PositiveFloat = Field(description="mass [kg]")
+    inertia: PositiveFloat = Field(
+        description="moment of inertia about the mass centre, out-of-plane axis [kg·m²]"
+    )
+    mass_centre: Vec2 = Field(description="mass centre in the body frame [m]")
+    points: dict[Name, Vec2] = Field(description="named points in the body frame [m]")
+    angle_guess: float = Field(
+        default=0.0,
+        description="orientation of the body frame in the ground frame at the design pose, "
+        "where assembly starts [rad]",
+    )
+
+
+class Joint(_Strict):
+    """Revolute joint between two points; its reaction is the force on the first by the second."""
+
+    between: tuple[PointRef, PointRef] = Field(
+        description="the two coincident points 'on.point', 'by.point'"
+    )
+
+
+class CylinderPart(_Strict):
+    """Barrel or rod of a hydraulic cylinder, a body of its own sharing the cylinder axis."""
+
+    mass: PositiveFloat = Field(description="mass of one cylinder's part [kg]")
+    inertia: PositiveFloat = Field(
+        description="moment of inertia of one cylinder's part about its mass centre [kg·m²]"
+    )
+    cg_distance: float = Field(
+        ge=0.0,
+        description="mass-centre distance from this part's own end pin, along the axis towards "
+        "the other end [m]",
+    )
+
+
+class Cylinder(_Strict):
+    """Hydraulic cylinder between two points; its pin-to-pin length is an independent coordinate.
+
+    ``count`` identical cylinders act in parallel in the plane: masses, inertias and force are
+    multiplied by ``count``.
+    """
+
+    barrel_end: PointRef = Field(description="point the barrel is pinned to")
+    rod_end: PointRef = Field(description="point the rod eye is pinned to")
+    barrel_joint: Name | None = Field(
+        default=None, description="name of the barrel-end revolute joint (default <cyl>_barrel_pin)"
+    )
+    rod_joint: Name | None = Field(
+        default=None, description="name of the rod-end revolute joint (default <cyl>_rod_pin)"
+    )
+    count: int = Field(default=1, ge=1, description="identical cylinders in parallel [-]")
+    bore: PositiveFloat = Field(description="piston (bore) diameter [m]")
+    rod_diameter: PositiveFloat = Field(description="rod diameter [m]")
+    length_min: PositiveFloat = Field(description="fully retracted pin-to-pin length [m]")
+    length_max: PositiveFloat = Field(description="fully extended pin-to-pin length [m]")
+    barrel: CylinderPart
+    rod: CylinderPart
+
+    @model_validator(mode="after")
+    def _ranges(self) -> Cylinder:
+        if self.length_min >= self.length_max:
+            raise ValueError(
+                f"length_min {self.length_min} m must be below length_max {self.length_max} m"
+            )
+        if self.rod_diameter >= self.bore:
+            raise ValueError(f"rod_diameter {self.rod_diameter} m must be below bore {self.bore} m")
+        return self
+
+
+class Tool(_Strict):
+    """The working tool (bucket): which body it is and its named points."""
+
+    body: Name = Field(description="the tool body (the bucket)")
+    hinge_joint: Name = Field(description="the joint the tool rotates about (bucket hinge pin)")
+    cutting_edge: Name = Field(description="point of the tool body at the cutting edge (P3)")
+    payload_centre: Name = Field(description="point of the tool body at the payload mass centre")
+    lift_cylinder: Name | None = Field(default=None, description="cylinder that lifts the boom")
+    tilt_cylinder: Name | None = Field(default=None, description="cylinder that tilts the tool")
+
+
+class Machine(_Strict):
+    """A planar linkage machine: the whole machine file."""
+
+    name: Name
+    description: str = ""
+    gravity: PositiveFloat = Field(default=9.81, description="gravity, along −y [m/s²]")
+    ground: Ground = Field(default_factory=Ground)
+    bodies: dict[Name, Body]
+    joints: dict[Name, Joint] = Field(default_factory=dict)
+    cylinders: dict[Name, Cylinder] = Field(default_factory=dict)
+    tool: Tool | None = None
+
+    @field_validator("bodies")
+    @classmethod
+    def _no_ground_body(cls, bodies: dict[str, Body]) -> dict[str, Body]:
+        if GROUND in bodies:
+            raise ValueError("'ground' is reserved for the machine frame")
+        return bodies

@@ -1,0 +1,1 @@
+"""Linkage model: topology (graph and coordinates) and the symbolic Kane equations."""

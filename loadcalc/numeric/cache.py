@@ -1,0 +1,98 @@
+"""Disk cache of generated model code, keyed by a hash of the topology.
+
+The first use of a topology derives the Kane equations and writes the generated module (and
+numba writes its compiled machine code beside it); every later process imports the module and
+skips both. The cache directory is ``$LOADCALC_CACHE_DIR``, else ``$XDG_CACHE_HOME/loadcalc``,
+else ``~/.cache/loadcalc``. Entries are written atomically (temporary file, then rename).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import json
+import os
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+
+import sympy
+
+from loadcalc import __version__
+from loadcalc.model.topology import Topology
+from loadcalc.numeric.codegen import CODEGEN_VERSION
+
+
+@dataclass(frozen=True)
+class CompiledModel:
+    """A generated module and what its array arguments mean."""
+
+    module: ModuleType
+    path: Path
+    key: str
+    param_keys: tuple[tuple[str, ...], ...]
+    jit: bool
+    derived: bool  # True when this call derived it (cache miss)
+
+
+def cache_dir() -> Path:
+    env = os.environ.get("LOADCALC_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "loadcalc"
+
+
+def cache_key(topo: Topology) -> str:
+    """Hash of the topology and of everything that changes the generated code."""
+    text = "|".join([topo.digest(), CODEGEN_VERSION, __version__, sympy.__version__])
+    return hashlib.sha256(text.encode()).hexdigest()[:20]
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    with os.fdopen(fd, "w", encoding="utf-8") as fh:
+        fh.write(text)
+    os.replace(tmp, path)
+
+
+def _import(path: Path, key: str, jit: bool) -> ModuleType:
+    name = f"loadcalc_generated_{key}_{'jit' if jit else 'py'}"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    module.__dict__["_LOADCALC_JIT"] = jit
+    spec.loader.exec_module(module)
+    sys.modules[name] = module
+    return module
+
+
+def jit_default() -> bool:
+    """Compile with numba unless LOADCALC_JIT=0 or numba is not installed."""
+    if os.environ.get("LOADCALC_JIT", "1") == "0":
+        return False
+    return importlib.util.find_spec("numba") is not None
+
+
+def load_or_derive(topo: Topology, jit: bool | None = None) -> CompiledModel:
+    """The compiled model of ``topo``: from the cache, or derived now and cached."""
+    from loadcalc.model.symbolic import derive  # sympy work only on a cache miss
+    from loadcalc.numeric.codegen import module_source
+
+    jit = jit_default() if jit is None else jit
+    key = cache_key(topo)
+    folder = cache_dir() / key
+    source, meta = folder / f"kane_{key}.py", folder / "meta.json"
+    derived = False
+    if not (source.exists() and meta.exists()):
+        model = derive(topo)
+        _write_atomic(source, module_source(model, key))
+        _write_atomic(meta, json.dumps({"param_keys": model.param_keys, "key": key}))
+        derived = True
+    param_keys = tuple(tuple(k) for k in json.loads(meta.read_text())["param_keys"])
+    module = _import(source, key, jit)
+    return CompiledModel(module, source, key, param_keys, bool(module._LOADCALC_JIT), derived)

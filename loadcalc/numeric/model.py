@@ -1,0 +1,163 @@
+"""The numeric model: generated kernels bound to one machine's numbers.
+
+Units: lengths m, angles rad, speeds m/s and rad/s, forces N, moments N·m. Coordinates follow
+:class:`~loadcalc.model.topology.Topology`: ``q = [q_ind, q_dep]``, ``u = q'``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.config.machine import GROUND, Machine
+from loadcalc.errors import AssemblyError
+from loadcalc.model.topology import Topology, build_topology
+from loadcalc.numeric.cache import CompiledModel, load_or_derive
+
+
+def parameter_vector(keys: tuple[tuple[str, ...], ...], machine: Machine) -> np.ndarray:
+    """Numbers for the model's parameter symbols, in their order (cylinder parts × count)."""
+    parts = {}
+    for cname, cyl in machine.cylinders.items():
+        parts[f"{cname}_barrel"] = (cyl.barrel, cyl.count)
+        parts[f"{cname}_rod"] = (cyl.rod, cyl.count)
+    values = []
+    for key in keys:
+        kind = key[0]
+        if kind == "ground":
+            values.append(machine.ground.points[key[1]][0 if key[2] == "x" else 1])
+        elif kind == "point":
+            values.append(machine.bodies[key[1]].points[key[2]][0 if key[3] == "x" else 1])
+        elif kind == "cm":
+            values.append(machine.bodies[key[1]].mass_centre[0 if key[2] == "x" else 1])
+        elif kind in ("mass", "inertia"):
+            if key[1] in parts:
+                part, count = parts[key[1]]
+                values.append(getattr(part, kind) * count)
+            else:
+                values.append(getattr(machine.bodies[key[1]], kind))
+        elif kind == "cg":
+            values.append(parts[key[1]][0].cg_distance)
+        else:  # pragma: no cover - keys come from symbolic.py
+            raise KeyError(key)
+    return np.array(values, dtype=float)
+
+
+@dataclass(frozen=True)
+class BodyKinematics:
+    """Mass-centre motion of every body (topology order) and joint positions, ground frame."""
+
+    cm_pos: np.ndarray  # (n_body, 2) [m]
+    cm_vel: np.ndarray  # (n_body, 2) [m/s]
+    cm_acc: np.ndarray  # (n_body, 2) [m/s²]
+    angle: np.ndarray  # (n_body,) [rad]
+    omega: np.ndarray  # (n_body,) [rad/s]
+    alpha: np.ndarray  # (n_body,) [rad/s²]
+    joint_pos: np.ndarray  # (n_joint, 2) [m]
+    tool_pos: np.ndarray  # (n_tool, 2) [m]: cutting edge, payload centre
+    tool_vel: np.ndarray  # (n_tool, 2) [m/s]
+
+
+class NumericModel:
+    """Kane equations and kinematics of one machine, evaluated numerically."""
+
+    def __init__(self, machine: Machine, compiled: CompiledModel | None = None, jit=None):
+        self.machine = machine
+        self.topology: Topology = build_topology(machine)
+        self.compiled = compiled or load_or_derive(self.topology, jit=jit)
+        self.k = self.compiled.module
+        self.prm = parameter_vector(self.compiled.param_keys, machine)
+        self.n_ind = len(self.topology.q_ind)
+        self.n_dep = len(self.topology.q_dep)
+        self.load_names = self.topology.load_names
+        self.newton_tol = 1e-12
+        self.newton_max_iter = 25
+        self._guess = self.design_pose()[self.n_ind :]
+
+    # ---- poses ------------------------------------------------------------------------
+    def design_pose(self) -> np.ndarray:
+        """q at the design pose: body angles = angle_guess, cylinder axes through their pins."""
+        m = self.machine
+        world = {}
+        for name, body in m.bodies.items():
+            c, s = np.cos(body.angle_guess), np.sin(body.angle_guess)
+            for pt, (x, y) in body.points.items():
+                world[(name, pt)] = np.array([c * x - s * y, s * x + c * y])
+        for pt, xy in m.ground.points.items():
+            world[(GROUND, pt)] = np.asarray(xy, float)
+        lengths, psis = [], []
+        for cyl in m.cylinders.values():
+            a = world[tuple(cyl.barrel_end.split("."))]
+            b = world[tuple(cyl.rod_end.split("."))]
+            d = b - a
+            lengths.append(np.hypot(*d))
+            psis.append(np.arctan2(d[1], d[0]))
+        angles = [b.angle_guess for b in m.bodies.values()]
+        return np.array(lengths + angles + psis)
+
+    def assemble(self, lengths, guess=None) -> np.ndarray:
+        """Solve the loop closures at cylinder ``lengths`` [m] by Newton from ``guess``.
+
+        Raises AssemblyError if Newton does not converge.
+        """
+        qi = np.asarray(lengths, dtype=float)
+        qd0 = self._guess if guess is None else np.asarray(guess, dtype=float)
+        try:
+            q, ok, _, step = self.k.solve_positions(
+                qi, qd0, self.prm, self.newton_tol, self.newton_max_iter
+            )
+        except (np.linalg.LinAlgError, ZeroDivisionError):
+            ok, q = False, None
+        if not ok or not np.all(np.isfinite(q)):
+            raise AssemblyError(
+                f"linkage does not assemble at lengths {np.round(qi, 4).tolist()} m"
+            )
+        return q
+
+    def closure(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Loop-closure residual Φ [m] and its Jacobians ∂Φ/∂q_dep, ∂Φ/∂q_ind."""
+        return self.k.closure(np.asarray(q, float), self.prm)
+
+    def speeds(self, q, u_ind) -> np.ndarray:
+        """All generalised speeds u from the independent ones (cylinder rates) [m/s, rad/s]."""
+        u, _ = self.k.dependent_speeds(np.asarray(q, float), np.asarray(u_ind, float), self.prm)
+        return u
+
+    def loads(self, gravity: float | None = None, **channels: float) -> np.ndarray:
+        """Load-channel vector: gravity [m/s²] (machine default), F_<cyl> [N], external."""
+        lam = np.zeros(len(self.load_names))
+        lam[0] = self.machine.gravity if gravity is None else gravity
+        for name, value in channels.items():
+            lam[self.load_names.index(name)] = value
+        return lam
+
+    def accelerations(self, q, u_ind, lam) -> tuple[np.ndarray, np.ndarray]:
+        """Speed derivatives du [m/s², rad/s²] and speeds u from Kane's equations."""
+        return self.k.accelerations(
+            np.asarray(q, float), np.asarray(u_ind, float), self.prm, np.asarray(lam, float)
+        )
+
+    def mass_forcing(self, q, u) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Kane mass matrix (o×o), velocity forcing F0 (o) and load matrix B (o×n_load)."""
+        q = np.asarray(q, float)
+        _, x = self.k.dependent_speeds(q, np.asarray(u, float)[: self.n_ind], self.prm)
+        return self.k.mass_forcing(q, np.asarray(u, float), x.ravel(), self.prm)
+
+    def generalised_forces(self, q) -> dict[str, np.ndarray]:
+        """Generalised active force on the independent coordinates per unit of each channel."""
+        q = np.asarray(q, float)
+        _, _, b = self.mass_forcing(q, np.zeros(q.size))
+        return {name: b[: self.n_ind, k].copy() for k, name in enumerate(self.load_names)}
+
+    def body_kinematics(self, q, u, du) -> BodyKinematics:
+        out = self.k.body_kinematics(
+            np.asarray(q, float), np.asarray(u, float), np.asarray(du, float), self.prm
+        )
+        return BodyKinematics(*out)
+
+    def rhs_call(self, q_ind, u_ind, lam, qd_guess):
+        """One mechanics right-hand side: positions, speeds, Kane solve (for benchmarks)."""
+        return self.k.mechanics_rhs(
+            q_ind, u_ind, qd_guess, self.prm, lam, self.newton_tol, self.newton_max_iter
+        )
