@@ -9,6 +9,7 @@ else ``~/.cache/loadcalc``. Entries are written atomically (temporary file, then
 from __future__ import annotations
 
 import hashlib
+import importlib.metadata
 import importlib.util
 import json
 import os
@@ -18,11 +19,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 
-import sympy
-
 from loadcalc import __version__
 from loadcalc.model.topology import Topology
-from loadcalc.numeric.codegen import CODEGEN_VERSION
+
+CODEGEN_VERSION = "1"  # bump when generated code changes meaning
+
+
+def _sympy_version() -> str:
+    return importlib.metadata.version("sympy")  # without importing sympy (0.4 s)
 
 
 @dataclass(frozen=True)
@@ -47,7 +51,7 @@ def cache_dir() -> Path:
 
 def cache_key(topo: Topology) -> str:
     """Hash of the topology and of everything that changes the generated code."""
-    text = "|".join([topo.digest(), CODEGEN_VERSION, __version__, sympy.__version__])
+    text = "|".join([topo.digest(), CODEGEN_VERSION, __version__, _sympy_version()])
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -80,15 +84,15 @@ def jit_default() -> bool:
 
 def load_or_derive(topo: Topology, jit: bool | None = None) -> CompiledModel:
     """The compiled model of ``topo``: from the cache, or derived now and cached."""
-    from loadcalc.model.symbolic import derive  # sympy work only on a cache miss
-    from loadcalc.numeric.codegen import module_source
-
     jit = jit_default() if jit is None else jit
     key = cache_key(topo)
     folder = cache_dir() / key
     source, meta = folder / f"kane_{key}.py", folder / "meta.json"
     derived = False
     if not (source.exists() and meta.exists()):
+        from loadcalc.model.symbolic import derive  # sympy only on a cache miss
+        from loadcalc.numeric.codegen import module_source
+
         model = derive(topo)
         _write_atomic(source, module_source(model, key))
         _write_atomic(meta, json.dumps({"param_keys": model.param_keys, "key": key}))

@@ -1,0 +1,130 @@
+"""Command-line interface (typer): the only place that prints or writes user files.
+
+Every user error (bad file, linkage that does not assemble) ends as one line per problem on
+stderr and exit code 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from loadcalc.errors import ConfigError, LoadcalcError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__.splitlines()[0])
+out = Console()
+err = Console(stderr=True)
+
+
+def _fail(message: str) -> None:
+    for line in message.splitlines():
+        err.print(line, markup=False, highlight=False, soft_wrap=True)
+    raise typer.Exit(2)
+
+
+def _model(path: Path):
+    from loadcalc.config.loader import load_machine
+    from loadcalc.numeric.model import NumericModel
+
+    machine = load_machine(path)
+    with err.status("loading equations of motion (derived once per topology, then cached)"):
+        return NumericModel(machine)
+
+
+@app.command()
+def validate(
+    machine_file: Path,
+    grid: Annotated[int, typer.Option(help="grid points per stroke")] = 9,
+):
+    """Check a machine file: schema, names, mobility, assembly and conditioning over the strokes."""
+    from loadcalc.kinematics import check_workspace
+
+    try:
+        model = _model(machine_file)
+        problems = check_workspace(model, n=grid)
+    except LoadcalcError as exc:
+        _fail(str(exc))
+    if problems:
+        _fail("\n".join(f"{machine_file}: cylinders: {p}" for p in problems))
+    out.print("ok")
+
+
+@app.command()
+def kinematics(
+    machine_file: Path,
+    grid: Annotated[int, typer.Option(help="grid points per stroke")] = 5,
+    png: Annotated[
+        Path | None, typer.Option(help="save a PNG of the linkage at a few poses")
+    ] = None,
+):
+    """Workspace table: hinge height, bucket angle, mechanical advantages over the strokes."""
+    from loadcalc.kinematics import assemble_path, workspace
+
+    try:
+        model = _model(machine_file)
+        ws = workspace(model, n=grid)
+    except (LoadcalcError, ValueError) as exc:
+        _fail(f"{machine_file}: {exc}" if not isinstance(exc, ConfigError) else str(exc))
+    table = Table(title=f"{model.machine.name}: workspace over the stroke grid")
+    for col in (
+        "lift L [m]",
+        "tilt L [m]",
+        "hinge height [m]",
+        "bucket angle [deg]",
+        "lift MA [-]",
+        "tilt MA [-]",
+        "cond [-]",
+    ):
+        table.add_column(col, justify="right")
+    for i, ll in enumerate(ws.lift_length):
+        for j, lt in enumerate(ws.tilt_length):
+            table.add_row(
+                f"{ll:.3f}",
+                f"{lt:.3f}",
+                f"{ws.hinge_height[i, j]:.3f}",
+                f"{ws.bucket_angle_deg[i, j]:.1f}",
+                f"{ws.lift_advantage[i, j]:.3f}",
+                f"{ws.tilt_advantage[i, j]:.3f}",
+                f"{ws.condition[i, j]:.1f}",
+            )
+    out.print(table)
+    out.print(
+        "MA: vertical force at the hinge pin (lift) or cutting edge (tilt) per unit cylinder "
+        "force, the other cylinder held (virtual work)."
+    )
+    if png is not None:
+        from loadcalc.plotting import draw_poses
+
+        cyl = list(model.machine.cylinders.values())
+        lo = np.array([c.length_min for c in cyl])
+        hi = np.array([c.length_max for c in cyl])
+        targets = [lo, 0.5 * (lo + hi), hi]
+        poses = assemble_path(model, np.array(targets))
+        labels = ["all retracted", "mid stroke", "all extended"]
+        fig = draw_poses(model, list(poses), labels)
+        _save_figure(fig, png)
+        out.print(f"wrote {png}")
+
+
+def _save_figure(fig, path: Path) -> None:
+    """Write a figure atomically (temporary file, then rename)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=path.suffix)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=120)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def main() -> None:  # pragma: no cover
+    app()

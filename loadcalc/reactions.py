@@ -1,0 +1,159 @@
+"""Pin reactions recovered after the solve, by per-body Newton–Euler ([W] §2.1: Kane's method
+eliminates the non-working pin forces; a design-load tool must recover them).
+
+For every moving body i (mass m, central inertia I, mass centre c, acceleration a, angular
+acceleration α, all known from the solved motion)
+
+    Σ R_i = m·a − F_applied,      Σ (r − c) × R_i + M_reactions = I·α − M_applied,
+
+with unknown reactions: the force at every revolute joint (on its ``on`` body, minus that on its
+``by`` body) and, for every cylinder, the barrel–rod guide reaction (side force perpendicular to
+the axis and a couple, on the rod by the barrel, acting at the mid-point of the two pins). The
+axial barrel–rod force is the cylinder force itself, an applied load. Each sample gives
+3·n_body equations for 2·(n_joint + n_cylinder) unknowns; the system is solved by least squares
+and its residual — zero when the accelerations satisfy the equations of motion — is reported as
+an independent check of the Kane equations.
+
+Forces in N, moments in N·m, ground frame unless named ``local`` (the ``on`` body's frame).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.config.machine import GROUND
+from loadcalc.numeric.model import BodyKinematics, NumericModel
+
+
+@dataclass(frozen=True)
+class Reactions:
+    """Pin reactions over n samples."""
+
+    joint_names: tuple[str, ...]
+    cylinder_names: tuple[str, ...]
+    force: np.ndarray  # (n, n_joint, 2) on 'on' by 'by', ground frame [N]
+    force_local: np.ndarray  # (n, n_joint, 2) same force in the 'on' body frame [N]
+    guide_side: np.ndarray  # (n, n_cyl) side force on rod by barrel, along +90° of axis [N]
+    guide_moment: np.ndarray  # (n, n_cyl) couple on rod by barrel [N·m]
+    residual: np.ndarray  # (n,) Newton–Euler residual norm [N]
+    scale: np.ndarray  # (n,) largest applied or inertial force, for a relative residual [N]
+
+
+def body_mass_properties(model: NumericModel) -> tuple[np.ndarray, np.ndarray]:
+    """Masses [kg] and central inertias [kg·m²] of all bodies in topology order."""
+    m = model.machine
+    masses, inertias = [], []
+    for b in model.topology.bodies:
+        if b.kind == "rigid":
+            masses.append(m.bodies[b.name].mass)
+            inertias.append(m.bodies[b.name].inertia)
+        else:
+            cyl = m.cylinders[b.cylinder]
+            part = cyl.barrel if b.kind == "barrel" else cyl.rod
+            masses.append(part.mass * cyl.count)
+            inertias.append(part.inertia * cyl.count)
+    return np.array(masses), np.array(inertias)
+
+
+def _cross(r: np.ndarray, f: np.ndarray) -> np.ndarray:
+    return r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0]
+
+
+def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndarray) -> Reactions:
+    """Reactions at every sample; ``kin[k]`` the body kinematics and ``lam[k]`` the loads."""
+    topo = model.topology
+    n = len(kin)
+    lam = np.atleast_2d(lam)
+    nb, nj, nc = len(topo.bodies), len(topo.joints), len(topo.cylinders)
+    index = {b.name: i for i, b in enumerate(topo.bodies)}
+    mass, inertia = body_mass_properties(model)
+
+    cm = np.stack([k.cm_pos for k in kin])  # (n, nb, 2)
+    acc = np.stack([k.cm_acc for k in kin])
+    alpha = np.stack([k.alpha for k in kin])
+    angle = np.stack([k.angle for k in kin])
+    jpos = np.stack([k.joint_pos for k in kin])  # (n, nj, 2)
+    tool = np.stack([k.tool_pos for k in kin]) if kin[0].tool_pos.size else None
+
+    # right-hand side: inertial minus applied loads
+    force = mass[None, :, None] * acc
+    force[:, :, 1] += mass[None, :] * lam[:, 0:1]  # gravity: applied −m·g·ŷ
+    moment = inertia[None, :] * alpha
+    scale = np.max(np.abs(force), axis=(1, 2))
+    for cname in topo.cylinders:
+        f = lam[:, topo.load_names.index(f"F_{cname}")]
+        ib, ir = index[f"{cname}_barrel"], index[f"{cname}_rod"]
+        e = np.stack([np.cos(angle[:, ib]), np.sin(angle[:, ib])], axis=-1)
+        a = jpos[:, topo.joints.index(topo.joint(_pin(topo, cname, "barrel"))), :]
+        b = jpos[:, topo.joints.index(topo.joint(_pin(topo, cname, "rod"))), :]
+        for i, point, sign in ((ir, b, 1.0), (ib, a, -1.0)):
+            fv = sign * f[:, None] * e
+            force[:, i, :] -= fv
+            moment[:, i] -= _cross(point - cm[:, i, :], fv)
+        scale = np.maximum(scale, np.abs(f))
+    k_tool = 0
+    for ext in topo.external_loads:
+        value = lam[:, topo.load_names.index(ext.name)]
+        i = index[ext.body]
+        if ext.kind == "mz":
+            moment[:, i] -= value
+            continue
+        point = tool[:, k_tool // 2, :]
+        k_tool += 1
+        fv = np.zeros((n, 2))
+        fv[:, 0 if ext.kind == "fx" else 1] = value
+        force[:, i, :] -= fv
+        moment[:, i] -= _cross(point - cm[:, i, :], fv)
+        scale = np.maximum(scale, np.abs(value))
+
+    rhs = np.concatenate([force.reshape(n, 2 * nb), moment], axis=1)  # rows: fx,fy per body; mz
+    n_unk = 2 * nj + 2 * nc
+    mat = np.zeros((n, 3 * nb, n_unk))
+    for k, j in enumerate(topo.joints):
+        for body, sign in ((j.on, 1.0), (j.by, -1.0)):
+            if body == GROUND:
+                continue
+            i = index[body]
+            r = jpos[:, k, :] - cm[:, i, :]
+            mat[:, 2 * i, 2 * k] += sign
+            mat[:, 2 * i + 1, 2 * k + 1] += sign
+            mat[:, 2 * nb + i, 2 * k] += -sign * r[:, 1]
+            mat[:, 2 * nb + i, 2 * k + 1] += sign * r[:, 0]
+    for c, cname in enumerate(topo.cylinders):
+        ib, ir = index[f"{cname}_barrel"], index[f"{cname}_rod"]
+        nrm = np.stack([-np.sin(angle[:, ib]), np.cos(angle[:, ib])], axis=-1)
+        a = jpos[:, topo.joints.index(topo.joint(_pin(topo, cname, "barrel"))), :]
+        b = jpos[:, topo.joints.index(topo.joint(_pin(topo, cname, "rod"))), :]
+        mid = 0.5 * (a + b)
+        col = 2 * nj + 2 * c
+        for i, sign in ((ir, 1.0), (ib, -1.0)):
+            mat[:, 2 * i, col] += sign * nrm[:, 0]
+            mat[:, 2 * i + 1, col] += sign * nrm[:, 1]
+            mat[:, 2 * nb + i, col] += sign * _cross(mid - cm[:, i, :], nrm)
+            mat[:, 2 * nb + i, col + 1] += sign
+    qmat, rmat = np.linalg.qr(mat)
+    sol = np.linalg.solve(rmat, np.einsum("nij,ni->nj", qmat, rhs)[..., None])[..., 0]
+    residual = np.linalg.norm(np.einsum("nij,nj->ni", mat, sol) - rhs, axis=1)
+
+    jf = sol[:, : 2 * nj].reshape(n, nj, 2)
+    on_angle = np.stack([angle[:, index[j.on]] for j in topo.joints], axis=1)
+    c, s = np.cos(on_angle), np.sin(on_angle)
+    local = np.stack([c * jf[..., 0] + s * jf[..., 1], -s * jf[..., 0] + c * jf[..., 1]], axis=-1)
+    guide = sol[:, 2 * nj :].reshape(n, nc, 2)
+    return Reactions(
+        joint_names=tuple(j.name for j in topo.joints),
+        cylinder_names=topo.cylinders,
+        force=jf,
+        force_local=local,
+        guide_side=guide[..., 0],
+        guide_moment=guide[..., 1],
+        residual=residual,
+        scale=scale,
+    )
+
+
+def _pin(topo, cname: str, end: str) -> str:
+    body = f"{cname}_{end}"
+    return next(j.name for j in topo.joints if j.on == body)
