@@ -149,11 +149,7 @@ class Kinematics:
             )
         self.cut_names = [e[4] for e in self.cuts]
 
-    # ---- local geometry --------------------------------------------------------------------
-    def local(self, node: str, pt: str) -> np.ndarray:
-        """Point of a body in its body frame (= design-pose ground coordinates) [m]."""
-        return self.link.point(node, pt)
-
+    # ---- design pose -----------------------------------------------------------------------
     def design_angles(self) -> np.ndarray:
         """Absolute angles at the design pose: bodies 0, cylinders along their axes [rad]."""
         th = np.zeros(len(self.names))
@@ -167,90 +163,91 @@ class Kinematics:
         """Cylinder lengths at the design pose [m]."""
         return np.array([self.link.design_length(c) for c in self.cyl_names])
 
-    # ---- poses -----------------------------------------------------------------------------
-    def frames(self, th: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Entry-pin positions E (B, n, 2) and frame origins O (B, n, 2) of every node.
-
-        A body's frame origin is such that its point p is at O + R(θ) p; a cylinder's origin is
-        its barrel pin, its rod pin at O + L u(θ).
-        """
-        bsz = th.shape[0]
-        ent = np.zeros((bsz, len(self.names), 2))
-        org = np.zeros((bsz, len(self.names), 2))
-        c, s = np.cos(th), np.sin(th)
-        for i in self.order:
-            nd = self.nodes[i]
-            pname, ppt = nd.entry_parent
-            if nd.parent < 0:
-                x = np.broadcast_to(self.link.point(GROUND, ppt), (bsz, 2))
-            else:
-                x = self._point(nd.parent, ppt, org, c, s, lengths)
-            ent[:, i] = x
-            if nd.is_cyl:
-                k = self.cyl_names.index(nd.name)
-                u = np.stack([c[:, i], s[:, i]], axis=1)
-                org[:, i] = x if nd.entry_self == "barrel" else x - lengths[:, k, None] * u
-            else:
-                p = self.local(nd.name, nd.entry_self)
-                org[:, i] = x - np.stack(
-                    [c[:, i] * p[0] - s[:, i] * p[1], s[:, i] * p[0] + c[:, i] * p[1]], axis=1
-                )
-        return ent, org
-
-    def _point(self, i, pt, org, c, s, lengths) -> np.ndarray:
-        """Ground position (B, 2) of point ``pt`` of node ``i`` from frame origins."""
+    # ---- positions as sums of rotated vectors ----------------------------------------------
+    def _arm(self, i: int, start: str, end: str) -> tuple[float, float, int]:
+        """Vector from point ``start`` to ``end`` of node ``i`` in its frame, and the cylinder
+        index (-1 for a body) whose length scales it."""
         nd = self.nodes[i]
         if nd.is_cyl:
-            if pt == "barrel":
-                return org[:, i]
-            k = self.cyl_names.index(nd.name)
-            return org[:, i] + lengths[:, k, None] * np.stack([c[:, i], s[:, i]], axis=1)
-        p = self.local(nd.name, pt)
-        rp = np.stack([c[:, i] * p[0] - s[:, i] * p[1], s[:, i] * p[0] + c[:, i] * p[1]], axis=1)
-        return org[:, i] + rp
+            if start == end:
+                return 0.0, 0.0, -1
+            return (1.0 if end == "rod" else -1.0), 0.0, self.cyl_names.index(nd.name)
+        d = self.link.point(nd.name, end) - self.link.point(nd.name, start)
+        return float(d[0]), float(d[1]), -1
 
-    def point_position(self, node, pt, th, lengths, org=None) -> np.ndarray:
-        """Ground position (B, 2) of ``node.pt`` (node may be ground) at angles ``th``."""
+    def _path(self, node: str, pt: str) -> tuple[np.ndarray, list[tuple[int, float, float, int]]]:
+        """Ground position of ``node.pt`` as a constant plus terms R(θ_k)·v (·L for cylinders)."""
         if node == GROUND:
-            return np.broadcast_to(self.link.point(GROUND, pt), (th.shape[0], 2))
-        if org is None:
-            _, org = self.frames(th, lengths)
-        return self._point(self.index[node], pt, org, np.cos(th), np.sin(th), lengths)
+            return self.link.point(GROUND, pt), []
+        terms = []
+        i, tip = self.index[node], pt
+        while True:
+            nd = self.nodes[i]
+            terms.append((i, *self._arm(i, nd.entry_self, tip)))
+            if nd.parent < 0:
+                return self.link.point(GROUND, nd.entry_parent[1]), terms
+            i, tip = nd.parent, nd.entry_parent[1]
+
+    def _compile(self, refs: list[tuple[str, str, float]]) -> dict[str, np.ndarray]:
+        """Arrays evaluating rows Σ sign·position(ref) for groups of (node, point, sign)."""
+        rows = []
+        for group in refs:
+            const = np.zeros(2)
+            terms = []
+            for node, pt, sign in group:
+                c0, tt = self._path(node, pt)
+                const += sign * c0
+                terms += [(k, sign * vx, sign * vy, cy) for k, vx, vy, cy in tt]
+            rows.append((const, terms))
+        flat = [(q, *t) for q, (_, terms) in enumerate(rows) for t in terms]
+        n_t = len(flat)
+        coef = np.zeros((len(rows), n_t))
+        onehot = np.zeros((n_t, len(self.names)))
+        cylhot = np.zeros((n_t, len(self.cyl_names)))
+        vec = np.zeros((n_t, 2))
+        for t, (q, k, vx, vy, cy) in enumerate(flat):
+            coef[q, t] = 1.0
+            onehot[t, k] = 1.0
+            vec[t] = vx, vy
+            if cy >= 0:
+                cylhot[t, cy] = 1.0
+        return {
+            "const": np.array([c for c, _ in rows]).reshape(len(rows), 2),
+            "coef": coef,
+            "k": np.array([t[1] for t in flat], dtype=int),
+            "vec": vec,
+            "onehot": onehot,
+            "cylhot": cylhot,
+            "is_cyl": cylhot.any(axis=1),
+        }
+
+    def _eval(self, comp, th, lengths):
+        """Rows (B, q, 2), their angle derivatives (B, q, 2, n) and length derivatives."""
+        ang = th[:, comp["k"]]
+        c, s = np.cos(ang), np.sin(ang)
+        vx, vy = comp["vec"][:, 0], comp["vec"][:, 1]
+        ux, uy = c * vx - s * vy, s * vx + c * vy  # rotated vectors before length scaling
+        scale = np.where(comp["is_cyl"], lengths @ comp["cylhot"].T, 1.0)
+        px, py = ux * scale, uy * scale
+        pos = np.stack([px @ comp["coef"].T, py @ comp["coef"].T], axis=-1) + comp["const"]
+        cw = comp["coef"][None]
+        dth = np.stack([(cw * -py[:, None]) @ comp["onehot"], (cw * px[:, None]) @ comp["onehot"]], 2)
+        dl = np.stack([(cw * ux[:, None]) @ comp["cylhot"], (cw * uy[:, None]) @ comp["cylhot"]], 2)
+        return pos, dth, dl
+
+    def positions(self, refs: list[tuple[str, str]], th: np.ndarray, lengths: np.ndarray):
+        """Ground positions (B, len(refs), 2) of points ``(node, point)`` [m]."""
+        comp = self._compile([[(n, p, 1.0)] for n, p in refs])
+        return self._eval(comp, th, lengths)[0]
 
     # ---- closures --------------------------------------------------------------------------
     def residual(self, th: np.ndarray, lengths: np.ndarray):
         """Closures r (B, m), Jacobian dr/dθ (B, m, n) and dr/dL (B, m, ncyl) [m, m/rad]."""
-        ent, org = self.frames(th, lengths)
-        c, s = np.cos(th), np.sin(th)
-        bsz, n = th.shape
-        m = 2 * len(self.cuts)
-        r = np.zeros((bsz, m))
-        jac = np.zeros((bsz, m, n))
-        jl = np.zeros((bsz, m, len(self.cyl_names)))
-        for q, (a, pa, b, pb, _) in enumerate(self.cuts):
-            for node, pt, sign in ((a, pa, 1.0), (b, pb, -1.0)):
-                if node == GROUND:
-                    r[:, 2 * q : 2 * q + 2] += sign * self.link.point(GROUND, pt)
-                    continue
-                i = self.index[node]
-                x = self._point(i, pt, org, c, s, lengths)
-                r[:, 2 * q : 2 * q + 2] += sign * x
-                # an absolute angle turns its own node about the entry pin; the nodes below
-                # it translate with the pin they hang from
-                k, tip = i, x
-                while k >= 0:
-                    d = tip - ent[:, k]
-                    jac[:, 2 * q, k] += -sign * d[:, 1]
-                    jac[:, 2 * q + 1, k] += sign * d[:, 0]
-                    nd = self.nodes[k]
-                    if nd.is_cyl and not (k == i and (pt == "barrel") == (nd.entry_self == "barrel")):
-                        # extension moves the far end (and all below it) along the axis
-                        kc = self.cyl_names.index(nd.name)
-                        toward = 1.0 if nd.entry_self == "barrel" else -1.0
-                        jl[:, 2 * q, kc] += sign * toward * c[:, k]
-                        jl[:, 2 * q + 1, kc] += sign * toward * s[:, k]
-                    tip, k = ent[:, k], nd.parent
-        return r, jac, jl
+        if not hasattr(self, "_cut_comp"):
+            self._cut_comp = self._compile([[(a, pa, 1.0), (b, pb, -1.0)] for a, pa, b, pb, _ in self.cuts])
+        pos, dth, dl = self._eval(self._cut_comp, th, lengths)
+        bsz = th.shape[0]
+        return pos.reshape(bsz, -1), dth.reshape(bsz, -1, th.shape[1]), dl.reshape(bsz, -1, dl.shape[-1])
 
     def newton(self, th, lengths, tol=1e-11, iters=12):
         """Batched Newton with one extra correction after convergence.

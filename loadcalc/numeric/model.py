@@ -138,6 +138,21 @@ class NumericModel:
             np.asarray(q, float), np.asarray(u_ind, float), self.prm, np.asarray(lam, float)
         )
 
+    def dependent_accelerations(self, q, u_ind, du_ind) -> tuple[np.ndarray, np.ndarray]:
+        """All speeds u and speed derivatives du for prescribed cylinder accelerations du_ind.
+
+        Uses the differentiated velocity constraints (the last rows of Kane's mass matrix):
+        a kinematic analysis, no loads involved.
+        """
+        q = np.asarray(q, float)
+        u = self.speeds(q, u_ind)
+        mm, f0, _ = self.mass_forcing(q, u)
+        p = self.n_ind
+        du = np.empty_like(u)
+        du[:p] = du_ind
+        du[p:] = np.linalg.solve(mm[p:, p:], f0[p:] - mm[p:, :p] @ np.asarray(du_ind, float))
+        return u, du
+
     def mass_forcing(self, q, u) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Kane mass matrix (o×o), velocity forcing F0 (o) and load matrix B (o×n_load)."""
         q = np.asarray(q, float)
