@@ -172,10 +172,12 @@ def check_workspace(model: NumericModel, n: int = 9, cond_limit: float = COND_LI
     """
     axes = stroke_grid(model, n)
     poses, failures = grid_poses(model, axes)
-    problems = [
-        f"does not assemble at cylinder lengths {', '.join(f'{x:.3f}' for x in f)} m"
-        for f in failures[:3]
-    ]
+    names = list(model.machine.cylinders)
+
+    def at(lengths) -> str:
+        return ", ".join(f"{n} = {x:.3f} m" for n, x in zip(names, lengths, strict=True))
+
+    problems = [f"does not assemble at {at(f)}" for f in failures[:3]]
     if len(failures) > 3:
         problems.append(f"... and at {len(failures) - 3} more grid points")
     worst, where = 0.0, None
@@ -187,20 +189,17 @@ def check_workspace(model: NumericModel, n: int = 9, cond_limit: float = COND_LI
         if c > worst:
             worst, where = c, q[: model.n_ind]
     if worst > cond_limit:
-        lengths = ", ".join(f"{x:.3f}" for x in where)
         problems.append(
             f"constraint Jacobian near singular: condition number {worst:.0f} > {cond_limit:.0f} "
-            f"at cylinder lengths {lengths} m"
+            f"at {at(where)}"
         )
     for idx, s in signs.items():
         for d in range(len(axes)):
             nb = tuple(i + (1 if k == d else 0) for k, i in enumerate(idx))
             if nb in signs and signs[nb] != s:
-                problems.append(
-                    "passes a toggle (singular) position between cylinder lengths "
-                    f"{[round(float(axes[k][i]), 3) for k, i in enumerate(idx)]} and "
-                    f"{[round(float(axes[k][i]), 3) for k, i in enumerate(nb)]} m"
-                )
+                a = [axes[k][i] for k, i in enumerate(idx)]
+                b = [axes[k][i] for k, i in enumerate(nb)]
+                problems.append(f"passes a toggle (singular) position between {at(a)} and {at(b)}")
                 return problems
     return problems
 

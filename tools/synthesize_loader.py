@@ -27,7 +27,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -72,7 +72,6 @@ class _Node:
     parent: int  # index of the parent node, -1 for ground
     entry_parent: tuple[str, str]  # (parent node name, point) the node hangs from
     entry_self: str  # point of this node at the entry ("barrel"/"rod" for a cylinder)
-    ancestors: set[int] = field(default_factory=set)
 
 
 class Kinematics:
@@ -138,9 +137,6 @@ class Kinematics:
             raise ValueError(f"not connected to ground: {sorted(missing)}")
         self.nodes = [nodes[n] for n in self.names]
         self.order = [self.index[n] for n in order]
-        for i in self.order:
-            nd = self.nodes[i]
-            nd.ancestors = {i} | (set() if nd.parent < 0 else self.nodes[nd.parent].ancestors)
         self.cuts = [e for e in self.edges if e[4] not in used]
         if 2 * len(self.cuts) != len(self.names):
             raise ValueError(
@@ -354,3 +350,81 @@ def solve_grid(kin: Kinematics, lift: str, tilt: str, n_grid: int = 15, sub: int
             good &= okk
             th_grid[:, j], ok_grid[:, j], lcur = th, good, lnew
     return lengths, th_grid, ok_grid
+
+
+# --------------------------------------------------------------------------------------------
+# Criteria over the stroke grid
+# --------------------------------------------------------------------------------------------
+@dataclass
+class Roles:
+    """Which bodies, points and cylinders play which part in the report."""
+
+    lift: str
+    tilt: str
+    boom: str
+    boom_pivot: str  # joint point of the boom on ground, e.g. J1
+    bucket: str
+    hinge: str  # bucket point at the hinge pin, e.g. J12
+    lip: str  # bucket point at the cutting edge, e.g. P3
+    hinge_above_floor: float  # distance of the hinge pin above the bucket floor line [m]
+    transmission: list[tuple[str, tuple[str, str], tuple[str, str], tuple[str, str]]]
+
+
+def _angle_between(v: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Unsigned angle at vertex v between the rays to a and to b [deg]."""
+    da, db = a - v, b - v
+    cross = da[..., 0] * db[..., 1] - da[..., 1] * db[..., 0]
+    dot = (da * db).sum(axis=-1)
+    return np.degrees(np.abs(np.arctan2(cross, dot)))
+
+
+def grid_metrics(kin: Kinematics, roles: Roles, n_grid: int = 15, sub: int = 4) -> dict:
+    """Assemble over the n×n stroke grid and measure everything the criteria need.
+
+    Floor angle: of the bucket floor line (through the lip, ``hinge_above_floor`` below the
+    hinge pin), positive rolled back (lip up), negative dumped [deg]. Boom angle: of the line
+    from the boom pivot to the hinge pin above horizontal [deg].
+    """
+    lengths, th, ok = solve_grid(kin, roles.lift, roles.tilt, n_grid, sub)
+    flat_th = th.reshape(-1, th.shape[-1])
+    flat_l = lengths.reshape(-1, lengths.shape[-1])
+    _, jac, _ = kin.residual(flat_th, flat_l)
+    with np.errstate(all="ignore"):
+        cond = np.linalg.cond(jac).reshape(n_grid, n_grid)
+        det = np.linalg.det(jac).reshape(n_grid, n_grid)
+    refs = [
+        (roles.boom, roles.boom_pivot),
+        (roles.bucket, roles.hinge),
+        (roles.bucket, roles.lip),
+        (roles.lift, "barrel"),
+        (roles.lift, "rod"),
+    ]
+    for _, v, a, b in roles.transmission:
+        refs += [v, a, b]
+    pos = kin.positions(refs, flat_th, flat_l).reshape(n_grid, n_grid, len(refs), 2)
+    pivot, hinge, lip, lb, lr = (pos[:, :, i] for i in range(5))
+    boom = np.degrees(np.arctan2(hinge[..., 1] - pivot[..., 1], hinge[..., 0] - pivot[..., 0]))
+    d = lip - hinge
+    reach = np.hypot(d[..., 0], d[..., 1])
+    floor = np.degrees(np.arctan2(d[..., 1], d[..., 0]) + np.arcsin(roles.hinge_above_floor / reach))
+    axis = lr - lb
+    arm = np.abs(
+        (pivot[..., 0] - lb[..., 0]) * axis[..., 1] - (pivot[..., 1] - lb[..., 1]) * axis[..., 0]
+    ) / np.hypot(axis[..., 0], axis[..., 1])
+    trans = {}
+    for q, (label, _, _, _) in enumerate(roles.transmission):
+        v, a, b = (pos[:, :, 5 + 3 * q + r] for r in range(3))
+        trans[label] = _angle_between(v, a, b)
+    il, it = kin.cyl_names.index(roles.lift), kin.cyl_names.index(roles.tilt)
+    return {
+        "ok": ok,
+        "same_branch": bool(ok.all() and (np.sign(det) == np.sign(det[ok][0])).all()),
+        "cond": np.where(ok, cond, np.inf),
+        "lift": lengths[:, 0, il],
+        "tilt": lengths[0, :, it],
+        "hinge": hinge,
+        "boom": boom,
+        "floor": floor,
+        "lift_arm": arm,
+        "trans": trans,
+    }

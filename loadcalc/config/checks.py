@@ -1,36 +1,31 @@
 """Cross-reference checks of a machine: names, connectivity and mobility (Gruebler).
 
-Pure functions on a parsed :class:`~loadcalc.config.machine.Machine`; every problem is returned,
-none raised, so the loader can report all of them at once.
+They work on the plain data of the file (a dict), so they run even when the schema check failed
+and every problem of the file is reported at once. Pure functions: problems are returned.
 """
 
 from __future__ import annotations
 
+import re
 from difflib import get_close_matches
+from typing import Any
 
-from loadcalc.config.machine import GROUND, Machine
 from loadcalc.errors import Issue
+
+GROUND = "ground"
+_REF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def _suggest(name: str, options: list[str]) -> str:
-    close = get_close_matches(name, options, n=1, cutoff=0.6)
+    close = get_close_matches(name, options, n=1, cutoff=0.5)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
-def _point_issue(machine: Machine, ref: str, file: str, field: str) -> Issue | None:
-    body, point = ref.split(".")
-    bodies = [GROUND, *machine.bodies]
-    if body not in bodies:
-        return Issue(file, field, f"unknown body '{body}'{_suggest(body, bodies)}")
-    points = machine.ground.points if body == GROUND else machine.bodies[body].points
-    if point not in points:
-        return Issue(
-            file, field, f"unknown point '{point}' of '{body}'{_suggest(point, list(points))}"
-        )
-    return None
+def _dict(value: Any) -> dict:
+    return value if isinstance(value, dict) else {}
 
 
-def cylinder_joint_names(machine: Machine) -> dict[str, tuple[str, str]]:
+def cylinder_joint_names(machine) -> dict[str, tuple[str, str]]:
     """Names of each cylinder's two pin joints: {cylinder: (barrel-end name, rod-end name)}."""
     return {
         name: (cyl.barrel_joint or f"{name}_barrel_pin", cyl.rod_joint or f"{name}_rod_pin")
@@ -38,118 +33,139 @@ def cylinder_joint_names(machine: Machine) -> dict[str, tuple[str, str]]:
     }
 
 
-def mobility(machine: Machine) -> int:
+def mobility_count(n_bodies: int, n_joints: int, n_cylinders: int) -> int:
     """Planar Gruebler count 3·bodies − 2·(revolute + prismatic), cylinder parts counted."""
-    n_cyl = len(machine.cylinders)
-    n_bodies = len(machine.bodies) + 2 * n_cyl
-    n_pairs = len(machine.joints) + 2 * n_cyl + n_cyl
-    return 3 * n_bodies - 2 * n_pairs
+    bodies = n_bodies + 2 * n_cylinders
+    pairs = n_joints + 2 * n_cylinders + n_cylinders
+    return 3 * bodies - 2 * pairs
 
 
-def check_machine(machine: Machine, file: str) -> list[Issue]:
-    """Every naming, connectivity and mobility problem of ``machine``."""
+def check_machine(data: dict, file: str) -> list[Issue]:
+    """Every naming, connectivity and mobility problem in the machine file's data."""
     issues: list[Issue] = []
+    bodies = _dict(data.get("bodies"))
+    ground_points = _dict(_dict(data.get("ground")).get("points"))
+    joints = _dict(data.get("joints"))
+    cylinders = _dict(data.get("cylinders"))
+    body_names = [GROUND, *bodies]
 
-    def add(issue: Issue | None) -> None:
-        if issue is not None:
-            issues.append(issue)
+    def points_of(body: str) -> dict:
+        return ground_points if body == GROUND else _dict(_dict(bodies.get(body)).get("points"))
+
+    def check_ref(ref: Any, field: str) -> str | None:
+        if not isinstance(ref, str) or not _REF.match(ref):
+            return None  # the schema check reports the form
+        body, point = ref.split(".")
+        if body not in body_names:
+            issues.append(Issue(file, field, f"unknown body '{body}'{_suggest(body, body_names)}"))
+            return None
+        if point not in points_of(body):
+            options = list(points_of(body))
+            issues.append(
+                Issue(file, field, f"unknown point '{point}' of '{body}'{_suggest(point, options)}")
+            )
+        return body
 
     edges: list[tuple[str, str]] = []
-    for jname, joint in machine.joints.items():
-        for k, ref in enumerate(joint.between):
-            add(_point_issue(machine, ref, file, f"joints.{jname}.between[{k}]"))
-        a, b = (ref.split(".")[0] for ref in joint.between)
-        if a == b:
-            issues.append(Issue(file, f"joints.{jname}", f"joins body '{a}' to itself"))
-        if a == GROUND:
+    for jname, joint in joints.items():
+        between = _dict(joint).get("between")
+        if not isinstance(between, list | tuple) or len(between) != 2:
+            continue
+        ends = [check_ref(ref, f"joints.{jname}.between[{k}]") for k, ref in enumerate(between)]
+        if ends[0] == GROUND:
             issues.append(
                 Issue(file, f"joints.{jname}.between", "the first body must be a moving body")
             )
-        edges.append((a, b))
-    for cname, cyl in machine.cylinders.items():
-        for field in ("barrel_end", "rod_end"):
-            add(_point_issue(machine, getattr(cyl, field), file, f"cylinders.{cname}.{field}"))
-        a, b = cyl.barrel_end.split(".")[0], cyl.rod_end.split(".")[0]
-        if a == b:
-            issues.append(Issue(file, f"cylinders.{cname}", f"both ends on body '{a}'"))
-        edges.append((a, b))
+        if None not in ends:
+            if ends[0] == ends[1]:
+                issues.append(Issue(file, f"joints.{jname}", f"joins body '{ends[0]}' to itself"))
+            edges.append((ends[0], ends[1]))
 
-    seen: dict[str, str] = {}
-    for jname in machine.joints:
-        seen[jname] = f"joints.{jname}"
-    for cname, names in cylinder_joint_names(machine).items():
-        for field, jname in zip(("barrel_joint", "rod_joint"), names, strict=True):
+    seen = {jname: f"joints.{jname}" for jname in joints}
+    for cname, cyl in cylinders.items():
+        cyl = _dict(cyl)
+        ends = [check_ref(cyl.get(f), f"cylinders.{cname}.{f}") for f in ("barrel_end", "rod_end")]
+        if None not in ends:
+            if ends[0] == ends[1]:
+                issues.append(Issue(file, f"cylinders.{cname}", f"both ends on body '{ends[0]}'"))
+            edges.append((ends[0], ends[1]))
+        for field, default in (("barrel_joint", "barrel_pin"), ("rod_joint", "rod_pin")):
+            jname = cyl.get(field) or f"{cname}_{default}"
             if jname in seen:
                 issues.append(
                     Issue(file, f"cylinders.{cname}.{field}", f"'{jname}' names {seen[jname]} too")
                 )
             seen[jname] = f"cylinders.{cname}.{field}"
-    for cname in machine.cylinders:
         for part in (cname, f"{cname}_barrel", f"{cname}_rod"):
-            if part in machine.bodies:
+            if part in bodies:
                 issues.append(
                     Issue(file, f"cylinders.{cname}", f"its part '{part}' has the name of a body")
                 )
+    if GROUND in bodies:
+        issues.append(Issue(file, "bodies.ground", "'ground' is reserved for the machine frame"))
 
-    # connectivity: every moving body must reach ground through joints and cylinders
-    reached = {GROUND}
-    grew = True
+    reached, grew = {GROUND}, True
     while grew:
         grew = False
         for a, b in edges:
             if (a in reached) != (b in reached):
                 reached |= {a, b}
                 grew = True
-    for bname in machine.bodies:
+    for bname in bodies:
         if bname not in reached:
             issues.append(Issue(file, f"bodies.{bname}", "is not connected to ground"))
 
-    dof = mobility(machine)
-    if dof != len(machine.cylinders):
+    dof = mobility_count(len(bodies), len(joints), len(cylinders))
+    if dof != len(cylinders):
         issues.append(
             Issue(
                 file,
                 "joints",
-                f"mobility (Gruebler) is {dof} but there are {len(machine.cylinders)} cylinders; "
+                f"mobility (Gruebler) is {dof} but the machine has {len(cylinders)} cylinder(s): "
                 "the cylinder lengths must be the only independent coordinates",
             )
         )
+    issues += _check_tool(_dict(data.get("tool")), bodies, cylinders, seen, file)
+    return issues
 
-    tool = machine.tool
-    if tool is not None:
-        if tool.body not in machine.bodies:
-            issues.append(
-                Issue(
-                    file,
-                    "tool.body",
-                    f"unknown body '{tool.body}'{_suggest(tool.body, list(machine.bodies))}",
-                )
-            )
-        else:
-            pts = list(machine.bodies[tool.body].points)
-            for field in ("cutting_edge", "payload_centre"):
-                name = getattr(tool, field)
-                if name not in pts:
-                    issues.append(
-                        Issue(
-                            file,
-                            f"tool.{field}",
-                            f"unknown point '{name}' of '{tool.body}'{_suggest(name, pts)}",
-                        )
-                    )
-        if tool.hinge_joint not in seen:
-            issues.append(
-                Issue(
-                    file,
-                    "tool.hinge_joint",
-                    f"unknown joint '{tool.hinge_joint}'{_suggest(tool.hinge_joint, list(seen))}",
-                )
-            )
-        for field in ("lift_cylinder", "tilt_cylinder"):
-            name = getattr(tool, field)
-            if name is not None and name not in machine.cylinders:
-                cyls = list(machine.cylinders)
+
+def _check_tool(tool: dict, bodies: dict, cylinders: dict, joints: dict, file: str) -> list[Issue]:
+    issues: list[Issue] = []
+    if not tool:
+        return issues
+    body = tool.get("body")
+    if body is not None and body not in bodies:
+        issues.append(
+            Issue(file, "tool.body", f"unknown body '{body}'{_suggest(str(body), list(bodies))}")
+        )
+    elif body is not None:
+        pts = list(_dict(_dict(bodies[body]).get("points")))
+        for field in ("cutting_edge", "payload_centre"):
+            name = tool.get(field)
+            if name is not None and name not in pts:
                 issues.append(
-                    Issue(file, f"tool.{field}", f"unknown cylinder '{name}'{_suggest(name, cyls)}")
+                    Issue(
+                        file,
+                        f"tool.{field}",
+                        f"unknown point '{name}' of '{body}'{_suggest(str(name), pts)}",
+                    )
                 )
+    hinge = tool.get("hinge_joint")
+    if hinge is not None and hinge not in joints:
+        issues.append(
+            Issue(
+                file,
+                "tool.hinge_joint",
+                f"unknown joint '{hinge}'{_suggest(str(hinge), list(joints))}",
+            )
+        )
+    for field in ("lift_cylinder", "tilt_cylinder"):
+        name = tool.get(field)
+        if name is not None and name not in cylinders:
+            cyls = list(cylinders)
+            issues.append(
+                Issue(
+                    file, f"tool.{field}", f"unknown cylinder '{name}'{_suggest(str(name), cyls)}"
+                )
+            )
     return issues

@@ -6,8 +6,9 @@ line naming the file, the dotted field and the reason.
 
 from __future__ import annotations
 
+from difflib import get_close_matches
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, TypeVar, get_args
 
 import yaml
 from pydantic import BaseModel, ValidationError
@@ -47,14 +48,36 @@ def _dotted(loc: tuple[Any, ...]) -> str:
     return "".join(parts)
 
 
-def pydantic_issues(file: str, error: ValidationError) -> list[Issue]:
-    """One Issue per pydantic error, with the dotted field path and a short reason."""
+def _field_names(model: type[BaseModel], seen: set | None = None) -> set[str]:
+    """Every field name of ``model`` and of the models nested in it (for suggestions)."""
+    seen = set() if seen is None else seen
+    names = set()
+    for name, info in model.model_fields.items():
+        names.add(name)
+        for arg in _nested_models(info.annotation):
+            if arg not in seen:
+                seen.add(arg)
+                names |= _field_names(arg, seen)
+    return names
+
+
+def _nested_models(annotation: Any) -> list[type[BaseModel]]:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [m for arg in get_args(annotation) for m in _nested_models(arg)]
+
+
+def pydantic_issues(file: str, error: ValidationError, model=None) -> list[Issue]:
+    """One Issue per pydantic error, with the dotted field path and a short reason; a misspelt
+    key gets a close-match suggestion from the schema's field names."""
+    known = sorted(_field_names(model)) if model is not None else []
     issues = []
     for err in error.errors(include_url=False):
         loc = tuple(x for x in err["loc"] if not str(x).startswith("function-after"))
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
-            msg = "unknown field"
+            close = get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
+            msg = "unknown field" + (f" (did you mean '{close[0]}'?)" if close else "")
         issues.append(Issue(file, _dotted(loc), msg))
     return issues
 
@@ -66,14 +89,21 @@ def parse_model(model: type[M], data: Any, file: str) -> M:
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise ConfigError(pydantic_issues(file, exc)) from None
+        raise ConfigError(pydantic_issues(file, exc, model)) from None
 
 
 def load_machine(path: str | Path) -> Machine:
     """Load and check a machine file: schema, names, mobility (assembly is checked later)."""
     file = str(path)
-    machine = parse_model(Machine, read_yaml(path), file)
-    issues = check_machine(machine, file)
+    data = read_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError([Issue(file, "", "expected a mapping at the top level")])
+    issues = []
+    try:
+        machine = Machine.model_validate(data)
+    except ValidationError as exc:
+        issues += pydantic_issues(file, exc, Machine)
+    issues += check_machine(data, file)
     if issues:
         raise ConfigError(issues)
     return machine

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
 
 Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
 PointRef = Annotated[
@@ -135,10 +135,3 @@ class Machine(_Strict):
     joints: dict[Name, Joint] = Field(default_factory=dict)
     cylinders: dict[Name, Cylinder] = Field(default_factory=dict)
     tool: Tool | None = None
-
-    @field_validator("bodies")
-    @classmethod
-    def _no_ground_body(cls, bodies: dict[str, Body]) -> dict[str, Body]:
-        if GROUND in bodies:
-            raise ValueError("'ground' is reserved for the machine frame")
-        return bodies

@@ -1,0 +1,65 @@
+"""`loadcalc validate` on bad machine files: every problem as one line naming file and field,
+exit code 2, no traceback; and `loadcalc validate` / `kinematics` on good files."""
+
+from __future__ import annotations
+
+import pytest
+from typer.testing import CliRunner
+
+from loadcalc.cli import app
+from tests.conftest import DATA, MACHINES
+
+runner = CliRunner()
+
+# file → (field, words of the reason) for every line expected
+BAD = {
+    "bad_unknown_body.yaml": [
+        ("joints.J1.between[1]", "unknown body 'grund' (did you mean 'ground'?)")
+    ],
+    "bad_unknown_point.yaml": [
+        ("cylinders.lift.rod_end", "unknown point 'J6' of 'arm' (did you mean 'J5'?)")
+    ],
+    "bad_negative_mass.yaml": [("bodies.arm.mass", "greater than 0")],
+    "bad_zero_inertia.yaml": [("cylinders.lift.barrel.inertia", "greater than 0")],
+    "bad_stroke.yaml": [("cylinders.lift", "length_min 1.7 m must be below length_max 1.6 m")],
+    "bad_mobility.yaml": [
+        ("joints", "mobility (Gruebler) is -1 but the machine has 1 cylinder(s)")
+    ],
+    "bad_assembly.yaml": [("cylinders", "does not assemble at lift = 2.300 m")],
+    "bad_near_singular.yaml": [("cylinders", "constraint Jacobian near singular")],
+    "bad_malformed.yaml": [("line 7, column 7", "malformed YAML")],
+    "bad_several.yaml": [
+        ("bodies.arm.mass", "greater than 0"),
+        ("bodies.arm.mass_center", "unknown field (did you mean 'mass_centre'?)"),
+        ("cylinders.lift", "length_min 1.7 m must be below length_max 1.6 m"),
+        ("cylinders.lift.rod_end", "unknown point 'J6'"),
+    ],
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD))
+def test_bad_machine_file_gives_one_line_errors_and_exit_2(name):
+    path = DATA / name
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert "Traceback" not in result.output
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    for field, reason in BAD[name]:
+        assert any(ln.startswith(f"{path}: {field}: ") and reason in ln for ln in lines), (
+            field,
+            reason,
+            lines,
+        )
+
+
+def test_missing_file_is_a_clear_error():
+    result = runner.invoke(app, ["validate", str(DATA / "no_such_machine.yaml")])
+    assert result.exit_code == 2
+    assert result.output.strip() == f"{DATA / 'no_such_machine.yaml'}: file not found"
+
+
+@pytest.mark.parametrize("name", list(MACHINES))
+def test_shipped_and_test_machines_validate(name):
+    result = runner.invoke(app, ["validate", str(MACHINES[name])])
+    assert result.exit_code == 0, result.output
+    assert result.output.strip().endswith("ok")
