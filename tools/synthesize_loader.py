@@ -428,3 +428,215 @@ def grid_metrics(kin: Kinematics, roles: Roles, n_grid: int = 15, sub: int = 4) 
         "lift_arm": arm,
         "trans": trans,
     }
+
+
+def penalty(m: dict, lift_ratio: float, tilt_min: float, rollback_sign: float) -> float:
+    """Sum of squared, scaled criterion violations (0 when every criterion holds)."""
+
+    def below(value: float, limit: float, scale: float) -> float:
+        return (max(0.0, limit - value) / scale) ** 2
+
+    def above(value: float, limit: float, scale: float) -> float:
+        return (max(0.0, value - limit) / scale) ** 2
+
+    ok = m["ok"]
+    pen = 0.0
+    if not ok.all():
+        pen += 50.0 + 200.0 * (1.0 - ok.mean())
+    if not ok[0].any() or not ok[-1].any():
+        return pen + 1e3
+    if ok.all() and not m["same_branch"]:
+        pen += 50.0
+    pen += above(float(m["cond"][ok].max()), 40.0, 10.0)
+    for values in m["trans"].values():
+        pen += below(float(values[ok].min()), 32.0, 4.0) + above(float(values[ok].max()), 148.0, 4.0)
+    floor = m["floor"]
+    low, high = floor[0][ok[0]], floor[-1][ok[-1]]
+    pen += below(low.max(), 40.0, 4.0) + above(low.max(), 55.0, 4.0)
+    pen += above(low.min(), -15.0, 4.0)
+    pen += below(high.max(), 10.0, 4.0) + above(high.max(), 70.0, 4.0)
+    pen += above(high.min(), -48.0, 3.0) + below(high.min(), -75.0, 4.0)
+    steps = rollback_sign * np.diff(np.where(ok, floor, np.nan), axis=1)
+    if np.isfinite(steps).any():
+        pen += 10.0 * below(float(np.nanmin(steps)), 0.5, 0.5)
+    pen += below(lift_ratio, 1.62, 0.02) + above(lift_ratio, 1.78, 0.02)
+    pen += below(float(m["lift_arm"][ok].min()), 0.35, 0.05)
+    pen += below(tilt_min, 1.0, 0.05)
+    return pen
+
+
+# --------------------------------------------------------------------------------------------
+# Parametric designs
+# --------------------------------------------------------------------------------------------
+H_LOW, H_HIGH = 0.45, 4.05  # hinge-pin height at full retraction / full lift of the lift [m]
+# Bucket template in its own frame: origin at the hinge pin, floor horizontal [m]
+BUCKET_FLOOR = 0.45  # hinge pin above the floor line
+BUCKET_LIP = (1.20, -0.45)  # cutting edge P3
+BUCKET_PAYLOAD = (0.45, 0.00)  # mass centre of the SAE J742 heaped load
+BUCKET_CG = (0.40, -0.18)  # mass centre of the empty bucket
+
+
+def _rot(angle: float, v) -> np.ndarray:
+    """Vector v rotated counter-clockwise by ``angle`` [rad]."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+@dataclass
+class Built:
+    """A candidate: the linkage at its design pose, report roles and derived quantities."""
+
+    link: Linkage
+    roles: Roles
+    lift_ratio: float
+    tilt_min: float
+    bucket_angle: float  # design floor angle [rad]
+    rollback_sign: float  # +1: tilt extension rolls the bucket back
+
+
+class Design:
+    """Base of a parametric loader linkage: a boom with lift cylinders, and a bucket."""
+
+    name = ""
+    boom_params = [
+        ("j1x", -0.9, 0.0),  # boom pivot J1, ground frame [m]
+        ("j1y", 2.0, 2.4),
+        ("boom_len", 2.55, 2.95),  # J1 to J12 [m]
+        ("s5", 0.6, 1.7),  # lift rod pin J5 in the boom frame (along, normal) [m]
+        ("n5", -0.7, 0.1),
+        ("x3", -0.4, 1.1),  # lift barrel pin J3, ground frame [m]
+        ("y3", 0.5, 1.6),
+    ]
+    params: list[tuple[str, float, float]] = []
+
+    def bounds(self) -> list[tuple[float, float]]:
+        """Search box of every parameter."""
+        return [(lo, hi) for _, lo, hi in self.boom_params + self.params]
+
+    def names(self) -> list[str]:
+        """Parameter names, in vector order."""
+        return [n for n, _, _ in self.boom_params + self.params]
+
+    def boom(self, p: dict[str, float]):
+        """Boom pins and lift stroke: J1, boom-frame-to-ground map, lift lengths and angles."""
+        j1 = np.array([p["j1x"], p["j1y"]])
+        big = p["boom_len"]
+        lo, hi = (H_LOW - j1[1]) / big, (H_HIGH - j1[1]) / big
+        if abs(lo) >= 1.0 or abs(hi) >= 1.0:
+            raise ValueError("hinge-pin heights out of reach of the boom")
+        th_lo, th_hi = math.asin(lo), math.asin(hi)
+        th_d = 0.5 * (th_lo + th_hi)
+
+        def to_ground(s: float, n: float) -> np.ndarray:
+            return j1 + _rot(th_d, (s, n))
+
+        j3 = np.array([p["x3"], p["y3"]])
+        sweep = np.linspace(th_lo, th_hi, 41)
+        lengths = np.array([np.linalg.norm(j1 + _rot(t, (p["s5"], p["n5"])) - j3) for t in sweep])
+        if not (np.diff(lengths) > 0).all():
+            raise ValueError("lift cylinder does not extend monotonically with the boom")
+        return j1, to_ground, j3, float(lengths[0]), float(lengths[-1]), th_d
+
+    def build(self, x: np.ndarray) -> Built:
+        """The candidate linkage for parameter vector ``x``."""
+        raise NotImplementedError
+
+    def score(self, x: np.ndarray, n_grid: int = 9, sub: int = 3) -> float:
+        """Penalty of parameter vector ``x`` (0: every criterion met)."""
+        try:
+            b = self.build(x)
+            kin = Kinematics(b.link)
+            m = grid_metrics(kin, b.roles, n_grid, sub)
+        except (ValueError, np.linalg.LinAlgError, FloatingPointError):
+            return 1e4
+        return penalty(m, b.lift_ratio, b.tilt_min, b.rollback_sign)
+
+
+def _bucket_points(j12: np.ndarray, angle: float, j10_local) -> dict[str, np.ndarray]:
+    """Bucket points in the ground frame for floor angle ``angle`` [rad]."""
+    return {
+        "J10": j12 + _rot(angle, j10_local),
+        "J12": j12,
+        "P3": j12 + _rot(angle, BUCKET_LIP),
+        "payload": j12 + _rot(angle, BUCKET_PAYLOAD),
+    }
+
+
+def _tilt_stroke(length: float, ratio: float, frac: float) -> tuple[float, float]:
+    """(length_min, length_max) with the design ``length`` at fraction ``frac`` of the stroke."""
+    lmin = length / (1.0 + frac * (ratio - 1.0))
+    return lmin, ratio * lmin
+
+
+class ZBar(Design):
+    """Conventional Z-bar: bellcrank on the boom, tilt cylinder frame to bellcrank top,
+    tilt link bellcrank bottom to bucket. Tilt extension rolls the bucket back."""
+
+    name = "zbar_loader"
+    params = [
+        ("s7", 1.0, 2.3),  # bellcrank pivot J7 on the boom (boom frame) [m]
+        ("n7", -0.1, 0.7),
+        ("u8", -0.7, 0.4),  # bellcrank top J8 from J7 (boom frame) [m]
+        ("v8", 0.3, 1.0),
+        ("u6", -0.4, 0.6),  # bellcrank bottom J6 from J7 (boom frame) [m]
+        ("v6", -0.9, -0.25),
+        ("alpha", -0.5, 0.7),  # bucket floor angle at the design pose [rad]
+        ("u10", -0.35, 0.35),  # tilt-link pin J10 on the bucket (bucket frame) [m]
+        ("v10", 0.35, 0.85),
+        ("x2", -1.0, 0.8),  # tilt barrel pin J2, ground frame [m]
+        ("y2", 1.0, 2.8),
+        ("rho_t", 1.6, 1.8),  # tilt length_max / length_min
+        ("f_t", 0.1, 0.9),  # design tilt length as a fraction of the stroke
+    ]
+
+    def build(self, x: np.ndarray) -> Built:
+        """Z-bar linkage for parameter vector ``x``."""
+        p = dict(zip(self.names(), x, strict=True))
+        j1, tg, j3, lmin, lmax, th_d = self.boom(p)
+        j5, j7, j12 = tg(p["s5"], p["n5"]), tg(p["s7"], p["n7"]), tg(p["boom_len"], 0.0)
+        j8 = j7 + _rot(th_d, (p["u8"], p["v8"]))
+        j6 = j7 + _rot(th_d, (p["u6"], p["v6"]))
+        bucket = _bucket_points(j12, p["alpha"], (p["u10"], p["v10"]))
+        j2 = np.array([p["x2"], p["y2"]])
+        tmin, tmax = _tilt_stroke(float(np.linalg.norm(j8 - j2)), p["rho_t"], p["f_t"])
+        link = Linkage(
+            ground={"J1": j1, "J2": j2, "J3": j3},
+            bodies={
+                "boom": {"J1": j1, "J5": j5, "J7": j7, "J12": j12},
+                "bellcrank": {"J6": j6, "J7": j7, "J8": j8},
+                "tilt_link": {"J6": j6, "J10": bucket["J10"]},
+                "bucket": bucket,
+            },
+            joints={
+                "J1": (("boom", "J1"), (GROUND, "J1")),
+                "J6": (("bellcrank", "J6"), ("tilt_link", "J6")),
+                "J7": (("bellcrank", "J7"), ("boom", "J7")),
+                "J10": (("tilt_link", "J10"), ("bucket", "J10")),
+                "J12": (("bucket", "J12"), ("boom", "J12")),
+            },
+            cylinders={
+                "lift": ((GROUND, "J3"), ("boom", "J5"), lmin, lmax),
+                "tilt": ((GROUND, "J2"), ("bellcrank", "J8"), tmin, tmax),
+            },
+        )
+        return Built(link, zbar_roles(), lmax / lmin, tmin, p["alpha"], 1.0)
+
+
+def zbar_roles() -> Roles:
+    """Report roles of the Z-bar linkage."""
+    return Roles(
+        "lift",
+        "tilt",
+        "boom",
+        "J1",
+        "bucket",
+        "J12",
+        "P3",
+        BUCKET_FLOOR,
+        [
+            ("J5 lift-boom", ("boom", "J5"), ("lift", "barrel"), ("boom", "J1")),
+            ("J8 tilt-bellcrank", ("bellcrank", "J8"), ("tilt", "barrel"), ("bellcrank", "J7")),
+            ("J6 bellcrank-tilt_link", ("bellcrank", "J6"), ("bellcrank", "J7"), ("tilt_link", "J10")),
+            ("J10 tilt_link-bucket", ("bucket", "J10"), ("tilt_link", "J6"), ("bucket", "J12")),
+        ],
+    )

@@ -1,0 +1,51 @@
+"""The derived-model cache and the pure-Python fallback."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from loadcalc.config.loader import load_machine
+from loadcalc.model.topology import build_topology
+from loadcalc.numeric.cache import cache_key, load_or_derive
+from loadcalc.numeric.model import NumericModel
+from tests.conftest import MACHINES, random_poses
+
+
+def test_second_load_uses_the_cache(tmp_path, monkeypatch):
+    """A cold load derives and writes the module; the next load of the same topology with other
+    numbers (heavier arm, moved pin) reads it instead of deriving again."""
+    monkeypatch.setenv("LOADCALC_CACHE_DIR", str(tmp_path))
+    machine = load_machine(MACHINES["pendulum"])
+    first = load_or_derive(build_topology(machine), jit=False)
+    assert first.derived and first.path.exists()
+    data = machine.model_dump()
+    data["bodies"]["arm"]["mass"] *= 2
+    data["ground"]["points"]["J3"] = (0.35, 0.25)
+    other = type(machine).model_validate(data)
+    assert cache_key(build_topology(other)) == cache_key(build_topology(machine))
+    second = load_or_derive(build_topology(other), jit=False)
+    assert not second.derived
+    assert second.path == first.path
+
+
+def test_topology_change_changes_the_key():
+    """Renaming a joint's body point changes the structure, hence the cache key."""
+    machine = load_machine(MACHINES["pendulum"])
+    data = machine.model_dump()
+    data["bodies"]["arm"]["points"]["J5b"] = data["bodies"]["arm"]["points"].pop("J5")
+    data["cylinders"]["lift"]["rod_end"] = "arm.J5b"
+    other = type(machine).model_validate(data)
+    assert cache_key(build_topology(other)) != cache_key(build_topology(machine))
+
+
+def test_pure_python_fallback_gives_the_compiled_numbers(model):
+    """The same generated source run without numba gives the same accelerations (1e-12)."""
+    py = NumericModel(model.machine, jit=False)
+    assert not py.compiled.jit
+    rng = np.random.default_rng(1)
+    for q in random_poses(model, 2):
+        rates = rng.normal(size=model.n_ind) * 0.1
+        lam = model.loads(**{f"F_{c}": 1e5 for c in model.topology.cylinders})
+        du_jit, _ = model.accelerations(q, rates, lam)
+        du_py, _ = py.accelerations(q, rates, lam)
+        assert np.allclose(du_jit, du_py, rtol=1e-12, atol=1e-12 * np.max(np.abs(du_jit)))
