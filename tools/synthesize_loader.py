@@ -640,3 +640,91 @@ def zbar_roles() -> Roles:
             ("J10 tilt_link-bucket", ("bucket", "J10"), ("tilt_link", "J6"), ("bucket", "J12")),
         ],
     )
+
+
+class Powerllel(Design):
+    """John Deere Powerllel-type linkage (Worley & La Saponara 2008, Fig. 2): the bellcrank
+    pivots on a Y-link grounded in the frame; a bucket link from the bellcrank to the bucket is
+    guided by a guide link on the boom. Tilt extension rolls the bucket back."""
+
+    name = "powerllel_loader"
+    params = [
+        ("s11", 1.3, 2.7),  # guide-link pivot J11 on the boom (boom frame) [m]
+        ("n11", -0.2, 0.8),
+        ("u9", -0.9, 0.9),  # guide-to-bucket-link pin J9 from J11 (boom frame) [m]
+        ("v9", -0.6, 0.9),
+        ("alpha", -0.5, 0.7),  # bucket floor angle at the design pose [rad]
+        ("u10", -0.35, 0.35),  # bucket-link pin J10 on the bucket (bucket frame) [m]
+        ("v10", 0.35, 0.85),
+        ("x6", -0.4, 1.6),  # bellcrank-to-bucket-link pin J6 (boom frame) [m]
+        ("y6", -0.2, 1.4),
+        ("x7", -0.9, 1.3),  # bellcrank-to-Y-link pin J7 (boom frame) [m]
+        ("y7", -0.2, 1.8),
+        ("x8", -0.7, 1.5),  # bellcrank-to-tilt-rod pin J8 (boom frame) [m]
+        ("y8", -0.2, 1.9),
+        ("x4", -1.2, 0.9),  # Y-link ground pivot J4 (boom frame) [m]
+        ("y4", -1.0, 1.4),
+        ("x2", -1.6, 0.6),  # tilt barrel ground pin J2 (boom frame) [m]
+        ("y2", -1.2, 1.2),
+        ("rho_t", 1.6, 1.8),  # tilt length_max / length_min
+        ("f_t", 0.1, 0.9),  # design tilt length as a fraction of the stroke
+    ]
+
+    def build(self, x: np.ndarray) -> Built:
+        """Powerllel linkage for parameter vector ``x``."""
+        p = dict(zip(self.names(), x, strict=True))
+        j1, tg, j3, lmin, lmax, th_d = self.boom(p)
+        j5, j11, j12 = tg(p["s5"], p["n5"]), tg(p["s11"], p["n11"]), tg(p["boom_len"], 0.0)
+        j9 = j11 + _rot(th_d, (p["u9"], p["v9"]))
+        j6, j7, j8 = tg(p["x6"], p["y6"]), tg(p["x7"], p["y7"]), tg(p["x8"], p["y8"])
+        j4, j2 = tg(p["x4"], p["y4"]), tg(p["x2"], p["y2"])
+        bucket = _bucket_points(j12, p["alpha"], (p["u10"], p["v10"]))
+        tmin, tmax = _tilt_stroke(float(np.linalg.norm(j8 - j2)), p["rho_t"], p["f_t"])
+        link = Linkage(
+            ground={"J1": j1, "J2": j2, "J3": j3, "J4": j4},
+            bodies={
+                "boom": {"J1": j1, "J5": j5, "J11": j11, "J12": j12},
+                "bellcrank": {"J6": j6, "J7": j7, "J8": j8},
+                "bucket_link": {"J6": j6, "J9": j9, "J10": bucket["J10"]},
+                "bucket": bucket,
+                "guide_link": {"J9": j9, "J11": j11},
+                "y_link": {"J4": j4, "J7": j7},
+            },
+            joints={
+                "J1": (("boom", "J1"), (GROUND, "J1")),
+                "J4": (("y_link", "J4"), (GROUND, "J4")),
+                "J6": (("bellcrank", "J6"), ("bucket_link", "J6")),
+                "J7": (("bellcrank", "J7"), ("y_link", "J7")),
+                "J9": (("guide_link", "J9"), ("bucket_link", "J9")),
+                "J10": (("bucket_link", "J10"), ("bucket", "J10")),
+                "J11": (("guide_link", "J11"), ("boom", "J11")),
+                "J12": (("bucket", "J12"), ("boom", "J12")),
+            },
+            cylinders={
+                "lift": ((GROUND, "J3"), ("boom", "J5"), lmin, lmax),
+                "tilt": ((GROUND, "J2"), ("bellcrank", "J8"), tmin, tmax),
+            },
+        )
+        return Built(link, powerllel_roles(), lmax / lmin, tmin, p["alpha"], 1.0)
+
+
+def powerllel_roles() -> Roles:
+    """Report roles of the Powerllel linkage."""
+    return Roles(
+        "lift",
+        "tilt",
+        "boom",
+        "J1",
+        "bucket",
+        "J12",
+        "P3",
+        BUCKET_FLOOR,
+        [
+            ("J5 lift-boom", ("boom", "J5"), ("lift", "barrel"), ("boom", "J1")),
+            ("J8 tilt-bellcrank", ("bellcrank", "J8"), ("tilt", "barrel"), ("bellcrank", "J7")),
+            ("J7 y_link-bellcrank", ("bellcrank", "J7"), ("y_link", "J4"), ("bellcrank", "J8")),
+            ("J6 bellcrank-bucket_link", ("bellcrank", "J6"), ("bellcrank", "J7"), ("bucket_link", "J9")),
+            ("J9 guide_link-bucket_link", ("bucket_link", "J9"), ("guide_link", "J11"), ("bucket_link", "J10")),
+            ("J10 bucket_link-bucket", ("bucket", "J10"), ("bucket_link", "J9"), ("bucket", "J12")),
+        ],
+    )
