@@ -728,3 +728,210 @@ def powerllel_roles() -> Roles:
             ("J10 bucket_link-bucket", ("bucket", "J10"), ("bucket_link", "J9"), ("bucket", "J12")),
         ],
     )
+
+
+# --------------------------------------------------------------------------------------------
+# Reading a machine file
+# --------------------------------------------------------------------------------------------
+def linkage_from_yaml(path: str | Path, hinge_above_floor: float) -> tuple[Linkage, Roles]:
+    """The linkage and report roles of a machine file (design-pose ground coordinates)."""
+    data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    ground = {k: np.array(v, float) for k, v in data.get("ground", {}).get("points", {}).items()}
+    bodies = {}
+    for name, body in data["bodies"].items():
+        if abs(float(body.get("angle_guess", 0.0))) > 0.0:
+            raise ValueError(f"body {name}: --check needs angle_guess 0 (ground-frame points)")
+        bodies[name] = {k: np.array(v, float) for k, v in body["points"].items()}
+
+    def ref(text: str) -> tuple[str, str]:
+        body, point = text.split(".")
+        return body, point
+
+    joints = {n: (ref(j["between"][0]), ref(j["between"][1])) for n, j in data["joints"].items()}
+    cylinders = {
+        n: (ref(c["barrel_end"]), ref(c["rod_end"]), float(c["length_min"]), float(c["length_max"]))
+        for n, c in data["cylinders"].items()
+    }
+    link = Linkage(ground, bodies, joints, cylinders)
+    for name, (a, b) in joints.items():
+        if np.linalg.norm(link.point(*a) - link.point(*b)) > 1e-9:
+            raise ValueError(f"joint {name}: its two points differ at the design pose")
+    tool = data["tool"]
+    bucket = tool["body"]
+    (hb, hp), (ob, op) = joints[tool["hinge_joint"]]
+    hinge_pt, boom = (hp, ob) if hb == bucket else (op, hb)
+    pivots = [a[1] for a, b in joints.values() if a[0] == boom and b[0] == GROUND]
+    names = set(bodies)
+    if names == {"boom", "bellcrank", "bucket_link", "bucket", "guide_link", "y_link"}:
+        trans = powerllel_roles().transmission
+    elif names == {"boom", "bellcrank", "tilt_link", "bucket"}:
+        trans = zbar_roles().transmission
+    else:
+        trans = []
+    roles = Roles(
+        tool["lift_cylinder"],
+        tool["tilt_cylinder"],
+        boom,
+        pivots[0],
+        bucket,
+        hinge_pt,
+        tool["cutting_edge"],
+        hinge_above_floor,
+        trans,
+    )
+    return link, roles
+
+
+def report(link: Linkage, roles: Roles, n_grid: int = 15, sub: int = 4) -> tuple[list[str], dict]:
+    """Report lines of a linkage over the n×n stroke grid, and the metrics."""
+    kin = Kinematics(link)
+    m = grid_metrics(kin, roles, n_grid, sub)
+    ok = m["ok"]
+    lift, tilt = link.cylinders[roles.lift], link.cylinders[roles.tilt]
+    lines = [
+        f"grid {n_grid}x{n_grid} (x{sub} sub-steps): assembled {int(ok.sum())}/{ok.size}, "
+        f"one branch, no toggle: {m['same_branch']}; cut joints {', '.join(kin.cut_names)}",
+        f"lift {lift[2]:.3f}-{lift[3]:.3f} m (ratio {lift[3] / lift[2]:.3f}), "
+        f"tilt {tilt[2]:.3f}-{tilt[3]:.3f} m (ratio {tilt[3] / tilt[2]:.3f})",
+    ]
+    if not ok.all():
+        return lines + ["NOT ASSEMBLED over the whole grid"], m
+    h = m["hinge"][..., 1]
+    floor, boom = m["floor"], m["boom"]
+    rel = floor - boom
+    steps = np.diff(floor, axis=1)
+    sense = "rolls back" if (steps > 0).all() else "dumps" if (steps < 0).all() else "NOT MONOTONIC"
+    lines += [
+        f"hinge pin {roles.hinge}: height {h[-1].min():.3f}-{h[-1].max():.3f} m at full lift, "
+        f"{h[0].min():.3f}-{h[0].max():.3f} m at full retraction; "
+        f"x {m['hinge'][0, :, 0].mean():.3f} m at full retraction",
+        f"boom angle {boom.min():.1f} to {boom.max():.1f} deg (range {np.ptp(boom):.1f} deg)",
+        f"bucket floor angle (+ rolled back): {floor[0].min():.1f} to {floor[0].max():.1f} deg "
+        f"at full retraction, {floor[-1].min():.1f} to {floor[-1].max():.1f} deg at full lift",
+        f"  full roll-back at full lift {floor[-1].max():.1f} deg, full dump at full lift "
+        f"{-floor[-1].min():.1f} deg below horizontal; bucket relative to boom "
+        f"{rel.min():.1f} to {rel.max():.1f} deg",
+        f"  tilt extension {sense} the bucket; at fixed tilt, full lift changes the floor angle "
+        f"by {(floor[-1] - floor[0]).min():.1f} to {(floor[-1] - floor[0]).max():.1f} deg",
+        f"max cond(dependent Jacobian) {m['cond'].max():.1f} (median {np.median(m['cond']):.1f})",
+        f"lift-cylinder moment arm about {roles.boom_pivot}: {m['lift_arm'].min():.3f}-"
+        f"{m['lift_arm'].max():.3f} m",
+    ]
+    if m["trans"]:
+        lo = min(v.min() for v in m["trans"].values())
+        hi = max(v.max() for v in m["trans"].values())
+        lines.append(f"transmission angles {lo:.1f} to {hi:.1f} deg overall:")
+        for label, v in m["trans"].items():
+            lines.append(f"  {label:28s} {v.min():6.1f} to {v.max():6.1f} deg")
+    return lines, m
+
+
+# --------------------------------------------------------------------------------------------
+# Writing a machine file
+# --------------------------------------------------------------------------------------------
+BODY_MASS = {  # [kg]
+    "boom": 2250.0,
+    "bellcrank": 300.0,
+    "bucket_link": 260.0,
+    "guide_link": 75.0,
+    "y_link": 170.0,
+    "tilt_link": 110.0,
+    "bucket": 1450.0,
+}
+BUCKET_INERTIA = 430.0  # about its mass centre [kg·m²]
+CYLINDERS = {  # bore, rod diameter [m]; barrel, rod mass of one cylinder [kg]; count
+    "lift": (0.125, 0.075, 120.0, 60.0, 2),
+    "tilt": (0.160, 0.095, 145.0, 75.0, 1),
+}
+
+
+def _fmt(v) -> str:
+    """A point as YAML flow sequence with millimetre resolution."""
+    return f"[{v[0]:.3f}, {v[1]:.3f}]"
+
+
+def rounded(link: Linkage) -> Linkage:
+    """The linkage with every point and stroke rounded to the millimetre."""
+
+    def r(pts):
+        return {k: np.round(np.asarray(v, float), 3) for k, v in pts.items()}
+
+    cyl = {
+        n: (a, b, round(lmin, 3), round(lmax, 3)) for n, (a, b, lmin, lmax) in link.cylinders.items()
+    }
+    return Linkage(r(link.ground), {n: r(p) for n, p in link.bodies.items()}, link.joints, cyl)
+
+
+def mass_properties(name: str, pts: dict[str, np.ndarray], bucket_angle: float):
+    """Plausible mass [kg], inertia about the mass centre [kg·m²] and mass centre [m]."""
+    mass = BODY_MASS[name]
+    if name == "bucket":
+        return mass, BUCKET_INERTIA, pts["J12"] + _rot(bucket_angle, BUCKET_CG)
+    pins = np.array([pts[k] for k in pts if k.startswith("J")])
+    if name == "boom":
+        # boom arms and cross tube: mass centre 45 % along J1-J12, a little below the line
+        axis = pts["J12"] - pts["J1"]
+        normal = np.array([-axis[1], axis[0]]) / np.linalg.norm(axis)
+        centre = pts["J1"] + 0.45 * axis - 0.08 * normal
+        span = np.linalg.norm(axis) + 0.4
+        return mass, mass * (span**2 + 0.5**2) / 12.0, centre
+    centre = pins.mean(axis=0)
+    span = max(np.linalg.norm(a - b) for a in pins for b in pins) + 0.25
+    width = 0.25 if len(pins) == 2 else 0.45
+    return mass, mass * (span**2 + width**2) / 12.0, centre
+
+
+def machine_yaml(link: Linkage, roles: Roles, header: str, description: str, angle: float) -> str:
+    """Text of the machine file (comments, then the schema of docs/machine_file.md)."""
+    out = [header.rstrip(), f"name: {roles.__dict__.get('name', '')}"]
+    out = [header.rstrip()]
+    out.append("ground:")
+    out.append("  points:")
+    for k, v in link.ground.items():
+        out.append(f"    {k}: {_fmt(v)}")
+    out.append("bodies:")
+    for name, pts in link.bodies.items():
+        mass, inertia, centre = mass_properties(name, pts, angle)
+        out += [
+            f"  {name}:",
+            f"    mass: {mass:.1f}",
+            f"    inertia: {inertia:.1f}",
+            f"    mass_centre: {_fmt(centre)}",
+            "    points:",
+        ]
+        out += [f"      {k}: {_fmt(v)}" for k, v in pts.items()]
+        out.append("    angle_guess: 0.0")
+    out.append("joints:")
+    for name, (a, b) in link.joints.items():
+        out.append(f"  {name}: {{between: [{a[0]}.{a[1]}, {b[0]}.{b[1]}]}}")
+    out.append("cylinders:")
+    for name, (barrel, rod, lmin, lmax) in link.cylinders.items():
+        bore, rod_d, m_barrel, m_rod, count = CYLINDERS[name]
+        barrel_len = lmin - 0.10  # tube with end cap and eye
+        rod_len = lmax - lmin + 0.25  # rod with piston and eye
+        out += [
+            f"  {name}:",
+            f"    barrel_end: {barrel[0]}.{barrel[1]}",
+            f"    rod_end: {rod[0]}.{rod[1]}",
+            f"    barrel_joint: {barrel[1]}",
+            f"    rod_joint: {rod[1]}",
+            f"    count: {count}",
+            f"    bore: {bore:.3f}",
+            f"    rod_diameter: {rod_d:.3f}",
+            f"    length_min: {lmin:.3f}",
+            f"    length_max: {lmax:.3f}",
+            f"    barrel: {{mass: {m_barrel:.1f}, inertia: {m_barrel * barrel_len**2 / 12:.1f}, "
+            f"cg_distance: {0.45 * barrel_len:.3f}}}",
+            f"    rod: {{mass: {m_rod:.1f}, inertia: {m_rod * rod_len**2 / 12:.1f}, "
+            f"cg_distance: {0.40 * rod_len:.3f}}}",
+        ]
+    out += [
+        "tool:",
+        f"  body: {roles.bucket}",
+        f"  hinge_joint: {roles.hinge}",
+        f"  cutting_edge: {roles.lip}",
+        "  payload_centre: payload",
+        f"  lift_cylinder: {roles.lift}",
+        f"  tilt_cylinder: {roles.tilt}",
+    ]
+    return "\n".join(out) + "\n"

@@ -126,6 +126,67 @@ def check_machine(data: dict, file: str) -> list[Issue]:
             )
         )
     issues += _check_tool(_dict(data.get("tool")), bodies, cylinders, seen, file)
+    issues += _check_circuit(_dict(data.get("hydraulics")), cylinders, file)
+    return issues
+
+
+def _check_circuit(circuit: dict, cylinders: dict, file: str) -> list[Issue]:
+    issues: list[Issue] = []
+    driven: dict[str, str] = {}
+    for fname, function in _dict(circuit.get("functions")).items():
+        cyl = _dict(function).get("cylinder")
+        if cyl is None:
+            continue
+        field = f"hydraulics.functions.{fname}.cylinder"
+        if cyl not in cylinders:
+            issues.append(
+                Issue(file, field, f"unknown cylinder '{cyl}'{_suggest(str(cyl), list(cylinders))}")
+            )
+        elif cyl in driven:
+            issues.append(Issue(file, field, f"'{cyl}' is already driven by '{driven[cyl]}'"))
+        else:
+            driven[cyl] = fname
+    return issues
+
+
+def check_run(run, run_file: str, operator_file: str) -> list[Issue]:
+    """Cross-checks of a resolved run: levers name functions, the pose lies in the strokes."""
+    issues: list[Issue] = []
+    machine = run.machine
+    if machine.hydraulics is None:
+        issues.append(Issue(run_file, "machine", "the machine has no hydraulics section"))
+        functions: list[str] = []
+    else:
+        functions = list(machine.hydraulics.functions)
+    for lever in run.operator.levers:
+        if functions and lever not in functions:
+            issues.append(
+                Issue(
+                    operator_file,
+                    f"levers.{lever}",
+                    f"unknown hydraulic function '{lever}'{_suggest(lever, functions)}",
+                )
+            )
+    for cname, cyl in machine.cylinders.items():
+        length = run.initial_pose.get(cname)
+        if length is None:
+            issues.append(Issue(run_file, f"initial_pose.{cname}", "missing cylinder length"))
+        elif not cyl.length_min <= length <= cyl.length_max:
+            issues.append(
+                Issue(
+                    run_file,
+                    f"initial_pose.{cname}",
+                    f"{length} m is outside the stroke {cyl.length_min}…{cyl.length_max} m",
+                )
+            )
+    for cname in run.initial_pose:
+        if cname not in machine.cylinders:
+            names = list(machine.cylinders)
+            issues.append(
+                Issue(
+                    run_file, f"initial_pose.{cname}", f"unknown cylinder{_suggest(cname, names)}"
+                )
+            )
     return issues
 
 

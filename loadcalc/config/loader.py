@@ -6,6 +6,7 @@ line naming the file, the dotted field and the reason.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from difflib import get_close_matches
 from pathlib import Path
 from typing import Any, TypeVar, get_args
@@ -13,8 +14,10 @@ from typing import Any, TypeVar, get_args
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from loadcalc.config.checks import check_machine
+from loadcalc.config.checks import check_machine, check_run
 from loadcalc.config.machine import Machine
+from loadcalc.config.operator import Operator
+from loadcalc.config.run import Run
 from loadcalc.errors import ConfigError, Issue
 
 M = TypeVar("M", bound=BaseModel)
@@ -94,8 +97,11 @@ def parse_model(model: type[M], data: Any, file: str) -> M:
 
 def load_machine(path: str | Path) -> Machine:
     """Load and check a machine file: schema, names, mobility (assembly is checked later)."""
-    file = str(path)
-    data = read_yaml(path)
+    return machine_from_data(read_yaml(path), str(path))
+
+
+def machine_from_data(data: Any, file: str) -> Machine:
+    """Validate machine-file data (schema and cross-references), naming ``file`` in errors."""
     if not isinstance(data, dict):
         raise ConfigError([Issue(file, "", "expected a mapping at the top level")])
     issues = []
@@ -107,3 +113,92 @@ def load_machine(path: str | Path) -> Machine:
     if issues:
         raise ConfigError(issues)
     return machine
+
+
+@dataclass(frozen=True)
+class LoadedRun:
+    """A run with its referenced files inlined, and where it came from."""
+
+    run: Run
+    resolved: dict  # the fully resolved document (after overrides), for provenance
+    run_file: Path
+    output_dir: Path  # absolute
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """``a.b.c=value`` → (["a", "b", "c"], value parsed as YAML); raises ValueError."""
+    if "=" not in text:
+        raise ValueError(f"override '{text}' is not of the form path=value")
+    path, value = text.split("=", 1)
+    keys = path.strip().split(".")
+    if not all(keys):
+        raise ValueError(f"override '{text}' has an empty path element")
+    return keys, yaml.safe_load(value)
+
+
+def _apply_override(doc: dict, keys: list[str], value: Any, text: str) -> None:
+    node = doc
+    for depth, key in enumerate(keys[:-1]):
+        child = node.get(key) if isinstance(node, dict) else None
+        if not isinstance(child, dict):
+            where = ".".join(keys[: depth + 1])
+            raise ValueError(f"override '{text}': '{where}' is not a section")
+        node = child
+    node[keys[-1]] = value
+
+
+def load_run(path: str | Path, overrides: tuple[str, ...] = ()) -> LoadedRun:
+    """Read a run file, inline its machine and operator files, apply ``--set`` overrides
+    (dotted paths into the resolved document) and validate everything, reporting all problems."""
+    run_file = Path(path)
+    data = read_yaml(run_file)
+    if not isinstance(data, dict):
+        raise ConfigError([Issue(str(run_file), "", "expected a mapping at the top level")])
+    issues: list[Issue] = []
+    files = {"run": str(run_file)}
+    doc = dict(data)
+    for key in ("machine", "operator"):
+        ref = data.get(key)
+        if not isinstance(ref, str):
+            issues.append(Issue(str(run_file), key, "must be the path of a file"))
+            continue
+        sub = (run_file.parent / ref).resolve()
+        if not sub.exists():
+            issues.append(Issue(str(run_file), key, f"file not found: {ref}"))
+            continue
+        try:
+            doc[key] = read_yaml(sub)
+        except ConfigError as exc:
+            issues += exc.issues
+            continue
+        files[key] = str(sub)
+    if issues:
+        raise ConfigError(issues)
+    for text in overrides:
+        try:
+            keys, value = parse_override(text)
+            _apply_override(doc, keys, value, text)
+        except ValueError as exc:
+            issues.append(Issue("--set", text.split("=", 1)[0], str(exc)))
+    if issues:
+        raise ConfigError(issues)
+
+    try:
+        machine_from_data(doc["machine"], files["machine"])
+    except ConfigError as exc:
+        issues += exc.issues
+    try:
+        parse_model(Operator, doc["operator"], files["operator"])
+    except ConfigError as exc:
+        issues += exc.issues
+    if issues:
+        raise ConfigError(issues)
+    try:
+        run = Run.model_validate(doc)
+    except ValidationError as exc:
+        raise ConfigError(pydantic_issues(str(run_file), exc, Run)) from None
+    issues += check_run(run, str(run_file), files["operator"])
+    if issues:
+        raise ConfigError(issues)
+    out_dir = (run_file.parent / run.output_dir).resolve()
+    return LoadedRun(run, doc, run_file, out_dir)

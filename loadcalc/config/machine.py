@@ -16,6 +16,8 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
 
+from loadcalc.config.circuit import EndStop, Friction, Hydraulics
+
 Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
 PointRef = Annotated[
     str,
@@ -101,6 +103,8 @@ class Cylinder(_Strict):
     length_max: PositiveFloat = Field(description="fully extended pin-to-pin length [m]")
     barrel: CylinderPart
     rod: CylinderPart
+    friction: Friction = Field(default_factory=Friction)
+    end_stop: EndStop = Field(default_factory=EndStop)
 
     @model_validator(mode="after")
     def _ranges(self) -> Cylinder:
@@ -135,3 +139,4 @@ class Machine(_Strict):
     joints: dict[Name, Joint] = Field(default_factory=dict)
     cylinders: dict[Name, Cylinder] = Field(default_factory=dict)
     tool: Tool | None = None
+    hydraulics: Hydraulics | None = None

@@ -9,31 +9,27 @@ Inside the band |Δp| < p_lam it is replaced by the odd cubic
 
 which matches the square root's value and slope at |Δp| = p_lam (C¹), is monotone, and has the
 finite slope 5/(4·sqrt(p_lam)) at zero — a laminar (linear) orifice for small drops, as real
-spool valves behave at low Reynolds number.
+spool valves behave at low Reynolds number. Scalar functions (compiled by numba when present).
 """
 
 from __future__ import annotations
 
-import numpy as np
+import math
+
+from loadcalc.numeric.jit import kernel
 
 
-def signed_sqrt(dp, p_laminar: float):
+@kernel
+def signed_sqrt(dp: float, p_laminar: float) -> float:
     """sign(Δp)·sqrt(|Δp|) [Pa^½], regularised below ``p_laminar`` [Pa] (C¹ cubic)."""
-    dp = np.asarray(dp, dtype=float)
     x = dp / p_laminar
-    inside = np.sqrt(p_laminar) * x * (5.0 - x * x) / 4.0
-    outside = np.sign(dp) * np.sqrt(np.abs(dp))
-    return np.where(np.abs(x) < 1.0, inside, outside)
+    if abs(x) < 1.0:
+        return math.sqrt(p_laminar) * x * (5.0 - x * x) / 4.0
+    return math.copysign(math.sqrt(abs(dp)), dp)
 
 
-def orifice_flow(area, discharge_coefficient, dp, density: float, p_laminar: float):
-    """Volume flow [m³/s] through an orifice of ``area`` [m²] under drop ``dp`` [Pa] ([W] 15).
-
-    Positive ``dp`` drives positive flow; ``density`` [kg/m³] of the oil.
-    """
-    return (
-        np.asarray(area)
-        * discharge_coefficient
-        * np.sqrt(2.0 / density)
-        * signed_sqrt(dp, p_laminar)
-    )
+@kernel
+def orifice_flow(area: float, cd: float, dp: float, density: float, p_laminar: float) -> float:
+    """Volume flow [m³/s] through ``area`` [m²] with discharge coefficient ``cd`` under the
+    drop ``dp`` [Pa] (positive drives positive flow), oil ``density`` [kg/m³]; [W] eq (15)."""
+    return area * cd * math.sqrt(2.0 / density) * signed_sqrt(dp, p_laminar)

@@ -49,9 +49,19 @@ def cache_dir() -> Path:
     return Path(base) / "loadcalc"
 
 
+def _kernel_sources() -> str:
+    """Text of the templates and of the scalar physics kernels the generated code calls: numba
+    does not notice when a called module changes, so they are part of the key."""
+    root = Path(__file__).resolve().parents[1]
+    names = ["numeric/kernels.tmpl", "numeric/system.tmpl", "numeric/codegen.py"]
+    names += [f"hydraulics/{m}.py" for m in ("orifice", "valves", "cylinder")]
+    return "".join((root / n).read_text(encoding="utf-8") for n in names)
+
+
 def cache_key(topo: Topology) -> str:
     """Hash of the topology and of everything that changes the generated code."""
-    text = "|".join([topo.digest(), CODEGEN_VERSION, __version__, _sympy_version()])
+    parts = [topo.digest(), CODEGEN_VERSION, __version__, _sympy_version(), _kernel_sources()]
+    text = "|".join(parts)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 

@@ -41,6 +41,7 @@ N_LOAD = {n_load}
 '''
 
 
+TEMPLATES = ("kernels.tmpl", "system.tmpl")  # solver kernels appended to every module
 VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha"})
 
 
@@ -148,5 +149,6 @@ def module_source(model: SymbolicModel, digest: str) -> str:
             ],
         )
     )
-    parts.append(files("loadcalc.numeric").joinpath("kernels.tmpl").read_text(encoding="utf-8"))
+    for template in TEMPLATES:
+        parts.append(files("loadcalc.numeric").joinpath(template).read_text(encoding="utf-8"))
     return "\n\n".join(parts)

@@ -16,7 +16,7 @@ from loadcalc.hydraulics.orifice import orifice_flow, signed_sqrt
 def test_orifice_flow_is_the_turbulent_law_outside_the_band():
     """Q = C·A·sqrt(2Δp/ρ) exactly for |Δp| ≥ p_lam ([W] 15): 1 mm² at 0.65, 10 MPa, 900 kg/m³
     gives 0.65e-6·sqrt(2e7/900) = 9.6896e-5 m³/s."""
-    q = orifice_flow(1e-6, 0.65, np.array([10e6, -10e6]), 900.0, 1e5)
+    q = [orifice_flow(1e-6, 0.65, dp, 900.0, 1e5) for dp in (10e6, -10e6)]
     expected = 0.65e-6 * np.sqrt(2 * 10e6 / 900.0)
     assert np.allclose(q, [expected, -expected], rtol=1e-14)
     assert abs(expected - 9.6896e-5) < 1e-9
@@ -35,9 +35,9 @@ def test_laminar_band_is_continuous_monotone_and_finite_slope():
     )
     assert abs(slope_in - 0.5 / np.sqrt(p_lam)) < 1e-5 / np.sqrt(p_lam)
     x = np.linspace(-3 * p_lam, 3 * p_lam, 2001)
-    y = signed_sqrt(x, p_lam)
+    y = np.array([signed_sqrt(v, p_lam) for v in x])
     assert np.all(np.diff(y) > 0)
-    assert np.allclose(y, -signed_sqrt(-x, p_lam))
+    assert np.allclose(y, [-signed_sqrt(-v, p_lam) for v in x])
     slope0 = (signed_sqrt(eps, p_lam) - signed_sqrt(-eps, p_lam)) / (2 * eps)
     assert abs(slope0 - 1.25 / np.sqrt(p_lam)) < 1e-9
 

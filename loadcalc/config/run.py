@@ -1,0 +1,48 @@
+"""Run file: what to simulate and how. Paths are relative to the run file; after loading, the
+referenced files are inlined, so a resolved run is one self-contained document."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, PositiveFloat
+
+from loadcalc.config.machine import Machine
+from loadcalc.config.operator import Operator
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Solver(_Strict):
+    """Time integration (scipy.integrate.solve_ivp)."""
+
+    method: Literal["LSODA", "BDF", "Radau", "RK45", "DOP853"] = Field(
+        default="LSODA", description="integrator"
+    )
+    rtol: PositiveFloat = Field(default=1e-6, description="relative tolerance [-]")
+    atol_length: PositiveFloat = Field(default=1e-8, description="absolute tol., lengths [m]")
+    atol_velocity: PositiveFloat = Field(default=1e-6, description="absolute tol., rates [m/s]")
+    atol_pressure: PositiveFloat = Field(default=100.0, description="absolute tol., pressures [Pa]")
+    max_step: PositiveFloat = Field(default=0.01, description="largest step [s]")
+
+
+class Run(_Strict):
+    """A resolved run: machine and operator inlined."""
+
+    machine: Machine
+    operator: Operator
+    duration: PositiveFloat = Field(description="simulated time [s]")
+    initial_pose: dict[str, PositiveFloat] = Field(description="cylinder lengths at t = 0 [m]")
+    initial_rod_pressure: float = Field(
+        default=1.0e6,
+        ge=0.0,
+        description="pressure of the chamber not carrying the load at t = 0 [Pa]; the other "
+        "chamber's follows from static equilibrium",
+    )
+    output_interval: PositiveFloat = Field(
+        default=0.002, description="spacing of the written time histories [s]"
+    )
+    solver: Solver = Field(default_factory=Solver)
+    output_dir: str = Field(default="out", description="where results go (relative to run file)")

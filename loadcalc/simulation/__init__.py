@@ -1,0 +1,2 @@
+"""Time simulation of the hydraulically driven linkage: arrays, initial state, integration,
+time histories."""

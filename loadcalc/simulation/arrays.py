@@ -1,0 +1,103 @@
+"""Pack a machine's circuit and an operator's levers into the arrays of the compiled system
+right-hand side (``system.tmpl``). Cylinders in topology order; a cylinder without a function
+keeps its valve closed."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.config.machine import Machine
+from loadcalc.config.operator import Operator
+from loadcalc.hydraulics.chamber import piston_area, rod_side_area
+
+N_FPAR = 19
+
+
+@dataclass(frozen=True)
+class CircuitArrays:
+    """Everything ``system_rhs`` needs besides the state; see system.tmpl for the columns."""
+
+    fpar: np.ndarray  # (n_cyl, N_FPAR)
+    valve_throw: np.ndarray  # (n_cyl, m) padded
+    valve_area: np.ndarray  # (n_cyl, m) [m²]
+    valve_n: np.ndarray  # (n_cyl,) int
+    lever_time: np.ndarray  # (n_cyl, k) [s]
+    lever_throw: np.ndarray  # (n_cyl, k) [-]
+    lever_n: np.ndarray  # (n_cyl,) int (0: no lever, valve closed)
+    gpar: np.ndarray  # rho, beta, p_tank, p_lam, relief, margin, standby, g
+    functions: tuple[str | None, ...]  # function name driving each cylinder
+
+    def args(self) -> tuple:
+        return (
+            self.fpar,
+            self.valve_throw,
+            self.valve_area,
+            self.valve_n,
+            self.lever_time,
+            self.lever_throw,
+            self.lever_n,
+            self.gpar,
+        )
+
+
+def _pad(rows: list[tuple[float, ...]]) -> tuple[np.ndarray, np.ndarray]:
+    width = max([len(r) for r in rows] + [1])
+    out = np.zeros((len(rows), width))
+    for i, r in enumerate(rows):
+        out[i, : len(r)] = r
+    return out, np.array([len(r) for r in rows], dtype=np.int64)
+
+
+def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays:
+    """Arrays for the compiled right-hand side from the machine's hydraulics and the levers."""
+    hyd = machine.hydraulics
+    if hyd is None:
+        raise ValueError("the machine has no hydraulics section")
+    by_cylinder = {f.cylinder: (name, f) for name, f in hyd.functions.items()}
+    fpar = np.zeros((len(machine.cylinders), N_FPAR))
+    vt, va, lt, lw, names = [], [], [], [], []
+    for i, (cname, cyl) in enumerate(machine.cylinders.items()):
+        a_p = piston_area(cyl.bore) * cyl.count
+        a_r = rod_side_area(cyl.bore, cyl.rod_diameter) * cyl.count
+        fname, f = by_cylinder.get(cname, (None, None))
+        names.append(fname)
+        row = [a_p, a_r, cyl.length_min, cyl.length_max]
+        if f is None:
+            row += [1e-3, 1e-3, 0.7, 0.7, 0.7, 0.7, hyd.pump.relief_pressure, 1e-9, 1e-9, 0.0]
+            vt.append(())
+            va.append(())
+        else:
+            row += [f.dead_volume_piston, f.dead_volume_rod, f.c1_in, f.c1_out, f.c2_in, f.c2_out]
+            row += [f.port_relief_pressure, f.relief_conductance, f.makeup_conductance]
+            row += [f.leakage_area]
+            vt.append(f.valve_throw)
+            va.append(f.valve_area)
+        fr, stop = cyl.friction, cyl.end_stop
+        row += [fr.coulomb * cyl.count, fr.viscous * cyl.count, fr.velocity_scale]
+        row += [stop.stiffness * cyl.count, stop.damping * cyl.count]
+        fpar[i] = row
+        lever = operator.levers.get(fname) if (operator is not None and fname) else None
+        lt.append(lever.time if lever else ())
+        lw.append(lever.throw if lever else ())
+    vt_a, vn = _pad(vt)
+    va_a, _ = _pad(va)
+    lt_a, ln = _pad(lt)
+    lw_a, _ = _pad(lw)
+    standby = (
+        hyd.pump.standby_pressure if hyd.pump.standby_pressure is not None else hyd.pump.margin
+    )
+    gpar = np.array(
+        [
+            hyd.oil_density,
+            hyd.bulk_modulus,
+            hyd.tank_pressure,
+            hyd.laminar_band,
+            hyd.pump.relief_pressure,
+            hyd.pump.margin,
+            standby,
+            machine.gravity,
+        ]
+    )
+    return CircuitArrays(fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names))

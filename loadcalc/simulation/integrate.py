@@ -1,0 +1,98 @@
+"""Integrate the hydraulically driven linkage (scipy ``solve_ivp``) over a run.
+
+States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)] for the n cylinders in topology order
+(m, m/s, Pa, Pa). The dependent coordinates are solved by Newton inside every right-hand-side
+call (warm-started, see ``system.tmpl``).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from loadcalc.config.run import Solver
+from loadcalc.errors import LoadcalcError
+from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation.arrays import CircuitArrays
+
+
+class SimulationError(LoadcalcError):
+    """The integrator failed (diverged, or the linkage left its assembly)."""
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Sampled states of a run."""
+
+    t: np.ndarray  # (n,) [s]
+    y: np.ndarray  # (n, 4·n_cyl)
+    n_rhs: int  # right-hand-side evaluations
+    wall_time: float  # [s]
+
+
+def tolerances(n_cyl: int, solver: Solver) -> np.ndarray:
+    """Absolute tolerance per state: lengths, rates, pressures."""
+    return np.concatenate(
+        [
+            np.full(n_cyl, solver.atol_length),
+            np.full(n_cyl, solver.atol_velocity),
+            np.full(2 * n_cyl, solver.atol_pressure),
+        ]
+    )
+
+
+def simulate(
+    model: NumericModel,
+    arrays: CircuitArrays,
+    y0: np.ndarray,
+    duration: float,
+    solver: Solver,
+    output_interval: float,
+    external: np.ndarray | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> Solution:
+    """Integrate from y0 over [0, duration] and sample every ``output_interval``."""
+    k = model.k
+    n = model.n_ind
+    q0 = model.assemble(y0[:n])
+    qd = q0[n:].copy()
+    ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
+    args = (*arrays.args(), ext, model.newton_tol, model.newton_max_iter)
+    prm = model.prm
+    count = [0]
+    last = [0.0]
+
+    def fun(t, y):
+        count[0] += 1
+        if progress is not None and t - last[0] > 0.01 * duration:
+            last[0] = t
+            progress(t)
+        return k.system_rhs(t, y, qd, prm, *args)
+
+    t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
+    t_eval = t_eval[t_eval <= duration]
+    start = time.perf_counter()
+    try:
+        sol = solve_ivp(
+            fun,
+            (0.0, duration),
+            y0,
+            method=solver.method,
+            t_eval=t_eval,
+            rtol=solver.rtol,
+            atol=tolerances(n, solver),
+            max_step=solver.max_step,
+        )
+    except (ValueError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
+        raise SimulationError(f"solver failed: {exc}") from None
+    wall = time.perf_counter() - start
+    if not sol.success or not np.all(np.isfinite(sol.y)):
+        t_fail = sol.t[-1] if sol.t.size else 0.0
+        raise SimulationError(f"solver diverged at t = {t_fail:.4f} s: {sol.message}")
+    if progress is not None:
+        progress(duration)
+    return Solution(sol.t, sol.y.T.copy(), count[0], wall)
