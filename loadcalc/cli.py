@@ -113,6 +113,85 @@ def kinematics(
         out.print(f"wrote {png}")
 
 
+@app.command()
+def run(
+    run_file: Path,
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="output directory")] = None,
+    set_: Annotated[
+        list[str] | None,
+        typer.Option("--set", help="override a field of the resolved run: dotted.path=value"),
+    ] = None,
+    top: Annotated[int, typer.Option(help="peaks shown on the console")] = 12,
+):
+    """Simulate a run file; write results.h5 and peaks.csv."""
+    import yaml
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from loadcalc.config.loader import load_run
+    from loadcalc.numeric.model import NumericModel
+    from loadcalc.results.store import remove_previous, write_run
+    from loadcalc.simulation.case import run_case
+
+    try:
+        loaded = load_run(run_file, tuple(set_ or ()))
+        out_dir = output if output is not None else loaded.output_dir
+        with err.status("loading equations of motion (derived once per topology, then cached)"):
+            model = NumericModel(loaded.run.machine)
+        remove_previous(out_dir)
+        duration = loaded.run.duration
+        with Progress(
+            TextColumn("simulating"),
+            BarColumn(),
+            TextColumn("{task.completed:.2f}/{task.total:.2f} s"),
+            TimeElapsedColumn(),
+            console=err,
+            transient=True,
+        ) as bar:
+            task = bar.add_task("run", total=duration)
+            result = run_case(loaded.run, model, progress=lambda t: bar.update(task, completed=t))
+        config_yaml = yaml.safe_dump(loaded.resolved, sort_keys=False)
+        write_run(
+            out_dir,
+            model,
+            result.arrays,
+            result.histories,
+            result.channels,
+            result.peaks,
+            config_yaml,
+        )
+    except LoadcalcError as exc:
+        _fail(str(exc))
+    _print_peaks(result, top)
+    out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
+
+
+def _print_peaks(result, top: int) -> None:
+    peaks, ch = result.peaks, result.channels
+    table = Table(title="peak loads (concurrent values in results.h5 /peaks and peaks.csv)")
+    for col in ("channel", "kind", "time [s]", "value", "unit"):
+        table.add_column(col, justify="right" if col in ("time [s]", "value") else "left")
+    order = np.argsort(
+        [
+            -abs(v) if ch.unit(c) == "N" else 0
+            for c, v in zip(peaks.channel, peaks.value, strict=True)
+        ],
+        kind="stable",
+    )
+    shown = [i for i in order if ch.unit(peaks.channel[i]) == "N"][:top]
+    shown += [i for i in range(len(peaks.channel)) if ch.unit(peaks.channel[i]) == "Pa"]
+    for i in shown:
+        unit = ch.unit(peaks.channel[i])
+        scale, label = (1e3, "kN") if unit == "N" else (1e6, "MPa") if unit == "Pa" else (1, unit)
+        table.add_row(
+            peaks.channel[i],
+            peaks.kind[i],
+            f"{peaks.time[i]:.3f}",
+            f"{peaks.value[i] / scale:.2f}",
+            label,
+        )
+    out.print(table)
+
+
 def _save_figure(fig, path: Path) -> None:
     """Write a figure atomically (temporary file, then rename)."""
     path.parent.mkdir(parents=True, exist_ok=True)

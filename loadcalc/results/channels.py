@@ -1,0 +1,74 @@
+"""Flat, named load channels of a run: the columns of every peak and concurrent-load table.
+
+Names are dotted: ``joint.<name>.fx`` (ground frame), ``joint.<name>.fx_local`` (frame of the
+joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.;
+``hydraulics.supply_pressure``. Units per channel in :data:`UNITS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation.histories import TimeHistories
+
+UNITS = {
+    "fx": "N",
+    "fy": "N",
+    "fx_local": "N",
+    "fy_local": "N",
+    "resultant": "N",
+    "length": "m",
+    "velocity": "m/s",
+    "pressure_piston": "Pa",
+    "pressure_rod": "Pa",
+    "force": "N",
+    "supply_pressure": "Pa",
+}
+
+
+@dataclass(frozen=True)
+class Channels:
+    """Channel names and values (n_samples × n_channels) with the sample times."""
+
+    t: np.ndarray
+    names: tuple[str, ...]
+    values: np.ndarray
+
+    def column(self, name: str) -> np.ndarray:
+        return self.values[:, self.names.index(name)]
+
+    def unit(self, name: str) -> str:
+        return UNITS.get(name.rsplit(".", 1)[-1], "")
+
+
+def channels(model: NumericModel, th: TimeHistories) -> Channels:
+    """Every pin force and cylinder quantity of a run as named columns."""
+    names, cols = [], []
+    reac = th.reactions
+    for k, jname in enumerate(reac.joint_names):
+        f, fl = reac.force[:, k, :], reac.force_local[:, k, :]
+        for suffix, col in (
+            ("fx", f[:, 0]),
+            ("fy", f[:, 1]),
+            ("fx_local", fl[:, 0]),
+            ("fy_local", fl[:, 1]),
+            ("resultant", np.hypot(f[:, 0], f[:, 1])),
+        ):
+            names.append(f"joint.{jname}.{suffix}")
+            cols.append(col)
+    for i, cname in enumerate(model.topology.cylinders):
+        for suffix, col in (
+            ("length", th.q[:, i]),
+            ("velocity", th.u[:, i]),
+            ("pressure_piston", th.pressure_piston[:, i]),
+            ("pressure_rod", th.pressure_rod[:, i]),
+            ("force", th.force[:, i]),
+        ):
+            names.append(f"cylinder.{cname}.{suffix}")
+            cols.append(col)
+    names.append("hydraulics.supply_pressure")
+    cols.append(th.supply_pressure)
+    return Channels(th.t, tuple(names), np.column_stack(cols))

@@ -1,0 +1,58 @@
+"""Peak loads with concurrent values (the balanced load cases FEA needs; cf. pCrunch
+``extremes``): for each selected channel its extreme, the time, and every channel's value at
+that same sample."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.results.channels import Channels
+
+
+@dataclass(frozen=True)
+class PeakTable:
+    """One row per peak: which channel, max or min, when, its value, all concurrent values."""
+
+    channel: tuple[str, ...]
+    kind: tuple[str, ...]  # "max" or "min"
+    time: np.ndarray  # (n_rows,) [s]
+    value: np.ndarray  # (n_rows,)
+    sample: np.ndarray  # (n_rows,) int, index into the time histories
+    names: tuple[str, ...]  # concurrent channel names
+    concurrent: np.ndarray  # (n_rows, n_channels)
+
+
+def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
+    """Default peaks: max resultant of every joint; max and min of every cylinder's chamber
+    pressures and force."""
+    out = [(n, "max") for n in names if n.startswith("joint.") and n.endswith(".resultant")]
+    for n in names:
+        if n.startswith("cylinder.") and n.rsplit(".", 1)[-1] in (
+            "pressure_piston",
+            "pressure_rod",
+            "force",
+        ):
+            out += [(n, "max"), (n, "min")]
+    return out
+
+
+def peak_table(ch: Channels, requests: list[tuple[str, str]] | None = None) -> PeakTable:
+    """Extremes of the requested channels with all channels at the same instant."""
+    requests = peak_requests(ch.names) if requests is None else requests
+    rows = []
+    for name, kind in requests:
+        col = ch.column(name)
+        k = int(np.argmax(col) if kind == "max" else np.argmin(col))
+        rows.append((name, kind, k))
+    samples = np.array([r[2] for r in rows], dtype=int)
+    return PeakTable(
+        channel=tuple(r[0] for r in rows),
+        kind=tuple(r[1] for r in rows),
+        time=ch.t[samples],
+        value=np.array([ch.values[k, ch.names.index(n)] for n, _, k in rows]),
+        sample=samples,
+        names=ch.names,
+        concurrent=ch.values[samples],
+    )

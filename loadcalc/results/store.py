@@ -1,0 +1,193 @@
+"""The result store: ``results.h5`` (self-describing HDF5) and ``peaks.csv`` of one run.
+
+Layout (every dataset has a ``units`` attribute; see docs/results.md):
+
+    /time
+    /bodies/<body>/position, velocity, acceleration (n×2, mass centre, ground frame),
+                   angle, angular_velocity, angular_acceleration; attrs mass, inertia
+    /joints/<joint>/force, force_local (n×2); attrs on, by
+    /cylinders/<cyl>/length, velocity, pressure_piston, pressure_rod, force,
+                     guide_side_force, guide_moment
+    /hydraulics/supply_pressure; /hydraulics/<function>/throw, flow_piston, flow_rod
+    /loads/<channel> (external loads, with attrs body and point)
+    /peaks (compound table: channel, kind, time, value, then every concurrent channel)
+    root attrs: loadcalc_version, config (resolved run, YAML), config_sha256, created_utc
+
+Files are written to temporary names in the output directory and renamed at the end, so an
+interrupted or failed run leaves no ``results.h5`` behind.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime as dt
+import hashlib
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from loadcalc import __version__
+from loadcalc.numeric.model import NumericModel
+from loadcalc.reactions import body_mass_properties
+from loadcalc.results.channels import Channels
+from loadcalc.results.peaks import PeakTable
+from loadcalc.simulation.arrays import CircuitArrays
+from loadcalc.simulation.histories import TimeHistories
+
+RESULTS = "results.h5"
+PEAKS = "peaks.csv"
+
+
+def _ds(group: h5py.Group, name: str, data, units: str, **attrs) -> None:
+    d = group.create_dataset(name, data=np.asarray(data, dtype=float))
+    d.attrs["units"] = units
+    for k, v in attrs.items():
+        d.attrs[k] = v
+
+
+def _peak_records(peaks: PeakTable) -> np.ndarray:
+    fields = [("channel", "S64"), ("kind", "S3"), ("time", "f8"), ("value", "f8")]
+    fields += [(name, "f8") for name in peaks.names]
+    rec = np.zeros(len(peaks.channel), dtype=fields)
+    rec["channel"] = [c.encode() for c in peaks.channel]
+    rec["kind"] = [k.encode() for k in peaks.kind]
+    rec["time"] = peaks.time
+    rec["value"] = peaks.value
+    for j, name in enumerate(peaks.names):
+        rec[name] = peaks.concurrent[:, j]
+    return rec
+
+
+def write_hdf5(
+    path: Path,
+    model: NumericModel,
+    arrays: CircuitArrays,
+    th: TimeHistories,
+    ch: Channels,
+    peaks: PeakTable,
+    config_yaml: str,
+) -> None:
+    """Write the HDF5 result file at ``path`` (not atomically; see :func:`write_run`)."""
+    topo = model.topology
+    mass, inertia = body_mass_properties(model)
+    with h5py.File(path, "w") as f:
+        f.attrs["loadcalc_version"] = __version__
+        f.attrs["config"] = config_yaml
+        f.attrs["config_sha256"] = hashlib.sha256(config_yaml.encode()).hexdigest()
+        f.attrs["created_utc"] = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+        f.attrs["machine"] = model.machine.name
+        _ds(f, "time", th.t, "s")
+        bodies = f.create_group("bodies")
+        for i, b in enumerate(topo.bodies):
+            g = bodies.create_group(b.name)
+            g.attrs["mass"] = mass[i]
+            g.attrs["inertia"] = inertia[i]
+            g.attrs["mass_units"] = "kg"
+            g.attrs["inertia_units"] = "kg*m^2"
+            g.attrs["kind"] = b.kind
+            _ds(g, "position", th.cm_pos[:, i], "m", frame="ground", point="mass centre")
+            _ds(g, "velocity", th.cm_vel[:, i], "m/s", frame="ground")
+            _ds(g, "acceleration", th.cm_acc[:, i], "m/s^2", frame="ground")
+            _ds(g, "angle", th.angle[:, i], "rad")
+            _ds(g, "angular_velocity", th.omega[:, i], "rad/s")
+            _ds(g, "angular_acceleration", th.alpha[:, i], "rad/s^2")
+        joints = f.create_group("joints")
+        reac = th.reactions
+        for k, j in enumerate(topo.joints):
+            g = joints.create_group(j.name)
+            g.attrs["on"] = j.on
+            g.attrs["by"] = j.by
+            g.attrs["meaning"] = f"force on {j.on} exerted by {j.by}"
+            _ds(g, "force", reac.force[:, k], "N", frame="ground")
+            _ds(g, "force_local", reac.force_local[:, k], "N", frame=f"{j.on} body frame")
+        _ds(joints, "newton_euler_residual", reac.residual, "N")
+        cyls = f.create_group("cylinders")
+        for i, c in enumerate(topo.cylinders):
+            g = cyls.create_group(c)
+            _ds(g, "length", th.q[:, i], "m", meaning="pin-to-pin length")
+            _ds(g, "velocity", th.u[:, i], "m/s", meaning="+ extends")
+            _ds(g, "pressure_piston", th.pressure_piston[:, i], "Pa")
+            _ds(g, "pressure_rod", th.pressure_rod[:, i], "Pa")
+            _ds(g, "force", th.force[:, i], "N", meaning="axial, + pushes the pins apart")
+            _ds(g, "guide_side_force", reac.guide_side[:, i], "N", meaning="on rod by barrel")
+            _ds(g, "guide_moment", reac.guide_moment[:, i], "N*m", meaning="on rod by barrel")
+        hyd = f.create_group("hydraulics")
+        _ds(hyd, "supply_pressure", th.supply_pressure, "Pa")
+        for i, fname in enumerate(arrays.functions):
+            if fname is None:
+                continue
+            g = hyd.create_group(fname)
+            g.attrs["cylinder"] = topo.cylinders[i]
+            _ds(g, "throw", th.throw[:, i], "1")
+            _ds(g, "flow_piston", th.valve_flow_piston[:, i], "m^3/s", meaning="into piston side")
+            _ds(g, "flow_rod", th.valve_flow_rod[:, i], "m^3/s", meaning="out of rod side")
+        loads = f.create_group("loads")
+        n_cyl = len(topo.cylinders)
+        for k, ext in enumerate(topo.external_loads):
+            unit = "N*m" if ext.kind == "mz" else "N"
+            _ds(
+                loads,
+                ext.name,
+                th.loads[:, 1 + n_cyl + k],
+                unit,
+                body=ext.body,
+                point=ext.point or "",
+                frame="ground",
+            )
+        table = f.create_dataset("peaks", data=_peak_records(peaks))
+        table.attrs["units"] = "time s; value and columns in the units of their channel"
+        table.attrs["channel_units"] = [ch.unit(n) for n in peaks.names]
+
+
+def write_peaks_csv(path: Path, peaks: PeakTable, ch: Channels) -> None:
+    """peaks.csv: one row per peak, its channel, kind, time, value and every concurrent value."""
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(
+            ["channel", "kind", "time [s]", "value"] + [f"{n} [{ch.unit(n)}]" for n in peaks.names]
+        )
+        for r in range(len(peaks.channel)):
+            w.writerow(
+                [peaks.channel[r], peaks.kind[r], f"{peaks.time[r]:.6g}", f"{peaks.value[r]:.9g}"]
+                + [f"{v:.9g}" for v in peaks.concurrent[r]]
+            )
+
+
+def write_run(out_dir: Path, model, arrays, th, ch, peaks, config_yaml: str) -> dict[str, float]:
+    """Write results.h5 and peaks.csv atomically into ``out_dir``; returns write timings [s]."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp_files = []
+    try:
+        t0 = time.perf_counter()
+        fd, h5_tmp = tempfile.mkstemp(dir=out_dir, prefix=".results-", suffix=".h5.tmp")
+        os.close(fd)
+        tmp_files.append(h5_tmp)
+        write_hdf5(Path(h5_tmp), model, arrays, th, ch, peaks, config_yaml)
+        t1 = time.perf_counter()
+        fd, csv_tmp = tempfile.mkstemp(dir=out_dir, prefix=".peaks-", suffix=".csv.tmp")
+        os.close(fd)
+        tmp_files.append(csv_tmp)
+        write_peaks_csv(Path(csv_tmp), peaks, ch)
+        umask = os.umask(0)
+        os.umask(umask)
+        for tmp in (csv_tmp, h5_tmp):
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; results are ordinary files
+        os.replace(csv_tmp, out_dir / PEAKS)
+        os.replace(h5_tmp, out_dir / RESULTS)  # last: its presence means the run completed
+        return {"hdf5": t1 - t0}
+    finally:
+        for tmp in tmp_files:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+
+
+def remove_previous(out_dir: Path) -> None:
+    """Delete an earlier run's results so a failed run leaves none behind."""
+    for name in (RESULTS, PEAKS):
+        p = out_dir / name
+        if p.exists():
+            p.unlink()
