@@ -430,85 +430,117 @@ def grid_metrics(kin: Kinematics, roles: Roles, n_grid: int = 15, sub: int = 4) 
     }
 
 
-def penalty(m: dict, lift_ratio: float, tilt_min: float, rollback_sign: float) -> float:
-    """Sum of squared, scaled criterion violations (0 when every criterion holds)."""
-
-    def below(value: float, limit: float, scale: float) -> float:
-        return (max(0.0, limit - value) / scale) ** 2
-
-    def above(value: float, limit: float, scale: float) -> float:
-        return (max(0.0, value - limit) / scale) ** 2
-
-    ok = m["ok"]
-    pen = 0.0
-    if not ok.all():
-        pen += 50.0 + 200.0 * (1.0 - ok.mean())
-    if not ok[0].any() or not ok[-1].any():
-        return pen + 1e3
-    if ok.all() and not m["same_branch"]:
-        pen += 50.0
-    pen += above(float(m["cond"][ok].max()), 40.0, 10.0)
-    for values in m["trans"].values():
-        pen += below(float(values[ok].min()), 32.0, 4.0) + above(float(values[ok].max()), 148.0, 4.0)
-    floor = m["floor"]
-    low, high = floor[0][ok[0]], floor[-1][ok[-1]]
-    pen += below(low.max(), 40.0, 4.0) + above(low.max(), 55.0, 4.0)
-    pen += above(low.min(), -15.0, 4.0)
-    pen += below(high.max(), 10.0, 4.0) + above(high.max(), 70.0, 4.0)
-    pen += above(high.min(), -48.0, 3.0) + below(high.min(), -75.0, 4.0)
-    steps = rollback_sign * np.diff(np.where(ok, floor, np.nan), axis=1)
-    if np.isfinite(steps).any():
-        pen += 10.0 * below(float(np.nanmin(steps)), 0.5, 0.5)
-    pen += below(lift_ratio, 1.62, 0.02) + above(lift_ratio, 1.78, 0.02)
-    pen += below(float(m["lift_arm"][ok].min()), 0.35, 0.05)
-    pen += below(tilt_min, 1.0, 0.05)
-    return pen
-
-
 # --------------------------------------------------------------------------------------------
-# Parametric designs
+# Parametric designs and their screening sweep
 # --------------------------------------------------------------------------------------------
-H_LOW, H_HIGH = 0.45, 4.05  # hinge-pin height at full retraction / full lift of the lift [m]
+H_LOW, H_HIGH = 0.45, 4.05  # hinge-pin height at full retraction / full extension of lift [m]
 # Bucket template in its own frame: origin at the hinge pin, floor horizontal [m]
 BUCKET_FLOOR = 0.45  # hinge pin above the floor line
 BUCKET_LIP = (1.20, -0.45)  # cutting edge P3
 BUCKET_PAYLOAD = (0.45, 0.00)  # mass centre of the SAE J742 heaped load
 BUCKET_CG = (0.40, -0.18)  # mass centre of the empty bucket
+COND_MAX = 40.0  # screening limit of cond(dependent Jacobian)
+TRANS_RANGE = (32.0, 148.0)  # screening limits of the transmission angles [deg]
+RATIO_RANGE = (1.62, 1.78)  # length_max / length_min of both cylinders
+# floor-angle targets [deg]: roll-back at full retraction, dump at full retraction (at most),
+# roll-back at full lift, dump at full lift (as a negative floor angle)
+ROLLBACK_LOW = (40.0, 55.0)
+DUMP_LOW_MAX = -15.0
+ROLLBACK_HIGH = (10.0, 70.0)
+DUMP_HIGH = (-75.0, -48.0)
 
 
-def _rot(angle: float, v) -> np.ndarray:
-    """Vector v rotated counter-clockwise by ``angle`` [rad]."""
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+def _rot(angle, v) -> np.ndarray:
+    """Vector(s) v rotated counter-clockwise by ``angle`` [rad] (broadcasts over a batch)."""
+    c, s = np.cos(angle), np.sin(angle)
+    v = np.asarray(v, float)
+    return np.stack([c * v[..., 0] - s * v[..., 1], s * v[..., 0] + c * v[..., 1]], axis=-1)
+
+
+def _heading(v: np.ndarray) -> np.ndarray:
+    """Direction angle of vector(s) v [rad]."""
+    return np.arctan2(v[..., 1], v[..., 0])
+
+
+def _side(c1: np.ndarray, c2: np.ndarray, p: np.ndarray) -> float:
+    """+1 if p lies left of the line c1 -> c2, else -1."""
+    d, e = c2 - c1, p - c1
+    return 1.0 if d[0] * e[1] - d[1] * e[0] > 0 else -1.0
+
+
+def _circle_meet(c1, r1: float, c2, r2: float, side: float):
+    """Meeting point (B, 2) of circles (c1, r1) and (c2, r2) on ``side`` of c1 -> c2, and a mask
+    of where the circles meet at all (the dyad can close)."""
+    c1, c2 = np.broadcast_arrays(np.asarray(c1, float), np.asarray(c2, float))
+    d = c2 - c1
+    dist = np.hypot(d[..., 0], d[..., 1])
+    a = (r1**2 - r2**2 + dist**2) / (2.0 * dist)
+    h2 = r1**2 - a**2
+    valid = h2 > 0.0
+    h = np.sqrt(np.where(valid, h2, 0.0))
+    ex = d / dist[..., None]
+    normal = np.stack([-ex[..., 1], ex[..., 0]], axis=-1)
+    return c1 + a[..., None] * ex + side * h[..., None] * normal, valid
+
+
+def _below(value: float, limit: float, scale: float) -> float:
+    """Squared, scaled shortfall of ``value`` under ``limit``."""
+    return (max(0.0, limit - value) / scale) ** 2
+
+
+def _above(value: float, limit: float, scale: float) -> float:
+    """Squared, scaled excess of ``value`` over ``limit``."""
+    return (max(0.0, value - limit) / scale) ** 2
+
+
+def floor_penalty(r_low: float, d_low: float, r_high: float, d_high: float) -> float:
+    """Violation of the floor-angle targets at full retraction and full lift [deg based]."""
+    return (
+        _below(r_low, ROLLBACK_LOW[0], 4.0)
+        + _above(r_low, ROLLBACK_LOW[1], 4.0)
+        + _above(d_low, DUMP_LOW_MAX, 4.0)
+        + _below(r_high, ROLLBACK_HIGH[0], 4.0)
+        + _above(r_high, ROLLBACK_HIGH[1], 4.0)
+        + _below(d_high, DUMP_HIGH[0], 4.0)
+        + _above(d_high, DUMP_HIGH[1], 3.0)
+    )
 
 
 @dataclass
-class Built:
-    """A candidate: the linkage at its design pose, report roles and derived quantities."""
+class Layout:
+    """Pins of a candidate at its parametric design pose (boom at mid angle), ground frame."""
 
-    link: Linkage
-    roles: Roles
-    lift_ratio: float
-    tilt_min: float
-    bucket_angle: float  # design floor angle [rad]
-    rollback_sign: float  # +1: tilt extension rolls the bucket back
+    pins: dict[str, np.ndarray]
+    th_d: float  # boom-line angle J1 -> J12 at the design pose [rad]
+    th_lo: float  # at full retraction of the lift cylinders [rad]
+    th_hi: float  # at full extension [rad]
+    lift: tuple[float, float]  # lift length_min, length_max [m]
+    alpha: float  # bucket floor angle at the design pose [rad]
 
 
 class Design:
-    """Base of a parametric loader linkage: a boom with lift cylinders, and a bucket."""
+    """Base of a parametric loader linkage: a boom lifted by cylinders, a bucket, a tilt side.
+
+    Parameters are pins in the *boom frame* of the design pose (origin J1, x along J1 -> J12;
+    the boom is at mid angle, near horizontal) unless noted.
+    """
 
     name = ""
     boom_params = [
         ("j1x", -0.9, 0.0),  # boom pivot J1, ground frame [m]
         ("j1y", 2.0, 2.4),
         ("boom_len", 2.55, 2.95),  # J1 to J12 [m]
-        ("s5", 0.6, 1.7),  # lift rod pin J5 in the boom frame (along, normal) [m]
+        ("s5", 0.6, 1.7),  # lift rod pin J5 (boom frame) [m]
         ("n5", -0.7, 0.1),
         ("x3", -0.4, 1.1),  # lift barrel pin J3, ground frame [m]
         ("y3", 0.5, 1.6),
+        ("alpha", -0.5, 0.7),  # bucket floor angle at the design pose [rad]
+        ("u10", -0.35, 0.35),  # link pin J10 on the bucket (bucket frame) [m]
+        ("v10", 0.35, 0.85),
     ]
     params: list[tuple[str, float, float]] = []
 
+    # ---- parameters ------------------------------------------------------------------------
     def bounds(self) -> list[tuple[float, float]]:
         """Search box of every parameter."""
         return [(lo, hi) for _, lo, hi in self.boom_params + self.params]
@@ -517,8 +549,9 @@ class Design:
         """Parameter names, in vector order."""
         return [n for n, _, _ in self.boom_params + self.params]
 
-    def boom(self, p: dict[str, float]):
-        """Boom pins and lift stroke: J1, boom-frame-to-ground map, lift lengths and angles."""
+    def layout(self, x: np.ndarray) -> Layout:
+        """Pins of parameter vector ``x``; ValueError when the boom cannot reach the targets."""
+        p = dict(zip(self.names(), (float(v) for v in x), strict=True))
         j1 = np.array([p["j1x"], p["j1y"]])
         big = p["boom_len"]
         lo, hi = (H_LOW - j1[1]) / big, (H_HIGH - j1[1]) / big
@@ -527,52 +560,163 @@ class Design:
         th_lo, th_hi = math.asin(lo), math.asin(hi)
         th_d = 0.5 * (th_lo + th_hi)
 
-        def to_ground(s: float, n: float) -> np.ndarray:
+        def tg(s: float, n: float) -> np.ndarray:
             return j1 + _rot(th_d, (s, n))
 
-        j3 = np.array([p["x3"], p["y3"]])
-        sweep = np.linspace(th_lo, th_hi, 41)
-        lengths = np.array([np.linalg.norm(j1 + _rot(t, (p["s5"], p["n5"])) - j3) for t in sweep])
-        if not (np.diff(lengths) > 0).all():
-            raise ValueError("lift cylinder does not extend monotonically with the boom")
-        return j1, to_ground, j3, float(lengths[0]), float(lengths[-1]), th_d
+        pins = {"J1": j1, "J3": np.array([p["x3"], p["y3"]]), "J5": tg(p["s5"], p["n5"])}
+        pins["J12"] = tg(big, 0.0)
+        pins["J10"] = pins["J12"] + _rot(p["alpha"], (p["u10"], p["v10"]))
+        pins["P3"] = pins["J12"] + _rot(p["alpha"], BUCKET_LIP)
+        pins["payload"] = pins["J12"] + _rot(p["alpha"], BUCKET_PAYLOAD)
+        self.tilt_pins(p, tg, th_d, pins)
+        lift = tuple(
+            float(np.linalg.norm(j1 + _rot(t - th_d, pins["J5"] - j1) - pins["J3"]))
+            for t in (th_lo, th_hi)
+        )
+        return Layout(pins, th_d, th_lo, th_hi, lift, p["alpha"])
 
-    def build(self, x: np.ndarray) -> Built:
-        """The candidate linkage for parameter vector ``x``."""
+    # ---- to be filled by each linkage ------------------------------------------------------
+    def tilt_pins(self, p: dict, tg, th_d: float, pins: dict) -> None:
+        """Add the tilt-side pins of parameters ``p`` to ``pins`` (tg: boom frame -> ground)."""
         raise NotImplementedError
 
-    def score(self, x: np.ndarray, n_grid: int = 9, sub: int = 3) -> float:
-        """Penalty of parameter vector ``x`` (0: every criterion met)."""
+    def linkage(self, lay: Layout, tilt: tuple[float, float]) -> Linkage:
+        """The linkage of a layout with tilt stroke ``tilt``."""
+        raise NotImplementedError
+
+    def pose_tilt(self, lay: Layout, phi: np.ndarray, psi: np.ndarray, boom: dict) -> tuple:
+        """Closed-form pose of the tilt side for boom rotation ``phi`` and bucket rotation
+        ``psi`` relative to the boom (both from the design pose): (angles, tilt length, valid)."""
+        raise NotImplementedError
+
+    def roles(self) -> Roles:
+        """Report roles."""
+        raise NotImplementedError
+
+    # ---- screening -------------------------------------------------------------------------
+    def pose(self, lay: Layout, phi: np.ndarray, psi: np.ndarray):
+        """Closed-form pose for boom rotation ``phi`` and relative bucket rotation ``psi``:
+        absolute angles of every body and cylinder (dict), lengths (dict), a validity mask."""
+        pins = lay.pins
+        boom = {k: pins["J1"] + _rot(phi, pins[k] - pins["J1"]) for k in ("J5", "J12", *self.on_boom)}
+        ang, tilt_len, valid = self.pose_tilt(lay, phi, psi, boom)
+        d5 = boom["J5"] - pins["J3"]
+        ang["boom"], ang["bucket"] = phi, phi + psi
+        ang["lift"] = _heading(d5)
+        lengths = {"lift": np.hypot(d5[..., 0], d5[..., 1]), "tilt": tilt_len}
+        return ang, lengths, valid
+
+    on_boom: tuple[str, ...] = ()
+
+    def geometry_penalty(self, lay: Layout) -> float:
+        """Pins of one body closer than 0.25 m, ground pins closer than 0.2 m."""
+        pen = 0.0
+        link = self.linkage(lay, (1.0, 2.0))
+        for pts in [link.ground, *link.bodies.values()]:
+            vals = [v for k, v in pts.items() if k.startswith("J")]
+            for i, a in enumerate(vals):
+                for b in vals[i + 1 :]:
+                    pen += _below(float(np.linalg.norm(a - b)), 0.25, 0.05)
+        return pen
+
+    def screen(self, x: np.ndarray, n_rows: int = 7, n_psi: int = 120):
+        """Penalty of parameter vector ``x`` (about 0 when every criterion is met) and the
+        chosen tilt stroke.
+
+        Sweeps boom angle (n_rows, full lift range) and bucket angle relative to the boom
+        (n_psi, a full turn) in closed form; marks where the linkage closes with
+        cond <= COND_MAX, transmission angles within TRANS_RANGE and the design's assembly
+        branch; takes on every row the longest good run over which the tilt length grows with
+        roll-back; the tilt stroke must fit inside all of them.
+        """
         try:
-            b = self.build(x)
-            kin = Kinematics(b.link)
-            m = grid_metrics(kin, b.roles, n_grid, sub)
-        except (ValueError, np.linalg.LinAlgError, FloatingPointError):
-            return 1e4
-        return penalty(m, b.lift_ratio, b.tilt_min, b.rollback_sign)
+            lay = self.layout(x)
+        except ValueError:
+            return 1e4, None
+        pen = self.geometry_penalty(lay)
+        ratio = lay.lift[1] / lay.lift[0]
+        pen += _below(ratio, RATIO_RANGE[0], 0.02) + _above(ratio, RATIO_RANGE[1], 0.02)
+        pen += _below(lay.lift[0], 1.1, 0.05)
+        if not lay.lift[1] > lay.lift[0]:
+            return 1e4, None
+        kin = Kinematics(self.linkage(lay, (1.0, 2.0)))
+        roles = self.roles()
+        phis = np.linspace(lay.th_lo, lay.th_hi, n_rows) - lay.th_d
+        psis = np.linspace(-math.pi, math.pi, n_psi, endpoint=False)
+        phi, psi = (a.ravel() for a in np.meshgrid(phis, psis, indexing="ij"))
+        ang, lengths, valid = self.pose(lay, phi, psi)
+        th = np.stack([np.where(valid, ang[n], 0.0) for n in kin.names], axis=1)
+        ll = np.stack([np.where(valid, lengths[c], 1.0) for c in kin.cyl_names], axis=1)
+        _, jac, _ = kin.residual(th, ll)
+        _, jac0, _ = kin.residual(kin.design_angles()[None], kin.design_lengths()[None])
+        with np.errstate(all="ignore"):
+            cond = np.linalg.cond(jac)
+            same = np.sign(np.linalg.det(jac)) == np.sign(np.linalg.det(jac0))[0]
+        good = valid & same & (cond <= COND_MAX)
+        refs = [(roles.bucket, roles.hinge), (roles.bucket, roles.lip)]
+        for _, v, a, b in roles.transmission:
+            refs += [v, a, b]
+        pos = kin.positions(refs, th, ll)
+        worst = np.full(phi.shape, 90.0)
+        for q in range(len(roles.transmission)):
+            mu = _angle_between(pos[:, 2 + 3 * q], pos[:, 3 + 3 * q], pos[:, 4 + 3 * q])
+            worst = np.minimum(worst, np.minimum(mu - TRANS_RANGE[0], TRANS_RANGE[1] - mu))
+        good &= worst >= 0.0
+        d = pos[:, 1] - pos[:, 0]
+        floor = np.degrees(_heading(d) + np.arcsin(BUCKET_FLOOR / np.hypot(d[:, 0], d[:, 1])))
+        shape = (n_rows, n_psi)
+        good, lt = good.reshape(shape), lengths["tilt"].reshape(shape)
+        floor, cond, worst = floor.reshape(shape), cond.reshape(shape), worst.reshape(shape)
+        runs = []
+        for r in range(n_rows):
+            step = good[r, :-1] & good[r, 1:] & (np.diff(lt[r]) > 0.0)
+            best, start = None, None
+            for j, flag in enumerate([*step, False]):
+                if flag and start is None:
+                    start = j
+                elif not flag and start is not None:
+                    if best is None or lt[r, j] - lt[r, start] > lt[r, best[1]] - lt[r, best[0]]:
+                        best = (start, j)
+                    start = None
+            if best is None:
+                return pen + 300.0, None
+            runs.append(slice(best[0], best[1] + 1))
+        lo = max(lt[r, s.start] for r, s in enumerate(runs))
+        hi = min(lt[r, s.stop - 1] for r, s in enumerate(runs))
+        avail = hi / lo if hi > lo else 0.5
+        if avail < RATIO_RANGE[0]:
+            return pen + 20.0 + 100.0 * (RATIO_RANGE[0] - avail), None
+        best = (np.inf, None)
+        for ratio in np.linspace(RATIO_RANGE[0], min(RATIO_RANGE[1], avail), 5):
+            for lmin in np.linspace(lo, hi / ratio, 9):
+                lmax = ratio * lmin
 
+                def fl(r, length):
+                    s = runs[r]
+                    return float(np.interp(length, lt[r, s], floor[r, s]))
 
-def _bucket_points(j12: np.ndarray, angle: float, j10_local) -> dict[str, np.ndarray]:
-    """Bucket points in the ground frame for floor angle ``angle`` [rad]."""
-    return {
-        "J10": j12 + _rot(angle, j10_local),
-        "J12": j12,
-        "P3": j12 + _rot(angle, BUCKET_LIP),
-        "payload": j12 + _rot(angle, BUCKET_PAYLOAD),
-    }
-
-
-def _tilt_stroke(length: float, ratio: float, frac: float) -> tuple[float, float]:
-    """(length_min, length_max) with the design ``length`` at fraction ``frac`` of the stroke."""
-    lmin = length / (1.0 + frac * (ratio - 1.0))
-    return lmin, ratio * lmin
+                f = floor_penalty(fl(0, lmax), fl(0, lmin), fl(-1, lmax), fl(-1, lmin))
+                f += 0.002 * ((fl(0, lmax) - 45.0) ** 2 + (fl(-1, lmin) + 55.0) ** 2) / 25.0
+                f += _below(lmin, 1.0, 0.05)
+                if f < best[0]:
+                    best = (f, (float(lmin), float(lmax)))
+        tilt = best[1]
+        inside = np.zeros(shape, dtype=bool)
+        for r, s in enumerate(runs):
+            seg = np.zeros(n_psi, dtype=bool)
+            seg[s] = True
+            inside[r] = seg & (lt[r] >= tilt[0] - 0.05) & (lt[r] <= tilt[1] + 0.05)
+        pen += best[0]
+        pen += 0.05 * cond[inside].max() / COND_MAX + 0.05 * max(0.0, 15.0 - worst[inside].min()) / 15.0
+        return pen, tilt
 
 
 class ZBar(Design):
-    """Conventional Z-bar: bellcrank on the boom, tilt cylinder frame to bellcrank top,
-    tilt link bellcrank bottom to bucket. Tilt extension rolls the bucket back."""
+    """Conventional Z-bar: bellcrank on the boom, tilt cylinder from the frame to the bellcrank
+    top, tilt link from the bellcrank bottom to the bucket. Tilt extension rolls back."""
 
     name = "zbar_loader"
+    on_boom = ("J7",)
     params = [
         ("s7", 1.0, 2.3),  # bellcrank pivot J7 on the boom (boom frame) [m]
         ("n7", -0.1, 0.7),
@@ -580,32 +724,31 @@ class ZBar(Design):
         ("v8", 0.3, 1.0),
         ("u6", -0.4, 0.6),  # bellcrank bottom J6 from J7 (boom frame) [m]
         ("v6", -0.9, -0.25),
-        ("alpha", -0.5, 0.7),  # bucket floor angle at the design pose [rad]
-        ("u10", -0.35, 0.35),  # tilt-link pin J10 on the bucket (bucket frame) [m]
-        ("v10", 0.35, 0.85),
-        ("x2", -1.0, 0.8),  # tilt barrel pin J2, ground frame [m]
-        ("y2", 1.0, 2.8),
-        ("rho_t", 1.6, 1.8),  # tilt length_max / length_min
-        ("f_t", 0.1, 0.9),  # design tilt length as a fraction of the stroke
+        ("x2", -1.4, 0.6),  # tilt barrel pin J2 (boom frame at the design pose) [m]
+        ("y2", -1.2, 0.6),
     ]
 
-    def build(self, x: np.ndarray) -> Built:
-        """Z-bar linkage for parameter vector ``x``."""
-        p = dict(zip(self.names(), x, strict=True))
-        j1, tg, j3, lmin, lmax, th_d = self.boom(p)
-        j5, j7, j12 = tg(p["s5"], p["n5"]), tg(p["s7"], p["n7"]), tg(p["boom_len"], 0.0)
-        j8 = j7 + _rot(th_d, (p["u8"], p["v8"]))
-        j6 = j7 + _rot(th_d, (p["u6"], p["v6"]))
-        bucket = _bucket_points(j12, p["alpha"], (p["u10"], p["v10"]))
-        j2 = np.array([p["x2"], p["y2"]])
-        tmin, tmax = _tilt_stroke(float(np.linalg.norm(j8 - j2)), p["rho_t"], p["f_t"])
-        link = Linkage(
-            ground={"J1": j1, "J2": j2, "J3": j3},
+    def tilt_pins(self, p: dict, tg, th_d: float, pins: dict) -> None:
+        """Bellcrank pins J7, J8, J6 and the tilt barrel pin J2."""
+        pins["J7"] = tg(p["s7"], p["n7"])
+        pins["J8"] = pins["J7"] + _rot(th_d, (p["u8"], p["v8"]))
+        pins["J6"] = pins["J7"] + _rot(th_d, (p["u6"], p["v6"]))
+        pins["J2"] = tg(p["x2"], p["y2"])
+
+    def linkage(self, lay: Layout, tilt: tuple[float, float]) -> Linkage:
+        """Z-bar linkage: bodies boom, bellcrank, tilt_link, bucket."""
+        q = lay.pins
+
+        def sub(*names):
+            return {n: q[n] for n in names}
+
+        return Linkage(
+            ground=sub("J1", "J2", "J3"),
             bodies={
-                "boom": {"J1": j1, "J5": j5, "J7": j7, "J12": j12},
-                "bellcrank": {"J6": j6, "J7": j7, "J8": j8},
-                "tilt_link": {"J6": j6, "J10": bucket["J10"]},
-                "bucket": bucket,
+                "boom": sub("J1", "J5", "J7", "J12"),
+                "bellcrank": sub("J6", "J7", "J8"),
+                "tilt_link": sub("J6", "J10"),
+                "bucket": sub("J10", "J12", "P3", "payload"),
             },
             joints={
                 "J1": (("boom", "J1"), (GROUND, "J1")),
@@ -615,11 +758,31 @@ class ZBar(Design):
                 "J12": (("bucket", "J12"), ("boom", "J12")),
             },
             cylinders={
-                "lift": ((GROUND, "J3"), ("boom", "J5"), lmin, lmax),
-                "tilt": ((GROUND, "J2"), ("bellcrank", "J8"), tmin, tmax),
+                "lift": ((GROUND, "J3"), ("boom", "J5"), *lay.lift),
+                "tilt": ((GROUND, "J2"), ("bellcrank", "J8"), *tilt),
             },
         )
-        return Built(link, zbar_roles(), lmax / lmin, tmin, p["alpha"], 1.0)
+
+    def pose_tilt(self, lay: Layout, phi, psi, boom: dict) -> tuple:
+        """Bucket -> tilt link -> bellcrank (a dyad on J7 and J10) -> tilt cylinder."""
+        q = lay.pins
+        j10 = boom["J12"] + _rot((phi + psi), q["J10"] - q["J12"])
+        side = _side(q["J7"], q["J10"], q["J6"])
+        r6, r10 = np.linalg.norm(q["J6"] - q["J7"]), np.linalg.norm(q["J10"] - q["J6"])
+        j6, valid = _circle_meet(boom["J7"], r6, j10, r10, side)
+        crank = _heading(j6 - boom["J7"]) - _heading(q["J6"] - q["J7"])
+        j8 = boom["J7"] + _rot(crank, q["J8"] - q["J7"])
+        d8 = j8 - q["J2"]
+        ang = {
+            "bellcrank": crank,
+            "tilt_link": _heading(j10 - j6) - _heading(q["J10"] - q["J6"]),
+            "tilt": _heading(d8),
+        }
+        return ang, np.hypot(d8[..., 0], d8[..., 1]), valid
+
+    def roles(self) -> Roles:
+        """Report roles of the Z-bar linkage."""
+        return zbar_roles()
 
 
 def zbar_roles() -> Roles:
@@ -644,51 +807,51 @@ def zbar_roles() -> Roles:
 
 class Powerllel(Design):
     """John Deere Powerllel-type linkage (Worley & La Saponara 2008, Fig. 2): the bellcrank
-    pivots on a Y-link grounded in the frame; a bucket link from the bellcrank to the bucket is
-    guided by a guide link on the boom. Tilt extension rolls the bucket back."""
+    pivots on a Y-link grounded in the frame; the bucket link from the bellcrank to the bucket
+    is guided by a guide link on the boom. Tilt extension rolls back."""
 
     name = "powerllel_loader"
+    on_boom = ("J11",)
     params = [
         ("s11", 1.3, 2.7),  # guide-link pivot J11 on the boom (boom frame) [m]
         ("n11", -0.2, 0.8),
         ("u9", -0.9, 0.9),  # guide-to-bucket-link pin J9 from J11 (boom frame) [m]
         ("v9", -0.6, 0.9),
-        ("alpha", -0.5, 0.7),  # bucket floor angle at the design pose [rad]
-        ("u10", -0.35, 0.35),  # bucket-link pin J10 on the bucket (bucket frame) [m]
-        ("v10", 0.35, 0.85),
         ("x6", -0.4, 1.6),  # bellcrank-to-bucket-link pin J6 (boom frame) [m]
         ("y6", -0.2, 1.4),
         ("x7", -0.9, 1.3),  # bellcrank-to-Y-link pin J7 (boom frame) [m]
         ("y7", -0.2, 1.8),
         ("x8", -0.7, 1.5),  # bellcrank-to-tilt-rod pin J8 (boom frame) [m]
         ("y8", -0.2, 1.9),
-        ("x4", -1.2, 0.9),  # Y-link ground pivot J4 (boom frame) [m]
+        ("x4", -1.2, 0.9),  # Y-link ground pivot J4 (boom frame at the design pose) [m]
         ("y4", -1.0, 1.4),
-        ("x2", -1.6, 0.6),  # tilt barrel ground pin J2 (boom frame) [m]
+        ("x2", -1.6, 0.6),  # tilt barrel ground pin J2 (boom frame at the design pose) [m]
         ("y2", -1.2, 1.2),
-        ("rho_t", 1.6, 1.8),  # tilt length_max / length_min
-        ("f_t", 0.1, 0.9),  # design tilt length as a fraction of the stroke
     ]
 
-    def build(self, x: np.ndarray) -> Built:
-        """Powerllel linkage for parameter vector ``x``."""
-        p = dict(zip(self.names(), x, strict=True))
-        j1, tg, j3, lmin, lmax, th_d = self.boom(p)
-        j5, j11, j12 = tg(p["s5"], p["n5"]), tg(p["s11"], p["n11"]), tg(p["boom_len"], 0.0)
-        j9 = j11 + _rot(th_d, (p["u9"], p["v9"]))
-        j6, j7, j8 = tg(p["x6"], p["y6"]), tg(p["x7"], p["y7"]), tg(p["x8"], p["y8"])
-        j4, j2 = tg(p["x4"], p["y4"]), tg(p["x2"], p["y2"])
-        bucket = _bucket_points(j12, p["alpha"], (p["u10"], p["v10"]))
-        tmin, tmax = _tilt_stroke(float(np.linalg.norm(j8 - j2)), p["rho_t"], p["f_t"])
-        link = Linkage(
-            ground={"J1": j1, "J2": j2, "J3": j3, "J4": j4},
+    def tilt_pins(self, p: dict, tg, th_d: float, pins: dict) -> None:
+        """Guide, bucket-link, bellcrank, Y-link and tilt barrel pins."""
+        pins["J11"] = tg(p["s11"], p["n11"])
+        pins["J9"] = pins["J11"] + _rot(th_d, (p["u9"], p["v9"]))
+        for k in ("6", "7", "8", "4", "2"):
+            pins[f"J{k}"] = tg(p[f"x{k}"], p[f"y{k}"])
+
+    def linkage(self, lay: Layout, tilt: tuple[float, float]) -> Linkage:
+        """Powerllel linkage: boom, bellcrank, bucket_link, bucket, guide_link, y_link."""
+        q = lay.pins
+
+        def sub(*names):
+            return {n: q[n] for n in names}
+
+        return Linkage(
+            ground=sub("J1", "J2", "J3", "J4"),
             bodies={
-                "boom": {"J1": j1, "J5": j5, "J11": j11, "J12": j12},
-                "bellcrank": {"J6": j6, "J7": j7, "J8": j8},
-                "bucket_link": {"J6": j6, "J9": j9, "J10": bucket["J10"]},
-                "bucket": bucket,
-                "guide_link": {"J9": j9, "J11": j11},
-                "y_link": {"J4": j4, "J7": j7},
+                "boom": sub("J1", "J5", "J11", "J12"),
+                "bellcrank": sub("J6", "J7", "J8"),
+                "bucket_link": sub("J6", "J9", "J10"),
+                "bucket": sub("J10", "J12", "P3", "payload"),
+                "guide_link": sub("J9", "J11"),
+                "y_link": sub("J4", "J7"),
             },
             joints={
                 "J1": (("boom", "J1"), (GROUND, "J1")),
@@ -701,11 +864,36 @@ class Powerllel(Design):
                 "J12": (("bucket", "J12"), ("boom", "J12")),
             },
             cylinders={
-                "lift": ((GROUND, "J3"), ("boom", "J5"), lmin, lmax),
-                "tilt": ((GROUND, "J2"), ("bellcrank", "J8"), tmin, tmax),
+                "lift": ((GROUND, "J3"), ("boom", "J5"), *lay.lift),
+                "tilt": ((GROUND, "J2"), ("bellcrank", "J8"), *tilt),
             },
         )
-        return Built(link, powerllel_roles(), lmax / lmin, tmin, p["alpha"], 1.0)
+
+    def pose_tilt(self, lay: Layout, phi, psi, boom: dict) -> tuple:
+        """Bucket -> guide/bucket-link dyad -> Y-link/bellcrank dyad -> tilt cylinder."""
+        q = lay.pins
+        j10 = boom["J12"] + _rot((phi + psi), q["J10"] - q["J12"])
+        r9, r10 = np.linalg.norm(q["J9"] - q["J11"]), np.linalg.norm(q["J10"] - q["J9"])
+        j9, ok9 = _circle_meet(boom["J11"], r9, j10, r10, _side(q["J11"], q["J10"], q["J9"]))
+        link = _heading(j10 - j9) - _heading(q["J10"] - q["J9"])
+        j6 = j9 + _rot(link, q["J6"] - q["J9"])
+        r4, r6 = np.linalg.norm(q["J7"] - q["J4"]), np.linalg.norm(q["J7"] - q["J6"])
+        j7, ok7 = _circle_meet(q["J4"], r4, j6, r6, _side(q["J4"], q["J6"], q["J7"]))
+        crank = _heading(j7 - j6) - _heading(q["J7"] - q["J6"])
+        j8 = j6 + _rot(crank, q["J8"] - q["J6"])
+        d8 = j8 - q["J2"]
+        ang = {
+            "bellcrank": crank,
+            "bucket_link": link,
+            "guide_link": _heading(j9 - boom["J11"]) - _heading(q["J9"] - q["J11"]),
+            "y_link": _heading(j7 - q["J4"]) - _heading(q["J7"] - q["J4"]),
+            "tilt": _heading(d8),
+        }
+        return ang, np.hypot(d8[..., 0], d8[..., 1]), ok9 & ok7
+
+    def roles(self) -> Roles:
+        """Report roles of the Powerllel linkage."""
+        return powerllel_roles()
 
 
 def powerllel_roles() -> Roles:
@@ -728,7 +916,6 @@ def powerllel_roles() -> Roles:
             ("J10 bucket_link-bucket", ("bucket", "J10"), ("bucket_link", "J9"), ("bucket", "J12")),
         ],
     )
-
 
 # --------------------------------------------------------------------------------------------
 # Reading a machine file

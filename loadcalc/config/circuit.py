@@ -58,10 +58,10 @@ class Function(_Strict):
         description="cracking pressure of port reliefs [Pa]"
     )
     relief_conductance: PositiveFloat = Field(
-        default=1e-9, description="port-relief flow per Pa above cracking [m³/(s·Pa)]"
+        default=1e-8, description="port-relief flow per Pa above cracking [m³/(s·Pa)]"
     )
     makeup_conductance: PositiveFloat = Field(
-        default=1e-9, description="anti-cavitation flow per Pa below tank pressure [m³/(s·Pa)]"
+        default=1e-8, description="anti-cavitation flow per Pa below tank pressure [m³/(s·Pa)]"
     )
     leakage_area: NonNegativeFloat = Field(
         default=0.0, description="valve area at zero throw (spool leakage) [m²]"

@@ -33,6 +33,7 @@ cylinders:
     length_max: 1.60
     barrel: {mass: 90.0, inertia: 12.0, cg_distance: 0.35}
     rod: {mass: 45.0, inertia: 6.0, cg_distance: 0.30}
+    friction: {coulomb: 0.0, viscous: 1.0e5}    # [N], [N·s/m]: viscous only, so statics are unique
 hydraulics:
   oil_density: 900.0          # [kg/m³]
   bulk_modulus: 2.0e9         # [Pa]

@@ -1,0 +1,5 @@
+"""``python -m loadcalc``: the command-line interface."""
+
+from loadcalc.cli import app
+
+app()
