@@ -7,10 +7,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loadcalc.numeric.model import NumericModel
+from loadcalc.numeric.model import BodyKinematics, NumericModel
 from loadcalc.reactions import Reactions, solve_reactions
 from loadcalc.simulation.arrays import CircuitArrays
-from loadcalc.simulation.integrate import Solution
+from loadcalc.simulation.integrate import SimulationError, Solution
 
 
 @dataclass(frozen=True)
@@ -42,43 +42,48 @@ class TimeHistories:
 def time_histories(
     model: NumericModel, arrays: CircuitArrays, sol: Solution, external=None
 ) -> TimeHistories:
-    """Recompute the full state at every output sample of ``sol``."""
-    k = model.k
+    """Recompute the full state at every output sample of ``sol`` (one compiled loop)."""
     n = model.n_ind
     ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
-    rows = {name: [] for name in ("q", "u", "du", "throw", "ps", "qvp", "qvr", "f", "lam")}
-    kins = []
-    qd = None
-    for t, y in zip(sol.t, sol.y, strict=True):
-        q = model.assemble(y[:n], guess=qd)
-        qd = q[n:]
-        throw, ps, qvp, qvr, _, _, force = k.circuit_state(t, y, *arrays.args())
-        lam = np.concatenate([[model.machine.gravity], force, ext])
-        du, u = model.accelerations(q, y[n : 2 * n], lam)
-        kins.append(model.body_kinematics(q, u, du))
-        for name, value in zip(rows, (q, u, du, throw, ps, qvp, qvr, force, lam), strict=True):
-            rows[name].append(value)
-    arr = {name: np.array(v) for name, v in rows.items()}
-    reac = solve_reactions(model, kins, arr["lam"])
+    qd0 = model.assemble(sol.y[0, :n])[n:]
+    (q, u, du, lam, throw, ps, qvp, qvr, force, cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok) = (
+        model.k.sample_histories(
+            sol.t,
+            sol.y,
+            qd0,
+            model.prm,
+            *arrays.args(),
+            ext,
+            model.newton_tol,
+            model.newton_max_iter,
+        )
+    )
+    if not ok:
+        raise SimulationError("the linkage left its assembly between output samples")
+    kins = [
+        BodyKinematics(cm_p[s], cm_v[s], cm_a[s], ang[s], om[s], al[s], jp[s], tp[s], tv[s])
+        for s in range(len(sol.t))
+    ]
+    reac = solve_reactions(model, kins, lam)
     return TimeHistories(
         t=sol.t,
-        q=arr["q"],
-        u=arr["u"],
-        du=arr["du"],
-        cm_pos=np.stack([x.cm_pos for x in kins]),
-        cm_vel=np.stack([x.cm_vel for x in kins]),
-        cm_acc=np.stack([x.cm_acc for x in kins]),
-        angle=np.stack([x.angle for x in kins]),
-        omega=np.stack([x.omega for x in kins]),
-        alpha=np.stack([x.alpha for x in kins]),
-        tool_pos=np.stack([x.tool_pos for x in kins]),
-        throw=arr["throw"],
-        supply_pressure=arr["ps"],
-        valve_flow_piston=arr["qvp"],
-        valve_flow_rod=arr["qvr"],
+        q=q,
+        u=u,
+        du=du,
+        cm_pos=cm_p,
+        cm_vel=cm_v,
+        cm_acc=cm_a,
+        angle=ang,
+        omega=om,
+        alpha=al,
+        tool_pos=tp,
+        throw=throw,
+        supply_pressure=ps,
+        valve_flow_piston=qvp,
+        valve_flow_rod=qvr,
         pressure_piston=sol.y[:, 2 * n : 3 * n],
         pressure_rod=sol.y[:, 3 * n : 4 * n],
-        force=arr["f"],
-        loads=arr["lam"],
+        force=force,
+        loads=lam,
         reactions=reac,
     )
