@@ -25,6 +25,7 @@ degrees in the report.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 from dataclasses import dataclass
@@ -439,15 +440,15 @@ BUCKET_FLOOR = 0.45  # hinge pin above the floor line
 BUCKET_LIP = (1.20, -0.45)  # cutting edge P3
 BUCKET_PAYLOAD = (0.45, 0.00)  # mass centre of the SAE J742 heaped load
 BUCKET_CG = (0.40, -0.18)  # mass centre of the empty bucket
-COND_MAX = 40.0  # screening limit of cond(dependent Jacobian)
-TRANS_RANGE = (32.0, 148.0)  # screening limits of the transmission angles [deg]
+COND_MAX = 50.0  # screening limit of cond(dependent Jacobian)
+TRANS_RANGE = (30.0, 150.0)  # screening limits of the transmission angles [deg]
 RATIO_RANGE = (1.62, 1.78)  # length_max / length_min of both cylinders
 # floor-angle targets [deg]: roll-back at full retraction, dump at full retraction (at most),
 # roll-back at full lift, dump at full lift (as a negative floor angle)
-ROLLBACK_LOW = (40.0, 55.0)
+ROLLBACK_LOW = (38.0, 55.0)
 DUMP_LOW_MAX = -15.0
-ROLLBACK_HIGH = (10.0, 70.0)
-DUMP_HIGH = (-75.0, -48.0)
+ROLLBACK_HIGH = (5.0, 70.0)
+DUMP_HIGH = (-75.0, -45.0)
 
 
 def _rot(angle, v) -> np.ndarray:
@@ -481,6 +482,14 @@ def _circle_meet(c1, r1: float, c2, r2: float, side: float):
     ex = d / dist[..., None]
     normal = np.stack([-ex[..., 1], ex[..., 0]], axis=-1)
     return c1 + a[..., None] * ex + side * h[..., None] * normal, valid
+
+
+def _dyad(c1: np.ndarray, r1: float, c2: np.ndarray, r2: float, side: float) -> np.ndarray:
+    """The pin at r1 from c1 and r2 from c2 on the side sign(side); ValueError if none."""
+    pin, valid = _circle_meet(c1, r1, c2, r2, 1.0 if side >= 0 else -1.0)
+    if not bool(valid):
+        raise ValueError("a dyad does not close at the design pose")
+    return np.asarray(pin)
 
 
 def _below(value: float, limit: float, scale: float) -> float:
@@ -678,9 +687,10 @@ class Design:
                     if best is None or lt[r, j] - lt[r, start] > lt[r, best[1]] - lt[r, best[0]]:
                         best = (start, j)
                     start = None
-            if best is None:
-                return pen + 300.0, None
-            runs.append(slice(best[0], best[1] + 1))
+            runs.append(None if best is None else slice(best[0], best[1] + 1))
+        missing = sum(r is None for r in runs)
+        if missing:
+            return pen + 200.0 + 100.0 * missing / n_rows - 50.0 * good.mean(), None
         lo = max(lt[r, s.start] for r, s in enumerate(runs))
         hi = min(lt[r, s.stop - 1] for r, s in enumerate(runs))
         avail = hi / lo if hi > lo else 0.5
@@ -718,21 +728,23 @@ class ZBar(Design):
     name = "zbar_loader"
     on_boom = ("J7",)
     params = [
-        ("s7", 1.0, 2.3),  # bellcrank pivot J7 on the boom (boom frame) [m]
-        ("n7", -0.1, 0.7),
-        ("u8", -0.7, 0.4),  # bellcrank top J8 from J7 (boom frame) [m]
-        ("v8", 0.3, 1.0),
-        ("u6", -0.4, 0.6),  # bellcrank bottom J6 from J7 (boom frame) [m]
-        ("v6", -0.9, -0.25),
+        ("d7", 0.5, 1.6),  # bellcrank pivot J7: distance from J12 [m]
+        ("g7", 1.9, 3.5),  # and direction from J12 in the boom frame [rad]
+        ("b6", 0.35, 1.2),  # bellcrank lower arm J7-J6 [m]
+        ("c6", 0.35, 1.2),  # tilt link J6-J10 [m]
+        ("side6", -1.0, 1.0),  # which side of J7 -> J10 the pin J6 lies (sign)
+        ("e8", 0.35, 1.1),  # bellcrank upper arm J7-J8 [m]
+        ("del8", 1.6, 4.7),  # angle of J7 -> J8 from J7 -> J6 [rad]
         ("x2", -1.4, 0.6),  # tilt barrel pin J2 (boom frame at the design pose) [m]
         ("y2", -1.2, 0.6),
     ]
 
     def tilt_pins(self, p: dict, tg, th_d: float, pins: dict) -> None:
-        """Bellcrank pins J7, J8, J6 and the tilt barrel pin J2."""
-        pins["J7"] = tg(p["s7"], p["n7"])
-        pins["J8"] = pins["J7"] + _rot(th_d, (p["u8"], p["v8"]))
-        pins["J6"] = pins["J7"] + _rot(th_d, (p["u6"], p["v6"]))
+        """Bellcrank pins J7, J6, J8 (the dyad J7-J6-J10 closed by construction), barrel J2."""
+        pins["J7"] = pins["J12"] + _rot(th_d + p["g7"], (p["d7"], 0.0))
+        pins["J6"] = _dyad(pins["J7"], p["b6"], pins["J10"], p["c6"], p["side6"])
+        arm = pins["J6"] - pins["J7"]
+        pins["J8"] = pins["J7"] + _rot(p["del8"], arm * p["e8"] / np.linalg.norm(arm))
         pins["J2"] = tg(p["x2"], p["y2"])
 
     def linkage(self, lay: Layout, tilt: tuple[float, float]) -> Linkage:
@@ -813,28 +825,35 @@ class Powerllel(Design):
     name = "powerllel_loader"
     on_boom = ("J11",)
     params = [
-        ("s11", 1.3, 2.7),  # guide-link pivot J11 on the boom (boom frame) [m]
-        ("n11", -0.2, 0.8),
-        ("u9", -0.9, 0.9),  # guide-to-bucket-link pin J9 from J11 (boom frame) [m]
-        ("v9", -0.6, 0.9),
-        ("x6", -0.4, 1.6),  # bellcrank-to-bucket-link pin J6 (boom frame) [m]
-        ("y6", -0.2, 1.4),
-        ("x7", -0.9, 1.3),  # bellcrank-to-Y-link pin J7 (boom frame) [m]
-        ("y7", -0.2, 1.8),
-        ("x8", -0.7, 1.5),  # bellcrank-to-tilt-rod pin J8 (boom frame) [m]
-        ("y8", -0.2, 1.9),
+        ("d11", 0.4, 1.6),  # guide-link pivot J11: distance from J12 [m]
+        ("g11", 1.6, 3.6),  # and direction from J12 in the boom frame [rad]
+        ("b9", 0.35, 1.3),  # guide link J11-J9 [m]
+        ("c9", 0.3, 1.3),  # bucket link J9-J10 [m]
+        ("side9", -1.0, 1.0),  # which side of J11 -> J10 the pin J9 lies (sign)
+        ("e6", 0.8, 2.8),  # bucket link J9-J6 [m]
+        ("del6", 1.6, 4.7),  # angle of J9 -> J6 from J9 -> J10 [rad]
         ("x4", -1.2, 0.9),  # Y-link ground pivot J4 (boom frame at the design pose) [m]
         ("y4", -1.0, 1.4),
+        ("r4", 0.3, 1.2),  # Y-link J4-J7 [m]
+        ("r6", 0.3, 1.2),  # bellcrank J6-J7 [m]
+        ("side7", -1.0, 1.0),  # which side of J4 -> J6 the pin J7 lies (sign)
+        ("e8", 0.3, 1.2),  # bellcrank J7-J8 [m]
+        ("del8", 0.3, 6.0),  # angle of J7 -> J8 from J7 -> J6 [rad]
         ("x2", -1.6, 0.6),  # tilt barrel ground pin J2 (boom frame at the design pose) [m]
         ("y2", -1.2, 1.2),
     ]
 
     def tilt_pins(self, p: dict, tg, th_d: float, pins: dict) -> None:
-        """Guide, bucket-link, bellcrank, Y-link and tilt barrel pins."""
-        pins["J11"] = tg(p["s11"], p["n11"])
-        pins["J9"] = pins["J11"] + _rot(th_d, (p["u9"], p["v9"]))
-        for k in ("6", "7", "8", "4", "2"):
-            pins[f"J{k}"] = tg(p[f"x{k}"], p[f"y{k}"])
+        """Guide, bucket-link, Y-link, bellcrank and tilt barrel pins (dyads closed)."""
+        pins["J11"] = pins["J12"] + _rot(th_d + p["g11"], (p["d11"], 0.0))
+        pins["J9"] = _dyad(pins["J11"], p["b9"], pins["J10"], p["c9"], p["side9"])
+        link = pins["J10"] - pins["J9"]
+        pins["J6"] = pins["J9"] + _rot(p["del6"], link * p["e6"] / np.linalg.norm(link))
+        pins["J4"] = tg(p["x4"], p["y4"])
+        pins["J7"] = _dyad(pins["J4"], p["r4"], pins["J6"], p["r6"], p["side7"])
+        crank = pins["J6"] - pins["J7"]
+        pins["J8"] = pins["J7"] + _rot(p["del8"], crank * p["e8"] / np.linalg.norm(crank))
+        pins["J2"] = tg(p["x2"], p["y2"])
 
     def linkage(self, lay: Layout, tilt: tuple[float, float]) -> Linkage:
         """Powerllel linkage: boom, bellcrank, bucket_link, bucket, guide_link, y_link."""
@@ -1049,38 +1068,37 @@ def rounded(link: Linkage) -> Linkage:
     return Linkage(r(link.ground), {n: r(p) for n, p in link.bodies.items()}, link.joints, cyl)
 
 
-def mass_properties(name: str, pts: dict[str, np.ndarray], bucket_angle: float):
+def mass_properties(name: str, pts: dict[str, np.ndarray]):
     """Plausible mass [kg], inertia about the mass centre [kg·m²] and mass centre [m]."""
     mass = BODY_MASS[name]
     if name == "bucket":
-        return mass, BUCKET_INERTIA, pts["J12"] + _rot(bucket_angle, BUCKET_CG)
+        d = pts["P3"] - pts["J12"]
+        angle = _heading(d) + math.asin(BUCKET_FLOOR / float(np.linalg.norm(d)))
+        return mass, BUCKET_INERTIA, pts["J12"] + _rot(angle, BUCKET_CG)
     pins = np.array([pts[k] for k in pts if k.startswith("J")])
     if name == "boom":
-        # boom arms and cross tube: mass centre 45 % along J1-J12, a little below the line
+        # two boom arms and a cross tube: mass centre 45 % along J1-J12, a little below the line
         axis = pts["J12"] - pts["J1"]
         normal = np.array([-axis[1], axis[0]]) / np.linalg.norm(axis)
         centre = pts["J1"] + 0.45 * axis - 0.08 * normal
-        span = np.linalg.norm(axis) + 0.4
+        span = float(np.linalg.norm(axis)) + 0.4
         return mass, mass * (span**2 + 0.5**2) / 12.0, centre
     centre = pins.mean(axis=0)
-    span = max(np.linalg.norm(a - b) for a in pins for b in pins) + 0.25
+    span = max(float(np.linalg.norm(a - b)) for a in pins for b in pins) + 0.25
     width = 0.25 if len(pins) == 2 else 0.45
     return mass, mass * (span**2 + width**2) / 12.0, centre
 
 
-def machine_yaml(link: Linkage, roles: Roles, header: str, description: str, angle: float) -> str:
-    """Text of the machine file (comments, then the schema of docs/machine_file.md)."""
-    out = [header.rstrip(), f"name: {roles.__dict__.get('name', '')}"]
-    out = [header.rstrip()]
-    out.append("ground:")
-    out.append("  points:")
-    for k, v in link.ground.items():
-        out.append(f"    {k}: {_fmt(v)}")
+def machine_yaml(link: Linkage, roles: Roles, name: str, header: str, description: str) -> str:
+    """Text of the machine file: the comment header, then the schema of docs/machine_file.md."""
+    out = [header.rstrip(), f"name: {name}", f"description: {json.dumps(description)}"]
+    out += ["gravity: 9.81", "ground:", "  points:"]
+    out += [f"    {k}: {_fmt(v)}" for k, v in link.ground.items()]
     out.append("bodies:")
-    for name, pts in link.bodies.items():
-        mass, inertia, centre = mass_properties(name, pts, angle)
+    for body, pts in link.bodies.items():
+        mass, inertia, centre = mass_properties(body, pts)
         out += [
-            f"  {name}:",
+            f"  {body}:",
             f"    mass: {mass:.1f}",
             f"    inertia: {inertia:.1f}",
             f"    mass_centre: {_fmt(centre)}",
@@ -1089,15 +1107,15 @@ def machine_yaml(link: Linkage, roles: Roles, header: str, description: str, ang
         out += [f"      {k}: {_fmt(v)}" for k, v in pts.items()]
         out.append("    angle_guess: 0.0")
     out.append("joints:")
-    for name, (a, b) in link.joints.items():
-        out.append(f"  {name}: {{between: [{a[0]}.{a[1]}, {b[0]}.{b[1]}]}}")
+    for joint, (a, b) in link.joints.items():
+        out.append(f"  {joint}: {{between: [{a[0]}.{a[1]}, {b[0]}.{b[1]}]}}")
     out.append("cylinders:")
-    for name, (barrel, rod, lmin, lmax) in link.cylinders.items():
-        bore, rod_d, m_barrel, m_rod, count = CYLINDERS[name]
+    for cyl, (barrel, rod, lmin, lmax) in link.cylinders.items():
+        bore, rod_d, m_barrel, m_rod, count = CYLINDERS[cyl]
         barrel_len = lmin - 0.10  # tube with end cap and eye
         rod_len = lmax - lmin + 0.25  # rod with piston and eye
         out += [
-            f"  {name}:",
+            f"  {cyl}:",
             f"    barrel_end: {barrel[0]}.{barrel[1]}",
             f"    rod_end: {rod[0]}.{rod[1]}",
             f"    barrel_joint: {barrel[1]}",
@@ -1122,3 +1140,23 @@ def machine_yaml(link: Linkage, roles: Roles, header: str, description: str, ang
         f"  tilt_cylinder: {roles.tilt}",
     ]
     return "\n".join(out) + "\n"
+
+
+def repose(link: Linkage, roles: Roles) -> Linkage:
+    """The same linkage with its design pose moved to mid stroke of both cylinders."""
+    kin = Kinematics(link)
+    th = kin.design_angles()[None]
+    lengths = kin.design_lengths()[None]
+    for cyl in (roles.lift, roles.tilt):
+        k = kin.cyl_names.index(cyl)
+        target = lengths.copy()
+        target[0, k] = 0.5 * (link.cylinders[cyl][2] + link.cylinders[cyl][3])
+        th, ok = kin.march(th, lengths, target, k, 60)
+        if not ok.all():
+            raise RuntimeError(f"cannot move the design pose to mid stroke of {cyl}")
+        lengths = target
+    bodies = {}
+    for body, pts in link.bodies.items():
+        xy = kin.positions([(body, p) for p in pts], th, lengths)[0]
+        bodies[body] = dict(zip(pts, xy, strict=True))
+    return Linkage(link.ground, bodies, link.joints, link.cylinders)

@@ -129,10 +129,9 @@ def test_ground_reactions_carry_the_weight_at_rest(model):
         assert abs(total[1] - weight) < 1e-9 * weight
 
 
-def test_energy_conserved_with_cylinders_as_springs(model):
-    """Free motion under gravity, each cylinder a linear spring about mid-stroke, no friction:
-    T + V_gravity + V_spring is constant. Over 5 s (DOP853, rtol 1e-10) the drift is below
-    1e-7 of the kinetic-energy peak (measured: see docs/validation.md)."""
+def spring_energy_drift(model, duration: float = 5.0, rtol: float = 1e-10):
+    """(max |ΔE| [J], kinetic-energy peak [J]) of free motion with every cylinder replaced by a
+    linear spring about mid-stroke, released 5 % of the stroke off mid-stroke."""
     cyl = list(model.machine.cylinders.values())
     mid = np.array([0.5 * (c.length_min + c.length_max) for c in cyl])
     stroke = np.array([c.length_max - c.length_min for c in cyl])
@@ -168,10 +167,20 @@ def test_energy_conserved_with_cylinders_as_springs(model):
         return t, v
 
     y0 = np.concatenate([mid + 0.05 * stroke, np.zeros(model.n_ind)])
-    sol = solve_ivp(rhs, (0.0, 5.0), y0, method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True)
+    sol = solve_ivp(
+        rhs, (0.0, duration), y0, method="DOP853", rtol=rtol, atol=rtol * 1e-2, dense_output=True
+    )
     assert sol.success
-    samples = [energy(sol.sol(t)) for t in np.linspace(0.0, 5.0, 101)]
+    samples = [energy(sol.sol(t)) for t in np.linspace(0.0, duration, 101)]
     kinetic = np.array([s[0] for s in samples])
     total = np.array([s[0] + s[1] for s in samples])
-    assert kinetic.max() > 1.0  # it really moves (J)
-    assert np.max(np.abs(total - total[0])) < 1e-7 * kinetic.max()
+    return float(np.max(np.abs(total - total[0]))), float(kinetic.max())
+
+
+def test_energy_conserved_with_cylinders_as_springs(model):
+    """Free motion under gravity, each cylinder a linear spring about mid-stroke, no friction:
+    T + V_gravity + V_spring is constant. Over 5 s (DOP853, rtol 1e-10) the drift is below
+    1e-7 of the kinetic-energy peak (measured figures in docs/validation.md)."""
+    drift, kinetic_peak = spring_energy_drift(model)
+    assert kinetic_peak > 1.0  # it really moves [J]
+    assert drift < 1e-7 * kinetic_peak
