@@ -578,10 +578,8 @@ class Design:
         pins["P3"] = pins["J12"] + _rot(p["alpha"], BUCKET_LIP)
         pins["payload"] = pins["J12"] + _rot(p["alpha"], BUCKET_PAYLOAD)
         self.tilt_pins(p, tg, th_d, pins)
-        lift = tuple(
-            float(np.linalg.norm(j1 + _rot(t - th_d, pins["J5"] - j1) - pins["J3"]))
-            for t in (th_lo, th_hi)
-        )
+        sweep = [j1 + _rot(t - th_d, pins["J5"] - j1) - pins["J3"] for t in (th_lo, th_hi)]
+        lift = tuple(float(np.linalg.norm(v)) for v in sweep)
         return Layout(pins, th_d, th_lo, th_hi, lift, p["alpha"])
 
     # ---- to be filled by each linkage ------------------------------------------------------
@@ -646,8 +644,15 @@ class Design:
         ratio = lay.lift[1] / lay.lift[0]
         pen += _below(ratio, RATIO_RANGE[0], 0.02) + _above(ratio, RATIO_RANGE[1], 0.02)
         pen += _below(lay.lift[0], 1.1, 0.05)
+        pen += _below(math.degrees(lay.th_hi - lay.th_lo), 80.0, 2.0)
         if not lay.lift[1] > lay.lift[0]:
             return 1e4, None
+        for t in np.linspace(lay.th_lo, lay.th_hi, 9):
+            j5 = lay.pins["J1"] + _rot(t - lay.th_d, lay.pins["J5"] - lay.pins["J1"])
+            axis = j5 - lay.pins["J3"]
+            r = lay.pins["J1"] - lay.pins["J3"]
+            arm = abs(r[0] * axis[1] - r[1] * axis[0]) / float(np.linalg.norm(axis))
+            pen += _below(arm, 0.35, 0.05) / 9.0
         kin = Kinematics(self.linkage(lay, (1.0, 2.0)))
         roles = self.roles()
         phis = np.linspace(lay.th_lo, lay.th_hi, n_rows) - lay.th_d
@@ -693,18 +698,23 @@ class Design:
             return pen + 200.0 + 100.0 * missing / n_rows - 50.0 * good.mean(), None
         lo = max(lt[r, s.start] for r, s in enumerate(runs))
         hi = min(lt[r, s.stop - 1] for r, s in enumerate(runs))
-        avail = hi / lo if hi > lo else 0.5
-        if avail < RATIO_RANGE[0]:
-            return pen + 20.0 + 100.0 * (RATIO_RANGE[0] - avail), None
+        if hi <= 1.05 * lo:
+            return pen + 150.0 + 100.0 * (1.05 * lo - hi) / lo, None
+        avail = hi / lo
+        if avail < RATIO_RANGE[0]:  # graded: the floor targets still count
+            pen += 5.0 + 100.0 * (RATIO_RANGE[0] - avail)
+            ratios = [avail]
+        else:
+            ratios = np.linspace(RATIO_RANGE[0], min(RATIO_RANGE[1], avail), 5)
+
+        def fl(r: int, length: float) -> float:
+            s = runs[r]
+            return float(np.interp(length, lt[r, s], floor[r, s]))
+
         best = (np.inf, None)
-        for ratio in np.linspace(RATIO_RANGE[0], min(RATIO_RANGE[1], avail), 5):
+        for ratio in ratios:
             for lmin in np.linspace(lo, hi / ratio, 9):
                 lmax = ratio * lmin
-
-                def fl(r, length):
-                    s = runs[r]
-                    return float(np.interp(length, lt[r, s], floor[r, s]))
-
                 f = floor_penalty(fl(0, lmax), fl(0, lmin), fl(-1, lmax), fl(-1, lmin))
                 f += 0.002 * ((fl(0, lmax) - 45.0) ** 2 + (fl(-1, lmin) + 55.0) ** 2) / 25.0
                 f += _below(lmin, 1.0, 0.05)
@@ -830,8 +840,8 @@ class Powerllel(Design):
         ("b9", 0.35, 1.3),  # guide link J11-J9 [m]
         ("c9", 0.3, 1.3),  # bucket link J9-J10 [m]
         ("side9", -1.0, 1.0),  # which side of J11 -> J10 the pin J9 lies (sign)
-        ("e6", 0.8, 2.8),  # bucket link J9-J6 [m]
-        ("del6", 1.6, 4.7),  # angle of J9 -> J6 from J9 -> J10 [rad]
+        ("x6", -1.2, 1.0),  # bellcrank-to-bucket-link pin J6 (boom frame) [m]
+        ("y6", 0.1, 1.5),
         ("x4", -1.2, 0.9),  # Y-link ground pivot J4 (boom frame at the design pose) [m]
         ("y4", -1.0, 1.4),
         ("r4", 0.3, 1.2),  # Y-link J4-J7 [m]
@@ -847,8 +857,7 @@ class Powerllel(Design):
         """Guide, bucket-link, Y-link, bellcrank and tilt barrel pins (dyads closed)."""
         pins["J11"] = pins["J12"] + _rot(th_d + p["g11"], (p["d11"], 0.0))
         pins["J9"] = _dyad(pins["J11"], p["b9"], pins["J10"], p["c9"], p["side9"])
-        link = pins["J10"] - pins["J9"]
-        pins["J6"] = pins["J9"] + _rot(p["del6"], link * p["e6"] / np.linalg.norm(link))
+        pins["J6"] = tg(p["x6"], p["y6"])
         pins["J4"] = tg(p["x4"], p["y4"])
         pins["J7"] = _dyad(pins["J4"], p["r4"], pins["J6"], p["r6"], p["side7"])
         crank = pins["J6"] - pins["J7"]

@@ -22,10 +22,15 @@ class Friction(_Strict):
 
 
 class EndStop(_Strict):
-    """Stiff spring-damper acting beyond length_min and length_max (the cylinder bottoms out)."""
+    """End of stroke: a hydraulic cushion near each end, then a stiff spring-damper beyond
+    length_min and length_max (the cylinder bottoms out). Values for one cylinder."""
 
     stiffness: PositiveFloat = Field(default=2e8, description="contact stiffness [N/m]")
     damping: NonNegativeFloat = Field(default=2e6, description="contact damping [N·s/m]")
+    cushion_length: PositiveFloat = Field(default=0.05, description="cushioned stroke [m]")
+    cushion_damping: NonNegativeFloat = Field(
+        default=2e6, description="cushion damping at the end of stroke [N·s/m]"
+    )
 
 
 class Pump(_Strict):
@@ -58,10 +63,10 @@ class Function(_Strict):
         description="cracking pressure of port reliefs [Pa]"
     )
     relief_conductance: PositiveFloat = Field(
-        default=1e-8, description="port-relief flow per Pa above cracking [m³/(s·Pa)]"
+        default=1e-7, description="port-relief flow per Pa above cracking [m³/(s·Pa)]"
     )
     makeup_conductance: PositiveFloat = Field(
-        default=1e-8, description="anti-cavitation flow per Pa below tank pressure [m³/(s·Pa)]"
+        default=1e-7, description="anti-cavitation flow per Pa below tank pressure [m³/(s·Pa)]"
     )
     leakage_area: NonNegativeFloat = Field(
         default=0.0, description="valve area at zero throw (spool leakage) [m²]"

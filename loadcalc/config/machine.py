@@ -12,7 +12,7 @@ gathers every problem before reporting.
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
 
@@ -126,6 +126,9 @@ class Tool(_Strict):
     payload_centre: Name = Field(description="point of the tool body at the payload mass centre")
     lift_cylinder: Name | None = Field(default=None, description="cylinder that lifts the boom")
     tilt_cylinder: Name | None = Field(default=None, description="cylinder that tilts the tool")
+    tilt_rollback: Literal["extend", "retract"] = Field(
+        default="extend", description="which tilt-cylinder motion rolls the bucket back (curls)"
+    )
 
 
 class Machine(_Strict):

@@ -26,14 +26,28 @@ def end_stop_force(
     length_max: float,
     stiffness: float,
     damping: float,
+    cushion_length: float,
+    cushion_damping: float,
 ) -> float:
-    """Contact force of the internal stops [N]: a spring-damper beyond either end of stroke.
+    """End-of-stroke force [N]: hydraulic cushion, then the mechanical stop.
 
-    The damping acts only while penetrating and the force never pulls (no sticking), so a
-    cylinder driven into its stop comes to rest there.
+    Within ``cushion_length`` [m] of either end a cushion damper (coefficient ramping smoothly
+    from 0 to ``cushion_damping`` [N·s/m]) resists motion towards that end, as the cushion
+    spear throttles the exhaust oil; beyond the end a stiff spring-damper acts. The stop's
+    damping acts only while penetrating and it never pulls, so a cylinder driven into its stop
+    comes to rest there.
     """
+    force = 0.0
+    to_max = length_max - length
+    to_min = length - length_min
+    if to_max < cushion_length and velocity > 0.0:
+        x = min(1.0, 1.0 - to_max / cushion_length)
+        force -= cushion_damping * x * x * (3.0 - 2.0 * x) * velocity
+    elif to_min < cushion_length and velocity < 0.0:
+        x = min(1.0, 1.0 - to_min / cushion_length)
+        force -= cushion_damping * x * x * (3.0 - 2.0 * x) * velocity
     if length > length_max:
-        return min(-stiffness * (length - length_max) - damping * velocity, 0.0)
-    if length < length_min:
-        return max(stiffness * (length_min - length) - damping * velocity, 0.0)
-    return 0.0
+        force += min(-stiffness * (length - length_max) - damping * velocity, 0.0)
+    elif length < length_min:
+        force += max(stiffness * (length_min - length) - damping * velocity, 0.0)
+    return force

@@ -12,7 +12,7 @@ from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 
-N_FPAR = 19
+N_FPAR = 21
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
         names.append(fname)
         row = [a_p, a_r, cyl.length_min, cyl.length_max]
         if f is None:
-            row += [1e-3, 1e-3, 0.7, 0.7, 0.7, 0.7, hyd.pump.relief_pressure, 1e-9, 1e-9, 0.0]
+            row += [1e-3, 1e-3, 0.7, 0.7, 0.7, 0.7, hyd.pump.relief_pressure, 1e-7, 1e-7, 0.0]
             vt.append(())
             va.append(())
         else:
@@ -77,6 +77,7 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
         fr, stop = cyl.friction, cyl.end_stop
         row += [fr.coulomb * cyl.count, fr.viscous * cyl.count, fr.velocity_scale]
         row += [stop.stiffness * cyl.count, stop.damping * cyl.count]
+        row += [stop.cushion_length, stop.cushion_damping * cyl.count]
         fpar[i] = row
         lever = operator.levers.get(fname) if (operator is not None and fname) else None
         lt.append(lever.time if lever else ())

@@ -1,0 +1,148 @@
+# Powerllel-type wheel-loader boom and bucket linkage (after Worley & La Saponara 2008, Fig. 2):
+# the bellcrank pivots on a Y-link grounded in the front frame, not on the boom; 10 bodies
+# (6 rigid + 2 cylinders × barrel/rod), 2 degrees of freedom (the two cylinder lengths).
+#
+# ILLUSTRATIVE GEOMETRY: not a manufacturer's design. The pins are the feasibility study's
+# well-conditioned Powerllel layout (../shared/SOLVER_NOTES.md) scaled ×1.28 to the 15–19 t class
+# (≈ 17 t operating mass, ≈ 3 m³ bucket, 2.9 m wide); masses and inertias are estimates.
+# Frame origin: ground level under the front-frame boom pivots; x forward, y up.
+# Hinge pin J12: 0.55 m fully lowered, 4.09 m at full lift; cond(∂Φ/∂q_dep) ≤ 30 everywhere.
+# Tilt-cylinder RETRACTION rolls the bucket back (the rod side carries breakout); full dump at
+# full lift ≈ −42° (hinge→lip line). Near the lowest boom positions the full-dump range would
+# put the lip below grade: ground contact is not modelled by the linkage.
+# Units: m, kg, kg·m² (about the mass centre), Pa, m², m³, N, N·s/m. Bores: [W] Table 1.
+name: powerllel_loader
+description: "Illustrative Powerllel-type loader linkage, 17 t class, 3 m3 bucket"
+gravity: 9.81                     # [m/s²]
+ground:
+  points:                         # front-frame pivots [m]
+    J1: [0.0000, 2.4800]
+    J2: [-0.5696, 2.0960]
+    J3: [0.2560, 0.1760]
+    J4: [0.3405, 1.8157]
+bodies:                           # points in the body frame = ground coordinates at the design pose [m]
+  boom:                            # boom (J1 frame, J5 lift rod, J11 guide link, J12 bucket hinge)
+    mass: 2250.0                   # [kg]
+    inertia: 2900.0                # about the mass centre [kg·m²]
+    mass_centre: [1.6242, 1.8068]   # [m]
+    points:
+      J1: [0.0000, 2.4800]
+      J5: [1.2800, 1.5840]
+      J11: [2.8160, 1.1360]
+      J12: [3.4560, 0.6880]
+  y_link:                          # Y-link (J4 frame, J7 bellcrank)
+    mass: 180.0                    # [kg]
+    inertia: 28.0                  # about the mass centre [kg·m²]
+    mass_centre: [0.2752, 2.4397]   # [m]
+    points:
+      J4: [0.3405, 1.8157]
+      J7: [0.2099, 3.0637]
+  bellcrank:                       # bellcrank (J6 bucket link, J7 Y-link, J8 tilt rod)
+    mass: 360.0                    # [kg]
+    inertia: 45.0                  # about the mass centre [kg·m²]
+    mass_centre: [0.8457, 2.7172]   # [m]
+    points:
+      J6: [1.0509, 2.1715]
+      J7: [0.2099, 3.0637]
+      J8: [1.2762, 2.9165]
+  bucket_link:                     # bucket link (J6 bellcrank, J9 guide link, J10 bucket)
+    mass: 310.0                    # [kg]
+    inertia: 210.0                 # about the mass centre [kg·m²]
+    mass_centre: [2.6970, 1.6817]   # [m]
+    points:
+      J6: [1.0509, 2.1715]
+      J9: [3.2000, 1.6096]
+      J10: [3.8400, 1.2640]
+  guide_link:                      # guide link (J9 bucket link, J11 boom)
+    mass: 120.0                    # [kg]
+    inertia: 8.0                   # about the mass centre [kg·m²]
+    mass_centre: [3.0080, 1.3728]   # [m]
+    points:
+      J9: [3.2000, 1.6096]
+      J11: [2.8160, 1.1360]
+  bucket:                          # bucket: P3 cutting edge (lip), payload = SAE J742 heaped-load mass centre
+    mass: 1450.0                   # [kg]
+    inertia: 820.0                 # about the mass centre [kg·m²]
+    mass_centre: [4.0600, 0.5217]   # [m]
+    points:
+      J10: [3.8400, 1.2640]
+      J12: [3.4560, 0.6880]
+      P3: [4.2522, -0.3589]
+      payload: [4.2002, 0.5949]
+joints:                           # revolute; reaction = force on the first body by the second
+  J1: {between: [boom.J1, ground.J1]}
+  J4: {between: [y_link.J4, ground.J4]}
+  J6: {between: [bucket_link.J6, bellcrank.J6]}
+  J7: {between: [bellcrank.J7, y_link.J7]}
+  J9: {between: [guide_link.J9, bucket_link.J9]}
+  J10: {between: [bucket.J10, bucket_link.J10]}
+  J11: {between: [guide_link.J11, boom.J11]}
+  J12: {between: [bucket.J12, boom.J12]}
+cylinders:
+  lift:
+    barrel_end: ground.J3
+    rod_end: boom.J5
+    barrel_joint: J3
+    rod_joint: J5
+    count: 2                       # identical cylinders in parallel
+    bore: 0.125                    # [m], [W] Table 1
+    rod_diameter: 0.075            # [m]
+    length_min: 1.6768             # pin to pin [m]
+    length_max: 3.0208             # pin to pin [m]
+    barrel: {mass: 115.0, inertia: 30.0, cg_distance: 0.755}  # one cylinder
+    rod: {mass: 62.0, inertia: 16.0, cg_distance: 0.671}
+    friction: {coulomb: 1500.0, viscous: 5000.0}   # seal friction, one cylinder [N], [N·s/m]
+    end_stop: {stiffness: 2.0e8, damping: 2.0e6}   # [N/m], [N·s/m]
+  tilt:
+    barrel_end: ground.J2
+    rod_end: bellcrank.J8
+    barrel_joint: J2
+    rod_joint: J8
+    count: 1                       # identical cylinders in parallel
+    bore: 0.160                    # [m], [W] Table 1
+    rod_diameter: 0.110            # [m]
+    length_min: 1.4464             # pin to pin [m]
+    length_max: 2.5984             # pin to pin [m]
+    barrel: {mass: 140.0, inertia: 27.0, cg_distance: 0.651}  # one cylinder
+    rod: {mass: 75.0, inertia: 14.0, cg_distance: 0.579}
+    friction: {coulomb: 2000.0, viscous: 6000.0}   # seal friction, one cylinder [N], [N·s/m]
+    end_stop: {stiffness: 2.0e8, damping: 2.0e6}   # [N/m], [N·s/m]
+tool:
+  body: bucket
+  hinge_joint: J12
+  cutting_edge: P3
+  payload_centre: payload
+  lift_cylinder: lift
+  tilt_cylinder: tilt
+  tilt_rollback: retract
+hydraulics:                       # [W] §2.2 and Table 1
+  oil_density: 900.0              # [kg/m³]
+  bulk_modulus: 2.0e9             # effective, hoses included [Pa]
+  tank_pressure: 0.0              # [Pa]
+  laminar_band: 2.0e5             # orifice regularisation band [Pa]
+  pump:
+    relief_pressure: 24.8e6       # system relief = max supply [Pa]
+    margin: 2.0e6                 # load-sensing margin [Pa]
+  functions:
+    lift:
+      cylinder: lift
+      valve_throw: [0.0, 0.15, 0.5, 1.0]           # lever throw [-]
+      valve_area: [0.0, 5.0e-6, 6.0e-5, 1.7e-4]    # meter-in/out orifice area [m²]
+      c1_in: 0.7
+      c1_out: 0.7
+      c2_in: 0.7
+      c2_out: 0.7
+      dead_volume_piston: 1.8e-3                   # incl. hoses [m³]
+      dead_volume_rod: 1.8e-3                      # incl. hoses [m³]
+      port_relief_pressure: 28.0e6                 # [Pa]
+    tilt:
+      cylinder: tilt
+      valve_throw: [0.0, 0.15, 0.5, 1.0]
+      valve_area: [0.0, 5.0e-6, 5.0e-5, 1.4e-4]
+      c1_in: 0.7
+      c1_out: 0.7
+      c2_in: 0.7
+      c2_out: 0.7
+      dead_volume_piston: 1.2e-3
+      dead_volume_rod: 1.2e-3
+      port_relief_pressure: 28.0e6
