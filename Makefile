@@ -12,10 +12,10 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
-## run: the main job on the shipped example
+## run: the main job on the shipped example (the Powerllel loader's boom cycle)
 run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
-	$(BIN)/loadcalc kinematics configs/machines/powerllel_loader.yaml --png out/powerllel_loader_poses.png
+	$(BIN)/loadcalc run configs/runs/boom_cycle.yaml
 
 ## test: lint, then the whole test suite
 test: $(STAMP)
@@ -26,6 +26,7 @@ test: $(STAMP)
 ## bench: speed and memory figures, printed
 bench: $(STAMP)
 	$(BIN)/python bench/bench_core.py
+	$(BIN)/python bench/bench_run.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests tools bench

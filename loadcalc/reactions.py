@@ -133,9 +133,14 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
             mat[:, 2 * i + 1, col] += sign * nrm[:, 1]
             mat[:, 2 * nb + i, col] += sign * _cross(mid - cm[:, i, :], nrm)
             mat[:, 2 * nb + i, col + 1] += sign
-    qmat, rmat = np.linalg.qr(mat)
-    sol = np.linalg.solve(rmat, np.einsum("nij,ni->nj", qmat, rhs)[..., None])[..., 0]
-    residual = np.linalg.norm(np.einsum("nij,nj->ni", mat, sol) - rhs, axis=1)
+    # least squares by the normal equations, batched; the columns are scaled to unit norm
+    # first, so the squared condition number stays small (cond(A) ≈ 10² for the loaders)
+    scale_col = np.linalg.norm(mat, axis=1, keepdims=True)
+    scaled = mat / scale_col
+    scaled_t = np.swapaxes(scaled, 1, 2)
+    sol = np.linalg.solve(scaled_t @ scaled, scaled_t @ rhs[..., None])[..., 0]
+    sol /= scale_col[:, 0, :]
+    residual = np.linalg.norm((mat @ sol[..., None])[..., 0] - rhs, axis=1)
 
     jf = sol[:, : 2 * nj].reshape(n, nj, 2)
     on_angle = np.stack([angle[:, index[j.on]] for j in topo.joints], axis=1)
