@@ -1,0 +1,117 @@
+# Conventional Z-bar wheel-loader linkage: the bellcrank pivots on the boom; the tilt cylinder
+# runs from the front frame to the bellcrank's upper end, the tilt link from its lower end to
+# the bucket. 8 bodies (4 rigid + 2 cylinders × barrel/rod), 2 degrees of freedom.
+#
+# ILLUSTRATIVE GEOMETRY: synthesised by random search against assembly, conditioning and
+# bucket-angle criteria; not a manufacturer's design. 15–19 t class, ≈ 3 m³ bucket.
+# Frame origin: ground level under the front axle; x forward, y up.
+# Hinge pin J12: 0.46 m fully lowered, 4.06 m at full lift; cond(∂Φ/∂q_dep) ≤ 33 everywhere.
+# Tilt-cylinder EXTENSION rolls the bucket back (piston side carries breakout). As usual for a
+# Z-bar the bucket rolls back as the boom rises (no parallel lift): full dump at full lift
+# ≈ −38° (hinge→lip line). Near the lowest boom positions the full-dump range would put the
+# lip below grade: ground contact is not modelled by the linkage.
+# Units: m, kg, kg·m² (about the mass centre), Pa, m², m³, N, N·s/m.
+name: zbar_loader
+description: "Illustrative Z-bar loader linkage, 17 t class, 3 m3 bucket"
+gravity: 9.81                     # [m/s²]
+ground:
+  points:                         # front-frame pivots [m]
+    J1: [-0.6000, 2.1500]
+    J2: [-0.4950, 2.1928]
+    J3: [-0.5180, 1.3610]
+bodies:                           # points in the body frame = ground coordinates at the design pose [m]
+  boom:                            # boom (J1 frame, J5 lift rod, Jbc bellcrank pivot, J12 bucket hinge)
+    mass: 2100.0                   # [kg]
+    inertia: 2600.0                # about the mass centre [kg·m²]
+    mass_centre: [0.6361, 2.0336]  # [m]
+    points:
+      J1: [-0.6000, 2.1500]
+      J5: [0.9958, 1.3873]
+      J12: [2.1082, 1.6725]
+      Jbc: [1.0946, 2.4784]
+  bellcrank:                       # bellcrank (Jbc pivot, J8 tilt rod, J6 tilt link)
+    mass: 420.0                    # [kg]
+    inertia: 110.0                 # about the mass centre [kg·m²]
+    mass_centre: [1.1536, 2.4913]  # [m]
+    points:
+      Jbc: [1.0946, 2.4784]
+      J8: [1.4314, 3.1341]
+      J6: [0.9347, 1.8613]
+  tilt_link:                       # tilt link (J6 bellcrank, J10 bucket)
+    mass: 120.0                    # [kg]
+    inertia: 15.0                  # about the mass centre [kg·m²]
+    mass_centre: [1.5145, 2.0852]  # [m]
+    points:
+      J6: [0.9347, 1.8613]
+      J10: [2.0944, 2.3091]
+  bucket:                          # bucket: P3 cutting edge (lip), payload = SAE J742 heaped-load mass centre
+    mass: 1450.0                   # [kg]
+    inertia: 900.0                 # about the mass centre [kg·m²]
+    mass_centre: [2.4925, 2.0784]  # [m]
+    points:
+      J12: [2.1082, 1.6725]
+      J10: [2.0944, 2.3091]
+      P3: [3.2744, 1.8309]
+      payload: [2.5053, 2.1895]
+joints:                           # revolute; reaction = force on the first body by the second
+  J1: {between: [boom.J1, ground.J1]}
+  J12: {between: [bucket.J12, boom.J12]}
+  Jbc: {between: [bellcrank.Jbc, boom.Jbc]}
+  J6: {between: [tilt_link.J6, bellcrank.J6]}
+  J10: {between: [tilt_link.J10, bucket.J10]}
+cylinders:
+  lift:
+    barrel_end: ground.J3
+    rod_end: boom.J5
+    barrel_joint: J3
+    rod_joint: J5
+    count: 2                       # identical cylinders in parallel
+    bore: 0.160                    # [m]
+    rod_diameter: 0.090            # [m]
+    length_min: 1.158              # pin to pin [m]
+    length_max: 2.199              # pin to pin [m]
+    barrel: {mass: 130.0, inertia: 18.0, cg_distance: 0.45}  # one cylinder
+    rod: {mass: 70.0, inertia: 9.0, cg_distance: 0.45}
+    friction: {coulomb: 1500.0, viscous: 5000.0}    # seal friction, one cylinder [N], [N·s/m]
+  tilt:
+    barrel_end: ground.J2
+    rod_end: bellcrank.J8
+    barrel_joint: J2
+    rod_joint: J8
+    count: 1                       # identical cylinders in parallel
+    bore: 0.180                    # [m]
+    rod_diameter: 0.100            # [m]
+    length_min: 1.4387             # pin to pin [m]
+    length_max: 2.3312             # pin to pin [m]
+    barrel: {mass: 150.0, inertia: 22.0, cg_distance: 0.45}  # one cylinder
+    rod: {mass: 80.0, inertia: 11.0, cg_distance: 0.45}
+    friction: {coulomb: 2000.0, viscous: 6000.0}    # seal friction, one cylinder [N], [N·s/m]
+tool:
+  body: bucket
+  hinge_joint: J12
+  cutting_edge: P3
+  payload_centre: payload
+  lift_cylinder: lift
+  tilt_cylinder: tilt
+  tilt_rollback: extend
+hydraulics:                       # same circuit data as the Powerllel example
+  oil_density: 900.0              # [kg/m³]
+  bulk_modulus: 2.0e9             # [Pa]
+  tank_pressure: 0.0              # [Pa]
+  laminar_band: 2.0e5             # [Pa]
+  pump: {relief_pressure: 24.8e6, margin: 2.0e6}   # [Pa]
+  functions:
+    lift:
+      cylinder: lift
+      valve_throw: [0.0, 0.15, 0.5, 1.0]           # [-]
+      valve_area: [0.0, 5.0e-6, 6.0e-5, 1.7e-4]    # [m²]
+      dead_volume_piston: 1.8e-3                   # incl. hoses [m³]
+      dead_volume_rod: 1.8e-3                      # [m³]
+      port_relief_pressure: 28.0e6                 # [Pa]
+    tilt:
+      cylinder: tilt
+      valve_throw: [0.0, 0.15, 0.5, 1.0]           # [-]
+      valve_area: [0.0, 5.0e-6, 6.0e-5, 1.4e-4]    # [m²]
+      dead_volume_piston: 1.8e-3                   # incl. hoses [m³]
+      dead_volume_rod: 1.8e-3                      # [m³]
+      port_relief_pressure: 28.0e6                 # [Pa]
