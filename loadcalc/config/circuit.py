@@ -41,6 +41,11 @@ class Pump(_Strict):
     standby_pressure: NonNegativeFloat | None = Field(
         default=None, description="supply with no function active [Pa] (default: margin)"
     )
+    max_flow: PositiveFloat | None = Field(
+        default=None,
+        description="largest pump flow [m³/s]; above it every function's meter-in flow is "
+        "scaled by the same factor (flow sharing); default unlimited",
+    )
 
 
 class Function(_Strict):

@@ -26,7 +26,7 @@ class CircuitArrays:
     lever_time: np.ndarray  # (n_cyl, k) [s]
     lever_throw: np.ndarray  # (n_cyl, k) [-]
     lever_n: np.ndarray  # (n_cyl,) int (0: no lever, valve closed)
-    gpar: np.ndarray  # rho, beta, p_tank, p_lam, relief, margin, standby, g
+    gpar: np.ndarray  # rho, beta, p_tank, p_lam, relief, margin, standby, g, max pump flow
     functions: tuple[str | None, ...]  # function name driving each cylinder
 
     def args(self) -> tuple:
@@ -99,6 +99,7 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
             hyd.pump.margin,
             standby,
             machine.gravity,
+            np.inf if hyd.pump.max_flow is None else hyd.pump.max_flow,
         ]
     )
     return CircuitArrays(fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names))

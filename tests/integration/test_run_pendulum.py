@@ -217,3 +217,17 @@ def test_a_killed_run_leaves_no_results_file(tmp_path):
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not (tmp_path / "results.h5").exists()
+
+
+def test_pump_flow_limit_sets_the_extension_speed():
+    """With the pump limited to 1.2 L/s (below the valve's demand at full throw), the rod
+    extends at Q_max/A_pis while the lever is fully open (closed form, 1 %)."""
+    q_max = 1.2e-3
+    res = _case(f"machine.hydraulics.pump.max_flow={q_max}")
+    cyl = res.model.machine.cylinders["lift"]
+    th = res.histories
+    steady = (th.t > 0.6) & (th.t < 1.4)
+    expected = q_max / piston_area(cyl.bore)
+    assert np.allclose(th.u[steady, 0], expected, rtol=1e-2)
+    free = _case()
+    assert free.histories.u[steady, 0].mean() > 1.2 * expected  # the limit was active
