@@ -161,6 +161,8 @@ def run(
         )
     except LoadcalcError as exc:
         _fail(str(exc))
+    except OSError as exc:
+        _fail(f"{exc.filename or out_dir}: cannot write results: {exc.strerror or exc}")
     _print_peaks(result, top)
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
 

@@ -182,15 +182,17 @@ def test_bad_run_files_give_one_line_errors(case, tmp_path):
 
 
 def test_a_failed_write_leaves_no_output(tmp_path, monkeypatch):
-    """An error while writing the HDF5 file leaves neither results.h5 nor temporary files."""
+    """An error while writing the HDF5 file is a one-line error (exit 2) and leaves neither
+    results.h5 nor temporary files."""
     import loadcalc.results.store as store
 
     def boom(*_args, **_kw):
         raise OSError("disk full")
 
     monkeypatch.setattr(store, "write_hdf5", boom)
-    with pytest.raises(OSError):
-        runner.invoke(app, ["run", str(RUN), "-o", str(tmp_path)], catch_exceptions=False)
+    result = runner.invoke(app, ["run", str(RUN), "-o", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "cannot write results: disk full" in result.output
     assert list(tmp_path.iterdir()) == []
 
 
