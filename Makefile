@@ -19,8 +19,8 @@ run: $(STAMP)
 
 ## test: lint, then the whole test suite
 test: $(STAMP)
-	$(BIN)/ruff check loadcalc tests bench
-	$(BIN)/ruff format --check loadcalc tests bench
+	$(BIN)/ruff check loadcalc tests bench tools
+	$(BIN)/ruff format --check loadcalc tests bench tools
 	$(BIN)/pytest -q
 
 ## bench: speed and memory figures, printed
@@ -29,8 +29,8 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_run.py
 
 lint: $(STAMP)
-	$(BIN)/ruff check loadcalc tests bench
-	$(BIN)/ruff format --check loadcalc tests bench
+	$(BIN)/ruff check loadcalc tests bench tools
+	$(BIN)/ruff format --check loadcalc tests bench tools
 
 clean:
 	rm -rf $(VENV) out .pytest_cache

@@ -43,10 +43,22 @@ def validate(
     machine_file: Path,
     grid: Annotated[int, typer.Option(help="grid points per stroke")] = 9,
 ):
-    """Check a machine file: schema, names, mobility, assembly and conditioning over the strokes."""
+    """Check an input file. Machine: schema, names, mobility, assembly and conditioning over the
+    strokes; soil, operator and run files: their schema and cross-references."""
+    from loadcalc.config import loader
     from loadcalc.kinematics import check_workspace
 
     try:
+        kind = loader.file_kind(loader.read_yaml(machine_file))
+        if kind == "soil":
+            loader.load_soil(machine_file)
+        elif kind == "operator":
+            loader.parse_model(loader.Operator, loader.read_yaml(machine_file), str(machine_file))
+        elif kind == "run":
+            loader.load_run(machine_file)
+        if kind in ("soil", "operator", "run"):
+            out.print("ok")
+            return
         model = _model(machine_file)
         problems = check_workspace(model, n=grid)
     except LoadcalcError as exc:

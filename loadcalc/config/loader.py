@@ -18,6 +18,7 @@ from loadcalc.config.checks import check_machine, check_run
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.config.run import Run
+from loadcalc.config.soil import Soil
 from loadcalc.errors import ConfigError, Issue
 
 M = TypeVar("M", bound=BaseModel)
@@ -113,6 +114,25 @@ def machine_from_data(data: Any, file: str) -> Machine:
     if issues:
         raise ConfigError(issues)
     return machine
+
+
+def load_soil(path: str | Path) -> Soil:
+    """Load and check a soil file."""
+    return parse_model(Soil, read_yaml(path), str(path))
+
+
+def file_kind(data: Any) -> str:
+    """Which input file this is: machine, soil, operator or run (by its keys)."""
+    if isinstance(data, dict):
+        if "bodies" in data:
+            return "machine"
+        if "bekker_n" in data or "phi_deg" in data:
+            return "soil"
+        if "levers" in data:
+            return "operator"
+        if "machine" in data:
+            return "run"
+    return "unknown"
 
 
 @dataclass(frozen=True)
