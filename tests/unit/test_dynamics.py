@@ -8,6 +8,7 @@ from scipy.integrate import solve_ivp
 
 from loadcalc.kinematics import assemble_path
 from loadcalc.reactions import body_mass_properties, solve_reactions
+from loadcalc.simulation.initial import holding_forces
 from tests.conftest import MACHINES, random_poses
 from tests.reference import lagrange_dae as ref
 
@@ -79,11 +80,10 @@ def test_newton_euler_closes_with_pin_forces(model):
     assert np.all(reac.residual < 1e-9 * reac.scale)
 
 
-def _holding_forces(model, q):
-    """Cylinder forces that hold pose q against gravity: Σ B_k·λ_k = 0 on the independent rows."""
+def _cylinder_columns(model, q):
+    """Generalised force on the independent coordinates per unit of each cylinder force."""
     gen = model.generalised_forces(q)
-    b_cyl = np.column_stack([gen[f"F_{c}"] for c in model.topology.cylinders])
-    return np.linalg.solve(b_cyl, -gen["gravity"] * model.machine.gravity), b_cyl
+    return np.column_stack([gen[f"F_{c}"] for c in model.topology.cylinders])
 
 
 def test_statics_by_virtual_work(model):
@@ -99,7 +99,7 @@ def test_statics_by_virtual_work(model):
 
     h = 1e-5
     for q in random_poses(model, 3, seed=4):
-        force, b_cyl = _holding_forces(model, q)
+        force, b_cyl = holding_forces(model, q), _cylinder_columns(model, q)
         assert np.allclose(b_cyl, np.eye(model.n_ind), atol=1e-12)
         for k in range(model.n_ind):
             dl = np.zeros(model.n_ind)
@@ -116,7 +116,7 @@ def test_ground_reactions_carry_the_weight_at_rest(model):
     mass, _ = body_mass_properties(model)
     weight = mass.sum() * model.machine.gravity
     for q in random_poses(model, 3, seed=9):
-        force, _ = _holding_forces(model, q)
+        force = holding_forces(model, q)
         lam = model.loads(
             **{f"F_{c}": f for c, f in zip(model.topology.cylinders, force, strict=True)}
         )
@@ -136,7 +136,7 @@ def spring_energy_drift(model, duration: float = 5.0, rtol: float = 1e-10):
     mid = np.array([0.5 * (c.length_min + c.length_max) for c in cyl])
     stroke = np.array([c.length_max - c.length_min for c in cyl])
     q_mid = assemble_path(model, mid)[0]
-    hold, _ = _holding_forces(model, q_mid)
+    hold = holding_forces(model, q_mid)
     k_spring = 8.0 * np.abs(hold) / stroke + 1e5  # N/m: sags < 1/8 stroke under the weight
     mass, inertia = body_mass_properties(model)
     g = model.machine.gravity
