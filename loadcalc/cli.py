@@ -142,7 +142,7 @@ def run(
     from loadcalc.config.loader import load_run
     from loadcalc.numeric.model import NumericModel
     from loadcalc.results.store import remove_previous, write_run
-    from loadcalc.simulation.case import run_case
+    from loadcalc.simulation.case import InitialStateError, run_case
 
     try:
         loaded = load_run(run_file, tuple(set_ or ()))
@@ -171,6 +171,8 @@ def run(
             result.peaks,
             config_yaml,
         )
+    except InitialStateError as exc:
+        _fail(f"{run_file}: {exc}")
     except LoadcalcError as exc:
         _fail(str(exc))
     except OSError as exc:

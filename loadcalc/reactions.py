@@ -97,8 +97,11 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
     for ext in topo.external_loads:
         value = lam[:, topo.load_names.index(ext.name)]
         i = index[ext.body]
-        if ext.kind == "mz":
+        if ext.kind in ("mz", "mz_pair"):
             moment[:, i] -= value
+            if ext.other is not None:
+                moment[:, index[ext.other]] += value
+            scale = np.maximum(scale, np.abs(value))
             continue
         point = tool[:, k_tool // 2, :]
         k_tool += 1

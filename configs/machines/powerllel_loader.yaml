@@ -115,6 +115,14 @@ tool:
   lift_cylinder: lift
   tilt_cylinder: tilt
   tilt_rollback: retract
+stops:                            # bucket stop blocks on the boom: rotation of the bucket relative to
+  bucket:                         # the boom from the design pose [deg]; + rolls back
+    body: bucket
+    relative_to: boom
+    angle_min_deg: -30.0           # dump stop, ahead of the bellcrank–bucket-link toggle
+    angle_max_deg: 36.0            # roll-back stop
+    stiffness: 5.0e7              # [N·m/rad]
+    damping: 5.0e5                # [N·m·s/rad]
 hydraulics:                       # [W] §2.2 and Table 1
   oil_density: 900.0              # [kg/m³]
   bulk_modulus: 2.0e9             # effective, hoses included [Pa]

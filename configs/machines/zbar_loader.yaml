@@ -94,6 +94,14 @@ tool:
   lift_cylinder: lift
   tilt_cylinder: tilt
   tilt_rollback: extend
+stops:                            # bucket stop blocks on the boom: rotation of the bucket relative to
+  bucket:                         # the boom from the design pose [deg]; + rolls back
+    body: bucket
+    relative_to: boom
+    angle_min_deg: -92.0           # dump stop
+    angle_max_deg: 20.0            # roll-back stop
+    stiffness: 5.0e7              # [N·m/rad]
+    damping: 5.0e5                # [N·m·s/rad]
 hydraulics:                       # same circuit data as the Powerllel example
   oil_density: 900.0              # [kg/m³]
   bulk_modulus: 2.0e9             # [Pa]

@@ -127,6 +127,18 @@ def check_machine(data: dict, file: str) -> list[Issue]:
         )
     issues += _check_tool(_dict(data.get("tool")), bodies, cylinders, seen, file)
     issues += _check_circuit(_dict(data.get("hydraulics")), cylinders, file)
+    for sname, stop in _dict(data.get("stops")).items():
+        for field in ("body", "relative_to"):
+            name = _dict(stop).get(field)
+            options = list(bodies) + ([GROUND] if field == "relative_to" else [])
+            if name is not None and name not in options:
+                issues.append(
+                    Issue(
+                        file,
+                        f"stops.{sname}.{field}",
+                        f"unknown body '{name}'{_suggest(str(name), options)}",
+                    )
+                )
     return issues
 
 

@@ -131,6 +131,24 @@ class Tool(_Strict):
     )
 
 
+class RotationalStop(_Strict):
+    """A stop block limiting one body's rotation relative to another (bucket roll-back and dump
+    stops on the boom). Angles are the change of the relative angle from the design pose."""
+
+    body: Name = Field(description="the body whose rotation is limited (the bucket)")
+    relative_to: Name = Field(description="the body carrying the stop blocks (boom) or ground")
+    angle_min_deg: float = Field(description="lowest relative rotation from the design pose [deg]")
+    angle_max_deg: float = Field(description="highest relative rotation from the design pose [deg]")
+    stiffness: PositiveFloat = Field(default=5e7, description="contact stiffness [N·m/rad]")
+    damping: float = Field(default=5e5, ge=0.0, description="contact damping [N·m·s/rad]")
+
+    @model_validator(mode="after")
+    def _range(self) -> RotationalStop:
+        if self.angle_min_deg >= self.angle_max_deg:
+            raise ValueError("angle_min_deg must be below angle_max_deg")
+        return self
+
+
 class Machine(_Strict):
     """A planar linkage machine: the whole machine file."""
 
@@ -143,3 +161,4 @@ class Machine(_Strict):
     cylinders: dict[Name, Cylinder] = Field(default_factory=dict)
     tool: Tool | None = None
     hydraulics: Hydraulics | None = None
+    stops: dict[Name, RotationalStop] = Field(default_factory=dict)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 from loadcalc.numeric.jit import kernel
+from loadcalc.stops import stop_force
 
 
 @kernel
@@ -46,8 +47,4 @@ def end_stop_force(
     elif to_min < cushion_length and velocity < 0.0:
         x = min(1.0, 1.0 - to_min / cushion_length)
         force -= cushion_damping * x * x * (3.0 - 2.0 * x) * velocity
-    if length > length_max:
-        force += min(-stiffness * (length - length_max) - damping * velocity, 0.0)
-    elif length < length_min:
-        force += max(stiffness * (length_min - length) - damping * velocity, 0.0)
-    return force
+    return force + stop_force(length, velocity, length_min, length_max, stiffness, damping)

@@ -205,8 +205,10 @@ def derive(topo: Topology) -> SymbolicModel:
 
     tool_pos = []
     for ext, lam in zip(topo.external_loads, f_ext, strict=True):
-        if ext.kind == "mz":
+        if ext.kind in ("mz", "mz_pair"):
             forces.append((frames[ext.body], lam * N.z))
+            if ext.other is not None:
+                forces.append((frames[ext.other], -lam * N.z))
             continue
         r = bld.point_pos[(ext.body, ext.point)]
         direction = N.x if ext.kind == "fx" else N.y

@@ -59,9 +59,10 @@ class ExternalLoad:
     """An applied load channel at a tool point: force component (ground frame) or moment."""
 
     name: str
-    kind: str  # "fx", "fy" [N] or "mz" [N·m]
+    kind: str  # "fx", "fy" [N], "mz" [N·m] on body, or "mz_pair" (+ on body, − on other)
     body: str
     point: str | None
+    other: str | None = None
 
 
 @dataclass(frozen=True)
@@ -183,6 +184,9 @@ def build_topology(machine: Machine) -> Topology:
             external.append(ExternalLoad(f"Fx_{label}", "fx", tb, pt))
             external.append(ExternalLoad(f"Fy_{label}", "fy", tb, pt))
         external.append(ExternalLoad("Mz_tool", "mz", tb, None))
+    for sname, stop in machine.stops.items():
+        other = None if stop.relative_to == GROUND else stop.relative_to
+        external.append(ExternalLoad(f"Mz_{sname}", "mz_pair", stop.body, None, other))
 
     return Topology(
         machine=machine.name,

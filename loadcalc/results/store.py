@@ -128,7 +128,7 @@ def write_hdf5(
         loads = f.create_group("loads")
         n_cyl = len(topo.cylinders)
         for k, ext in enumerate(topo.external_loads):
-            unit = "N*m" if ext.kind == "mz" else "N"
+            unit = "N*m" if ext.kind in ("mz", "mz_pair") else "N"
             _ds(
                 loads,
                 ext.name,

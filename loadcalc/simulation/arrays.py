@@ -28,6 +28,8 @@ class CircuitArrays:
     lever_n: np.ndarray  # (n_cyl,) int (0: no lever, valve closed)
     gpar: np.ndarray  # rho, beta, p_tank, p_lam, relief, margin, standby, g, max pump flow
     functions: tuple[str | None, ...]  # function name driving each cylinder
+    stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of the other (-1)
+    stop_par: np.ndarray  # (n_stop, 5): design relative angle, min, max [rad], k, c
 
     def args(self) -> tuple:
         return (
@@ -39,6 +41,8 @@ class CircuitArrays:
             self.lever_throw,
             self.lever_n,
             self.gpar,
+            self.stop_index,
+            self.stop_par,
         )
 
 
@@ -102,4 +106,31 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
             np.inf if hyd.pump.max_flow is None else hyd.pump.max_flow,
         ]
     )
-    return CircuitArrays(fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names))
+    stop_index, stop_par = stop_arrays(machine)
+    return CircuitArrays(
+        fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names), stop_index, stop_par
+    )
+
+
+def stop_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
+    """Index and parameter arrays of the rotational stops (q = [lengths, body angles, ...])."""
+    n_cyl = len(machine.cylinders)
+    bodies = list(machine.bodies)
+    index = np.zeros((len(machine.stops), 2), dtype=np.int64)
+    par = np.zeros((len(machine.stops), 5))
+    for k, stop in enumerate(machine.stops.values()):
+        index[k, 0] = n_cyl + bodies.index(stop.body)
+        ref = machine.bodies[stop.body].angle_guess
+        if stop.relative_to in machine.bodies:
+            index[k, 1] = n_cyl + bodies.index(stop.relative_to)
+            ref -= machine.bodies[stop.relative_to].angle_guess
+        else:
+            index[k, 1] = -1
+        par[k] = [
+            ref,
+            np.radians(stop.angle_min_deg),
+            np.radians(stop.angle_max_deg),
+            stop.stiffness,
+            stop.damping,
+        ]
+    return index, par

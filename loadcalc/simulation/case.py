@@ -8,10 +8,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.run import Run
+from loadcalc.errors import LoadcalcError
 from loadcalc.numeric.model import NumericModel
 from loadcalc.results.channels import Channels, channels
 from loadcalc.results.peaks import PeakTable, peak_table
-from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays
+from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays, stop_arrays
 from loadcalc.simulation.histories import TimeHistories, time_histories
 from loadcalc.simulation.initial import holding_forces, static_pressures
 from loadcalc.simulation.integrate import Solution, simulate
@@ -27,10 +28,25 @@ class CaseResult:
     peaks: PeakTable
 
 
+class InitialStateError(LoadcalcError):
+    """The run's initial pose is not a valid starting state (message names the field)."""
+
+
 def initial_state(model: NumericModel, run: Run) -> np.ndarray:
-    """y0: the initial pose at rest with chamber pressures holding it statically."""
+    """y0: the initial pose at rest with chamber pressures holding it statically.
+
+    Raises InitialStateError when the pose presses a rotational stop (start inside the stops).
+    """
     lengths = np.array([run.initial_pose[c] for c in model.topology.cylinders])
     q0 = model.assemble(lengths)
+    index, par = stop_arrays(run.machine)
+    for name, (i, j), (ref, lo, hi, _, _) in zip(run.machine.stops, index, par, strict=True):
+        rel = q0[i] - ref - (q0[j] if j >= 0 else 0.0)
+        if not lo <= rel <= hi:
+            raise InitialStateError(
+                f"initial_pose: stop '{name}' is at {np.degrees(rel):.1f}° there, outside "
+                f"{np.degrees(lo):.1f}…{np.degrees(hi):.1f}°"
+            )
     forces = holding_forces(model, q0)
     p_tank = run.machine.hydraulics.tank_pressure
     p_pis, p_rod = static_pressures(run.machine, forces, run.initial_rod_pressure, p_tank)

@@ -37,16 +37,48 @@ def test_boom_cycle_reaches_full_lift_holds_and_returns(boom):
     assert 3.9 < hinge[-1].max() < 4.2
 
 
+def _bucket_rotation(res):
+    """Bucket rotation relative to the boom from the design pose [deg] at every sample."""
+    names = res.model.topology.q_dep
+    n = res.model.n_ind
+    q = res.histories.q
+    return np.degrees(q[:, n + names.index("th_bucket")] - q[:, n + names.index("th_boom")])
+
+
 def test_bucket_cycle_reaches_full_roll(bucket):
-    """From full dump the bucket rolls back to full roll (tilt fully retracted for this
-    machine, tool.tilt_rollback = retract), holds, and dumps back to full dump."""
+    """From the dump stop the bucket rolls back (tilt retracting, tool.tilt_rollback = retract)
+    onto its roll-back stop on the boom and holds there, then dumps back onto the dump stop;
+    at rest on a stop the rotation is the limit minus moment/stiffness (the stop law)."""
     th, machine = bucket.histories, bucket.model.machine
     assert machine.tool.tilt_rollback == "retract"
-    tilt = machine.cylinders["tilt"]
-    i = list(machine.cylinders).index("tilt")
+    stop = machine.stops["bucket"]
+    rotation = _bucket_rotation(bucket)
+    k = np.degrees(1.0 / stop.stiffness)  # deg per N·m
+    moment = th.loads[:, bucket.model.load_names.index("Mz_bucket")]
     hold = (th.t > 5.8) & (th.t < 6.9)
-    assert np.all(np.abs(th.q[hold, i] - tilt.length_min) < 3e-3)
-    assert abs(th.q[-1, i] - tilt.length_max) < 3e-3
+    assert np.all(moment[hold] < 0.0)  # the roll-back stop pushes the bucket towards dump
+    assert np.allclose(rotation[hold], stop.angle_max_deg - moment[hold] * k, atol=1e-2)
+    assert moment[-1] > 0.0
+    assert abs(rotation[-1] - (stop.angle_min_deg - moment[-1] * k)) < 1e-2
+    i = list(machine.cylinders).index("tilt")
+    assert np.all(th.q[hold, i] > machine.cylinders["tilt"].length_min)  # the stop acted first
+
+
+def test_initial_pose_against_a_stop_is_a_clear_error(tmp_path):
+    from typer.testing import CliRunner
+
+    from loadcalc.cli import app
+
+    text = (RUNS / "bucket_cycle.yaml").read_text().replace("tilt: 2.34", "tilt: 2.58")
+    run_file = RUNS / "_tmp_bad_stop.yaml"
+    run_file.write_text(text)
+    try:
+        result = CliRunner().invoke(app, ["run", str(run_file), "-o", str(tmp_path)])
+    finally:
+        run_file.unlink()
+    assert result.exit_code == 2
+    assert f"{run_file}: initial_pose: stop 'bucket' is at" in result.output
+    assert not (tmp_path / "results.h5").exists()
 
 
 def test_every_sample_satisfies_newton_euler(boom, bucket):

@@ -36,6 +36,11 @@ def _ref_inputs(model, channels):
         for label, pt in (("edge", tool.cutting_edge), ("payload", tool.payload_centre)):
             point_forces[label] = (tool.body, pt, channels[f"Fx_{label}"], channels[f"Fy_{label}"])
         moments[tool.body] = channels["Mz_tool"]
+    for ext in model.topology.external_loads:
+        if ext.kind == "mz_pair":
+            moments[ext.body] = moments.get(ext.body, 0.0) + channels[ext.name]
+            if ext.other is not None:
+                moments[ext.other] = moments.get(ext.other, 0.0) - channels[ext.name]
     return cyl, point_forces, moments
 
 
