@@ -161,8 +161,10 @@ def _check_circuit(circuit: dict, cylinders: dict, file: str) -> list[Issue]:
     return issues
 
 
-def check_run(run, run_file: str, operator_file: str) -> list[Issue]:
-    """Cross-checks of a resolved run: levers name functions, the pose lies in the strokes."""
+def check_run(run, files: dict[str, str]) -> list[Issue]:
+    """Cross-checks of a resolved run: levers name functions, the pose lies in the strokes, and
+    a dig cycle has its soil, pile, operator commands, bucket and vehicle."""
+    run_file, operator_file = files["run"], files["operator"]
     issues: list[Issue] = []
     machine = run.machine
     if machine.hydraulics is None:
@@ -170,12 +172,19 @@ def check_run(run, run_file: str, operator_file: str) -> list[Issue]:
         functions: list[str] = []
     else:
         functions = list(machine.hydraulics.functions)
-    for lever in run.operator.levers:
+    levers = [f"levers.{k}" for k in run.operator.levers]
+    if run.operator.dig is not None:
+        dig = run.operator.dig
+        levers += [f"dig.filling.{k}" for k in dig.filling]
+        levers += [f"dig.rollback.{k}" for k in dig.rollback]
+        levers += [f"dig.band_gain.{k}" for k in dig.band_gain]
+    for where in levers:
+        lever = where.rsplit(".", 1)[1]
         if functions and lever not in functions:
             issues.append(
                 Issue(
                     operator_file,
-                    f"levers.{lever}",
+                    where,
                     f"unknown hydraulic function '{lever}'{_suggest(lever, functions)}",
                 )
             )
@@ -199,6 +208,31 @@ def check_run(run, run_file: str, operator_file: str) -> list[Issue]:
                     run_file, f"initial_pose.{cname}", f"unknown cylinder{_suggest(cname, names)}"
                 )
             )
+    issues += _check_dig(run, files)
+    return issues
+
+
+def _check_dig(run, files: dict[str, str]) -> list[Issue]:
+    """A run with a soil or a dig section needs both, plus the operator's dig commands and the
+    machine's bucket geometry, vehicle and tilt cylinder."""
+    if run.soil is None and run.dig is None:
+        return []
+    run_file = files["run"]
+    machine_file = files.get("machine", run_file)
+    issues = []
+    if run.soil is None:
+        issues.append(Issue(run_file, "soil", "a dig cycle needs a soil file"))
+    if run.dig is None:
+        issues.append(Issue(run_file, "dig", "a dig cycle needs a dig section (pile_distance)"))
+    if run.operator.dig is None:
+        issues.append(Issue(files["operator"], "dig", "a dig cycle needs the operator's dig commands"))
+    tool = run.machine.tool
+    if tool is None or tool.bucket is None:
+        issues.append(Issue(machine_file, "tool.bucket", "a dig cycle needs the bucket geometry"))
+    elif tool.tilt_cylinder is None or tool.lift_cylinder is None:
+        issues.append(Issue(machine_file, "tool", "a dig cycle needs lift_cylinder and tilt_cylinder"))
+    if run.machine.vehicle is None:
+        issues.append(Issue(machine_file, "vehicle", "a dig cycle needs the vehicle (rimpull)"))
     return issues
 
 

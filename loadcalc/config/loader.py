@@ -177,8 +177,10 @@ def load_run(path: str | Path, overrides: tuple[str, ...] = ()) -> LoadedRun:
     issues: list[Issue] = []
     files = {"run": str(run_file)}
     doc = dict(data)
-    for key in ("machine", "operator"):
+    for key in ("machine", "operator", "soil"):
         ref = data.get(key)
+        if key == "soil" and ref is None:
+            continue
         if not isinstance(ref, str):
             issues.append(Issue(str(run_file), key, "must be the path of a file"))
             continue
@@ -211,13 +213,18 @@ def load_run(path: str | Path, overrides: tuple[str, ...] = ()) -> LoadedRun:
         parse_model(Operator, doc["operator"], files["operator"])
     except ConfigError as exc:
         issues += exc.issues
+    if "soil" in files:
+        try:
+            parse_model(Soil, doc["soil"], files["soil"])
+        except ConfigError as exc:
+            issues += exc.issues
     if issues:
         raise ConfigError(issues)
     try:
         run = Run.model_validate(doc)
     except ValidationError as exc:
         raise ConfigError(pydantic_issues(str(run_file), exc, Run)) from None
-    issues += check_run(run, str(run_file), files["operator"])
+    issues += check_run(run, files)
     if issues:
         raise ConfigError(issues)
     out_dir = (run_file.parent / run.output_dir).resolve()

@@ -14,7 +14,14 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    NonNegativeFloat,
+    PositiveFloat,
+    model_validator,
+)
 
 from loadcalc.config.circuit import EndStop, Friction, Hydraulics
 
@@ -117,6 +124,43 @@ class Cylinder(_Strict):
         return self
 
 
+class Bucket(_Strict):
+    """Digging geometry of the bucket ([W] §2.3, Figs 9–11); needed for soil runs only."""
+
+    width: PositiveFloat = Field(description="cutting width w [m]")
+    edge_thickness: PositiveFloat = Field(description="bolt-on cutting-edge thickness [m]")
+    penetration_width_factor: float = Field(
+        default=0.5,
+        gt=0.0,
+        le=1.0,
+        description="Bekker width b as a fraction of the edge thickness [-]; [W] found ½ best",
+    )
+    edge_angle_deg: float = Field(
+        ge=-180.0,
+        le=180.0,
+        description="inclination of the bucket floor at the lip (heel → lip, pointing forward) "
+        "in the bucket frame, i.e. at the design pose [deg]; α = this + bucket rotation",
+    )
+    edge_length: NonNegativeFloat = Field(description="length of the cutting-edge plate L_BOC [m]")
+    floor_length: PositiveFloat = Field(
+        description="curve length of the bucket floor, the critical engagement L_T,crit [m]"
+    )
+    heaped_capacity: PositiveFloat = Field(description="SAE J742 heaped capacity [m³]")
+    rated_payload: PositiveFloat | None = Field(
+        default=None, description="payload mass that ends bucket filling [kg] (none: no limit)"
+    )
+
+
+class Vehicle(_Strict):
+    """The vehicle behind the linkage, for the rimpull relation [W] (33)–(34)."""
+
+    operating_mass: PositiveFloat = Field(description="vehicle operating mass M_vehicle [kg]")
+    tyre_friction: float = Field(
+        gt=0.0, le=1.5, description="dynamic tyre–ground friction coefficient μ_d [-]"
+    )
+    first_gear_speed: PositiveFloat = Field(description="first-gear speed V_gear1 [m/s]")
+
+
 class Tool(_Strict):
     """The working tool (bucket): which body it is and its named points."""
 
@@ -129,6 +173,7 @@ class Tool(_Strict):
     tilt_rollback: Literal["extend", "retract"] = Field(
         default="extend", description="which tilt-cylinder motion rolls the bucket back (curls)"
     )
+    bucket: Bucket | None = Field(default=None, description="digging geometry (soil runs)")
 
 
 class RotationalStop(_Strict):
@@ -162,3 +207,4 @@ class Machine(_Strict):
     tool: Tool | None = None
     hydraulics: Hydraulics | None = None
     stops: dict[Name, RotationalStop] = Field(default_factory=dict)
+    vehicle: Vehicle | None = Field(default=None, description="vehicle (soil runs)")

@@ -27,9 +27,43 @@ class Lever(_Strict):
         return self
 
 
+class DigCommands(_Strict):
+    """The operator of a dig cycle ([W] §3, Fig. 14), phase by phase.
+
+    Phase 1 (crowding) keeps every lever closed. In Phase 2 (filling) the ``filling`` template
+    is followed, its time counted from the start of Phase 2, while the forward speed V stays in
+    ``speed_band``; outside the band each function's throw deviates from the template by
+    ``band_gain`` × e, e = V_low − V below the band, V_high − V above it (0 inside), clipped to
+    −1…1 (docs/dig_cycle.md). Phase 3 (rollback) holds the ``rollback`` throws until full roll.
+    The tilt function's throws here are written as *positive = roll back*, whichever way the
+    machine's tilt cylinder moves to roll back (``tool.tilt_rollback``).
+    """
+
+    filling: dict[str, Lever] = Field(description="Phase 2 template, time from its start [s]")
+    rollback: dict[str, float] = Field(description="Phase 3 throws held until full roll [-]")
+    speed_band: tuple[float, float] = Field(
+        default=(0.25, 0.5), description="forward-speed band the operator keeps [m/s]"
+    )
+    band_gain: dict[str, float] = Field(
+        default_factory=dict, description="throw deviation per speed error, per function [s/m]"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> DigCommands:
+        lo, hi = self.speed_band
+        if not 0.0 <= lo < hi:
+            raise ValueError(f"speed_band {self.speed_band}: need 0 ≤ low < high [m/s]")
+        bad = {k: v for k, v in self.rollback.items() if not -1.0 <= v <= 1.0}
+        if bad:
+            name, value = next(iter(bad.items()))
+            raise ValueError(f"rollback throw {value} of '{name}' is outside −1…1")
+        return self
+
+
 class Operator(_Strict):
     """Lever programmes, one per function (a function without a lever stays closed)."""
 
     name: str
     description: str = ""
-    levers: dict[str, Lever]
+    levers: dict[str, Lever] = Field(default_factory=dict)
+    dig: DigCommands | None = Field(default=None, description="dig-cycle commands (soil runs)")

@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, PositiveFloat
 
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
+from loadcalc.config.soil import Soil
 
 
 class _Strict(BaseModel):
@@ -28,12 +29,31 @@ class Solver(_Strict):
     max_step: PositiveFloat = Field(default=0.01, description="largest step [s]")
 
 
+class Dig(_Strict):
+    """The pile and the phase triggers of a dig cycle ([W] §2.3)."""
+
+    pile_distance: float = Field(
+        ge=0.0, description="horizontal gap from the cutting edge to the pile toe at t = 0 [m]"
+    )
+    critical_speed: PositiveFloat = Field(
+        default=0.5, description="Phase 1 → 2 when the forward speed falls to this [m/s]"
+    )
+    rake_limit_deg: float = Field(
+        default=20.0, gt=0.0, lt=90.0, description="Phase 2 → 3 when the rake ρ drops below [deg]"
+    )
+    settle_time: float = Field(
+        default=0.5, ge=0.0, description="levers closed after full roll, then the run ends [s]"
+    )
+
+
 class Run(_Strict):
     """A resolved run: machine and operator inlined."""
 
     machine: Machine
     operator: Operator
-    duration: PositiveFloat = Field(description="simulated time [s]")
+    duration: PositiveFloat = Field(
+        description="simulated time [s]; for a dig cycle the longest it may take"
+    )
     initial_pose: dict[str, PositiveFloat] = Field(description="cylinder lengths at t = 0 [m]")
     initial_rod_pressure: float = Field(
         default=1.0e6,
@@ -45,4 +65,6 @@ class Run(_Strict):
         default=0.002, description="spacing of the written time histories [s]"
     )
     solver: Solver = Field(default_factory=Solver)
+    soil: Soil | None = Field(default=None, description="the pile's soil (a dig cycle)")
+    dig: Dig | None = Field(default=None, description="pile and phase triggers (a dig cycle)")
     output_dir: str = Field(default="out", description="where results go (relative to run file)")

@@ -22,7 +22,7 @@ from types import ModuleType
 from loadcalc import __version__
 from loadcalc.model.topology import Topology
 
-CODEGEN_VERSION = "1"  # bump when generated code changes meaning
+CODEGEN_VERSION = "2"  # bump when generated code changes meaning
 
 
 def _sympy_version() -> str:
@@ -53,8 +53,10 @@ def _kernel_sources() -> str:
     """Text of the templates and of the scalar physics kernels the generated code calls: numba
     does not notice when a called module changes, so they are part of the key."""
     root = Path(__file__).resolve().parents[1]
-    names = ["numeric/kernels.tmpl", "numeric/system.tmpl", "numeric/codegen.py"]
+    names = ["numeric/kernels.tmpl", "numeric/system.tmpl", "numeric/dig.tmpl"]
+    names += ["numeric/codegen.py", "stops.py", "simulation/dig_layout.py"]
     names += [f"hydraulics/{m}.py" for m in ("orifice", "valves", "cylinder")]
+    names += [f"soil/{m}.py" for m in ("cutting", "wedge", "bekker", "phases")]
     return "".join((root / n).read_text(encoding="utf-8") for n in names)
 
 

@@ -41,7 +41,7 @@ N_LOAD = {n_load}
 '''
 
 
-TEMPLATES = ("kernels.tmpl", "system.tmpl")  # solver kernels appended to every module
+TEMPLATES = ("kernels.tmpl", "system.tmpl", "dig.tmpl")  # solver kernels appended to every module
 VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha"})
 
 
@@ -147,6 +147,13 @@ def module_source(model: SymbolicModel, digest: str) -> str:
                 ("tool_pos", _pairs(model.tool_pos)),
                 ("tool_vel", _pairs(model.tool_vel)),
             ],
+        )
+    )
+    parts.append(
+        function_source(
+            "tool_motion",
+            [("q", q), ("u", u), ("prm", model.params)],
+            [("tool_pos", _pairs(model.tool_pos)), ("tool_vel", _pairs(model.tool_vel))],
         )
     )
     for template in TEMPLATES:

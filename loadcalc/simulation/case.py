@@ -13,6 +13,8 @@ from loadcalc.numeric.model import NumericModel
 from loadcalc.results.channels import Channels, channels
 from loadcalc.results.peaks import PeakTable, peak_table
 from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays, stop_arrays
+from loadcalc.simulation.dig import simulate_dig
+from loadcalc.simulation.dig_arrays import dig_arrays
 from loadcalc.simulation.histories import TimeHistories, time_histories
 from loadcalc.simulation.initial import holding_forces, static_pressures
 from loadcalc.simulation.integrate import Solution, simulate
@@ -60,9 +62,14 @@ def run_case(
     model = model or NumericModel(run.machine)
     arrays = circuit_arrays(run.machine, run.operator)
     y0 = initial_state(model, run)
-    sol = simulate(
-        model, arrays, y0, run.duration, run.solver, run.output_interval, progress=progress
-    )
-    th = time_histories(model, arrays, sol)
+    if run.soil is None:
+        sol = simulate(
+            model, arrays, y0, run.duration, run.solver, run.output_interval, progress=progress
+        )
+        th = time_histories(model, arrays, sol)
+    else:
+        dig = dig_arrays(model, run)
+        sol = simulate_dig(model, arrays, dig, np.concatenate([y0, [0.0, 0.0]]), run, progress)
+        th = time_histories(model, arrays, sol, dig)
     ch = channels(model, th)
     return CaseResult(model, arrays, sol, th, ch, peak_table(ch))

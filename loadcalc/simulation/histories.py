@@ -14,6 +14,20 @@ from loadcalc.simulation.integrate import SimulationError, Solution
 
 
 @dataclass(frozen=True)
+class SoilHistories:
+    """Dig-cycle quantities per sample (names and units: loadcalc.soil.cutting.OUT_NAMES)."""
+
+    values: dict[str, np.ndarray]
+    payload_mass: np.ndarray  # (n,) [kg]
+    travel: np.ndarray  # (n,) vehicle travel s [m]
+    swept_area: np.ndarray  # (n,) S [m²]
+    phase_names: tuple[str, ...]
+    transitions: tuple  # loadcalc.simulation.dig.Transition
+    end_reason: str
+    rimpull_max: float  # [N]
+
+
+@dataclass(frozen=True)
 class TimeHistories:
     """Sampled results; arrays have the sample axis first. Units in docs/nomenclature.md."""
 
@@ -37,32 +51,66 @@ class TimeHistories:
     force: np.ndarray  # (n, n_cyl) axial force, + pushes apart [N]
     loads: np.ndarray  # (n, n_load) load channels
     reactions: Reactions
+    soil: SoilHistories | None = None  # dig cycles only
 
 
 def time_histories(
-    model: NumericModel, arrays: CircuitArrays, sol: Solution, external=None
+    model: NumericModel, arrays: CircuitArrays, sol: Solution, dig=None
 ) -> TimeHistories:
-    """Recompute the full state at every output sample of ``sol`` (one compiled loop)."""
+    """Recompute the full state at every output sample of ``sol`` (one compiled loop).
+
+    ``dig`` (a :class:`~loadcalc.simulation.dig_arrays.DigArrays`, with ``sol`` a
+    :class:`~loadcalc.simulation.dig.DigSolution`) adds the soil loads, the payload (merged
+    into the bucket for the accelerations, applied as its weight and inertial force at the
+    payload centre for the pin reactions) and the soil histories.
+    """
     n = model.n_ind
-    ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
+    ns = sol.t.size
+    n_ext = len(model.load_names) - 1 - n
     qd0 = model.assemble(sol.y[0, :n])[n:]
+    k = model.k
+    soil = None
+    if dig is None:
+        throws = k.lever_table(sol.t, arrays.lever_time, arrays.lever_throw, arrays.lever_n)
+        exts = np.zeros((ns, n_ext))
+        payload = np.zeros(ns)
+        digi, digf = np.zeros(16, dtype=np.int64), np.zeros(16)
+    else:
+        out, throws, exts, payload, ok = k.dig_sample_inputs(
+            sol.t, sol.y, qd0, model.prm, dig.lever_time, dig.lever_throw, dig.lever_n,
+            model.newton_tol, model.newton_max_iter, sol.phase, sol.phase_start, sol.area0,
+            dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf,
+        )  # fmt: skip
+        if not ok:
+            raise SimulationError("the linkage left its assembly between output samples")
+        digi, digf = dig.digi, dig.digf
     (q, u, du, lam, throw, ps, qvp, qvr, force, cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok) = (
-        model.k.sample_histories(
-            sol.t,
-            sol.y,
-            qd0,
-            model.prm,
-            *arrays.args(),
-            ext,
-            model.newton_tol,
-            model.newton_max_iter,
-        )
+        k.sample_histories(
+            sol.t, sol.y, qd0, model.prm, arrays.fpar, arrays.valve_throw, arrays.valve_area,
+            arrays.valve_n, arrays.gpar, arrays.stop_index, arrays.stop_par, throws, exts,
+            payload, digi, digf, model.newton_tol, model.newton_max_iter,
+        )  # fmt: skip
     )
     if not ok:
         raise SimulationError("the linkage left its assembly between output samples")
+    if dig is not None:
+        _apply_payload(model, lam, payload, cm_p, cm_a, om, al, tp)
+        from loadcalc.simulation.dig import PHASE_NAMES
+        from loadcalc.soil.cutting import DP_RIMPULL, OUT_NAMES
+
+        soil = SoilHistories(
+            values={name: out[:, i] for i, name in enumerate(OUT_NAMES)},
+            payload_mass=payload,
+            travel=sol.y[:, 4 * n],
+            swept_area=sol.y[:, 4 * n + 1],
+            phase_names=PHASE_NAMES,
+            transitions=sol.transitions,
+            end_reason=sol.end_reason,
+            rimpull_max=float(dig.dp[DP_RIMPULL]),
+        )
     kins = [
         BodyKinematics(cm_p[s], cm_v[s], cm_a[s], ang[s], om[s], al[s], jp[s], tp[s], tv[s])
-        for s in range(len(sol.t))
+        for s in range(ns)
     ]
     reac = solve_reactions(model, kins, lam)
     return TimeHistories(
@@ -86,4 +134,19 @@ def time_histories(
         force=force,
         loads=lam,
         reactions=reac,
+        soil=soil,
     )
+
+
+def _apply_payload(model, lam, payload, cm_p, cm_a, om, al, tp) -> None:
+    """Payload weight and inertial force −m·(a_p + g·ĵ) at the payload centre into the
+    Fx/Fy_payload channels (in place): the pin reactions then see the bucket as a bare body
+    loaded by its payload, equivalent to the merged body of the accelerations."""
+    names = list(model.load_names)
+    tool = model.machine.tool
+    b = [body.name for body in model.topology.bodies].index(tool.body)
+    r = tp[:, 1, :] - cm_p[:, b, :]
+    a_x = cm_a[:, b, 0] - al[:, b] * r[:, 1] - om[:, b] ** 2 * r[:, 0]
+    a_y = cm_a[:, b, 1] + al[:, b] * r[:, 0] - om[:, b] ** 2 * r[:, 1]
+    lam[:, names.index("Fx_payload")] = -payload * a_x
+    lam[:, names.index("Fy_payload")] = -payload * (a_y + lam[:, 0])

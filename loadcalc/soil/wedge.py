@@ -19,9 +19,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from loadcalc.numeric.jit import kernel
+
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 
 
+@kernel
 def _cot(x):
     return 1.0 / np.tan(x)
 
@@ -31,6 +34,7 @@ def admissible_limit(rho, phi, delta, theta):
     return np.minimum(np.pi - phi - rho - delta, np.pi - phi - theta)
 
 
+@kernel
 def n_gamma(beta, rho, phi, delta, theta):
     """Weight factor N_γ [-], [W] eq (24)."""
     return (
@@ -40,25 +44,30 @@ def n_gamma(beta, rho, phi, delta, theta):
     )
 
 
+@kernel
 def _d(beta, rho, phi, delta):
     return np.cos(rho + delta) + np.sin(rho + delta) * _cot(beta + phi)
 
 
+@kernel
 def n_cohesion(beta, rho, phi, delta):
     """Cohesion factor N_C [-], [W] eq (25)."""
     return (1.0 + _cot(beta) * _cot(beta + phi)) / _d(beta, rho, phi, delta)
 
 
+@kernel
 def n_adhesion(beta, rho, phi, delta):
     """Adhesion factor N_Ca [-], [W] eq (26)."""
     return (1.0 - _cot(rho) * _cot(beta + phi)) / _d(beta, rho, phi, delta)
 
 
+@kernel
 def n_surcharge(beta, rho, phi, delta, theta):
     """Surcharge factor N_q = 2·N_γ [-], [W] eq (27)."""
     return 2.0 * n_gamma(beta, rho, phi, delta, theta)
 
 
+@kernel
 def n_inertia(beta, rho, phi, delta):
     """Inertia factor N_a [-], [W] eq (28)."""
     return (np.tan(beta) + _cot(beta + phi)) / (
@@ -72,8 +81,9 @@ def critical_beta(rho, phi, delta, theta, iterations: int = 60, edge: float = 1e
     Golden-section search on (edge, β_max − edge), vectorised; ``degenerate`` is True where the
     minimiser sits at the upper limit (no interior minimum, see the module docstring).
     """
-    rho, phi, delta, theta = np.broadcast_arrays(
-        *(np.asarray(x, float) for x in (rho, phi, delta, theta))
+    rho, phi, delta, theta = (
+        np.array(x)  # contiguous, writeable copies for the compiled factors
+        for x in np.broadcast_arrays(*(np.asarray(x, float) for x in (rho, phi, delta, theta)))
     )
     lo = np.full(rho.shape, edge)
     hi = admissible_limit(rho, phi, delta, theta) - edge
@@ -95,6 +105,7 @@ def critical_beta(rho, phi, delta, theta, iterations: int = 60, edge: float = 1e
     return beta, degenerate
 
 
+@kernel
 def wedge_force(gamma, g, d, w, cohesion, adhesion, surcharge, speed, beta, rho, phi, delta, theta):
     """Soil-wedge force F [N] on the tool, [W] eq (23).
 
@@ -110,6 +121,7 @@ def wedge_force(gamma, g, d, w, cohesion, adhesion, surcharge, speed, beta, rho,
     )
 
 
+@kernel
 def contact_lengths(d, beta, rho):
     """(L_T, L_F) [m]: tool–soil contact length d/sin ρ and failure-plane length d/sin β."""
     return d / np.sin(rho), d / np.sin(beta)

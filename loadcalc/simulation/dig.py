@@ -1,0 +1,198 @@
+"""Integrate a dig cycle phase by phase ([W] §2.3, Fig. 7): crowding, filling, rollback, then
+a short settling time with the levers closed. Each phase is one ``solve_ivp`` call whose
+terminal events are the phase's exits (``loadcalc.soil.phases``); the state at the event is
+where the next phase starts, so a transition is located to the integrator's tolerance, not to
+an output sample.
+
+States y = [L, dL/dt, P_pis, P_rod (n each), s, S]: cylinder lengths [m], rates [m/s], chamber
+pressures [Pa], vehicle travel [m] and swept area [m²].
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from loadcalc.config.run import Run
+from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation.arrays import CircuitArrays
+from loadcalc.simulation.dig_arrays import DigArrays
+from loadcalc.simulation.dig_layout import OBS_NAMES, SETTLE
+from loadcalc.simulation.integrate import SimulationError, Solution, tolerances
+from loadcalc.soil.phases import Crowding, Filling, Rollback
+
+PHASE_NAMES = ("approach", Crowding.name, Filling.name, Rollback.name, "settle")
+_OBS = {name: i for i, name in enumerate(OBS_NAMES)}
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A phase change: when, from which phase to which, and the exit that fired."""
+
+    time: float  # [s]
+    from_phase: int
+    to_phase: int
+    reason: str
+
+
+@dataclass(frozen=True)
+class DigSolution(Solution):
+    """Sampled states of a dig cycle with each sample's phase."""
+
+    phase: np.ndarray  # (ns,) phase code (1 crowding, 2 filling, 3 rollback, 4 settle)
+    phase_start: np.ndarray  # (ns,) start time of the sample's phase [s]
+    area0: np.ndarray  # (ns,) wedge area at the start of filling [m²] (0 before)
+    transitions: tuple[Transition, ...]
+    end_reason: str
+
+
+def _exits(run: Run) -> dict[int, list[tuple[str, str, float, int]]]:
+    """Per phase: (exit name, observable, threshold, direction) of its terminal events."""
+    bucket, dig = run.machine.tool.bucket, run.dig
+    filling = [
+        (Filling.exits[0], "rake", np.radians(dig.rake_limit_deg), -1),
+        (Filling.exits[2], "volume", bucket.heaped_capacity, 1),
+        (Filling.exits[3], "depth", 0.0, -1),
+    ]
+    if bucket.rated_payload is not None:
+        filling.insert(1, (Filling.exits[1], "mass", bucket.rated_payload, 1))
+    return {
+        1: [
+            (Crowding.exits[0], "vehicle_speed", dig.critical_speed, -1),
+            (Crowding.exits[1], "contact_length", bucket.floor_length, 1),
+        ],
+        2: filling,
+        3: [(Rollback.exits[0], "roll_margin", 0.0, -1)],
+        SETTLE: [],
+    }
+
+
+def simulate_dig(
+    model: NumericModel,
+    arrays: CircuitArrays,
+    dig: DigArrays,
+    y0: np.ndarray,
+    run: Run,
+    progress: Callable[[float], None] | None = None,
+) -> DigSolution:
+    """Integrate the dig cycle from y0 until full roll plus the settling time (or the run's
+    duration, whichever comes first) and sample every ``run.output_interval``."""
+    k, n, prm, solver = model.k, model.n_ind, model.prm, run.solver
+    duration, dt = run.duration, run.output_interval
+    qd = model.assemble(y0[:n])[n:].copy()
+    fpar, vt, va, nv = arrays.fpar, arrays.valve_throw, arrays.valve_area, arrays.valve_n
+    gpar, sidx, spar = arrays.gpar, arrays.stop_index, arrays.stop_par
+    tol, iters = model.newton_tol, model.newton_max_iter
+    atol = np.concatenate([tolerances(n, solver), [solver.atol_length, solver.atol_length]])
+    grid = np.arange(0.0, duration + 0.5 * dt, dt)
+    grid = grid[grid <= duration]
+    exits = _exits(run)
+    count = [0]
+    last = [0.0]
+    ts, ys, phases, starts, areas = [], [], [], [], []
+    transitions: list[Transition] = []
+    phase, t, y, t0, area0 = 1, 0.0, np.asarray(y0, float), 0.0, 0.0
+    end_reason = "duration"
+    start_wall = time.perf_counter()
+    while True:
+        cur = dig.with_phase(t0, area0)
+        pt, pw, npg = dig.lever_time[phase], dig.lever_throw[phase], dig.lever_n[phase]
+        code = phase
+
+        def fun(tt, yy, cur=cur, pt=pt, pw=pw, npg=npg, code=code):
+            count[0] += 1
+            if progress is not None and tt - last[0] > 0.01 * duration:
+                last[0] = tt
+                progress(tt)
+            return k.dig_rhs(
+                tt, yy, qd, prm, fpar, vt, va, nv, pt, pw, npg, gpar, sidx, spar, tol, iters,
+                code, cur.gains, cur.sp, cur.dp, cur.table, cur.digi, cur.digf,
+            )  # fmt: skip
+
+        def observe(tt, yy, cur=cur, code=code):
+            return k.dig_observe(
+                tt, yy, qd, prm, fpar, sidx, spar, tol, iters, code, cur.sp, cur.dp, cur.table,
+                cur.digi, cur.digf,
+            )  # fmt: skip
+
+        events = [_event(observe, *spec[1:]) for spec in exits[phase]]
+        names = [spec[0] for spec in exits[phase]]
+        fired = _already(events, names, t, y)
+        t_end = min(duration, t + run.dig.settle_time) if phase == SETTLE else duration
+        if fired is None and t_end > t:
+            mask = (grid > t) | ((grid == 0.0) & (t == 0.0))
+            t_eval = grid[mask & (grid <= t_end)]
+            try:
+                sol = solve_ivp(
+                    fun, (t, t_end), y, method=solver.method, t_eval=t_eval, rtol=solver.rtol,
+                    atol=atol, max_step=solver.max_step, events=events or None,
+                )  # fmt: skip
+            except (ValueError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
+                raise SimulationError(f"solver failed in {PHASE_NAMES[phase]}: {exc}") from None
+            if not sol.success or not np.all(np.isfinite(sol.y)):
+                t_fail = sol.t[-1] if sol.t.size else t
+                raise SimulationError(
+                    f"solver diverged at t = {t_fail:.4f} s in {PHASE_NAMES[phase]}: {sol.message}"
+                )
+            ts.append(sol.t)
+            ys.append(sol.y.T)
+            phases.append(np.full(sol.t.size, phase, dtype=np.int64))
+            starts.append(np.full(sol.t.size, t0))
+            areas.append(np.full(sol.t.size, area0))
+            if sol.status == 1:
+                first = min(
+                    (i for i in range(len(events)) if sol.t_events[i].size),
+                    key=lambda i: sol.t_events[i][0],
+                )
+                fired = (names[first], sol.t_events[first][0], sol.y_events[first][0])
+            else:
+                t, y = t_end, sol.y[:, -1] if sol.t.size else y
+        elif fired is None:
+            t_end = t
+        if fired is None:
+            end_reason = "settled" if phase == SETTLE else "duration"
+            break
+        reason, t, y = fired[0], float(fired[1]), np.asarray(fired[2], float)
+        new = phase + 1
+        if phase == 1:
+            area0 = float(observe(t, y)[_OBS["wedge_area"]])
+        transitions.append(Transition(t, phase, new, reason))
+        phase, t0 = new, t
+    wall = time.perf_counter() - start_wall
+    if progress is not None:
+        progress(duration)
+    return DigSolution(
+        t=np.concatenate(ts),
+        y=np.concatenate(ys),
+        n_rhs=count[0],
+        wall_time=wall,
+        phase=np.concatenate(phases),
+        phase_start=np.concatenate(starts),
+        area0=np.concatenate(areas),
+        transitions=tuple(transitions),
+        end_reason=end_reason,
+    )
+
+
+def _event(observe, observable: str, threshold: float, direction: int):
+    index = _OBS[observable]
+
+    def event(t, y):
+        return float(observe(t, y)[index] - threshold)
+
+    event.terminal = True
+    event.direction = direction
+    return event
+
+
+def _already(events, names, t, y):
+    """An exit whose condition holds at the start of the phase fires at once."""
+    for event, name in zip(events, names, strict=True):
+        value = event(t, y)
+        if (event.direction < 0 and value <= 0.0) or (event.direction > 0 and value >= 0.0):
+            return name, t, y
+    return None

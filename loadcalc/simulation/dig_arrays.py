@@ -1,0 +1,139 @@
+"""Pack a dig run (soil, pile, bucket, vehicle, operator commands) into the arrays of the
+compiled dig right-hand side (``numeric/dig.tmpl``); SI units, angles in rad."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from loadcalc.config.run import Run
+from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation import dig_layout as L
+from loadcalc.soil import cutting as C
+from loadcalc.soil.vehicle import rimpull_max
+
+END_TOLERANCE = 0.005  # tilt stroke left when the bucket counts as fully rolled [m]
+
+
+@dataclass(frozen=True)
+class DigArrays:
+    """Everything the dig kernels need besides the state and the circuit arrays."""
+
+    sp: np.ndarray  # soil parameters (C.SP_*)
+    dp: np.ndarray  # dig parameters (C.DP_*); DP_AREA0 set per phase
+    table: np.ndarray  # β(ρ) [rad]
+    digi: np.ndarray  # int64 (L.DI_*)
+    digf: np.ndarray  # float (L.DF_*); DF_T0 set per phase
+    gains: np.ndarray  # speed-band gain per cylinder [s/m], tilt sign included
+    lever_time: np.ndarray  # (5, n_cyl, k): lever tables per phase code 0…4
+    lever_throw: np.ndarray  # (5, n_cyl, k)
+    lever_n: np.ndarray  # (5, n_cyl)
+
+    def with_phase(self, t0: float, area0: float) -> DigArrays:
+        dp, digf = self.dp.copy(), self.digf.copy()
+        dp[C.DP_AREA0] = area0
+        digf[L.DF_T0] = t0
+        return replace(self, dp=dp, digf=digf)
+
+
+def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Lever tables per phase: 2 the filling template, 3 the rollback throws; others closed.
+    The tilt function's throws are flipped where tilt retraction rolls back."""
+    machine, dig = run.machine, run.operator.dig
+    tool = machine.tool
+    sign = {f: 1.0 for f in machine.hydraulics.functions}
+    for fname, f in machine.hydraulics.functions.items():
+        if f.cylinder == tool.tilt_cylinder and tool.tilt_rollback == "retract":
+            sign[fname] = -1.0
+    by_cyl = {f.cylinder: name for name, f in machine.hydraulics.functions.items()}
+    rows: list[list[tuple[tuple[float, ...], tuple[float, ...]]]] = []
+    for code in range(5):
+        row = []
+        for cname in model.topology.cylinders:
+            fname = by_cyl.get(cname)
+            if code == 2 and fname in dig.filling:
+                lever = dig.filling[fname]
+                row.append((lever.time, tuple(sign[fname] * w for w in lever.throw)))
+            elif code == 3 and fname in dig.rollback:
+                row.append(((0.0,), (sign[fname] * dig.rollback[fname],)))
+            else:
+                row.append(((), ()))
+        rows.append(row)
+    width = max([len(t) for row in rows for t, _ in row] + [1])
+    lt = np.zeros((5, len(model.topology.cylinders), width))
+    lw = np.zeros_like(lt)
+    ln = np.zeros((5, len(model.topology.cylinders)), dtype=np.int64)
+    for code, row in enumerate(rows):
+        for i, (t, w) in enumerate(row):
+            lt[code, i, : len(t)] = t
+            lw[code, i, : len(w)] = w
+            ln[code, i] = len(t)
+    return lt, lw, ln
+
+
+def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
+    """Arrays for a dig run (the run has passed ``check_run``: soil, dig, bucket, vehicle)."""
+    machine, soil, dig, ops = run.machine, run.soil, run.dig, run.operator.dig
+    tool, bucket, vehicle = machine.tool, machine.tool.bucket, machine.vehicle
+    phi, delta, theta = (math.radians(a) for a in (soil.phi_deg, soil.delta_deg, soil.repose_deg))
+    rho_lo, rho_hi, table = C.beta_table(phi, delta, theta)
+    sp = np.zeros(C.N_SP)
+    sp[[C.SP_GAMMA, C.SP_PHI, C.SP_DELTA, C.SP_C, C.SP_CA, C.SP_Q, C.SP_THETA]] = [
+        soil.density, phi, delta, soil.cohesion, soil.adhesion, soil.surcharge, theta,
+    ]  # fmt: skip
+    sp[[C.SP_N, C.SP_KC, C.SP_KPHI]] = [soil.bekker_n, soil.bekker_kc, soil.bekker_kphi]
+    edge_x0 = model.body_kinematics(*_rest(model, run)).tool_pos[0, 0]
+    dp = np.zeros(C.N_DP)
+    dp[C.DP_G] = machine.gravity
+    dp[C.DP_WIDTH] = bucket.width
+    dp[C.DP_B] = bucket.penetration_width_factor * bucket.edge_thickness
+    dp[C.DP_LBOC] = bucket.edge_length
+    dp[C.DP_TOE] = edge_x0 + dig.pile_distance
+    dp[C.DP_VGEAR] = vehicle.first_gear_speed
+    dp[C.DP_RIMPULL] = rimpull_max(vehicle.operating_mass, vehicle.tyre_friction, machine.gravity)
+    dp[C.DP_RHO_LO], dp[C.DP_RHO_HI] = rho_lo, rho_hi
+
+    keys = list(model.compiled.param_keys)
+    n = model.n_ind
+    q_dep = list(model.topology.q_dep)
+    ext_names = list(model.load_names[1 + n :])
+    digi = np.zeros(L.N_DI, dtype=np.int64)
+    digi[L.DI_BUCKET] = n + q_dep.index(f"th_{tool.body}")
+    digi[L.DI_MASS] = keys.index(("mass", tool.body))
+    digi[L.DI_INERTIA] = keys.index(("inertia", tool.body))
+    digi[L.DI_CX] = keys.index(("cm", tool.body, "x"))
+    digi[L.DI_CY] = keys.index(("cm", tool.body, "y"))
+    stops = [k for k, s in enumerate(machine.stops.values()) if s.body == tool.body]
+    digi[L.DI_ROLLSTOP] = stops[0] if stops else -1
+    digi[L.DI_TILT] = model.topology.cylinders.index(tool.tilt_cylinder)
+    digi[L.DI_TILTDIR] = 1 if tool.tilt_rollback == "extend" else -1
+    digi[L.DI_FX] = ext_names.index("Fx_edge")
+    digi[L.DI_FY] = ext_names.index("Fy_edge")
+    digi[L.DI_MZ] = ext_names.index("Mz_tool")
+
+    body = machine.bodies[tool.body]
+    digf = np.zeros(L.N_DF)
+    digf[L.DF_ALPHA0] = math.radians(bucket.edge_angle_deg)
+    digf[[L.DF_PX, L.DF_PY]] = body.points[tool.payload_centre]
+    digf[[L.DF_MB, L.DF_IB]] = body.mass, body.inertia
+    digf[[L.DF_CX, L.DF_CY]] = body.mass_centre
+    digf[L.DF_ENDTOL] = END_TOLERANCE
+    digf[[L.DF_BAND_LO, L.DF_BAND_HI]] = ops.speed_band
+
+    by_cyl = {f.cylinder: name for name, f in machine.hydraulics.functions.items()}
+    gains = np.zeros(n)
+    for i, cname in enumerate(model.topology.cylinders):
+        fname = by_cyl.get(cname)
+        sign = -1.0 if (cname == tool.tilt_cylinder and tool.tilt_rollback == "retract") else 1.0
+        gains[i] = sign * ops.band_gain.get(fname, 0.0)
+    lt, lw, ln = _tables(model, run)
+    return DigArrays(sp, dp, table, digi, digf, gains, lt, lw, ln)
+
+
+def _rest(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(q, u, du) of the initial pose at rest."""
+    lengths = [run.initial_pose[c] for c in model.topology.cylinders]
+    q = model.assemble(lengths)
+    return q, np.zeros(q.size), np.zeros(q.size)

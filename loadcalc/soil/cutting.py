@@ -1,0 +1,173 @@
+"""Soil loads on the cutting edge at one instant of a dig cycle: the scalar kernel the compiled
+right-hand side calls ([W] §2.3, eqs 20–38 and 42–44 in continuous form).
+
+Geometry (machine frame: x forward, y up, origin at ground level, the pile fixed in the world).
+The vehicle has travelled ``s`` [m]; the pile toe is at x = x_toe − s, and its free surface
+rises at the angle of repose θ with unit direction DP1 = (cos θ, sin θ) and outward normal
+DP2 = (−sin θ, cos θ). For the cutting edge P3 at (x, y) moving at (v_x, v_y):
+
+    d = sin θ·(x + s − x_toe) − cos θ·y                 depth normal to the surface [m]
+    dd/dt = V_FWD·sin θ − v_P3·DP2                      [W] (44) as a rate
+    dχ/dt = v_P3·DP1 + V_FWD·cos θ                      [W] (43) as a rate
+    ρ = θ − α                                           rake, α the cutting-edge inclination
+
+so d is algebraic in the states (its derivative is (44) exactly) and only the swept area
+S = ∫ d·dχ is integrated. The wedge factors are evaluated at ρ_w = ρ clipped to the table's
+range (lower end θ − δ: see :mod:`loadcalc.soil.wedge` and docs/dig_cycle.md), with β from a
+table of the admissible minimiser of N_γ over ρ_w (linear interpolation; N_γ is stationary in
+β there, so the error in N_γ is second order).
+
+Loads on the bucket at P3: F_H against the edge direction e_x = (cos α, sin α), F_V against the
+floor normal e_y = (−sin α, cos α) (the wedge presses the floor down), M about P3
+counter-clockwise. The horizontal resistance H that enters the rimpull relation is taken from
+the same force vector, H = F_H·cos α − F_V·sin α; (35) as printed has +F_V·sin α, which is this
+with the opposite sign convention for α or F_V, and the two agree for a level floor.
+
+The cutting speed V in (23) is the edge speed relative to the pile, |v_P3 + V_FWD·e_x|; since
+V_FWD itself depends on the loads through (33), four fixed-point sweeps resolve it (the map
+contracts by ≈ 2·γ·V·d·w·N_a·V_gear1/Rimpull_max ≲ 0.05 per sweep).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from loadcalc.numeric.jit import kernel
+from loadcalc.soil.bekker import penetration_force
+from loadcalc.soil.phases import crowding_loads, filling_loads
+from loadcalc.soil.wedge import critical_beta, wedge_force
+
+# soil parameter vector (from the soil file, SI and rad)
+SP_GAMMA, SP_PHI, SP_DELTA, SP_C, SP_CA, SP_Q, SP_THETA, SP_N, SP_KC, SP_KPHI = range(10)
+N_SP = 10
+# dig parameter vector (machine, run, phase)
+(
+    DP_G,
+    DP_WIDTH,
+    DP_B,
+    DP_LBOC,
+    DP_TOE,
+    DP_VGEAR,
+    DP_RIMPULL,
+    DP_RHO_LO,
+    DP_RHO_HI,
+    DP_AREA0,
+) = range(10)
+N_DP = 10
+# outputs of edge_state
+OUT_NAMES = (
+    "phase",
+    "depth",
+    "rake",
+    "beta",
+    "contact_length",
+    "wedge_force",
+    "penetration",
+    "f_v",
+    "f_h",
+    "moment",
+    "force_x",
+    "force_y",
+    "horizontal_load",
+    "vehicle_speed",
+    "cutting_speed",
+    "swept_rate",
+    "wedge_area",
+    "payload_area",
+)
+N_OUT = len(OUT_NAMES)
+
+
+def beta_table(phi: float, delta: float, theta: float, n: int = 257) -> tuple[float, float, np.ndarray]:
+    """(ρ_lo, ρ_hi, β(ρ)) [rad]: the admissible minimiser of N_γ on a uniform rake grid.
+
+    ρ_lo = max(θ − δ, 1°) (below it N_γ has no interior minimum, [W] Table 1 angles), ρ_hi
+    keeps 5° of admissible range at the top (ρ + δ + φ < 175°) and at most 150°.
+    """
+    lo = max(theta - delta, math.radians(1.0)) + 1e-4
+    hi = min(math.pi - phi - delta - math.radians(5.0), math.radians(150.0))
+    rho = np.linspace(lo, hi, n)
+    beta, _ = critical_beta(rho, phi, delta, theta)
+    return lo, hi, np.asarray(beta, float)
+
+
+@kernel
+def _interp_beta(rho, lo, hi, table):
+    n = table.shape[0]
+    x = (rho - lo) / (hi - lo) * (n - 1)
+    i = min(max(int(x), 0), n - 2)
+    f = x - i
+    return table[i] * (1.0 - f) + table[i + 1] * f
+
+
+@kernel
+def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
+    """Soil and vehicle quantities at one instant (names and units: OUT_NAMES, SI).
+
+    phase 1 crowding, 2 filling, 3 rollback (no cutting force), 0 approach (no soil contact
+    expected; loads follow the depth anyway). travel s [m], swept area S [m²], cutting edge
+    (x, y) [m] and velocity (vx, vy) [m/s] in the machine frame, α [rad].
+    """
+    out = np.zeros(N_OUT)
+    theta, phi, delta = sp[SP_THETA], sp[SP_PHI], sp[SP_DELTA]
+    st, ct = math.sin(theta), math.cos(theta)
+    depth = st * (x + travel - dp[DP_TOE]) - ct * y
+    rake = theta - alpha
+    rho = min(max(rake, dp[DP_RHO_LO]), dp[DP_RHO_HI])
+    beta = _interp_beta(rho, dp[DP_RHO_LO], dp[DP_RHO_HI], table)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    width = dp[DP_WIDTH]
+    v_fwd = dp[DP_VGEAR]
+    f_v = f_h = moment = force = pen = l_t = v_cut = 0.0
+    cutting = depth > 0.0 and (phase == 1 or phase == 2)
+    for _ in range(4 if cutting else 1):
+        v_cut = math.hypot(vx + v_fwd, vy)
+        if cutting:
+            l_t = depth / math.sin(rho)
+            force = wedge_force(
+                sp[SP_GAMMA], dp[DP_G], depth, width, sp[SP_C], sp[SP_CA], sp[SP_Q],
+                v_cut, beta, rho, phi, delta, theta,
+            )  # fmt: skip
+            pen = penetration_force(sp[SP_KC], sp[SP_KPHI], sp[SP_N], dp[DP_B], depth, width)
+            if phase == 1:
+                f_v, f_h, moment = crowding_loads(
+                    force, pen, delta, sp[SP_CA], l_t, dp[DP_LBOC], width
+                )
+            else:
+                f_v, f_h, moment = filling_loads(
+                    force, pen, delta, sp[SP_CA], l_t, dp[DP_LBOC], width
+                )
+        h = f_h * ca - f_v * sa
+        v_fwd = max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+    fx = -f_h * ca + f_v * sa
+    fy = -f_h * sa - f_v * ca
+    chi_rate = vx * ct + vy * st + v_fwd * ct  # (43)
+    wedge = 0.5 * depth * depth / math.tan(rho) if depth > 0.0 else 0.0
+    swept_rate = depth * chi_rate if (phase == 2 and depth > 0.0) else 0.0
+    if phase == 2:
+        payload = max(swept + dp[DP_AREA0] - wedge, 0.0)
+    elif phase == 3:
+        payload = swept + dp[DP_AREA0]
+    else:
+        payload = 0.0
+    out[0] = phase
+    out[1] = depth
+    out[2] = rake
+    out[3] = beta
+    out[4] = l_t
+    out[5] = force
+    out[6] = pen
+    out[7] = f_v
+    out[8] = f_h
+    out[9] = moment
+    out[10] = fx
+    out[11] = fy
+    out[12] = -fx
+    out[13] = v_fwd
+    out[14] = v_cut
+    out[15] = swept_rate
+    out[16] = wedge
+    out[17] = payload
+    return out
