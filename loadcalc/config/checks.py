@@ -225,12 +225,16 @@ def _check_dig(run, files: dict[str, str]) -> list[Issue]:
     if run.dig is None:
         issues.append(Issue(run_file, "dig", "a dig cycle needs a dig section (pile_distance)"))
     if run.operator.dig is None:
-        issues.append(Issue(files["operator"], "dig", "a dig cycle needs the operator's dig commands"))
+        issues.append(
+            Issue(files["operator"], "dig", "a dig cycle needs the operator's dig commands")
+        )
     tool = run.machine.tool
     if tool is None or tool.bucket is None:
         issues.append(Issue(machine_file, "tool.bucket", "a dig cycle needs the bucket geometry"))
     elif tool.tilt_cylinder is None or tool.lift_cylinder is None:
-        issues.append(Issue(machine_file, "tool", "a dig cycle needs lift_cylinder and tilt_cylinder"))
+        issues.append(
+            Issue(machine_file, "tool", "a dig cycle needs lift_cylinder and tilt_cylinder")
+        )
     if run.machine.vehicle is None:
         issues.append(Issue(machine_file, "vehicle", "a dig cycle needs the vehicle (rimpull)"))
     return issues

@@ -86,9 +86,24 @@ def time_histories(
         digi, digf = dig.digi, dig.digf
     (q, u, du, lam, throw, ps, qvp, qvr, force, cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok) = (
         k.sample_histories(
-            sol.t, sol.y, qd0, model.prm, arrays.fpar, arrays.valve_throw, arrays.valve_area,
-            arrays.valve_n, arrays.gpar, arrays.stop_index, arrays.stop_par, throws, exts,
-            payload, digi, digf, model.newton_tol, model.newton_max_iter,
+            sol.t,
+            sol.y,
+            qd0,
+            model.prm,
+            arrays.fpar,
+            arrays.valve_throw,
+            arrays.valve_area,
+            arrays.valve_n,
+            arrays.gpar,
+            arrays.stop_index,
+            arrays.stop_par,
+            throws,
+            exts,
+            payload,
+            digi,
+            digf,
+            model.newton_tol,
+            model.newton_max_iter,
         )  # fmt: skip
     )
     if not ok:

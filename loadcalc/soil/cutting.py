@@ -80,7 +80,9 @@ OUT_NAMES = (
 N_OUT = len(OUT_NAMES)
 
 
-def beta_table(phi: float, delta: float, theta: float, n: int = 257) -> tuple[float, float, np.ndarray]:
+def beta_table(
+    phi: float, delta: float, theta: float, n: int = 257
+) -> tuple[float, float, np.ndarray]:
     """(ρ_lo, ρ_hi, β(ρ)) [rad]: the admissible minimiser of N_γ on a uniform rake grid.
 
     ρ_lo = max(θ − δ, 1°) (below it N_γ has no interior minimum, [W] Table 1 angles), ρ_hi

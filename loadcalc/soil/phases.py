@@ -9,9 +9,8 @@ and list the events that end each phase (the integrator turns those into solver 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import math
+from dataclasses import dataclass
 
 from loadcalc.numeric.jit import kernel
 
