@@ -103,21 +103,20 @@ def simulate_dig(
         pt, pw, npg = dig.lever_time[phase], dig.lever_throw[phase], dig.lever_n[phase]
         code = phase
 
-        def fun(tt, yy, cur=cur, pt=pt, pw=pw, npg=npg, code=code):
+        rhs_args = (qd, prm, fpar, vt, va, nv, pt, pw, npg, gpar, sidx, spar, tol, iters, code)
+        rhs_args += (cur.gains, cur.sp, cur.dp, cur.table, cur.digi, cur.digf)
+        obs_args = (qd, prm, fpar, sidx, spar, tol, iters, code, cur.sp, cur.dp, cur.table)
+        obs_args += (cur.digi, cur.digf)
+
+        def fun(tt, yy, rhs_args=rhs_args):
             count[0] += 1
             if progress is not None and tt - last[0] > 0.01 * duration:
                 last[0] = tt
                 progress(tt)
-            return k.dig_rhs(
-                tt, yy, qd, prm, fpar, vt, va, nv, pt, pw, npg, gpar, sidx, spar, tol, iters,
-                code, cur.gains, cur.sp, cur.dp, cur.table, cur.digi, cur.digf,
-            )  # fmt: skip
+            return k.dig_rhs(tt, np.ascontiguousarray(yy), *rhs_args)
 
-        def observe(tt, yy, cur=cur, code=code):
-            return k.dig_observe(
-                tt, yy, qd, prm, fpar, sidx, spar, tol, iters, code, cur.sp, cur.dp, cur.table,
-                cur.digi, cur.digf,
-            )  # fmt: skip
+        def observe(tt, yy, obs_args=obs_args):
+            return k.dig_observe(tt, np.ascontiguousarray(yy), *obs_args)
 
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
         names = [spec[0] for spec in exits[phase]]
@@ -167,7 +166,7 @@ def simulate_dig(
         progress(duration)
     return DigSolution(
         t=np.concatenate(ts),
-        y=np.concatenate(ys),
+        y=np.ascontiguousarray(np.concatenate(ys)),
         n_rhs=count[0],
         wall_time=wall,
         phase=np.concatenate(phases),

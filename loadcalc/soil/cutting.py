@@ -108,9 +108,10 @@ def _interp_beta(rho, lo, hi, table):
 def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
     """Soil and vehicle quantities at one instant (names and units: OUT_NAMES, SI).
 
-    phase 1 crowding, 2 filling, 3 rollback (no cutting force), 0 approach (no soil contact
-    expected; loads follow the depth anyway). travel s [m], swept area S [m²], cutting edge
-    (x, y) [m] and velocity (vx, vy) [m/s] in the machine frame, α [rad].
+    phase 1 crowding (also the approach to the pile: no load while d ≤ 0), 2 filling,
+    3 rollback and 4 settling (no cutting force, the vehicle held, the payload complete).
+    travel s [m], swept area S [m²], cutting edge (x, y) [m] and velocity (vx, vy) [m/s] in
+    the machine frame, α [rad].
     """
     out = np.zeros(N_OUT)
     theta, phi, delta = sp[SP_THETA], sp[SP_PHI], sp[SP_DELTA]
@@ -143,6 +144,8 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
                 )
         h = f_h * ca - f_v * sa
         v_fwd = max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+    if phase >= 3:
+        v_fwd = 0.0  # rollback and after: the operator holds the vehicle (no cutting)
     fx = -f_h * ca + f_v * sa
     fy = -f_h * sa - f_v * ca
     chi_rate = vx * ct + vy * st + v_fwd * ct  # (43)
@@ -150,7 +153,7 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
     swept_rate = depth * chi_rate if (phase == 2 and depth > 0.0) else 0.0
     if phase == 2:
         payload = max(swept + dp[DP_AREA0] - wedge, 0.0)
-    elif phase == 3:
+    elif phase >= 3:
         payload = swept + dp[DP_AREA0]
     else:
         payload = 0.0
