@@ -177,8 +177,27 @@ def run(
         _fail(str(exc))
     except OSError as exc:
         _fail(f"{exc.filename or out_dir}: cannot write results: {exc.strerror or exc}")
+    _print_phases(result)
     _print_peaks(result, top)
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
+
+
+def _print_phases(result) -> None:
+    soil = result.histories.soil
+    if soil is None:
+        return
+    table = Table(title="dig phases")
+    for col in ("phase", "from [s]", "to [s]", "ended by", "payload [kg]"):
+        table.add_column(col, justify="left" if col in ("phase", "ended by") else "right")
+    t = result.histories.t
+    starts = [0.0] + [tr.time for tr in soil.transitions]
+    ends = [tr.time for tr in soil.transitions] + [float(t[-1])]
+    reasons = [tr.reason for tr in soil.transitions] + [soil.end_reason]
+    codes = [1] + [tr.to_phase for tr in soil.transitions]
+    for code, a, b, why in zip(codes, starts, ends, reasons, strict=True):
+        mass = soil.payload_mass[min(np.searchsorted(t, b), t.size - 1)]
+        table.add_row(soil.phase_names[code], f"{a:.3f}", f"{b:.3f}", why, f"{mass:.0f}")
+    out.print(table)
 
 
 def _print_peaks(result, top: int) -> None:

@@ -2,7 +2,8 @@
 
 Names are dotted: ``joint.<name>.fx`` (ground frame), ``joint.<name>.fx_local`` (frame of the
 joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.;
-``hydraulics.supply_pressure``. Units per channel in :data:`UNITS`.
+``hydraulics.supply_pressure``; in a dig cycle also ``soil.f_v`` … (cutting-edge loads) and
+``vehicle.speed``. Units per channel in :data:`UNITS`.
 """
 
 from __future__ import annotations
@@ -26,7 +27,16 @@ UNITS = {
     "pressure_rod": "Pa",
     "force": "N",
     "supply_pressure": "Pa",
+    "f_v": "N",
+    "f_h": "N",
+    "moment": "N*m",
+    "wedge_force": "N",
+    "penetration": "N",
+    "horizontal_load": "N",
+    "payload_mass": "kg",
+    "speed": "m/s",
 }
+SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
 
 
 @dataclass(frozen=True)
@@ -71,4 +81,10 @@ def channels(model: NumericModel, th: TimeHistories) -> Channels:
             cols.append(col)
     names.append("hydraulics.supply_pressure")
     cols.append(th.supply_pressure)
+    if th.soil is not None:
+        for key in SOIL_CHANNELS:
+            names.append(f"soil.{key}")
+            cols.append(th.soil.values[key])
+        names += ["soil.payload_mass", "vehicle.speed"]
+        cols += [th.soil.payload_mass, th.soil.values["vehicle_speed"]]
     return Channels(th.t, tuple(names), np.column_stack(cols))

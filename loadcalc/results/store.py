@@ -10,6 +10,7 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
                      guide_side_force, guide_moment
     /hydraulics/supply_pressure; /hydraulics/<function>/throw, flow_piston, flow_rod
     /loads/<channel> (external loads, with attrs body and point)
+    /soil/phase (int, attr names), soil loads and states, transitions (dig cycles only)
     /peaks (compound table: channel, kind, time, value, then every concurrent channel)
     root attrs: loadcalc_version, config (resolved run, YAML), config_sha256, created_utc
 
@@ -37,6 +38,7 @@ from loadcalc.results.channels import Channels
 from loadcalc.results.peaks import PeakTable
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.histories import TimeHistories
+from loadcalc.soil.cutting import OUT_MEANING, OUT_NAMES, OUT_UNITS
 
 RESULTS = "results.h5"
 PEAKS = "peaks.csv"
@@ -138,9 +140,39 @@ def write_hdf5(
                 point=ext.point or "",
                 frame="ground",
             )
+        if th.soil is not None:
+            _write_soil(f, th)
         table = f.create_dataset("peaks", data=_peak_records(peaks))
         table.attrs["units"] = "time s; value and columns in the units of their channel"
         table.attrs["channel_units"] = [ch.unit(n) for n in peaks.names]
+
+
+def _write_soil(f: h5py.File, th: TimeHistories) -> None:
+    """/soil: the dig cycle's phase (names in attrs), soil loads and states, transitions."""
+    soil = th.soil
+    g = f.create_group("soil")
+    phase = g.create_dataset("phase", data=soil.values["phase"].astype(np.int8))
+    phase.attrs["units"] = "1"
+    phase.attrs["names"] = list(soil.phase_names)
+    phase.attrs["meaning"] = "index into names"
+    for name, unit in zip(OUT_NAMES[1:], OUT_UNITS[1:], strict=True):
+        _ds(g, name, soil.values[name], unit, meaning=OUT_MEANING[name])
+    _ds(g, "payload_mass", soil.payload_mass, "kg", meaning="mass carried at the payload centre")
+    _ds(g, "position", soil.travel, "m", meaning="vehicle travel since t = 0")
+    _ds(g, "swept_area", soil.swept_area, "m^2", meaning="integral of d dchi in filling")
+    _ds(g, "rimpull", soil.values["horizontal_load"], "N", meaning="tractive effort used, = H")
+    g.attrs["rimpull_max"] = soil.rimpull_max
+    g.attrs["rimpull_max_units"] = "N"
+    g.attrs["end_reason"] = soil.end_reason
+    rec = np.zeros(
+        len(soil.transitions),
+        dtype=[("time", "f8"), ("from_phase", "S16"), ("to_phase", "S16"), ("reason", "S32")],
+    )
+    for i, tr in enumerate(soil.transitions):
+        names = soil.phase_names
+        rec[i] = (tr.time, names[tr.from_phase].encode(), names[tr.to_phase].encode(), tr.reason)
+    tab = g.create_dataset("transitions", data=rec)
+    tab.attrs["units"] = "time s"
 
 
 def write_peaks_csv(path: Path, peaks: PeakTable, ch: Channels) -> None:

@@ -78,6 +78,30 @@ OUT_NAMES = (
     "payload_area",
 )
 N_OUT = len(OUT_NAMES)
+OUT_UNITS = (
+    "1", "m", "rad", "rad", "m", "N", "N", "N", "N", "N*m", "N", "N", "N", "m/s", "m/s",
+    "m^2/s", "m^2", "m^2",
+)  # fmt: skip
+OUT_MEANING = {
+    "phase": "1 crowding, 2 filling, 3 rollback, 4 settle",
+    "depth": "cutting depth d normal to the pile surface",
+    "rake": "rake angle rho = theta - alpha (unclipped)",
+    "beta": "failure-plane angle minimising N_gamma",
+    "contact_length": "tool-soil contact length L_T = d/sin(rho)",
+    "wedge_force": "soil-wedge force F, [W] (23)",
+    "penetration": "Bekker penetration force P, [W] (29)",
+    "f_v": "F_V at P3 in the cutting-edge frame, presses the floor (normal)",
+    "f_h": "F_H at P3 in the cutting-edge frame, against the edge direction",
+    "moment": "M about P3, counter-clockwise",
+    "force_x": "soil force on the bucket at P3, ground frame x",
+    "force_y": "soil force on the bucket at P3, ground frame y",
+    "horizontal_load": "horizontal terrain load H = tractive effort (rimpull) used",
+    "vehicle_speed": "forward speed V_FWD, [W] (33)",
+    "cutting_speed": "edge speed relative to the pile, V in (23)",
+    "swept_rate": "dA/dt swept by the edge",
+    "wedge_area": "current wedge 1/2 d^2 cot(rho)",
+    "payload_area": "payload section area (payload volume / w)",
+}
 
 
 def beta_table(
