@@ -12,10 +12,10 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
-## run: the main job on the shipped example (the Powerllel loader's boom cycle)
+## run: the main job on the shipped example (the Powerllel loader's dig cycle in [W] Table 1 soil)
 run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
-	$(BIN)/loadcalc run configs/runs/boom_cycle.yaml
+	$(BIN)/loadcalc run configs/runs/dig_table1.yaml
 
 ## test: lint, then the whole test suite
 test: $(STAMP)

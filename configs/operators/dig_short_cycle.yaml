@@ -10,7 +10,7 @@ dig:
   filling:
     lift:
       time:  [0.0, 0.3, 1.5, 1.8, 4.0]
-      throw: [0.0, 0.8, 0.8, 0.9, 0.9]
+      throw: [0.0, 0.6, 0.6, 0.8, 0.8]
     tilt:
       time:  [0.0, 0.3, 0.9, 1.1, 1.7, 1.9, 2.5, 2.7, 4.0]
       throw: [0.0, 0.6, 0.6, 0.2, 0.2, 0.6, 0.6, 0.4, 0.4]
@@ -19,5 +19,5 @@ dig:
     tilt: 1.0
   speed_band: [0.25, 0.5]         # [m/s], [W] §3
   band_gain:                      # throw per m/s of speed error: too slow → raise the edge
-    lift: 2.0                     # (thinner cut, less resistance), too fast → dig deeper
-    tilt: 1.0
+    lift: 4.0                     # (thinner cut, less resistance), too fast → dig deeper
+    tilt: 2.0

@@ -26,7 +26,7 @@ class PeakTable:
 
 def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     """Default peaks: max resultant of every joint; max and min of every cylinder's chamber
-    pressures and force."""
+    pressures and force; in a dig cycle the max of every soil load (F_V, F_H, M, F, P, H)."""
     out = [(n, "max") for n in names if n.startswith("joint.") and n.endswith(".resultant")]
     for n in names:
         if n.startswith("cylinder.") and n.rsplit(".", 1)[-1] in (
@@ -35,6 +35,7 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             "force",
         ):
             out += [(n, "max"), (n, "min")]
+    out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
     return out
 
 

@@ -15,7 +15,7 @@ so d is algebraic in the states (its derivative is (44) exactly) and only the sw
 S = ∫ d·dχ is integrated. The wedge factors are evaluated at ρ_w = ρ clipped to the table's
 range (lower end θ − δ: see :mod:`loadcalc.soil.wedge` and docs/dig_cycle.md), with β from a
 table of the admissible minimiser of N_γ over ρ_w (linear interpolation; N_γ is stationary in
-β there, so the error in N_γ is second order).
+β there, so the error in N_γ is second order: < 1e-6 relative, tested).
 
 Loads on the bucket at P3: F_H against the edge direction e_x = (cos α, sin α), F_V against the
 floor normal e_y = (−sin α, cos α) (the wedge presses the floor down), M about P3
@@ -24,8 +24,8 @@ the same force vector, H = F_H·cos α − F_V·sin α; (35) as printed has +F_V
 with the opposite sign convention for α or F_V, and the two agree for a level floor.
 
 The cutting speed V in (23) is the edge speed relative to the pile, |v_P3 + V_FWD·e_x|; since
-V_FWD itself depends on the loads through (33), four fixed-point sweeps resolve it (the map
-contracts by ≈ 2·γ·V·d·w·N_a·V_gear1/Rimpull_max ≲ 0.05 per sweep).
+V_FWD itself depends on the loads through (33), fixed-point sweeps resolve it to 1e-12·V_gear1
+(the map contracts by ≈ 2·γ·V·d·w·N_a·V_gear1/Rimpull_max, ≈ 0.1 here: ~10 sweeps).
 """
 
 from __future__ import annotations
@@ -107,14 +107,15 @@ OUT_MEANING = {
 def beta_table(
     phi: float, delta: float, theta: float, n: int = 257
 ) -> tuple[float, float, np.ndarray]:
-    """(ρ_lo, ρ_hi, β(ρ)) [rad]: the admissible minimiser of N_γ on a uniform rake grid.
+    """(ρ_lo, ρ_hi, β) [rad]: the admissible minimiser of N_γ on the rake grid
+    ρ_k = ρ_lo + (ρ_hi − ρ_lo)·(k/(n−1))², clustered at ρ_lo where β(ρ) turns sharply.
 
     ρ_lo = max(θ − δ, 1°) (below it N_γ has no interior minimum, [W] Table 1 angles), ρ_hi
     keeps 5° of admissible range at the top (ρ + δ + φ < 175°) and at most 150°.
     """
     lo = max(theta - delta, math.radians(1.0)) + 1e-4
     hi = min(math.pi - phi - delta - math.radians(5.0), math.radians(150.0))
-    rho = np.linspace(lo, hi, n)
+    rho = lo + (hi - lo) * np.linspace(0.0, 1.0, n) ** 2  # dense where β(ρ) bends at ρ_lo
     beta, _ = critical_beta(rho, phi, delta, theta)
     return lo, hi, np.asarray(beta, float)
 
@@ -122,7 +123,7 @@ def beta_table(
 @kernel
 def _interp_beta(rho, lo, hi, table):
     n = table.shape[0]
-    x = (rho - lo) / (hi - lo) * (n - 1)
+    x = math.sqrt(max(rho - lo, 0.0) / (hi - lo)) * (n - 1)
     i = min(max(int(x), 0), n - 2)
     f = x - i
     return table[i] * (1.0 - f) + table[i + 1] * f
@@ -149,7 +150,7 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
     v_fwd = dp[DP_VGEAR]
     f_v = f_h = moment = force = pen = l_t = v_cut = 0.0
     cutting = depth > 0.0 and (phase == 1 or phase == 2)
-    for _ in range(4 if cutting else 1):
+    for _ in range(30 if cutting else 1):
         v_cut = math.hypot(vx + v_fwd, vy)
         if cutting:
             l_t = depth / math.sin(rho)
@@ -167,7 +168,11 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
                     force, pen, delta, sp[SP_CA], l_t, dp[DP_LBOC], width
                 )
         h = f_h * ca - f_v * sa
-        v_fwd = max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+        v_new = max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+        done = abs(v_new - v_fwd) < 1e-12 * dp[DP_VGEAR]
+        v_fwd = v_new
+        if done:
+            break
     if phase >= 3:
         v_fwd = 0.0  # rollback and after: the operator holds the vehicle (no cutting)
     fx = -f_h * ca + f_v * sa
