@@ -6,7 +6,7 @@ soil: ../soils/worley_table1.yaml
 dig:
   pile_distance: 0.30             # edge to pile toe at t = 0 [m]
   critical_speed: 0.5             # Phase 1 → 2 [m/s], [W] §2.3.1
-  rake_limit_deg: 20.0            # Phase 2 → 3 below this rake [deg]
+  # rake_limit_deg: Phase 2 → 3 below this rake [deg]; default max(θ − δ, 10°): 20° here
   settle_time: 0.5                # after full roll [s]
 duration: 10.0                    # longest the cycle may take [s]
 initial_pose: {lift: 1.74, tilt: 1.69}   # [m]: bucket floor level, lip 5 cm above grade

@@ -38,8 +38,17 @@ class Dig(_Strict):
     critical_speed: PositiveFloat = Field(
         default=0.5, description="Phase 1 → 2 when the forward speed falls to this [m/s]"
     )
-    rake_limit_deg: float = Field(
-        default=20.0, gt=0.0, lt=90.0, description="Phase 2 → 3 when the rake ρ drops below [deg]"
+    rake_limit_deg: float | None = Field(
+        default=None,
+        gt=0.0,
+        lt=90.0,
+        description="Phase 2 → 3 when the rake ρ drops below this [deg]; default max(θ − δ, "
+        "10°), the lowest rake of the wedge factors (docs/dig_cycle.md)",
+    )
+    mobilisation_speed: PositiveFloat = Field(
+        default=0.05,
+        description="edge advance into the pile at which the soil loads are fully mobilised "
+        "(they ramp from zero at rest) [m/s]",
     )
     settle_time: float = Field(
         default=0.5, ge=0.0, description="levers closed after full roll, then the run ends [s]"

@@ -160,7 +160,13 @@ def _write_soil(f: h5py.File, th: TimeHistories) -> None:
     _ds(g, "payload_mass", soil.payload_mass, "kg", meaning="mass carried at the payload centre")
     _ds(g, "position", soil.travel, "m", meaning="vehicle travel since t = 0")
     _ds(g, "swept_area", soil.swept_area, "m^2", meaning="integral of d dchi in filling")
-    _ds(g, "rimpull", soil.values["horizontal_load"], "N", meaning="tractive effort used, = H")
+    _ds(
+        g,
+        "rimpull",
+        np.minimum(soil.values["horizontal_load"], soil.rimpull_max),
+        "N",
+        meaning="tractive effort used: H, at most rimpull_max (the wheels slip beyond)",
+    )
     g.attrs["rimpull_max"] = soil.rimpull_max
     g.attrs["rimpull_max_units"] = "N"
     g.attrs["end_reason"] = soil.end_reason

@@ -1,8 +1,9 @@
 """Integrate a dig cycle phase by phase ([W] §2.3, Fig. 7): crowding, filling, rollback, then
 a short settling time with the levers closed. Each phase is one ``solve_ivp`` call whose
-terminal events are the phase's exits (``loadcalc.soil.phases``); the state at the event is
-where the next phase starts, so a transition is located to the integrator's tolerance, not to
-an output sample.
+terminal events are the phase's exits (``loadcalc.soil.phases``), detected on the accepted
+steps and located on the step's interpolant (:mod:`loadcalc.simulation.stepping`); the state
+at the event is where the next phase starts, so a transition is located to the integrator's
+accuracy, not to an output sample.
 
 States y = [L, dL/dt, P_pis, P_rod (n each), s, S]: cylinder lengths [m], rates [m/s], chamber
 pressures [Pa], vehicle travel [m] and swept area [m²].
@@ -15,7 +16,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from loadcalc.config.run import Run
 from loadcalc.numeric.model import NumericModel
@@ -23,6 +23,8 @@ from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.dig_arrays import DigArrays
 from loadcalc.simulation.dig_layout import OBS_NAMES, SETTLE
 from loadcalc.simulation.integrate import SimulationError, Solution, tolerances
+from loadcalc.simulation.stepping import integrate_to_event
+from loadcalc.soil.cutting import RAKE_MIN
 from loadcalc.soil.phases import Crowding, Filling, Rollback
 
 PHASE_NAMES = ("approach", Crowding.name, Filling.name, Rollback.name, "settle")
@@ -50,13 +52,22 @@ class DigSolution(Solution):
     end_reason: str
 
 
+def rake_limit(run: Run) -> float:
+    """Phase 2 ends below this rake [rad]: the run's value, else the lowest rake of the wedge
+    factors, max(θ − δ, 10°) (under θ − δ the wedge of (24) has no interior minimum)."""
+    if run.dig.rake_limit_deg is not None:
+        return float(np.radians(run.dig.rake_limit_deg))
+    return float(max(np.radians(run.soil.repose_deg - run.soil.delta_deg), RAKE_MIN))
+
+
 def _exits(run: Run) -> dict[int, list[tuple[str, str, float, int]]]:
     """Per phase: (exit name, observable, threshold, direction) of its terminal events."""
     bucket, dig = run.machine.tool.bucket, run.dig
     filling = [
-        (Filling.exits[0], "rake", np.radians(dig.rake_limit_deg), -1),
+        (Filling.exits[0], "rake", rake_limit(run), -1),
         (Filling.exits[2], "volume", bucket.heaped_capacity, 1),
         (Filling.exits[3], "depth", 0.0, -1),
+        (Filling.exits[4], "roll_margin", 0.0, -1),
     ]
     if bucket.rated_payload is not None:
         filling.insert(1, (Filling.exits[1], "mass", bucket.rated_payload, 1))
@@ -91,6 +102,7 @@ def simulate_dig(
     grid = np.arange(0.0, duration + 0.5 * dt, dt)
     grid = grid[grid <= duration]
     exits = _exits(run)
+    template_length = max(lever.time[-1] for lever in run.operator.dig.filling.values())
     count = [0]
     last = [0.0]
     ts, ys, phases, starts, areas = [], [], [], [], []
@@ -120,36 +132,33 @@ def simulate_dig(
 
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
         names = [spec[0] for spec in exits[phase]]
+        if phase == 2:
+            events.append(_time_event(t0 + template_length))
+            names.append(Filling.exits[5])
         fired = _already(events, names, t, y)
         t_end = min(duration, t + run.dig.settle_time) if phase == SETTLE else duration
         if fired is None and t_end > t:
             mask = (grid > t) | ((grid == 0.0) & (t == 0.0))
-            t_eval = grid[mask & (grid <= t_end)]
             try:
-                sol = solve_ivp(
-                    fun, (t, t_end), y, method=solver.method, t_eval=t_eval, rtol=solver.rtol,
-                    atol=atol, max_step=solver.max_step, events=events or None,
+                seg = integrate_to_event(
+                    fun, t, y, t_end, grid[mask & (grid <= t_end)], events,
+                    method=solver.method, rtol=solver.rtol, atol=atol, max_step=solver.max_step,
                 )  # fmt: skip
-            except (ValueError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
+            except (ValueError, RuntimeError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
                 raise SimulationError(f"solver failed in {PHASE_NAMES[phase]}: {exc}") from None
-            if not sol.success or not np.all(np.isfinite(sol.y)):
-                t_fail = sol.t[-1] if sol.t.size else t
+            if not (np.all(np.isfinite(seg.y)) and np.all(np.isfinite(seg.y_end))):
                 raise SimulationError(
-                    f"solver diverged at t = {t_fail:.4f} s in {PHASE_NAMES[phase]}: {sol.message}"
+                    f"solver diverged before t = {seg.t_end:.4f} s in {PHASE_NAMES[phase]}"
                 )
-            ts.append(sol.t)
-            ys.append(sol.y.T)
-            phases.append(np.full(sol.t.size, phase, dtype=np.int64))
-            starts.append(np.full(sol.t.size, t0))
-            areas.append(np.full(sol.t.size, area0))
-            if sol.status == 1:
-                first = min(
-                    (i for i in range(len(events)) if sol.t_events[i].size),
-                    key=lambda i: sol.t_events[i][0],
-                )
-                fired = (names[first], sol.t_events[first][0], sol.y_events[first][0])
+            ts.append(seg.t)
+            ys.append(seg.y)
+            phases.append(np.full(seg.t.size, phase, dtype=np.int64))
+            starts.append(np.full(seg.t.size, t0))
+            areas.append(np.full(seg.t.size, area0))
+            if seg.event is not None:
+                fired = (names[seg.event], seg.t_end, seg.y_end)
             else:
-                t, y = t_end, sol.y[:, -1] if sol.t.size else y
+                t, y = seg.t_end, seg.y_end
         elif fired is None:
             t_end = t
         if fired is None:
@@ -185,6 +194,15 @@ def _event(observe, observable: str, threshold: float, direction: int):
 
     event.terminal = True
     event.direction = direction
+    return event
+
+
+def _time_event(t_stop: float):
+    def event(t, y):
+        return float(t - t_stop)
+
+    event.terminal = True
+    event.direction = 1
     return event
 
 

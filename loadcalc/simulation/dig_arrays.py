@@ -94,6 +94,7 @@ def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
     dp[C.DP_VGEAR] = vehicle.first_gear_speed
     dp[C.DP_RIMPULL] = rimpull_max(vehicle.operating_mass, vehicle.tyre_friction, machine.gravity)
     dp[C.DP_RHO_LO], dp[C.DP_RHO_HI] = rho_lo, rho_hi
+    dp[C.DP_VMOB] = dig.mobilisation_speed
 
     keys = list(model.compiled.param_keys)
     n = model.n_ind

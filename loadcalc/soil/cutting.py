@@ -23,9 +23,14 @@ counter-clockwise. The horizontal resistance H that enters the rimpull relation 
 the same force vector, H = F_H·cos α − F_V·sin α; (35) as printed has +F_V·sin α, which is this
 with the opposite sign convention for α or F_V, and the two agree for a level floor.
 
-The cutting speed V in (23) is the edge speed relative to the pile, |v_P3 + V_FWD·e_x|; since
-V_FWD itself depends on the loads through (33), fixed-point sweeps resolve it to 1e-12·V_gear1
-(the map contracts by ≈ 2·γ·V·d·w·N_a·V_gear1/Rimpull_max, ≈ 0.1 here: ~10 sweeps).
+The cutting speed V in (23) is the edge speed relative to the pile, |v_P3 + V_FWD·e_x|. The
+soil only resists an edge that is driven into it ([W] §2.3 says so of P): every soil load is
+scaled by a mobilisation factor rising smoothly (smoothstep) from 0 to 1 as the edge's advance
+into the pile along its own direction, (v_P3 + V_FWD·x̂)·e_x, rises from 0 to the run's
+``mobilisation_speed``, so a stalled or retreating bucket is not pulled into the pile. V_FWD
+depends on the loads through (33) and the loads on V_FWD; the residual
+V − V_gear1·(1 − H(V)/Rimpull_max) rises monotonically on [0, V_gear1] and is solved there by
+the Illinois method to 1e-13·V_gear1.
 """
 
 from __future__ import annotations
@@ -54,8 +59,9 @@ N_SP = 10
     DP_RHO_LO,
     DP_RHO_HI,
     DP_AREA0,
-) = range(10)
-N_DP = 10
+    DP_VMOB,
+) = range(11)
+N_DP = 11
 # outputs of edge_state
 OUT_NAMES = (
     "phase",
@@ -78,6 +84,7 @@ OUT_NAMES = (
     "payload_area",
 )
 N_OUT = len(OUT_NAMES)
+RAKE_MIN = math.radians(10.0)  # lowest rake the wedge factors are evaluated at [rad]
 OUT_UNITS = (
     "1", "m", "rad", "rad", "m", "N", "N", "N", "N", "N*m", "N", "N", "N", "m/s", "m/s",
     "m^2/s", "m^2", "m^2",
@@ -110,10 +117,11 @@ def beta_table(
     """(ρ_lo, ρ_hi, β) [rad]: the admissible minimiser of N_γ on the rake grid
     ρ_k = ρ_lo + (ρ_hi − ρ_lo)·(k/(n−1))², clustered at ρ_lo where β(ρ) turns sharply.
 
-    ρ_lo = max(θ − δ, 1°) (below it N_γ has no interior minimum, [W] Table 1 angles), ρ_hi
+    ρ_lo = max(θ − δ, 10°) (below θ − δ N_γ has no interior minimum, [W] Table 1 angles;
+    below 10° the tool lies almost along the surface and cot ρ makes every factor blow up), ρ_hi
     keeps 5° of admissible range at the top (ρ + δ + φ < 175°) and at most 150°.
     """
-    lo = max(theta - delta, math.radians(1.0)) + 1e-4
+    lo = max(theta - delta, RAKE_MIN) + 1e-4
     hi = min(math.pi - phi - delta - math.radians(5.0), math.radians(150.0))
     rho = lo + (hi - lo) * np.linspace(0.0, 1.0, n) ** 2  # dense where β(ρ) bends at ρ_lo
     beta, _ = critical_beta(rho, phi, delta, theta)
@@ -130,6 +138,47 @@ def _interp_beta(rho, lo, hi, table):
 
 
 @kernel
+def _smoothstep(x):
+    if x <= 0.0:
+        return 0.0
+    if x >= 1.0:
+        return 1.0
+    return x * x * (3.0 - 2.0 * x)
+
+
+@kernel
+def _edge_loads(phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp):
+    """(F_V, F_H, M, F, P, L_T, V_cut, mobilisation) with the vehicle at speed v_fwd."""
+    width = dp[DP_WIDTH]
+    v_cut = math.hypot(vx + v_fwd, vy)
+    advance = (vx + v_fwd) * ca + vy * sa  # edge speed into the pile along its own direction
+    mob = _smoothstep(advance / dp[DP_VMOB])
+    l_t = depth / math.sin(rho)
+    force = mob * wedge_force(
+        sp[SP_GAMMA], dp[DP_G], depth, width, sp[SP_C], sp[SP_CA], sp[SP_Q],
+        v_cut, beta, rho, sp[SP_PHI], sp[SP_DELTA], sp[SP_THETA],
+    )  # fmt: skip
+    pen = mob * penetration_force(sp[SP_KC], sp[SP_KPHI], sp[SP_N], dp[DP_B], depth, width)
+    adhesion = mob * sp[SP_CA]
+    if phase == 1:
+        f_v, f_h, moment = crowding_loads(
+            force, pen, sp[SP_DELTA], adhesion, l_t, dp[DP_LBOC], width
+        )
+    else:
+        f_v, f_h, moment = filling_loads(
+            force, pen, sp[SP_DELTA], adhesion, l_t, dp[DP_LBOC], width
+        )
+    return f_v, f_h, moment, force, pen, l_t, v_cut, mob
+
+
+@kernel
+def _speed_residual(v, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp):
+    loads = _edge_loads(phase, v, depth, rho, beta, vx, vy, ca, sa, sp, dp)
+    h = loads[1] * ca - loads[0] * sa
+    return v - max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+
+
+@kernel
 def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
     """Soil and vehicle quantities at one instant (names and units: OUT_NAMES, SI).
 
@@ -139,42 +188,40 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
     the machine frame, α [rad].
     """
     out = np.zeros(N_OUT)
-    theta, phi, delta = sp[SP_THETA], sp[SP_PHI], sp[SP_DELTA]
+    theta = sp[SP_THETA]
     st, ct = math.sin(theta), math.cos(theta)
     depth = st * (x + travel - dp[DP_TOE]) - ct * y
     rake = theta - alpha
     rho = min(max(rake, dp[DP_RHO_LO]), dp[DP_RHO_HI])
     beta = _interp_beta(rho, dp[DP_RHO_LO], dp[DP_RHO_HI], table)
     ca, sa = math.cos(alpha), math.sin(alpha)
-    width = dp[DP_WIDTH]
-    v_fwd = dp[DP_VGEAR]
-    f_v = f_h = moment = force = pen = l_t = v_cut = 0.0
-    cutting = depth > 0.0 and (phase == 1 or phase == 2)
-    for _ in range(30 if cutting else 1):
-        v_cut = math.hypot(vx + v_fwd, vy)
-        if cutting:
-            l_t = depth / math.sin(rho)
-            force = wedge_force(
-                sp[SP_GAMMA], dp[DP_G], depth, width, sp[SP_C], sp[SP_CA], sp[SP_Q],
-                v_cut, beta, rho, phi, delta, theta,
-            )  # fmt: skip
-            pen = penetration_force(sp[SP_KC], sp[SP_KPHI], sp[SP_N], dp[DP_B], depth, width)
-            if phase == 1:
-                f_v, f_h, moment = crowding_loads(
-                    force, pen, delta, sp[SP_CA], l_t, dp[DP_LBOC], width
-                )
-            else:
-                f_v, f_h, moment = filling_loads(
-                    force, pen, delta, sp[SP_CA], l_t, dp[DP_LBOC], width
-                )
-        h = f_h * ca - f_v * sa
-        v_new = max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
-        done = abs(v_new - v_fwd) < 1e-12 * dp[DP_VGEAR]
-        v_fwd = v_new
-        if done:
-            break
-    if phase >= 3:
-        v_fwd = 0.0  # rollback and after: the operator holds the vehicle (no cutting)
+    v_fwd = dp[DP_VGEAR] if phase <= 2 else 0.0  # rollback and after: the vehicle is held
+    f_v = f_h = moment = force = pen = l_t = 0.0
+    v_cut = math.hypot(vx + v_fwd, vy)
+    if depth > 0.0 and (phase == 1 or phase == 2):
+        # V_FWD solves V = V_gear1·(1 − H(V)/Rimpull_max): Illinois on [0, V_gear1], where
+        # the residual rises monotonically from ≤ 0 to ≥ 0
+        a, b = 0.0, dp[DP_VGEAR]
+        ga = _speed_residual(a, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp)
+        gb = _speed_residual(b, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp)
+        v_fwd = b
+        if ga >= 0.0:
+            v_fwd = a
+        elif gb > 0.0:
+            for _ in range(60):
+                c = b - gb * (b - a) / (gb - ga)
+                gc = _speed_residual(c, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp)
+                v_fwd = c
+                if abs(gc) < 1e-13 * dp[DP_VGEAR]:
+                    break
+                if gc * gb < 0.0:
+                    a, ga = b, gb
+                else:
+                    ga *= 0.5
+                b, gb = c, gc
+        f_v, f_h, moment, force, pen, l_t, v_cut, mob = _edge_loads(
+            phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp
+        )
     fx = -f_h * ca + f_v * sa
     fy = -f_h * sa - f_v * ca
     chi_rate = vx * ct + vy * st + v_fwd * ct  # (43)

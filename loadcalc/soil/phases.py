@@ -77,7 +77,14 @@ class Filling:
 
     name = "filling"
     code = 2
-    exits = ("rake_limit", "mass_limit", "volume_limit", "breakout")
+    exits = (
+        "rake_limit",
+        "mass_limit",
+        "volume_limit",
+        "breakout",
+        "full_roll",
+        "template_end",
+    )
 
     @staticmethod
     def loads(s: WedgeState) -> EdgeLoads:

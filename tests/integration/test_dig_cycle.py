@@ -205,7 +205,13 @@ def test_written_soil_group(tmp_path):
         assert np.all(soil["f_v"][()][phase == 1] == 0.0)
         for name in ("f_v", "f_h", "moment", "wedge_force", "beta", "rake", "depth"):
             assert soil[name].attrs["units"]
-        assert soil["rimpull"][()].max() < soil.attrs["rimpull_max"]
+        rimpull, speed = soil["rimpull"][()], soil["vehicle_speed"][()]
+        assert rimpull.max() <= soil.attrs["rimpull_max"]
+        moving = (phase <= 2) & (speed > 0)
+        # (33): V = V_gear1·(1 − rimpull/rimpull_max) while the vehicle moves
+        v_gear = 2.0
+        expected = v_gear * (1 - rimpull[moving] / soil.attrs["rimpull_max"])
+        assert speed[moving] == pytest.approx(expected, abs=1e-9)
         np.testing.assert_array_equal(f["loads/Fx_edge"][()], soil["force_x"][()])
         np.testing.assert_array_equal(f["loads/Mz_tool"][()], soil["moment"][()])
         tr = soil["transitions"][()]

@@ -28,6 +28,7 @@ def _arrays(toe=4.5, rimpull=1.0e5):
         9.81, 2.9, 0.0125, 0.2, toe, 2.0, rimpull,
     ]  # fmt: skip
     dp[C.DP_RHO_LO], dp[C.DP_RHO_HI] = lo, hi
+    dp[C.DP_VMOB] = 0.05
     return sp, dp, table
 
 
@@ -124,3 +125,22 @@ def test_no_load_outside_the_pile_and_after_filling():
     roll = _out(C.edge_state(3, 0.5, 0.4, 5.0, 0.05, 0.0, 0.0, 0.0, sp, dp, table))
     assert roll["f_h"] == roll["f_v"] == roll["moment"] == 0.0
     assert roll["payload_area"] == pytest.approx(0.4)  # swept area + initial wedge (0 here)
+
+
+def test_a_retreating_edge_is_not_pulled_into_the_pile():
+    """The soil resists only an edge driven into it: loads vanish when the edge moves back out
+    along its own direction faster than the vehicle advances, and are the full [W] loads once
+    the advance exceeds the mobilisation speed."""
+    sp, dp, table = _arrays()
+    retreat = _out(C.edge_state(2, 0.3, 0.0, 5.0, 0.05, -2.5, 0.0, 0.0, sp, dp, table))
+    assert retreat["depth"] > 0.3
+    assert retreat["f_v"] == retreat["f_h"] == retreat["moment"] == 0.0
+    assert retreat["vehicle_speed"] == pytest.approx(2.0)  # nothing resists the vehicle
+    full = _out(C.edge_state(2, 0.3, 0.0, 5.0, 0.05, 0.0, 0.0, 0.0, sp, dp, table))
+    v = full["vehicle_speed"]
+    assert v > dp[C.DP_VMOB]
+    f = wedge_force(
+        1400.0, 9.81, full["depth"], 2.9, 1720.0, 800.0, 0.0, v, full["beta"], full["rake"],
+        PHI, DELTA, THETA,
+    )  # fmt: skip
+    assert full["wedge_force"] == pytest.approx(f, rel=1e-12)
