@@ -27,6 +27,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python bench/bench_core.py
 	$(BIN)/python bench/bench_run.py
+	$(BIN)/python bench/bench_dig.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools

@@ -134,6 +134,10 @@ def run(
         typer.Option("--set", help="override a field of the resolved run: dotted.path=value"),
     ] = None,
     top: Annotated[int, typer.Option(help="peaks shown on the console")] = 12,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", help="also draw the dig cycle (pressures, soil, pins) to a PNG"),
+    ] = None,
 ):
     """Simulate a run file; write results.h5 and peaks.csv."""
     import yaml
@@ -180,6 +184,13 @@ def run(
     _print_phases(result)
     _print_peaks(result, top)
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
+    if plot is not None:
+        if result.histories.soil is None:
+            _fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
+        from loadcalc.plotting import dig_cycle_figure
+
+        _save_figure(dig_cycle_figure(model, result.histories), plot)
+        out.print(f"wrote {plot}")
 
 
 def _print_phases(result) -> None:
@@ -234,6 +245,9 @@ def _save_figure(fig, path: Path) -> None:
     os.close(fd)
     try:
         fig.savefig(tmp, dpi=120)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a figure is an ordinary file
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

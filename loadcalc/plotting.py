@@ -49,3 +49,61 @@ def draw_poses(model: NumericModel, poses: list[np.ndarray], labels: list[str]) 
     ax.set_title(f"{m.name}: linkage at {len(poses)} poses (dots: cutting edge)")
     ax.legend(fontsize=7, loc="best")
     return fig
+
+
+_PHASE_COLOURS = {1: "#fde0c5", 2: "#c9e4f5", 3: "#d9f0d3", 4: "#eeeeee"}
+
+
+def _shade_phases(axes, t: np.ndarray, phase: np.ndarray, names: tuple[str, ...]) -> None:
+    edges = np.flatnonzero(np.diff(phase)) + 1
+    starts = np.concatenate([[0], edges])
+    ends = np.concatenate([edges, [t.size - 1]])
+    for a, b in zip(starts, ends, strict=True):
+        code = int(phase[a])
+        for ax in axes:
+            ax.axvspan(t[a], t[b], color=_PHASE_COLOURS.get(code, "white"), lw=0, zorder=0)
+        axes[0].text(
+            0.5 * (t[a] + t[b]), 1.02, names[code], transform=axes[0].get_xaxis_transform(),
+            ha="center", va="bottom", fontsize=8,
+        )  # fmt: skip
+
+
+def dig_cycle_figure(model: NumericModel, th, joints: tuple[str, ...] | None = None) -> Figure:
+    """A dig cycle over time, phases shaded: chamber pressures [MPa]; soil loads F_V, F_H [kN]
+    and M [kN·m] at the cutting edge; pin-force resultants [kN]; forward speed [m/s] and payload
+    [t]. ``th`` is the run's TimeHistories (with soil)."""
+    soil = th.soil
+    t = th.t
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True, layout="constrained")
+    _shade_phases(axes, t, soil.values["phase"].astype(int), soil.phase_names)
+    ax = axes[0]
+    for i, c in enumerate(model.topology.cylinders):
+        ax.plot(t, th.pressure_piston[:, i] / 1e6, label=f"{c} piston")
+        ax.plot(t, th.pressure_rod[:, i] / 1e6, "--", label=f"{c} rod")
+    ax.set_ylabel("pressure [MPa]")
+    ax.legend(ncol=4, fontsize=8, loc="upper left")
+    ax = axes[1]
+    ax.plot(t, soil.values["f_h"] / 1e3, label="F_H")
+    ax.plot(t, soil.values["f_v"] / 1e3, label="F_V")
+    ax.plot(t, soil.values["moment"] / 1e3, ":", label="M [kN·m]")
+    ax.plot(t, soil.values["horizontal_load"] / 1e3, "--", label="H (rimpull used)")
+    ax.set_ylabel("soil load at P3 [kN]")
+    ax.legend(ncol=4, fontsize=8, loc="upper left")
+    ax = axes[2]
+    names = th.reactions.joint_names
+    chosen = joints or names
+    for k, j in enumerate(names):
+        if j in chosen:
+            ax.plot(t, np.hypot(*th.reactions.force[:, k, :].T) / 1e3, label=j, lw=1)
+    ax.set_ylabel("pin force [kN]")
+    ax.legend(ncol=6, fontsize=8, loc="upper left")
+    ax = axes[3]
+    ax.plot(t, soil.values["vehicle_speed"], color="k", label="forward speed")
+    ax.set_ylabel("V_FWD [m/s]")
+    ax.set_xlabel("time [s]")
+    twin = ax.twinx()
+    twin.plot(t, soil.payload_mass / 1e3, color="tab:brown", label="payload")
+    twin.set_ylabel("payload [t]", color="tab:brown")
+    for a in axes:
+        a.grid(alpha=0.3)
+    return fig

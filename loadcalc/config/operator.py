@@ -33,8 +33,11 @@ class DigCommands(_Strict):
     Phase 1 (crowding) keeps every lever closed. In Phase 2 (filling) the ``filling`` template
     is followed, its time counted from the start of Phase 2, while the forward speed V stays in
     ``speed_band``; outside the band each function's throw deviates from the template by
-    ``band_gain`` × e, e = V_low − V below the band, V_high − V above it (0 inside), clipped to
-    −1…1 (docs/dig_cycle.md). Phase 3 (rollback) holds the ``rollback`` throws until full roll.
+    ``band_gain`` × e, e = V_low − V below the band, V_high − V above it (0 inside), clipped
+    between closed and full throw in the direction the gain acts (the operator throws a lever
+    more or less, never the other way; docs/dig_cycle.md). Phase 3 (rollback) holds the
+    ``rollback`` throws until full roll; then the levers return to closed over
+    ``release_time``.
     The tilt function's throws here are written as *positive = roll back*, whichever way the
     machine's tilt cylinder moves to roll back (``tool.tilt_rollback``).
     """
@@ -46,6 +49,9 @@ class DigCommands(_Strict):
     )
     band_gain: dict[str, float] = Field(
         default_factory=dict, description="throw deviation per speed error, per function [s/m]"
+    )
+    release_time: float = Field(
+        default=0.2, gt=0.0, description="levers return from the rollback throws to closed [s]"
     )
 
     @model_validator(mode="after")

@@ -39,7 +39,8 @@ class DigArrays:
 
 
 def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Lever tables per phase: 2 the filling template, 3 the rollback throws; others closed.
+    """Lever tables per phase: 2 the filling template, 3 the rollback throws, 4 their release
+    to closed; crowding keeps the levers closed.
     The tilt function's throws are flipped where tilt retraction rolls back."""
     machine, dig = run.machine, run.operator.dig
     tool = machine.tool
@@ -58,6 +59,8 @@ def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.n
                 row.append((lever.time, tuple(sign[fname] * w for w in lever.throw)))
             elif code == 3 and fname in dig.rollback:
                 row.append(((0.0,), (sign[fname] * dig.rollback[fname],)))
+            elif code == 4 and fname in dig.rollback:  # release the levers after full roll
+                row.append(((0.0, dig.release_time), (sign[fname] * dig.rollback[fname], 0.0)))
             else:
                 row.append(((), ()))
         rows.append(row)

@@ -134,7 +134,8 @@ def test_operator_follows_the_template_within_the_speed_band(dig):
         sign = -1.0 if f.cylinder == run.machine.tool.tilt_cylinder else 1.0
         lever = ops.filling[fname]
         template = np.interp(th.t[mask] - t2, lever.time, lever.throw)
-        expected = np.clip(sign * (template + ops.band_gain[fname] * err), -1.0, 1.0)
+        # more or less throw in the template's direction, never reversed
+        expected = sign * np.clip(template + ops.band_gain[fname] * err, 0.0, 1.0)
         assert th.throw[mask, cyls.index(f.cylinder)] == pytest.approx(expected, abs=1e-12)
 
 

@@ -1,0 +1,98 @@
+"""Benchmark of the dig cycle: wall time of the [W] Table 1 cycle, the right-hand-side cost
+with soil active (against the same state without soil), and one dig cycle per library soil
+with its Phase 1 → 2 trigger (the comparison with [W] Fig. 12 in docs/dig_cycle.md).
+
+Run with ``make bench``; prints figures, asserts nothing. The derived model is cached first.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache"))
+
+from loadcalc.config.loader import load_run  # noqa: E402
+from loadcalc.numeric.model import NumericModel  # noqa: E402
+from loadcalc.simulation.arrays import circuit_arrays  # noqa: E402
+from loadcalc.simulation.case import initial_state, run_case  # noqa: E402
+from loadcalc.simulation.dig_arrays import dig_arrays  # noqa: E402
+
+RUN = ROOT / "configs" / "runs" / "dig_table1.yaml"
+
+
+def _rhs_cost(model, run, calls: int = 20000) -> tuple[float, float]:
+    """µs per dig_rhs call (filling, edge in the pile) and per system_rhs at the same state."""
+    arrays = circuit_arrays(run.machine, run.operator)
+    dig = dig_arrays(model, run).with_phase(0.0, 0.05)
+    n = model.n_ind
+    y = np.concatenate([initial_state(model, run), [0.9, 0.0]])  # 0.9 m travelled: in the pile
+    qd = model.assemble(y[:n])[n:].copy()
+    pt, pw, npg = dig.lever_time[2], dig.lever_throw[2], dig.lever_n[2]
+    fp, vt, va, nv = arrays.fpar, arrays.valve_throw, arrays.valve_area, arrays.valve_n
+    gp, si, sp = arrays.gpar, arrays.stop_index, arrays.stop_par
+    tol, it = model.newton_tol, model.newton_max_iter
+    args = (qd, model.prm, fp, vt, va, nv, pt, pw, npg, gp, si, sp, tol, it, 2)
+    args += (dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf)
+    model.k.dig_rhs(0.5, y, *args)
+    t0 = time.perf_counter()
+    for _ in range(calls):
+        model.k.dig_rhs(0.5, y, *args)
+    t_dig = (time.perf_counter() - t0) / calls * 1e6
+    ext = np.zeros(len(model.load_names) - 1 - n)
+    plain = (qd, model.prm, fp, vt, va, nv, pt, pw, npg, gp, si, sp, ext, tol, it)
+    y4 = y[: 4 * n].copy()
+    model.k.system_rhs(0.5, y4, *plain)
+    t0 = time.perf_counter()
+    for _ in range(calls):
+        model.k.system_rhs(0.5, y4, *plain)
+    t_plain = (time.perf_counter() - t0) / calls * 1e6
+    return t_dig, t_plain
+
+
+def main() -> None:
+    loaded = load_run(RUN)
+    run = loaded.run
+    model = NumericModel(run.machine)
+    run_case(run, model)  # compile / load
+    walls, totals = [], []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        res = run_case(run, model)
+        totals.append(time.perf_counter() - t0)
+        walls.append(res.solution.wall_time)
+    simulated = res.histories.t[-1]
+    print(f"dig cycle, [W] Table 1 soil ({simulated:.2f} s simulated, {res.solution.n_rhs} RHS):")
+    print(f"  integration {min(walls):.3f} s best, {np.median(walls):.3f} s median of 5")
+    print(f"  whole case (integration + histories + reactions) {min(totals):.3f} s best")
+    t_dig, t_plain = _rhs_cost(model, run)
+    print(f"  RHS with soil active {t_dig:.1f} µs per call; without soil {t_plain:.1f} µs")
+    print()
+    print("library soils (Powerllel, dig_short_cycle): wall time and Phase 1 → 2 trigger")
+    print(
+        f"  {'soil':32s} {'wall [s]':>8s} {'1→2 at [s]':>10s}  trigger              end of filling"
+    )
+    base = yaml.safe_load(RUN.read_text())
+    for soil in sorted((ROOT / "configs" / "soils").glob("*.yaml")):
+        doc = dict(base)
+        for key in ("machine", "operator"):
+            doc[key] = str((RUN.parent / base[key]).resolve())
+        doc["soil"] = str(soil)
+        path = ROOT / ".venv" / "bench_dig_run.yaml"
+        path.write_text(yaml.safe_dump(doc))
+        r = load_run(path).run
+        t0 = time.perf_counter()
+        res = run_case(r, model)
+        wall = time.perf_counter() - t0
+        tr = res.histories.soil.transitions
+        end = tr[1].reason if len(tr) > 1 else res.histories.soil.end_reason
+        print(f"  {soil.stem:32s} {wall:8.2f} {tr[0].time:10.2f}  {tr[0].reason:20s} {end}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,16 @@
+# Dig cycle of the shipped Powerllel loader in Wong's clayey_soil_thailand_38pct (library soil, see its source):
+# `loadcalc run configs/runs/dig_clayey_soil_thailand_38pct.yaml`.
+machine: ../machines/powerllel_loader.yaml
+operator: ../operators/dig_short_cycle.yaml
+soil: ../soils/clayey_soil_thailand_38pct.yaml
+dig:
+  pile_distance: 0.30             # edge to pile toe at t = 0 [m]
+  critical_speed: 0.5             # Phase 1 → 2 [m/s], [W] §2.3.1
+  # rake_limit_deg: Phase 2 → 3 below this rake [deg]; default max(θ − δ, 10°)
+  settle_time: 0.5                # after full roll [s]
+duration: 10.0                    # longest the cycle may take [s]
+initial_pose: {lift: 1.74, tilt: 1.69}   # [m]: bucket floor level, lip 5 cm above grade
+initial_rod_pressure: 1.0e6       # [Pa]
+output_interval: 0.002            # [s]
+solver: {method: LSODA, rtol: 1.0e-6}
+output_dir: ../../out/dig_clayey_soil_thailand_38pct
