@@ -279,3 +279,25 @@ def test_rake_stays_in_the_wedge_table(dig):
     cutting = (soil.values["phase"] <= 2) & (soil.values["depth"] > 0)
     theta, delta = math.radians(run.soil.repose_deg), math.radians(run.soil.delta_deg)
     assert soil.values["rake"][cutting].min() > theta - delta
+
+
+LIBRARY_RUNS = sorted(p.name for p in (ROOT / "configs" / "runs").glob("dig_*.yaml"))
+
+
+@pytest.mark.parametrize("name", LIBRARY_RUNS)
+def test_shipped_dig_runs_follow_their_triggers(name):
+    """Every shipped dig run passes crowding → filling → rollback → settle, and the 1 → 2
+    trigger it reports is the criterion that holds at the last crowding sample (the speed has
+    fallen to V_crit with the engagement short of L_T,crit, or the reverse)."""
+    run = load_run(ROOT / "configs" / "runs" / name).run
+    res = run_case(run, numeric_model("powerllel"))
+    soil = res.histories.soil
+    assert [(x.from_phase, x.to_phase) for x in soil.transitions] == [(1, 2), (2, 3), (3, 4)]
+    i = np.flatnonzero(soil.values["phase"] == 1)[-1]
+    speed, engaged = soil.values["vehicle_speed"][i], soil.values["contact_length"][i]
+    floor, v_crit = run.machine.tool.bucket.floor_length, run.dig.critical_speed
+    if soil.transitions[0].reason == "critical_speed":
+        assert speed == pytest.approx(v_crit, abs=0.02) and engaged < floor
+    else:
+        assert engaged == pytest.approx(floor, abs=0.01) and speed > v_crit
+    assert res.histories.reactions.residual.max() < 1e-8 * res.histories.reactions.scale.max()
