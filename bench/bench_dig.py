@@ -89,9 +89,15 @@ def main() -> None:
         t0 = time.perf_counter()
         res = run_case(r, model)
         wall = time.perf_counter() - t0
-        tr = res.histories.soil.transitions
-        end = tr[1].reason if len(tr) > 1 else res.histories.soil.end_reason
-        print(f"  {soil.stem:32s} {wall:8.2f} {tr[0].time:10.2f}  {tr[0].reason:20s} {end}")
+        sh = res.histories.soil
+        tr = sh.transitions
+        end = tr[1].reason if len(tr) > 1 else sh.end_reason
+        i = np.flatnonzero(sh.values["phase"] == 1)[-1]
+        d, v = sh.values["depth"][i], sh.values["vehicle_speed"][i]
+        print(
+            f"  {soil.stem:32s} {wall:8.2f} {tr[0].time:8.2f} {d:6.2f} {v:7.2f}"
+            f"  {tr[0].reason:20s} {end}"
+        )
 
 
 if __name__ == "__main__":

@@ -128,10 +128,10 @@ def file_kind(data: Any) -> str:
             return "machine"
         if "bekker_n" in data or "phi_deg" in data:
             return "soil"
-        if "levers" in data:
-            return "operator"
         if "machine" in data:
             return "run"
+        if "levers" in data or "dig" in data:
+            return "operator"
     return "unknown"
 
 

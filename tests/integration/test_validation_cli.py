@@ -7,7 +7,7 @@ import pytest
 from typer.testing import CliRunner
 
 from loadcalc.cli import app
-from tests.conftest import DATA, MACHINES
+from tests.conftest import DATA, MACHINES, ROOT
 
 runner = CliRunner()
 
@@ -63,3 +63,28 @@ def test_shipped_and_test_machines_validate(name):
     result = runner.invoke(app, ["validate", str(MACHINES[name])])
     assert result.exit_code == 0, result.output
     assert result.output.strip().endswith("ok")
+
+
+SHIPPED = sorted(
+    str(p.relative_to(ROOT))
+    for sub in ("soils", "operators", "runs")
+    for p in (ROOT / "configs" / sub).glob("*.yaml")
+)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_every_shipped_config_validates(name):
+    """Soil, operator and run files are recognised by their keys and pass their checks."""
+    result = runner.invoke(app, ["validate", str(ROOT / name)])
+    assert result.exit_code == 0, result.output
+    assert result.output.strip().endswith("ok")
+
+
+def test_a_dig_operator_with_a_reversed_band_is_a_clear_error(tmp_path):
+    text = (ROOT / "configs" / "operators" / "dig_short_cycle.yaml").read_text()
+    bad = tmp_path / "op.yaml"
+    bad.write_text(text.replace("speed_band: [0.25, 0.5]", "speed_band: [0.5, 0.25]"))
+    result = runner.invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{bad}: dig: speed_band")
