@@ -17,11 +17,13 @@ run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
 	$(BIN)/loadcalc run configs/runs/dig_table1.yaml
 
-## test: lint, then the whole test suite
+## test: lint, the whole test suite, then the CI gate: a small sweep compared with its baseline
 test: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
 	$(BIN)/pytest -q
+	$(BIN)/loadcalc sweep configs/sweeps/ci_small.yaml -o out/ci_small --workers 2
+	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5%
 
 ## bench: speed and memory figures, printed
 bench: $(STAMP)

@@ -44,7 +44,7 @@ def validate(
     grid: Annotated[int, typer.Option(help="grid points per stroke")] = 9,
 ):
     """Check an input file. Machine: schema, names, mobility, assembly and conditioning over the
-    strokes; soil, operator and run files: their schema and cross-references."""
+    strokes; soil, operator, run and sweep files: their schema and cross-references."""
     from loadcalc.config import loader
     from loadcalc.kinematics import check_workspace
 
@@ -56,7 +56,11 @@ def validate(
             loader.parse_model(loader.Operator, loader.read_yaml(machine_file), str(machine_file))
         elif kind == "run":
             loader.load_run(machine_file)
-        if kind in ("soil", "operator", "run"):
+        elif kind == "sweep":
+            from loadcalc.sweep.expand import expand
+
+            expand(loader.load_sweep(machine_file), machine_file)
+        if kind in ("soil", "operator", "run", "sweep"):
             out.print("ok")
             return
         model = _model(machine_file)
@@ -191,6 +195,93 @@ def run(
 
         _save_figure(dig_cycle_figure(model, result.histories), plot)
         out.print(f"wrote {plot}")
+
+
+@app.command()
+def sweep(
+    sweep_file: Path,
+    output: Annotated[Path, typer.Option("-o", "--output", help="output directory")],
+    workers: Annotated[int, typer.Option(help="local worker processes")] = 1,
+    scheduler: Annotated[
+        str | None, typer.Option(help="Dask scheduler address (instead of local workers)")
+    ] = None,
+    resume: Annotated[bool, typer.Option(help="continue an interrupted sweep in OUTPUT")] = False,
+):
+    """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from loadcalc.config.loader import load_sweep
+    from loadcalc.sweep.runner import run_sweep
+
+    try:
+        spec = load_sweep(sweep_file)
+        with Progress(
+            TextColumn("cases"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[last]}"),
+            TimeElapsedColumn(),
+            console=err,
+            transient=True,
+        ) as bar:
+            task = bar.add_task("sweep", total=None, last="")
+
+            def on_case(outcome, done, total):
+                mark = "" if outcome.ok else " FAILED"
+                bar.update(task, completed=done, total=total, last=f"{outcome.name}{mark}")
+
+            summary = run_sweep(
+                spec, sweep_file, output, workers=workers, scheduler=scheduler, resume=resume,
+                on_case=on_case,
+            )  # fmt: skip
+    except LoadcalcError as exc:
+        _fail(str(exc))
+    except OSError as exc:
+        _fail(f"{exc.filename or output}: cannot write results: {exc.strerror or exc}")
+    for name, error in summary.failed:
+        err.print(f"case {name} failed: {error}")
+    ok = summary.cases - len(summary.failed)
+    out.print(
+        f"{summary.cases} cases ({summary.ran} run now), {ok} finished, "
+        f"{len(summary.failed)} failed; tables in {output}"
+    )
+    if summary.extremes is None:
+        raise typer.Exit(2)
+
+
+@app.command()
+def compare(
+    baseline: Path,
+    current: Path,
+    tolerance: Annotated[str, typer.Option(help="allowed growth, e.g. 5% or 0.05")] = "5%",
+    show: Annotated[int, typer.Option(help="largest changes listed")] = 20,
+):
+    """Compare peak/extreme/fatigue tables of two results; exit 1 if a load grew beyond the
+    tolerance (the CI gate), 0 otherwise."""
+    from loadcalc.results.compare import compare as compare_tables
+    from loadcalc.results.compare import parse_tolerance
+
+    try:
+        tol = parse_tolerance(tolerance)
+        changes = compare_tables(baseline, current, tol)
+    except LoadcalcError as exc:
+        _fail(str(exc))
+    grew = [c for c in changes if c.status == "grew"]
+    moved = [c for c in changes if c.status in ("grew", "shrank", "missing", "new")]
+    moved.sort(key=lambda c: -abs(c.relative) if c.relative == c.relative else 0.0)
+    if moved:
+        table = Table(title=f"changes beyond {tol:.1%} ({len(moved)} of {len(changes)} rows)")
+        for col in ("file", "row", "baseline", "current", "change", "status"):
+            table.add_column(col, justify="right" if col in ("baseline", "current", "change")
+                             else "left")  # fmt: skip
+        for c in moved[:show]:
+            change = f"{c.relative:+.1%}" if c.relative == c.relative else "–"
+            table.add_row(c.file, c.key, f"{c.baseline:.6g}", f"{c.current:.6g}", change, c.status)
+        out.print(table)
+    n_same = len(changes) - len(moved)
+    out.print(f"{len(changes)} rows: {n_same} within {tol:.1%}, {len(grew)} grew")
+    if grew:
+        raise typer.Exit(1)
 
 
 def _print_phases(result) -> None:

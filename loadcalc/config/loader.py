@@ -116,6 +116,13 @@ def machine_from_data(data: Any, file: str) -> Machine:
     return machine
 
 
+def load_sweep(path: str | Path):
+    """Load and check a sweep file (schema; its cases are expanded by loadcalc.sweep)."""
+    from loadcalc.config.sweep import Sweep
+
+    return parse_model(Sweep, read_yaml(path), str(path))
+
+
 def load_soil(path: str | Path) -> Soil:
     """Load and check a soil file."""
     return parse_model(Soil, read_yaml(path), str(path))
@@ -128,6 +135,8 @@ def file_kind(data: Any) -> str:
             return "machine"
         if "bekker_n" in data or "phi_deg" in data:
             return "soil"
+        if "base" in data and "parameters" in data:
+            return "sweep"
         if "machine" in data:
             return "run"
         if "levers" in data or "dig" in data:
@@ -167,13 +176,25 @@ def _apply_override(doc: dict, keys: list[str], value: Any, text: str) -> None:
     node[keys[-1]] = value
 
 
-def load_run(path: str | Path, overrides: tuple[str, ...] = ()) -> LoadedRun:
-    """Read a run file, inline its machine and operator files, apply ``--set`` overrides
-    (dotted paths into the resolved document) and validate everything, reporting all problems."""
+def load_run(
+    path: str | Path,
+    overrides: tuple[str, ...] = (),
+    *,
+    references: dict[str, str] | None = None,
+    assignments: dict[str, Any] | None = None,
+    source: str = "--set",
+) -> LoadedRun:
+    """Read a run file, inline its machine, operator and soil files, apply ``--set`` overrides
+    (dotted paths into the resolved document) and validate everything, reporting all problems.
+
+    ``references`` replace the run file's machine/operator/soil paths (a sweep's soil list);
+    ``assignments`` are overrides given as {dotted path: value}, reported under ``source``.
+    """
     run_file = Path(path)
     data = read_yaml(run_file)
     if not isinstance(data, dict):
         raise ConfigError([Issue(str(run_file), "", "expected a mapping at the top level")])
+    data = {**data, **(references or {})}
     issues: list[Issue] = []
     files = {"run": str(run_file)}
     doc = dict(data)
@@ -202,6 +223,11 @@ def load_run(path: str | Path, overrides: tuple[str, ...] = ()) -> LoadedRun:
             _apply_override(doc, keys, value, text)
         except ValueError as exc:
             issues.append(Issue("--set", text.split("=", 1)[0], str(exc)))
+    for dotted, value in (assignments or {}).items():
+        try:
+            _apply_override(doc, dotted.split("."), value, dotted)
+        except ValueError as exc:
+            issues.append(Issue(source, dotted, str(exc)))
     if issues:
         raise ConfigError(issues)
 

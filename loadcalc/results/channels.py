@@ -3,7 +3,9 @@
 Names are dotted: ``joint.<name>.fx`` (ground frame), ``joint.<name>.fx_local`` (frame of the
 joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.;
 ``hydraulics.supply_pressure``; in a dig cycle also ``soil.f_v`` … (cutting-edge loads) and
-``vehicle.speed``. Units per channel in :data:`UNITS`.
+``vehicle.speed``; every rigid body's mass-centre acceleration, angle, angular velocity and
+acceleration ``body.<name>.ax|ay|angle|omega|alpha`` (ground frame: a part's inertial load);
+the external loads ``load.<channel>``. Units per channel in :data:`UNITS`.
 """
 
 from __future__ import annotations
@@ -35,6 +37,11 @@ UNITS = {
     "horizontal_load": "N",
     "payload_mass": "kg",
     "speed": "m/s",
+    "ax": "m/s^2",
+    "ay": "m/s^2",
+    "angle": "rad",
+    "omega": "rad/s",
+    "alpha": "rad/s^2",
 }
 SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
 
@@ -51,7 +58,14 @@ class Channels:
         return self.values[:, self.names.index(name)]
 
     def unit(self, name: str) -> str:
-        return UNITS.get(name.rsplit(".", 1)[-1], "")
+        return channel_unit(name)
+
+
+def channel_unit(name: str) -> str:
+    """Unit of a named channel."""
+    if name.startswith("load."):
+        return "N*m" if name.split(".", 1)[1].startswith("Mz") else "N"
+    return UNITS.get(name.rsplit(".", 1)[-1], "")
 
 
 def channels(model: NumericModel, th: TimeHistories) -> Channels:
@@ -81,6 +95,22 @@ def channels(model: NumericModel, th: TimeHistories) -> Channels:
             cols.append(col)
     names.append("hydraulics.supply_pressure")
     cols.append(th.supply_pressure)
+    for b, body in enumerate(model.topology.bodies):  # inertial loads of each structural part
+        if body.kind != "rigid":
+            continue
+        for suffix, col in (
+            ("ax", th.cm_acc[:, b, 0]),
+            ("ay", th.cm_acc[:, b, 1]),
+            ("angle", th.angle[:, b]),
+            ("omega", th.omega[:, b]),
+            ("alpha", th.alpha[:, b]),
+        ):
+            names.append(f"body.{body.name}.{suffix}")
+            cols.append(col)
+    n_cyl = len(model.topology.cylinders)
+    for k, ext in enumerate(model.topology.external_loads):
+        names.append(f"load.{ext.name}")
+        cols.append(th.loads[:, 1 + n_cyl + k])
     if th.soil is not None:
         for key in SOIL_CHANNELS:
             names.append(f"soil.{key}")

@@ -1,0 +1,191 @@
+"""Run a sweep: expand it, run the pending cases in parallel (a local process pool, or a Dask
+cluster), record each case as it finishes, and reduce the finished cases to the sweep tables.
+
+The manifest is rewritten atomically after every case, so an interrupted sweep resumes with
+``resume=True`` without rerunning or losing finished cases (failed cases are finished too:
+their error is recorded and they are not retried).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import multiprocessing
+import shutil
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from loadcalc.config.sweep import Fatigue, Sweep
+from loadcalc.errors import ConfigError, Issue
+from loadcalc.results import sweep_store as store
+from loadcalc.results.channels import channel_unit
+from loadcalc.results.extremes import SweepExtremes, sweep_envelope, sweep_extremes
+from loadcalc.results.fatigue import damage_equivalent_load, weighted_sums
+from loadcalc.sweep.expand import Case, describe, expand
+from loadcalc.sweep.worker import Outcome, Task, run_task
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    cases: int
+    ran: int  # cases run by this call (the rest were already finished)
+    failed: tuple[tuple[str, str], ...]  # (case, error)
+    extremes: SweepExtremes | None
+
+
+def inputs_hash(sweep_file: Path, base: Path) -> str:
+    """Hash of the sweep file and its base run file (what --resume must find unchanged)."""
+    text = sweep_file.read_bytes() + b"|" + base.read_bytes()
+    return hashlib.sha256(text).hexdigest()
+
+
+def _local(tasks: list[Task], workers: int) -> Iterator[Outcome]:
+    if workers <= 1:
+        for task in tasks:
+            yield run_task(task)
+        return
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        futures = [pool.submit(run_task, t) for t in tasks]
+        for future in as_completed(futures):
+            yield future.result()
+
+
+def _dask(tasks: list[Task], address: str) -> Iterator[Outcome]:
+    try:
+        from distributed import Client
+        from distributed import as_completed as dask_completed
+    except ImportError:  # pragma: no cover - the cluster extra is not installed
+        raise ConfigError(
+            [
+                Issue(
+                    "--scheduler",
+                    address,
+                    "needs dask.distributed: pip install 'loadcalc[cluster]'",
+                )
+            ]
+        ) from None
+    with Client(address) as client:
+        futures = client.map(run_task, tasks, pure=False)
+        for future in dask_completed(futures):
+            yield future.result()
+
+
+def run_sweep(
+    sweep: Sweep,
+    sweep_file: str | Path,
+    out_dir: Path,
+    *,
+    workers: int = 1,
+    scheduler: str | None = None,
+    resume: bool = False,
+    on_case: Callable[[Outcome, int, int], None] | None = None,
+) -> SweepSummary:
+    """Run every pending case of ``sweep`` and write the sweep tables into ``out_dir``."""
+    sweep_file = Path(sweep_file)
+    base = (sweep_file.resolve().parent / sweep.base).resolve()
+    if not base.exists():
+        raise ConfigError([Issue(str(sweep_file), "base", f"file not found: {sweep.base}")])
+    cases = expand(sweep, sweep_file)
+    key = inputs_hash(sweep_file, base)
+    manifest = store.read_manifest(out_dir) if resume else None
+    if manifest is not None and manifest.get("inputs") != key:
+        raise ConfigError(
+            [
+                Issue(
+                    str(sweep_file),
+                    "--resume",
+                    f"{out_dir} holds a different sweep (inputs changed)",
+                )
+            ]
+        )
+    if manifest is None:
+        for name in (store.MANIFEST, "extremes.csv", "extremes.h5", "envelope.csv", "fatigue.csv",
+                     "cases.csv"):  # fmt: skip
+            (out_dir / name).unlink(missing_ok=True)
+        shutil.rmtree(out_dir / "cases", ignore_errors=True)
+        manifest = {"sweep": sweep.name, "inputs": key, "sessions": 0, "cases": {}}
+    manifest["sessions"] += 1
+    session = manifest["sessions"]
+    entries = manifest["cases"]
+    finished = {
+        name
+        for name, e in entries.items()
+        if e["status"] == "failed"
+        or (e["status"] == "done" and (out_dir / "cases" / f"{name}.h5").exists())
+    }
+    for c in cases:
+        if c.name not in finished:
+            entries[c.name] = _entry(c, "pending", session)
+    store.write_manifest(out_dir, manifest)
+    hist = str(out_dir / "cases") if sweep.histories else None
+    tasks = [Task(str(base), c, sweep.fatigue, hist) for c in cases if c.name not in finished]
+    runner = _dask(tasks, scheduler) if scheduler else _local(tasks, workers)
+    done = len(finished)
+    for outcome in runner:
+        if outcome.ok:
+            store.save_outcome(out_dir, outcome)
+        e = entries[outcome.name]
+        e.update(status="done" if outcome.ok else "failed", error=outcome.error, wall=outcome.wall)
+        store.write_manifest(out_dir, manifest)
+        done += 1
+        if on_case is not None:
+            on_case(outcome, done, len(cases))
+    return _tables(out_dir, cases, manifest, len(tasks), sweep.fatigue)
+
+
+def _entry(case: Case, status: str, session: int) -> dict:
+    return {
+        "index": case.index,
+        "weight": case.weight,
+        "parameters": describe(case),
+        "status": status,
+        "session": session,
+        "error": "",
+        "wall": 0.0,
+    }
+
+
+def _tables(
+    out_dir: Path, cases: list[Case], manifest: dict, ran: int, fat: Fatigue
+) -> SweepSummary:
+    entries = manifest["cases"]
+    ok = [c for c in cases if entries[c.name]["status"] == "done"]
+    failed = tuple(
+        (c.name, entries[c.name]["error"]) for c in cases if entries[c.name]["status"] == "failed"
+    )
+    rows = [{"name": c.name, **entries[c.name]} for c in cases]
+    if not ok:
+        return SweepSummary(len(cases), ran, failed, None)
+    outcomes = [store.load_outcome(out_dir, c.name) for c in ok]
+    extremes = sweep_extremes([(o.name, o.extremes) for o in outcomes])
+    joints = outcomes[0].envelope_joints
+    envelope = sweep_envelope([o.envelope for o in outcomes])
+    fatigue = _del_rows(fat, ok, outcomes)
+    store.write_tables(out_dir, extremes, channel_unit, joints, envelope, fatigue, rows)
+    return SweepSummary(len(cases), ran, failed, extremes)
+
+
+def _del_rows(fat: Fatigue, ok: list[Case], outcomes: list[Outcome]):
+    """Per channel and exponent: the weighted DEL over the sweep and the worst single case."""
+    m = np.array(fat.wohler_exponents)
+    weights = [c.weight for c in ok]
+    total = weighted_sums([o.damage for o in outcomes], weights)
+    rows = []
+    names = outcomes[0].fatigue_channels
+    for i, channel in enumerate(names):
+        weighted = damage_equivalent_load(total[i], m, fat.reference_cycles, fat.design_cycles)
+        per_case = np.array(
+            [
+                damage_equivalent_load(o.damage[i], m, fat.reference_cycles, fat.design_cycles)
+                for o in outcomes
+            ]  # fmt: skip
+        )
+        for k, mk in enumerate(m):
+            worst = int(np.argmax(per_case[:, k]))
+            rows.append((channel, float(mk), float(weighted[k]), float(per_case[worst, k]),
+                         outcomes[worst].name))  # fmt: skip
+    return rows

@@ -1,0 +1,107 @@
+"""Run one case of a sweep and reduce it to its extreme, envelope and fatigue tables.
+
+Runs in a worker process (local pool or Dask); the compiled model of a topology is loaded once
+per process and re-bound to each case's numbers. Failures are returned, not raised, so a sweep
+goes on past a bad case.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from loadcalc.config.sweep import Fatigue
+from loadcalc.errors import LoadcalcError
+from loadcalc.results.peaks import PeakTable
+from loadcalc.sweep.expand import Case
+
+_COMPILED: dict[str, object] = {}  # topology digest → CompiledModel, per process
+
+
+@dataclass(frozen=True)
+class Task:
+    base: str  # absolute path of the base run file
+    case: Case
+    fatigue: Fatigue
+    histories_dir: str | None  # write the full results.h5 here (None: not asked)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a case reduces to (picklable)."""
+
+    name: str
+    index: int
+    ok: bool
+    error: str
+    wall: float  # [s]
+    extremes: PeakTable | None
+    envelope_joints: tuple[str, ...]
+    envelope: np.ndarray | None  # (n_joint, N_SECTORS) [N]
+    fatigue_channels: tuple[str, ...]
+    damage: np.ndarray | None  # (n_channel, n_exponent) damage sums
+
+
+def _model(machine):
+    from loadcalc.model.topology import build_topology
+    from loadcalc.numeric.cache import load_or_derive
+    from loadcalc.numeric.model import NumericModel
+
+    digest = build_topology(machine).digest()
+    if digest not in _COMPILED:
+        _COMPILED[digest] = load_or_derive(build_topology(machine))
+    return NumericModel(machine, compiled=_COMPILED[digest])
+
+
+def run_task(task: Task) -> Outcome:
+    """Load, simulate and reduce one case; any error becomes a failed Outcome."""
+    from loadcalc.config.loader import load_run
+    from loadcalc.results.extremes import case_extremes, pin_envelope
+    from loadcalc.results.fatigue import case_damage
+    from loadcalc.simulation.case import run_case
+
+    start = time.perf_counter()
+    case = task.case
+    try:
+        loaded = load_run(
+            task.base,
+            references=case.references,
+            assignments=case.assignments,
+            source=f"sweep case {case.name}",
+        )
+        model = _model(loaded.run.machine)
+        result = run_case(loaded.run, model)
+        ch = result.channels
+        joints, env = pin_envelope(ch)
+        names, damage = case_damage(ch, task.fatigue.wohler_exponents)
+        if task.histories_dir is not None:
+            import yaml
+
+            from loadcalc.results.store import write_run
+
+            write_run(
+                Path(task.histories_dir) / case.name,
+                model,
+                result.arrays,
+                result.histories,
+                ch,
+                result.peaks,
+                yaml.safe_dump(loaded.resolved, sort_keys=False),
+            )
+        return Outcome(
+            case.name, case.index, True, "", time.perf_counter() - start,
+            case_extremes(ch), joints, env, names, damage,
+        )  # fmt: skip
+    except LoadcalcError as exc:
+        message = str(exc).replace("\n", "; ")
+    except Exception as exc:  # a case must not stop the sweep: record what happened
+        last = traceback.extract_tb(exc.__traceback__)[-1]
+        message = f"{type(exc).__name__}: {exc} ({Path(last.filename).name}:{last.lineno})"
+    return Outcome(
+        case.name, case.index, False, message, time.perf_counter() - start,
+        None, (), None, (), None,
+    )  # fmt: skip
