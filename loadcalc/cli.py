@@ -284,6 +284,66 @@ def compare(
         raise typer.Exit(1)
 
 
+@app.command()
+def export(
+    results: Path,
+    part: Annotated[str, typer.Option(help="the structural part (a body of the machine)")],
+    format: Annotated[str, typer.Option("--format", help="ansys, abaqus, nastran or csv")] = "csv",
+    output: Annotated[Path, typer.Option("-o", "--output", help="file to write")] = Path(
+        "loads.txt"
+    ),
+):
+    """Write the load cases governing one part (from a run's peaks or a sweep's extremes) for
+    FEA: pin forces in the part frame and its accelerations for inertia relief."""
+    from loadcalc.results.fea_export import WRITERS
+    from loadcalc.results.loadcases import governs_part, part_load_case
+    from loadcalc.results.store_read import read_table
+
+    if format not in WRITERS:
+        _fail(f"--format: '{format}' is not one of {', '.join(WRITERS)}")
+    try:
+        table = read_table(results)
+    except LoadcalcError as exc:
+        _fail(str(exc))
+    cases = []
+    for r in range(len(table.channel)):
+        machine = table.machines[table.case[r]]
+        if part not in machine.bodies:
+            names = ", ".join(machine.bodies)
+            _fail(f"--part: '{part}' is not a body of {machine.name} ({names})")
+        if governs_part(machine, part, table.channel[r]):
+            label = f"{table.channel[r]} {table.kind[r]}"
+            try:
+                lc = part_load_case(
+                    machine, part, table.names, table.concurrent[r], label, table.case[r],
+                    float(table.time[r]),
+                )  # fmt: skip
+            except KeyError as exc:
+                _fail(f"{results}: the table has no channel {exc}: rerun with this loadcalc")
+            cases.append(lc)
+    if not cases:
+        _fail(f"{results}: no load case in the table loads part '{part}'")
+    text = WRITERS[format](part, cases)
+    _write_text(output, text)
+    out.print(f"wrote {len(cases)} load cases of {part} to {output}")
+
+
+def _write_text(path: Path, text: str) -> None:
+    """Write a text file atomically (temporary file, then rename)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
 def _print_phases(result) -> None:
     soil = result.histories.soil
     if soil is None:

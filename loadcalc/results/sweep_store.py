@@ -1,7 +1,8 @@
 """The result store of a sweep: a manifest, one reduced file per case, and the sweep tables.
 
     DIR/manifest.json        sweep name, hash of the inputs, every case's status (atomic)
-    DIR/cases/<case>.h5      a finished case: extreme rows, pin envelope, damage sums
+    DIR/cases/<case>.h5      a finished case: extreme rows, pin envelope, damage sums, its
+                             resolved run (attr config)
     DIR/cases/<case>/        its full results.h5 and peaks.csv (only with histories)
     DIR/extremes.csv, .h5    governing case per channel and kind, all concurrent channels
     DIR/envelope.csv         per pin and 10° sector, the largest force over all cases [N]
@@ -69,6 +70,7 @@ def save_outcome(out_dir: Path, o: Outcome) -> None:
             f.attrs["case"] = o.name
             f.attrs["index"] = o.index
             f.attrs["wall_time"] = o.wall
+            f.attrs["config"] = o.config
             e = o.extremes
             g = f.create_group("extremes")
             g["channel"], g["kind"] = _strings(e.channel), _strings(e.kind)
@@ -97,7 +99,7 @@ def load_outcome(out_dir: Path, name: str) -> Outcome:
         return Outcome(
             name, int(f.attrs["index"]), True, "", float(f.attrs["wall_time"]), table,
             tuple(f["envelope"].attrs["joints"]), f["envelope"][()],
-            tuple(f["damage"].attrs["channels"]), f["damage"][()],
+            tuple(f["damage"].attrs["channels"]), f["damage"][()], str(f.attrs["config"]),
         )  # fmt: skip
 
 

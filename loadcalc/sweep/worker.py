@@ -44,6 +44,7 @@ class Outcome:
     envelope: np.ndarray | None  # (n_joint, N_SECTORS) [N]
     fatigue_channels: tuple[str, ...]
     damage: np.ndarray | None  # (n_channel, n_exponent) damage sums
+    config: str = ""  # the resolved run (YAML): machine geometry for the FEA export
 
 
 def _model(machine):
@@ -78,9 +79,10 @@ def run_task(task: Task) -> Outcome:
         ch = result.channels
         joints, env = pin_envelope(ch)
         names, damage = case_damage(ch, task.fatigue.wohler_exponents)
-        if task.histories_dir is not None:
-            import yaml
+        import yaml
 
+        config = yaml.safe_dump(loaded.resolved, sort_keys=False)
+        if task.histories_dir is not None:
             from loadcalc.results.store import write_run
 
             write_run(
@@ -90,11 +92,11 @@ def run_task(task: Task) -> Outcome:
                 result.histories,
                 ch,
                 result.peaks,
-                yaml.safe_dump(loaded.resolved, sort_keys=False),
+                config,
             )
         return Outcome(
             case.name, case.index, True, "", time.perf_counter() - start,
-            case_extremes(ch), joints, env, names, damage,
+            case_extremes(ch), joints, env, names, damage, config,
         )  # fmt: skip
     except LoadcalcError as exc:
         message = str(exc).replace("\n", "; ")

@@ -1,0 +1,140 @@
+"""Free-body load cases of one structural part from a peak or extreme table: every force the
+part's pins and applied loads put on it, in the part's own frame, with its accelerations for
+inertia relief. Pure: rows and machine in, load cases out.
+
+Frames and signs: the part frame is the body frame of the machine file (x, y as its points are
+given). A pin force is the force **on the part** at the pin (the joint reaction of
+``/joints/<j>/force`` if the part is the joint's ``on`` body, its negative if it is the ``by``
+body), rotated into the part frame. Moments are counter-clockwise (+z). The inertia-relief
+data are the part-frame acceleration of the part frame's origin, a_O, and the angular velocity
+ω and acceleration α; a point p of the part accelerates at a_O + α×p − ω²·p. The free body
+closes: Σ F + m·(g − a_cm) = 0 and Σ p×F + Σ M + c×m·(g − a_cm) − I·α = 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.config.machine import Machine
+from loadcalc.model.topology import build_topology
+
+
+@dataclass(frozen=True)
+class PointLoad:
+    """A force and moment on the part at a named point (part frame)."""
+
+    name: str  # pin (joint) name, or the applied load's point
+    point: tuple[float, float]  # [m]
+    force: tuple[float, float]  # [N]
+    moment: float  # [N·m]
+
+
+@dataclass(frozen=True)
+class PartLoadCase:
+    label: str  # e.g. "joint.J1.resultant max"
+    case: str  # the sweep case (or the run)
+    time: float  # [s]
+    loads: tuple[PointLoad, ...]
+    mass: float  # [kg]
+    inertia: float  # central [kg·m²]
+    mass_centre: tuple[float, float]  # part frame [m]
+    gravity: tuple[float, float]  # gravity vector in the part frame [m/s²]
+    accel_origin: tuple[float, float]  # a_O, part frame [m/s²]
+    accel_cm: tuple[float, float]  # mass-centre acceleration, part frame [m/s²]
+    omega: float  # [rad/s]
+    alpha: float  # [rad/s²]
+
+
+def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
+    """(joint, point, sign) of every pin on the part: sign +1 if the part is the joint's
+    ``on`` body (the reaction is the force on it), −1 if it is the ``by`` body."""
+    if part not in machine.bodies:
+        raise KeyError(part)
+    out = []
+    for j in build_topology(machine).joints:
+        if j.on == part:
+            out.append((j.name, j.on_point, 1.0))
+        elif j.by == part:
+            out.append((j.name, j.by_point, -1.0))
+    return out
+
+
+def part_load_case(
+    machine: Machine, part: str, names: tuple[str, ...], values: np.ndarray, label: str,
+    case: str, time: float,
+) -> PartLoadCase:  # fmt: skip
+    """The part's free body at one instant, from the concurrent channel values of a row."""
+    col = {n: i for i, n in enumerate(names)}
+
+    def v(name: str) -> float:
+        return float(values[col[name]])
+
+    body = machine.bodies[part]
+    theta = v(f"body.{part}.angle")
+    c, s = np.cos(theta), np.sin(theta)
+    to_part = np.array([[c, s], [-s, c]])  # world → part frame
+    loads = []
+    for joint, pt, sign in part_pins(machine, part):
+        f = to_part @ (sign * np.array([v(f"joint.{joint}.fx"), v(f"joint.{joint}.fy")]))
+        loads.append(PointLoad(joint, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+    tool = machine.tool
+    if tool is not None and tool.body == part:
+        for label_pt, pt in (("edge", tool.cutting_edge), ("payload", tool.payload_centre)):
+            f = to_part @ np.array([v(f"load.Fx_{label_pt}"), v(f"load.Fy_{label_pt}")])
+            loads.append(PointLoad(pt, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+        # the soil moment is about the cutting edge ([W] M_P3): a couple, applied there
+        edge = tuple(body.points[tool.cutting_edge])
+        loads.append(PointLoad(tool.cutting_edge, edge, (0.0, 0.0), v("load.Mz_tool")))
+    pins = {j.name: j for j in build_topology(machine).joints}
+    for name, stop in machine.stops.items():
+        sign = 1.0 if stop.body == part else -1.0 if stop.relative_to == part else 0.0
+        if sign:
+            # a couple between the two bodies, applied at the pin joining them (the stop
+            # blocks sit beside it); where a couple acts does not change the balance
+            joint = _shared_pin(pins, part, stop.body, stop.relative_to, machine)
+            point = tuple(body.points[_point_on(pins[joint], part)])
+            moment = sign * v(f"load.Mz_{name}")
+            loads.append(PointLoad(joint, point, (0.0, 0.0), moment))
+    g = to_part @ np.array([0.0, -machine.gravity])
+    a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
+    omega, alpha = v(f"body.{part}.omega"), v(f"body.{part}.alpha")
+    r = np.array([[c, -s], [s, c]]) @ np.asarray(body.mass_centre)  # origin → cm, world
+    a_o_w = a_cm_w - alpha * np.array([-r[1], r[0]]) + omega**2 * r
+    a_o, a_cm = to_part @ a_o_w, to_part @ a_cm_w
+    return PartLoadCase(
+        label, case, time, tuple(loads), body.mass, body.inertia, tuple(body.mass_centre),
+        (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha,
+    )  # fmt: skip
+
+
+def _shared_pin(pins, part: str, a: str, b: str, machine: Machine) -> str:
+    """The joint between bodies a and b (the part is one of them), else the part's first pin."""
+    for j in pins.values():
+        if {j.on, j.by} == {a, b}:
+            return j.name
+    return part_pins(machine, part)[0][0]
+
+
+def _point_on(joint, part: str) -> str:
+    return joint.on_point if joint.on == part else joint.by_point
+
+
+def governs_part(machine: Machine, part: str, channel: str) -> bool:
+    """Rows that load this part: its pins' channels (and the soil channels for the tool)."""
+    joints = {j for j, _, _ in part_pins(machine, part)}
+    kind, _, rest = channel.partition(".")
+    if kind == "joint":
+        return rest.split(".")[0] in joints
+    return kind == "soil" and machine.tool is not None and machine.tool.body == part
+
+
+def residual(lc: PartLoadCase) -> tuple[np.ndarray, float]:
+    """Free-body residual (force [N], moment about the part origin [N·m]); zero if balanced."""
+    inertial = lc.mass * (np.asarray(lc.gravity) - np.asarray(lc.accel_cm))
+    force = sum(np.asarray(p.force) for p in lc.loads) + inertial
+    c = np.asarray(lc.mass_centre)
+    moment = sum(p.point[0] * p.force[1] - p.point[1] * p.force[0] + p.moment for p in lc.loads)
+    moment += c[0] * inertial[1] - c[1] * inertial[0] - lc.inertia * lc.alpha
+    return force, float(moment)

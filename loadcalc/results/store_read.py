@@ -1,0 +1,71 @@
+"""Read back what the result stores wrote: a run's peak table or a sweep's extreme table, with
+the machine of each row's case (for the FEA export and reports)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+import yaml
+
+from loadcalc.config.loader import machine_from_data
+from loadcalc.config.machine import Machine
+from loadcalc.errors import ConfigError, Issue
+
+_HEAD = ("channel", "kind", "case", "time", "value")
+
+
+@dataclass(frozen=True)
+class TableRows:
+    channel: tuple[str, ...]
+    kind: tuple[str, ...]
+    case: tuple[str, ...]
+    time: np.ndarray
+    value: np.ndarray
+    names: tuple[str, ...]
+    concurrent: np.ndarray
+    machines: dict[str, Machine]  # case → machine
+    configs: dict[str, str]  # case → resolved run (YAML)
+
+
+def _machine(config: str, where: str) -> Machine:
+    return machine_from_data(yaml.safe_load(config)["machine"], where)
+
+
+def read_table(results: Path) -> TableRows:
+    """The sweep's extremes (``extremes.h5``) or the run's peaks (``results.h5``)."""
+    sweep, run = results / "extremes.h5", results / "results.h5"
+    if sweep.exists():
+        with h5py.File(sweep, "r") as f:
+            rec = f["extremes"][()]
+        cases = tuple(c.decode() for c in rec["case"])
+        configs = {}
+        for case in sorted(set(cases)):
+            with h5py.File(results / "cases" / f"{case}.h5", "r") as f:
+                if "config" not in f.attrs:
+                    raise ConfigError(
+                        [Issue(str(results), f"cases/{case}.h5", "no config: rerun the sweep")]
+                    )
+                configs[case] = str(f.attrs["config"])
+    elif run.exists():
+        with h5py.File(run, "r") as f:
+            rec = f["peaks"][()]
+            configs = {"run": str(f.attrs["config"])}
+        cases = ("run",) * len(rec)
+    else:
+        raise ConfigError([Issue(str(results), "", "no extremes.h5 (sweep) or results.h5 (run)")])
+    names = tuple(n for n in rec.dtype.names if n not in _HEAD)
+    machines = {c: _machine(cfg, f"{results} ({c})") for c, cfg in configs.items()}
+    return TableRows(
+        channel=tuple(c.decode() for c in rec["channel"]),
+        kind=tuple(k.decode() for k in rec["kind"]),
+        case=cases,
+        time=np.asarray(rec["time"], float),
+        value=np.asarray(rec["value"], float),
+        names=names,
+        concurrent=np.column_stack([rec[n] for n in names]).astype(float),
+        machines=machines,
+        configs=configs,
+    )
