@@ -328,6 +328,63 @@ def export(
     out.print(f"wrote {len(cases)} load cases of {part} to {output}")
 
 
+@app.command()
+def report(
+    results: Path,
+    output: Annotated[Path, typer.Option("-o", "--output", help="report.md or report.html")] = Path(
+        "report.md"
+    ),
+    governing: Annotated[int, typer.Option(help="governing cases plotted over time")] = 3,
+):
+    """Write a report of a run's or a sweep's results: tables and plots (Markdown or HTML).
+
+    For a sweep, the governing cases are re-run (deterministic) into RESULTS/governing/ when
+    their full results were not kept."""
+    from loadcalc.results.report import governing_cases, write_report
+
+    try:
+        histories: dict[str, Path] = {}
+        if (results / "extremes.h5").exists():
+            histories = _governing_histories(results, governing_cases(results, governing))
+        output.parent.mkdir(parents=True, exist_ok=True)
+        write_report(results, output, histories)
+    except LoadcalcError as exc:
+        _fail(str(exc))
+    except OSError as exc:
+        _fail(f"{exc.filename or output}: {exc.strerror or exc}")
+    out.print(f"wrote {output}")
+
+
+def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
+    """results.h5 of each governing case: kept by the sweep, or re-run now."""
+    import json
+
+    from loadcalc.config.loader import load_sweep
+    from loadcalc.sweep.expand import expand
+    from loadcalc.sweep.worker import Task, run_task
+
+    manifest = json.loads((results / "manifest.json").read_text(encoding="utf-8"))
+    out = {}
+    todo = []
+    for case in cases:
+        kept = results / "cases" / case / "results.h5"
+        again = results / "governing" / case / "results.h5"
+        out[case] = kept if kept.exists() else again
+        if not out[case].exists():
+            todo.append(case)
+    if todo:
+        sweep_file = Path(manifest["sweep_file"])
+        spec = load_sweep(sweep_file)
+        base = str((sweep_file.parent / spec.base).resolve())
+        by_name = {c.name: c for c in expand(spec, sweep_file)}
+        with err.status(f"re-running {len(todo)} governing case(s) for their time histories"):
+            for case in todo:
+                o = run_task(Task(base, by_name[case], spec.fatigue, str(results / "governing")))
+                if not o.ok:
+                    _fail(f"{results}: governing case {case} failed again: {o.error}")
+    return out
+
+
 def _write_text(path: Path, text: str) -> None:
     """Write a text file atomically (temporary file, then rename)."""
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -1,4 +1,5 @@
-"""Figures (matplotlib, no display): the linkage drawn at a few poses.
+"""Figures (matplotlib, no display): the linkage at a few poses, time histories (pressures,
+soil loads, pin forces, phases), pin-force envelopes.
 
 Functions return a Figure; writing it to a file is the CLI's job.
 """
@@ -8,6 +9,8 @@ from __future__ import annotations
 import matplotlib
 
 matplotlib.use("Agg")
+
+from dataclasses import dataclass  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -68,42 +71,101 @@ def _shade_phases(axes, t: np.ndarray, phase: np.ndarray, names: tuple[str, ...]
         )  # fmt: skip
 
 
-def dig_cycle_figure(model: NumericModel, th, joints: tuple[str, ...] | None = None) -> Figure:
-    """A dig cycle over time, phases shaded: chamber pressures [MPa]; soil loads F_V, F_H [kN]
-    and M [kN·m] at the cutting edge; pin-force resultants [kN]; forward speed [m/s] and payload
-    [t]. ``th`` is the run's TimeHistories (with soil)."""
-    soil = th.soil
-    t = th.t
-    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True, layout="constrained")
-    _shade_phases(axes, t, soil.values["phase"].astype(int), soil.phase_names)
+@dataclass(frozen=True)
+class HistoryData:
+    """What the time-history figure shows (SI): from a run in memory or from results.h5."""
+
+    t: np.ndarray
+    pressures: dict[str, tuple[np.ndarray, np.ndarray]]  # cylinder → (piston, rod) [Pa]
+    pins: dict[str, np.ndarray]  # joint → force resultant [N]
+    soil: dict[str, np.ndarray] | None = None  # f_h, f_v, moment, horizontal_load, speed
+    phase: np.ndarray | None = None
+    phase_names: tuple[str, ...] = ()
+    payload: np.ndarray | None = None  # [kg]
+
+
+def history_data(model: NumericModel, th) -> HistoryData:
+    """HistoryData of a run in memory (TimeHistories)."""
+    cyl = model.topology.cylinders
+    pressures = {c: (th.pressure_piston[:, i], th.pressure_rod[:, i]) for i, c in enumerate(cyl)}
+    pins = {
+        j: np.hypot(*th.reactions.force[:, k, :].T) for k, j in enumerate(th.reactions.joint_names)
+    }
+    if th.soil is None:
+        return HistoryData(th.t, pressures, pins)
+    v = th.soil.values
+    soil = {k: v[k] for k in ("f_h", "f_v", "moment", "horizontal_load", "vehicle_speed")}
+    return HistoryData(
+        th.t, pressures, pins, soil, v["phase"].astype(int), th.soil.phase_names,
+        th.soil.payload_mass,
+    )  # fmt: skip
+
+
+def history_figure(data: HistoryData, title: str = "") -> Figure:
+    """Chamber pressures [MPa] and pin-force resultants [kN] over time; for a dig cycle also
+    the soil loads F_V, F_H [kN] and M [kN·m] at the cutting edge, the forward speed [m/s] and
+    the payload [t], phases shaded."""
+    dig = data.soil is not None
+    n = 4 if dig else 2
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.5 * n), sharex=True, layout="constrained")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    t = data.t
+    if dig and data.phase is not None:
+        _shade_phases(axes, t, data.phase, data.phase_names)
     ax = axes[0]
-    for i, c in enumerate(model.topology.cylinders):
-        ax.plot(t, th.pressure_piston[:, i] / 1e6, label=f"{c} piston")
-        ax.plot(t, th.pressure_rod[:, i] / 1e6, "--", label=f"{c} rod")
+    for c, (pis, rod) in data.pressures.items():
+        ax.plot(t, pis / 1e6, label=f"{c} piston")
+        ax.plot(t, rod / 1e6, "--", label=f"{c} rod")
     ax.set_ylabel("pressure [MPa]")
     ax.legend(ncol=4, fontsize=8, loc="upper left")
-    ax = axes[1]
-    ax.plot(t, soil.values["f_h"] / 1e3, label="F_H")
-    ax.plot(t, soil.values["f_v"] / 1e3, label="F_V")
-    ax.plot(t, soil.values["moment"] / 1e3, ":", label="M [kN·m]")
-    ax.plot(t, soil.values["horizontal_load"] / 1e3, "--", label="H (rimpull used)")
-    ax.set_ylabel("soil load at P3 [kN]")
-    ax.legend(ncol=4, fontsize=8, loc="upper left")
-    ax = axes[2]
-    names = th.reactions.joint_names
-    chosen = joints or names
-    for k, j in enumerate(names):
-        if j in chosen:
-            ax.plot(t, np.hypot(*th.reactions.force[:, k, :].T) / 1e3, label=j, lw=1)
+    k = 1
+    if dig:
+        ax = axes[1]
+        ax.plot(t, data.soil["f_h"] / 1e3, label="F_H")
+        ax.plot(t, data.soil["f_v"] / 1e3, label="F_V")
+        ax.plot(t, data.soil["moment"] / 1e3, ":", label="M [kN·m]")
+        ax.plot(t, data.soil["horizontal_load"] / 1e3, "--", label="H (rimpull used)")
+        ax.set_ylabel("soil load at P3 [kN]")
+        ax.legend(ncol=4, fontsize=8, loc="upper left")
+        k = 2
+    ax = axes[k]
+    for j, f in data.pins.items():
+        ax.plot(t, f / 1e3, label=j, lw=1)
     ax.set_ylabel("pin force [kN]")
     ax.legend(ncol=6, fontsize=8, loc="upper left")
-    ax = axes[3]
-    ax.plot(t, soil.values["vehicle_speed"], color="k", label="forward speed")
-    ax.set_ylabel("V_FWD [m/s]")
-    ax.set_xlabel("time [s]")
-    twin = ax.twinx()
-    twin.plot(t, soil.payload_mass / 1e3, color="tab:brown", label="payload")
-    twin.set_ylabel("payload [t]", color="tab:brown")
+    if dig:
+        ax = axes[3]
+        ax.plot(t, data.soil["vehicle_speed"], color="k", label="forward speed")
+        ax.set_ylabel("V_FWD [m/s]")
+        twin = ax.twinx()
+        twin.plot(t, data.payload / 1e3, color="tab:brown", label="payload")
+        twin.set_ylabel("payload [t]", color="tab:brown")
+    axes[-1].set_xlabel("time [s]")
     for a in axes:
         a.grid(alpha=0.3)
+    return fig
+
+
+def dig_cycle_figure(model: NumericModel, th) -> Figure:
+    """The time-history figure of a run in memory (see :func:`history_figure`)."""
+    return history_figure(history_data(model, th))
+
+
+def envelope_figure(joints: tuple[str, ...], envelope: np.ndarray) -> Figure:
+    """Polar envelopes of the pin forces [kN] in their body frames: for each 10° direction
+    sector the largest force over all cases."""
+    n = len(joints)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig = plt.figure(figsize=(3 * cols, 3 * rows), layout="constrained")
+    sectors = envelope.shape[1]
+    theta = (np.arange(sectors) + 0.5) * 2 * np.pi / sectors
+    for j, name in enumerate(joints):
+        ax = fig.add_subplot(rows, cols, j + 1, projection="polar")
+        r = np.append(envelope[j], envelope[j][0]) / 1e3
+        ax.plot(np.append(theta, theta[0]), r, lw=1.2)
+        ax.fill(np.append(theta, theta[0]), r, alpha=0.2)
+        ax.set_title(f"{name} [kN]", fontsize=9)
+        ax.tick_params(labelsize=7)
     return fig

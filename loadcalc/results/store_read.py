@@ -69,3 +69,27 @@ def read_table(results: Path) -> TableRows:
         machines=machines,
         configs=configs,
     )
+
+
+def read_histories(results_h5: Path):
+    """The time-history figure's data from a run's results.h5."""
+    from loadcalc.plotting import HistoryData
+
+    with h5py.File(results_h5, "r") as f:
+        t = f["time"][()]
+        pressures = {
+            c: (g["pressure_piston"][()], g["pressure_rod"][()]) for c, g in f["cylinders"].items()
+        }
+        pins = {
+            j: np.hypot(*g["force"][()].T)
+            for j, g in f["joints"].items()
+            if isinstance(g, h5py.Group)
+        }
+        if "soil" not in f:
+            return HistoryData(t, pressures, pins)
+        s = f["soil"]
+        soil = {k: s[k][()] for k in ("f_h", "f_v", "moment", "horizontal_load", "vehicle_speed")}
+        names = tuple(str(n) for n in s["phase"].attrs["names"])
+        return HistoryData(
+            t, pressures, pins, soil, s["phase"][()].astype(int), names, s["payload_mass"][()]
+        )

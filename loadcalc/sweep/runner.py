@@ -108,6 +108,7 @@ def run_sweep(
             (out_dir / name).unlink(missing_ok=True)
         shutil.rmtree(out_dir / "cases", ignore_errors=True)
         manifest = {"sweep": sweep.name, "inputs": key, "sessions": 0, "cases": {}}
+    manifest["sweep_file"] = str(sweep_file.resolve())
     manifest["sessions"] += 1
     session = manifest["sessions"]
     entries = manifest["cases"]
