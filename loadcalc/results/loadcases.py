@@ -97,6 +97,7 @@ def part_load_case(
             point = tuple(body.points[_point_on(pins[joint], part)])
             moment = sign * v(f"load.Mz_{name}")
             loads.append(PointLoad(joint, point, (0.0, 0.0), moment))
+    loads = _merge(loads)
     g = to_part @ np.array([0.0, -machine.gravity])
     a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
     omega, alpha = v(f"body.{part}.omega"), v(f"body.{part}.alpha")
@@ -107,6 +108,19 @@ def part_load_case(
         label, case, time, tuple(loads), body.mass, body.inertia, tuple(body.mass_centre),
         (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha,
     )  # fmt: skip
+
+
+def _merge(loads: list[PointLoad]) -> list[PointLoad]:
+    """One load per named point: forces and moments at the same point summed."""
+    merged: dict[str, PointLoad] = {}
+    for p in loads:
+        q = merged.get(p.name)
+        if q is None:
+            merged[p.name] = p
+        else:
+            force = (q.force[0] + p.force[0], q.force[1] + p.force[1])
+            merged[p.name] = PointLoad(p.name, q.point, force, q.moment + p.moment)
+    return list(merged.values())
 
 
 def _shared_pin(pins, part: str, a: str, b: str, machine: Machine) -> str:

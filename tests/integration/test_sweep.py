@@ -1,0 +1,259 @@
+"""Sweeps end to end: determinism, pool and Dask agree, resume after a kill, concurrency of
+the extreme rows, failed cases, the CI compare gate and the FEA export's free bodies."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from loadcalc.cli import app
+from loadcalc.config.loader import load_sweep
+from loadcalc.results.compare import compare
+from loadcalc.results.loadcases import governs_part, part_load_case
+from loadcalc.results.store_read import read_table
+from loadcalc.sweep.runner import run_sweep
+from tests.conftest import DATA
+
+SWEEP = DATA / "sweep_small.yaml"
+TABLES = ("extremes.csv", "fatigue.csv", "envelope.csv")
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweep")
+    summary = run_sweep(load_sweep(SWEEP), SWEEP, out)
+    return out, summary
+
+
+def _same_tables(a, b):
+    for name in TABLES:
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+
+
+def test_sweep_reduces_every_case(swept):
+    out, summary = swept
+    assert summary.cases == 4 and summary.ran == 4 and not summary.failed
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert {e["status"] for e in manifest["cases"].values()} == {"done"}
+    weights = [e["weight"] for e in manifest["cases"].values()]
+    assert sorted(weights) == pytest.approx([0.15, 0.15, 0.35, 0.35])
+
+
+def test_twice_gives_identical_tables_and_rows_are_simultaneous(swept, tmp_path):
+    """A second run (keeping every case's full results) writes the same tables byte for byte;
+    every extreme row's concurrent values are the case's histories at that very sample."""
+    out, _ = swept
+    spec = load_sweep(SWEEP).model_copy(update={"histories": True})
+    run_sweep(spec, SWEEP, tmp_path)
+    _same_tables(out, tmp_path)
+    table = read_table(tmp_path)
+    for r in range(0, len(table.channel), 7):
+        with h5py.File(tmp_path / "cases" / table.case[r] / "results.h5", "r") as f:
+            k = int(np.flatnonzero(f["time"][()] == table.time[r])[0])
+            for j in ("J1", "J12", "J10"):
+                got = f[f"joints/{j}/force"][k]
+                want = [
+                    table.concurrent[r, table.names.index(f"joint.{j}.fx")],
+                    table.concurrent[r, table.names.index(f"joint.{j}.fy")],
+                ]
+                np.testing.assert_array_equal(got, want)
+            lift = f["cylinders/lift/pressure_piston"][k]
+            assert lift == table.concurrent[r, table.names.index("cylinder.lift.pressure_piston")]
+
+
+def test_process_pool_and_dask_give_the_same_tables(swept, tmp_path):
+    from distributed import LocalCluster
+
+    out, _ = swept
+    spec = load_sweep(SWEEP)
+    run_sweep(spec, SWEEP, tmp_path / "pool", workers=2)
+    _same_tables(out, tmp_path / "pool")
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as c:
+        run_sweep(spec, SWEEP, tmp_path / "dask", scheduler=c.scheduler_address)
+    _same_tables(out, tmp_path / "dask")
+
+
+def test_a_killed_sweep_resumes_with_only_the_rest(swept, tmp_path):
+    out, _ = swept
+    cmd = [sys.executable, "-m", "loadcalc", "sweep", str(SWEEP), "-o", str(tmp_path)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    manifest = tmp_path / "manifest.json"
+    deadline = time.time() + 300
+    done = 0
+    while time.time() < deadline and proc.poll() is None:
+        if manifest.exists():
+            entries = json.loads(manifest.read_text())["cases"].values()
+            done = sum(e["status"] == "done" for e in entries)
+            if done >= 2:
+                os.kill(proc.pid, signal.SIGKILL)
+                break
+        time.sleep(0.02)
+    proc.wait()
+    if done < 2 or done >= 4:
+        pytest.skip(f"could not interrupt the sweep mid-way (done {done})")
+    first = json.loads(manifest.read_text())["cases"]
+    finished = {n for n, e in first.items() if e["status"] == "done"}
+    result = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert f"4 cases ({4 - len(finished)} run now)" in result.stdout
+    after = json.loads(manifest.read_text())["cases"]
+    assert all(after[n]["session"] == 1 for n in finished)  # kept, not rerun
+    assert all(after[n]["session"] == 2 for n in after if n not in finished)
+    _same_tables(out, tmp_path)
+
+
+def test_a_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
+    text = SWEEP.read_text().replace("[2.0, 4.0]", "[2.0, -4.0]")
+    text = text.replace("operator.dig.band_gain.lift", "dig.pile_distance")
+    bad = tmp_path / "bad_sweep.yaml"
+    bad.write_text(text.replace("../../configs", str(DATA.parent.parent / "configs")))
+    summary = run_sweep(load_sweep(bad), bad, tmp_path / "out")
+    assert len(summary.failed) == 2 and summary.extremes is not None
+    for _, error in summary.failed:
+        assert "dig.pile_distance" in error and "greater than or equal to 0" in error
+    cases = (tmp_path / "out" / "cases.csv").read_text()
+    assert cases.count(",failed,") == 2 and cases.count(",done,") == 2
+
+
+def test_compare_gates_on_growth(swept, tmp_path):
+    out, _ = swept
+    same = runner.invoke(app, ["compare", str(out), str(out), "--tolerance", "5%"])
+    assert same.exit_code == 0, same.output
+    planted = tmp_path / "planted"
+    planted.mkdir()
+    lines = (out / "extremes.csv").read_text().splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("joint.J12.resultant,max"):
+            cells = line.split(",")
+            cells[4] = repr(float(cells[4]) * 1.10)  # a 10 % larger peak
+            lines[i] = ",".join(cells)
+    (planted / "extremes.csv").write_text("\n".join(lines) + "\n")
+    (planted / "fatigue.csv").write_text((out / "fatigue.csv").read_text())
+    grew = runner.invoke(app, ["compare", str(out), str(planted), "--tolerance", "5%"])
+    assert grew.exit_code == 1
+    assert "1 grew" in grew.output and "+10.0%" in grew.output
+    changes = compare(out, planted, 0.05)
+    assert [c.key for c in changes if c.status == "grew"] == ["joint.J12.resultant max"]
+    shrank = runner.invoke(app, ["compare", str(planted), str(out), "--tolerance", "5%"])
+    assert shrank.exit_code == 0 and "shrank" in shrank.output
+
+
+def _parse_csv(text):
+    cases = {}
+    for line in text.splitlines()[1:]:
+        c = line.split(",")
+        cases.setdefault(int(c[0]), {})[c[4]] = (float(c[5]), float(c[6]), float(c[7]),
+                                                 float(c[8]), float(c[9]))  # fmt: skip
+    return cases
+
+
+def _parse_apdl(text):
+    cases, cur = {}, None
+    for line in text.splitlines():
+        if m := re.match(r"! load case (\d+):", line):
+            cur = cases.setdefault(int(m.group(1)), {})
+        elif m := re.match(r"F,PIN_(\w+),(FX|FY|MZ),(\S+)", line):
+            cur.setdefault(m.group(1), {})[m.group(2)] = float(m.group(3))
+        elif line.startswith("ACEL,"):
+            cur["ACEL"] = tuple(float(x) for x in line.split(",")[1:3])
+    return cases
+
+
+def _parse_abaqus(text):
+    cases, cur = {}, None
+    dof = {"1": "FX", "2": "FY", "6": "MZ"}
+    for line in text.splitlines():
+        if m := re.match(r"\*STEP, NAME=LC(\d+)", line):
+            cur = cases.setdefault(int(m.group(1)), {})
+        elif m := re.match(r"PIN_(\w+), ([126]), (\S+)", line):
+            cur.setdefault(m.group(1), {})[dof[m.group(2)]] = float(m.group(3))
+        elif line.startswith("PART, GRAV,"):
+            mag, nx, ny = (float(x) for x in line.split(",")[2:5])
+            cur["BODY"] = (mag * nx, mag * ny)
+    return cases
+
+
+def _parse_nastran(text):
+    grids = {int(g): n for g, n in re.findall(r"\$ (\d+) = PIN_(\w+)", text)}
+    cases = {}
+    for line in text.splitlines():
+        c = line.split(",")
+        if c[0] in ("FORCE", "MOMENT"):
+            k = int(c[1]) // 100
+            pin = cases.setdefault(k, {}).setdefault(grids[int(c[2])], {})
+            if c[0] == "FORCE":
+                pin["FX"], pin["FY"] = float(c[5]), float(c[6])
+            else:
+                pin["MZ"] = float(c[7])
+        elif c[0] == "GRAV":
+            cases.setdefault(int(c[1]) // 100, {})["BODY"] = (
+                float(c[3]) * float(c[4]), float(c[3]) * float(c[5]),
+            )  # fmt: skip
+    return cases
+
+
+@pytest.mark.parametrize("part", ["boom", "bellcrank"])
+def test_exported_parts_parse_back_and_their_free_bodies_close(swept, tmp_path, part):
+    """Every format reads back to the same pin loads (9 significant digits), and the load case
+    balances the part: Σ pin forces + m·(g − a_cm) = 0 and the moment about its origin."""
+    out, _ = swept
+    table = read_table(out)
+    expected = []
+    for r in range(len(table.channel)):
+        machine = table.machines[table.case[r]]
+        if governs_part(machine, part, table.channel[r]):
+            expected.append(
+                part_load_case(machine, part, table.names, table.concurrent[r], "", "", 0.0)
+            )
+    assert expected
+    texts = {}
+    for fmt in ("csv", "ansys", "abaqus", "nastran"):
+        path = tmp_path / f"{part}.{fmt}"
+        res = runner.invoke(
+            app, ["export", str(out), "--part", part, "--format", fmt, "-o", str(path)]
+        )
+        assert res.exit_code == 0, res.output
+        texts[fmt] = path.read_text()
+    csv_cases = _parse_csv(texts["csv"])
+    others = [_parse_apdl(texts["ansys"]), _parse_abaqus(texts["abaqus"]),
+              _parse_nastran(texts["nastran"])]  # fmt: skip
+    for k, lc in enumerate(expected, 1):
+        rows = csv_cases[k]
+        force = np.zeros(2)
+        moment = 0.0
+        for p in lc.loads:
+            x, y, fx, fy, mz = rows[p.name]
+            assert (fx, fy, mz) == pytest.approx((*p.force, p.moment), rel=1e-8, abs=1e-6)
+            for parsed in others:
+                pin = parsed[k][p.name]
+                assert pin.get("FX", 0.0) == pytest.approx(fx, rel=1e-8, abs=1e-6)
+                assert pin.get("FY", 0.0) == pytest.approx(fy, rel=1e-8, abs=1e-6)
+                assert pin.get("MZ", 0.0) == pytest.approx(mz, rel=1e-8, abs=1e-6)
+            force += (fx, fy)
+            moment += x * fy - y * fx + mz
+        g = np.array(rows["GRAVITY"][2:4])
+        a_o = np.array(rows["ACCEL_ORIGIN"][2:4])
+        omega, alpha = rows["OMEGA_ALPHA"][2:4]
+        c = np.array(lc.mass_centre)
+        a_cm = a_o + alpha * np.array([-c[1], c[0]]) - omega**2 * c  # rigid-body kinematics
+        inertial = lc.mass * (g - a_cm)
+        scale = max(np.hypot(*p.force) for p in lc.loads)
+        assert np.hypot(*(force + inertial)) < 1e-7 * scale
+        moment += c[0] * inertial[1] - c[1] * inertial[0] - lc.inertia * alpha
+        assert abs(moment) < 1e-7 * scale * 5.0
+        np.testing.assert_allclose(_parse_apdl(texts["ansys"])[k]["ACEL"], -(g - a_o), rtol=1e-8)
+        for parsed in others[1:]:
+            np.testing.assert_allclose(parsed[k]["BODY"], g - a_o, rtol=1e-7)
