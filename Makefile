@@ -4,6 +4,9 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
+# generated models are cached inside the virtual environment
+export LOADCALC_CACHE_DIR ?= $(CURDIR)/$(VENV)/loadcalc-cache
+
 .PHONY: run test bench lint clean
 
 $(STAMP): pyproject.toml
@@ -30,6 +33,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_core.py
 	$(BIN)/python bench/bench_run.py
 	$(BIN)/python bench/bench_dig.py
+	$(BIN)/python bench/bench_sweep.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools

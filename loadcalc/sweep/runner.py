@@ -42,12 +42,26 @@ def inputs_hash(sweep_file: Path, base: Path) -> str:
     return hashlib.sha256(text).hexdigest()
 
 
+_PRELOAD = ["numpy", "scipy.integrate", "h5py", "loadcalc.simulation.case", "loadcalc.sweep.worker"]
+
+
+def _context():
+    """Worker processes start from a server that has the heavy modules imported already
+    ("forkserver"; "spawn" where there is none): no fork of this process, whose threads (the
+    progress bar) must not be copied mid-lock."""
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(_PRELOAD)
+        return context
+    return multiprocessing.get_context("spawn")
+
+
 def _local(tasks: list[Task], workers: int) -> Iterator[Outcome]:
     if workers <= 1:
         for task in tasks:
             yield run_task(task)
         return
-    context = multiprocessing.get_context("spawn")
+    context = _context()
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
         futures = [pool.submit(run_task, t) for t in tasks]
         for future in as_completed(futures):
@@ -130,7 +144,12 @@ def run_sweep(
         if outcome.ok:
             store.save_outcome(out_dir, outcome)
         e = entries[outcome.name]
-        e.update(status="done" if outcome.ok else "failed", error=outcome.error, wall=outcome.wall)
+        e.update(
+            status="done" if outcome.ok else "failed",
+            error=outcome.error,
+            wall=outcome.wall,
+            peak_rss_mb=outcome.peak_rss_mb,
+        )
         store.write_manifest(out_dir, manifest)
         done += 1
         if on_case is not None:

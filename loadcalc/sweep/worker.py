@@ -45,6 +45,13 @@ class Outcome:
     fatigue_channels: tuple[str, ...]
     damage: np.ndarray | None  # (n_channel, n_exponent) damage sums
     config: str = ""  # the resolved run (YAML): machine geometry for the FEA export
+    peak_rss_mb: float = 0.0  # the worker process's peak resident memory so far [MB]
+
+
+def _peak_rss() -> float:
+    import resource
+
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # Linux: kB
 
 
 def _model(machine):
@@ -96,7 +103,7 @@ def run_task(task: Task) -> Outcome:
             )
         return Outcome(
             case.name, case.index, True, "", time.perf_counter() - start,
-            case_extremes(ch), joints, env, names, damage, config,
+            case_extremes(ch), joints, env, names, damage, config, _peak_rss(),
         )  # fmt: skip
     except LoadcalcError as exc:
         message = str(exc).replace("\n", "; ")
@@ -105,5 +112,5 @@ def run_task(task: Task) -> Outcome:
         message = f"{type(exc).__name__}: {exc} ({Path(last.filename).name}:{last.lineno})"
     return Outcome(
         case.name, case.index, False, message, time.perf_counter() - start,
-        None, (), None, (), None,
+        None, (), None, (), None, "", _peak_rss(),
     )  # fmt: skip

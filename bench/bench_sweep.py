@@ -1,0 +1,65 @@
+"""Benchmark of sweeps: throughput (cases per second) on a 57-case soil sweep (every library
+soil × three pile distances, the Table 1 dig cycle) with 1 and 2 local workers, the speed-up,
+the projected time of a 1,000-case sweep, and the peak memory of a worker process.
+
+Run with ``make bench``; prints figures, asserts nothing.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache"))
+
+from loadcalc.config.sweep import Sweep  # noqa: E402
+from loadcalc.sweep.runner import run_sweep  # noqa: E402
+
+SWEEP = {
+    "name": "bench_soils",
+    "base": str(ROOT / "configs" / "runs" / "dig_table1.yaml"),
+    "parameters": [
+        {"grid": {"soil": [str(ROOT / "configs" / "soils" / "*.yaml")]}},
+        {"grid": {"dig.pile_distance": [0.2, 0.3, 0.5]}},
+    ],
+}
+
+
+def _run(workers: int) -> tuple[float, int, int, float]:
+    spec = Sweep.model_validate(SWEEP)
+    peak = [0.0]
+
+    def on_case(outcome, done, total):
+        peak[0] = max(peak[0], outcome.peak_rss_mb)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        sweep_file = Path(tmp) / "bench_sweep.yaml"
+        sweep_file.write_text("# bench\n")
+        start = time.perf_counter()
+        summary = run_sweep(spec, sweep_file, Path(tmp) / "out", workers=workers, on_case=on_case)
+        wall = time.perf_counter() - start
+    return wall, summary.cases, len(summary.failed), peak[0]
+
+
+def main() -> None:
+    run_sweep(  # warm the model cache (derive/compile once) outside the timing
+        Sweep.model_validate({**SWEEP, "parameters": [{"cases": [{}]}]}),
+        ROOT / "bench" / "bench_sweep.py",
+        Path(tempfile.mkdtemp()),
+    )
+    wall1, n, failed1, peak1 = _run(1)
+    wall2, _, failed2, peak2 = _run(2)
+    r1, r2 = n / wall1, n / wall2
+    print(f"sweep of {n} dig cycles (library soils × 3 pile distances):")
+    print(f"  1 worker : {wall1:6.1f} s, {r1:5.2f} cases/s ({failed1} failed)")
+    print(f"  2 workers: {wall2:6.1f} s, {r2:5.2f} cases/s ({failed2} failed), "
+          f"speed-up {r2 / r1:.2f}×")  # fmt: skip
+    print(f"  1,000 cases at 2 workers: {1000 / r2 / 60:.1f} min projected")
+    print(f"  peak memory per worker process: {peak2:.0f} MB (the in-process run: {peak1:.0f} MB)")
+
+
+if __name__ == "__main__":
+    main()
