@@ -373,7 +373,9 @@ def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
         if not out[case].exists():
             todo.append(case)
     if todo:
-        sweep_file = Path(manifest["sweep_file"])
+        sweep_file = Path(manifest.get("sweep_file", ""))
+        if not sweep_file.is_file():
+            _fail(f"{results}: the sweep file {sweep_file} is gone: cannot re-run {todo[0]}")
         spec = load_sweep(sweep_file)
         base = str((sweep_file.parent / spec.base).resolve())
         by_name = {c.name: c for c in expand(spec, sweep_file)}

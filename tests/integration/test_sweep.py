@@ -257,3 +257,36 @@ def test_exported_parts_parse_back_and_their_free_bodies_close(swept, tmp_path, 
         np.testing.assert_allclose(_parse_apdl(texts["ansys"])[k]["ACEL"], -(g - a_o), rtol=1e-8)
         for parsed in others[1:]:
             np.testing.assert_allclose(parsed[k]["BODY"], g - a_o, rtol=1e-7)
+
+
+def test_report_shows_the_governing_cases(swept, tmp_path):
+    """The report lists the extremes of extremes.csv and plots the governing cases, which it
+    re-runs: a re-run reproduces the extreme it governs exactly (determinism)."""
+    out, _ = swept
+    md = tmp_path / "report.md"
+    res = runner.invoke(app, ["report", str(out), "-o", str(md), "--governing", "2"])
+    assert res.exit_code == 0, res.output
+    text = md.read_text()
+    table = read_table(out)
+    r = table.channel.index("joint.J12.resultant")
+    assert (
+        f"| joint.J12.resultant | max | {table.value[r] / 1e3:.1f} | kN | {table.case[r]} |" in text
+    )
+    figures = sorted(p.name for p in (tmp_path / "report_files").glob("*.png"))
+    assert "envelopes.png" in figures and len(figures) == 3
+    for png in (tmp_path / "report_files").glob("*.png"):
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    checked = 0
+    for case_dir in (out / "governing").iterdir():
+        with h5py.File(case_dir / "results.h5", "r") as f:
+            for i, channel in enumerate(table.channel):
+                if table.case[i] == case_dir.name and channel.endswith(".resultant"):
+                    joint = channel.split(".")[1]
+                    force = np.hypot(*f[f"joints/{joint}/force"][()].T)
+                    extreme = force.max() if table.kind[i] == "max" else force.min()
+                    assert extreme == table.value[i]
+                    checked += 1
+    assert checked > 0
+    html = tmp_path / "report.html"
+    assert runner.invoke(app, ["report", str(out), "-o", str(html)]).exit_code == 0
+    assert html.read_text().count("<table>") >= 3
