@@ -151,6 +151,7 @@ def run(
     from loadcalc.numeric.model import NumericModel
     from loadcalc.results.store import remove_previous, write_run
     from loadcalc.simulation.case import InitialStateError, run_case
+    from loadcalc.simulation.integrate import SimulationError
 
     try:
         loaded = load_run(run_file, tuple(set_ or ()))
@@ -181,6 +182,8 @@ def run(
         )
     except InitialStateError as exc:
         _fail(f"{run_file}: {exc}")
+    except SimulationError as exc:
+        _fail(f"{run_file}: solver: {exc}")
     except LoadcalcError as exc:
         _fail(str(exc))
     except OSError as exc:

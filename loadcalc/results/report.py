@@ -19,6 +19,7 @@ import h5py
 import numpy as np
 
 from loadcalc import __version__
+from loadcalc.errors import ConfigError, Issue
 from loadcalc.plotting import envelope_figure, history_figure
 from loadcalc.results.channels import channel_unit
 from loadcalc.results.store_read import read_histories, read_table
@@ -195,6 +196,8 @@ def render_html(blocks: list[Block], base: Path) -> str:
 def write_report(results: Path, output: Path, histories: dict[str, Path], top: int = 15) -> None:
     """Write the report (Markdown, or HTML if ``output`` ends in .html) and its figures."""
     figures = output.parent / f"{output.stem}_files"
+    if not (results / "extremes.h5").exists() and not (results / "results.h5").exists():
+        raise ConfigError([Issue(str(results), "", "no extremes.h5 (sweep) or results.h5 (run)")])
     if (results / "extremes.h5").exists():
         blocks = sweep_blocks(results, figures, histories, top)
     else:

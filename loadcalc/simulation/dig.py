@@ -22,7 +22,7 @@ from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.dig_arrays import DigArrays
 from loadcalc.simulation.dig_layout import OBS_NAMES, SETTLE
-from loadcalc.simulation.integrate import SimulationError, Solution, tolerances
+from loadcalc.simulation.integrate import SimulationError, Solution, failure_message, tolerances
 from loadcalc.simulation.stepping import integrate_to_event
 from loadcalc.soil.cutting import RAKE_MIN
 from loadcalc.soil.phases import Crowding, Filling, Rollback
@@ -105,6 +105,7 @@ def simulate_dig(
     template_length = max(lever.time[-1] for lever in run.operator.dig.filling.values())
     count = [0]
     last = [0.0]
+    now = [0.0]
     ts, ys, phases, starts, areas = [], [], [], [], []
     transitions: list[Transition] = []
     phase, t, y, t0, area0 = 1, 0.0, np.asarray(y0, float), 0.0, 0.0
@@ -122,6 +123,7 @@ def simulate_dig(
 
         def fun(tt, yy, rhs_args=rhs_args):
             count[0] += 1
+            now[0] = tt
             if progress is not None and tt - last[0] > 0.01 * duration:
                 last[0] = tt
                 progress(tt)
@@ -145,7 +147,8 @@ def simulate_dig(
                     method=solver.method, rtol=solver.rtol, atol=atol, max_step=solver.max_step,
                 )  # fmt: skip
             except (ValueError, RuntimeError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
-                raise SimulationError(f"solver failed in {PHASE_NAMES[phase]}: {exc}") from None
+                message = failure_message(exc, now[0])
+                raise SimulationError(f"{PHASE_NAMES[phase]}: {message}") from None
             if not (np.all(np.isfinite(seg.y)) and np.all(np.isfinite(seg.y_end))):
                 raise SimulationError(
                     f"solver diverged before t = {seg.t_end:.4f} s in {PHASE_NAMES[phase]}"

@@ -34,6 +34,16 @@ class Solution:
     wall_time: float  # [s]
 
 
+def failure_message(exc: Exception, t: float) -> str:
+    """One line on why the integration stopped near time t [s]."""
+    if "NaN" in str(exc) or "nan" in str(exc):
+        return (
+            f"diverged near t = {t:.4f} s: the state became NaN (the linkage left its assembly "
+            "or a load grew without bound)"
+        )
+    return f"failed near t = {t:.4f} s: {exc}"
+
+
 def tolerances(n_cyl: int, solver: Solver) -> np.ndarray:
     """Absolute tolerance per state: lengths, rates, pressures."""
     return np.concatenate(
@@ -66,8 +76,11 @@ def simulate(
     count = [0]
     last = [0.0]
 
+    now = [0.0]
+
     def fun(t, y):
         count[0] += 1
+        now[0] = t
         if progress is not None and t - last[0] > 0.01 * duration:
             last[0] = t
             progress(t)
@@ -88,7 +101,7 @@ def simulate(
             max_step=solver.max_step,
         )
     except (ValueError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
-        raise SimulationError(f"solver failed: {exc}") from None
+        raise SimulationError(failure_message(exc, now[0])) from None
     wall = time.perf_counter() - start
     if not sol.success or not np.all(np.isfinite(sol.y)):
         t_fail = sol.t[-1] if sol.t.size else 0.0

@@ -233,3 +233,23 @@ def test_pump_flow_limit_sets_the_extension_speed():
     assert np.allclose(th.u[steady, 0], expected, rtol=1e-2)
     free = _case()
     assert free.histories.u[steady, 0].mean() > 1.2 * expected  # the limit was active
+
+
+def test_a_diverging_solver_is_a_one_line_error(tmp_path):
+    """Driven far past its end with the stop softened to nothing, the cylinder pulls the arm
+    out of its assembly: a one-line error naming the run file and the time, exit 2, no
+    results."""
+    out = tmp_path / "o"
+    res = subprocess.run(
+        [sys.executable, "-m", "loadcalc", "run", str(DATA / "pendulum_run.yaml"), "-o", str(out),
+         "--set", "machine.cylinders.lift.end_stop={stiffness: 1.0, damping: 0.0, "
+         "cushion_damping: 0.0}",
+         "--set", "operator.levers.lift={time: [0, 0.2, 20], throw: [0, 1, 1]}",
+         "--set", "duration=20"],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr
+    assert lines[0].startswith(f"{DATA / 'pendulum_run.yaml'}: solver: diverged near t = ")
+    assert not (out / "results.h5").exists()

@@ -290,3 +290,26 @@ def test_report_shows_the_governing_cases(swept, tmp_path):
     html = tmp_path / "report.html"
     assert runner.invoke(app, ["report", str(out), "-o", str(html)]).exit_code == 0
     assert html.read_text().count("<table>") >= 3
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["sweep", "{bad_sweep}", "-o", "{tmp}/o"], "lists differ in length"),
+        (["export", "{out}", "--part", "stick", "-o", "{tmp}/x.csv"], "'stick' is not a body"),
+        (["export", "{out}", "--part", "boom", "--format", "step", "-o", "{tmp}/x"], "--format"),
+        (["compare", "{tmp}", "{out}"], "extremes.csv: missing (the other side has it)"),
+        (["report", "{tmp}/nothing", "-o", "{tmp}/r.md"], "no extremes.h5"),
+    ],
+)
+def test_bad_workflow_input_is_a_one_line_error(swept, tmp_path, args, words):
+    out, _ = swept
+    bad = tmp_path / "bad_sweep.yaml"
+    text = SWEEP.read_text().replace("weight: [0.7, 0.3]", "weight: [0.7, 0.2, 0.1]")
+    bad.write_text(text.replace("../../configs", str(DATA.parent.parent / "configs")))
+    (tmp_path / "nothing").mkdir()
+    argv = [a.format(bad_sweep=bad, tmp=tmp_path, out=out) for a in args]
+    res = runner.invoke(app, argv)
+    assert res.exit_code == 2, res.output
+    lines = [x for x in res.output.strip().splitlines() if x]
+    assert len(lines) == 1 and words in lines[0] and "Traceback" not in res.output
