@@ -6,6 +6,8 @@ line naming the file, the dotted field and the reason.
 
 from __future__ import annotations
 
+import copy
+import functools
 from dataclasses import dataclass
 from difflib import get_close_matches
 from pathlib import Path
@@ -22,6 +24,14 @@ from loadcalc.config.soil import Soil
 from loadcalc.errors import ConfigError, Issue
 
 M = TypeVar("M", bound=BaseModel)
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when available
+
+
+@functools.lru_cache(maxsize=64)
+def _parse(text: str) -> Any:
+    """Parsed YAML of a text; cached, so a sweep parses its shared files once per process
+    (callers get a deep copy)."""
+    return yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader
 
 
 def read_yaml(path: str | Path) -> Any:
@@ -34,7 +44,7 @@ def read_yaml(path: str | Path) -> Any:
     except OSError as exc:
         raise ConfigError([Issue(str(path), "", f"cannot read: {exc.strerror}")]) from None
     try:
-        return yaml.safe_load(text)
+        return copy.deepcopy(_parse(text))
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -18,9 +18,25 @@ import numpy as np
 import rainflow
 
 
+def reversals(series: np.ndarray) -> np.ndarray:
+    """The turning points of a series (first and last point included): all rainflow needs,
+    found with NumPy so the counter walks a much shorter list."""
+    x = np.asarray(series, float)
+    if x.size < 3:
+        return x
+    d = np.diff(x)
+    keep = np.flatnonzero(d != 0.0)
+    if keep.size == 0:
+        return x[[0, -1]]
+    x = np.concatenate([x[[0]], x[keep + 1]])  # drop repeated values
+    d = np.diff(x)
+    turn = np.flatnonzero(d[:-1] * d[1:] < 0.0) + 1
+    return np.concatenate([x[[0]], x[turn], x[[-1]]])
+
+
 def damage_sums(series: np.ndarray, exponents) -> np.ndarray:
     """D_m = Σ n_i·S_iᵐ for each exponent m (ranges in the series' unit)."""
-    counted = rainflow.count_cycles(np.asarray(series, float))
+    counted = rainflow.count_cycles(reversals(series))
     if not counted:
         return np.zeros(len(exponents))
     ranges, counts = np.array(counted).T

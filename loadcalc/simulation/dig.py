@@ -129,8 +129,15 @@ def simulate_dig(
                 progress(tt)
             return k.dig_rhs(tt, np.ascontiguousarray(yy), *rhs_args)
 
-        def observe(tt, yy, obs_args=obs_args):
-            return k.dig_observe(tt, np.ascontiguousarray(yy), *obs_args)
+        memo: dict = {}
+
+        def observe(tt, yy, obs_args=obs_args, memo=memo):
+            # the events of a step all ask at the same (t, y): evaluate once
+            key = (tt, yy.tobytes())
+            if memo.get("key") != key:
+                memo["key"] = key
+                memo["obs"] = k.dig_observe(tt, np.ascontiguousarray(yy), *obs_args)
+            return memo["obs"]
 
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
         names = [spec[0] for spec in exits[phase]]

@@ -88,7 +88,8 @@ def run_task(task: Task) -> Outcome:
         names, damage = case_damage(ch, task.fatigue.wohler_exponents)
         import yaml
 
-        config = yaml.safe_dump(loaded.resolved, sort_keys=False)
+        dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+        config = yaml.dump(loaded.resolved, Dumper=dumper, sort_keys=False)
         if task.histories_dir is not None:
             from loadcalc.results.store import write_run
 

@@ -39,3 +39,16 @@ def test_weighted_sweep_damage():
     one = damage_equivalent_load(total[0], m, 1e6, 1.0)
     many = damage_equivalent_load(total[0], m, 1e6, 1e4)
     np.testing.assert_allclose(many / one, 1e4 ** (1 / m))
+
+
+def test_reversal_filter_changes_no_count():
+    """Counting the turning points gives exactly the counts of the whole series."""
+    import rainflow
+
+    from loadcalc.results.fatigue import reversals
+
+    rng = np.random.default_rng(3)
+    x = np.cumsum(rng.normal(size=3000))
+    x[100:110] = x[100]  # a plateau
+    assert rainflow.count_cycles(reversals(x)) == rainflow.count_cycles(x)
+    assert reversals(x).size < 0.8 * x.size
