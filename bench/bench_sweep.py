@@ -1,6 +1,7 @@
 """Benchmark of sweeps: throughput (cases per second) on a 57-case soil sweep (every library
-soil × three pile distances, the Table 1 dig cycle) with 1 and 2 local workers, the speed-up,
-the projected time of a 1,000-case sweep, and the peak memory of a worker process.
+soil × three pile distances, the Table 1 dig cycle) in-process and on a local pool of 1 and 2
+workers, the speed-up from 1 to 2 workers (same pool mechanism, start-up included), the
+projected time of a 1,000-case sweep, and the peak memory of a worker process.
 
 Run with ``make bench``; prints figures, asserts nothing.
 """
@@ -28,7 +29,7 @@ SWEEP = {
 }
 
 
-def _run(workers: int) -> tuple[float, int, int, float]:
+def _run(workers: int, pool: bool = True) -> tuple[float, int, int, float]:
     spec = Sweep.model_validate(SWEEP)
     peak = [0.0]
 
@@ -39,7 +40,9 @@ def _run(workers: int) -> tuple[float, int, int, float]:
         sweep_file = Path(tmp) / "bench_sweep.yaml"
         sweep_file.write_text("# bench\n")
         start = time.perf_counter()
-        summary = run_sweep(spec, sweep_file, Path(tmp) / "out", workers=workers, on_case=on_case)
+        summary = run_sweep(
+            spec, sweep_file, Path(tmp) / "out", workers=workers, on_case=on_case, pool=pool
+        )
         wall = time.perf_counter() - start
     return wall, summary.cases, len(summary.failed), peak[0]
 
@@ -50,15 +53,19 @@ def main() -> None:
         ROOT / "bench" / "bench_sweep.py",
         Path(tempfile.mkdtemp()),
     )
-    wall1, n, failed1, peak1 = _run(1)
+    wall0, n, _, peak0 = _run(1, pool=False)
+    wall1, _, failed1, peak1 = _run(1)
     wall2, _, failed2, peak2 = _run(2)
     r1, r2 = n / wall1, n / wall2
     print(f"sweep of {n} dig cycles (library soils × 3 pile distances):")
-    print(f"  1 worker : {wall1:6.1f} s, {r1:5.2f} cases/s ({failed1} failed)")
-    print(f"  2 workers: {wall2:6.1f} s, {r2:5.2f} cases/s ({failed2} failed), "
+    print(f"  in-process (--workers 1): {wall0:6.1f} s, {n / wall0:5.2f} cases/s")
+    print(f"  pool of 1 worker : {wall1:6.1f} s, {r1:5.2f} cases/s ({failed1} failed)")
+    print(f"  pool of 2 workers: {wall2:6.1f} s, {r2:5.2f} cases/s ({failed2} failed), "
           f"speed-up {r2 / r1:.2f}×")  # fmt: skip
     print(f"  1,000 cases at 2 workers: {1000 / r2 / 60:.1f} min projected")
-    print(f"  peak memory per worker process: {peak2:.0f} MB (the in-process run: {peak1:.0f} MB)")
+    print(
+        f"  peak memory per worker process: {max(peak1, peak2):.0f} MB (in-process: {peak0:.0f} MB)"
+    )
 
 
 if __name__ == "__main__":

@@ -56,8 +56,8 @@ def _context():
     return multiprocessing.get_context("spawn")
 
 
-def _local(tasks: list[Task], workers: int) -> Iterator[Outcome]:
-    if workers <= 1:
+def _local(tasks: list[Task], workers: int, pool: bool) -> Iterator[Outcome]:
+    if not pool:
         for task in tasks:
             yield run_task(task)
         return
@@ -97,8 +97,12 @@ def run_sweep(
     scheduler: str | None = None,
     resume: bool = False,
     on_case: Callable[[Outcome, int, int], None] | None = None,
+    pool: bool | None = None,
 ) -> SweepSummary:
-    """Run every pending case of ``sweep`` and write the sweep tables into ``out_dir``."""
+    """Run every pending case of ``sweep`` and write the sweep tables into ``out_dir``.
+
+    Local cases run in ``workers`` processes, or in this process when ``pool`` is False
+    (default: a pool only for more than one worker)."""
     sweep_file = Path(sweep_file)
     base = (sweep_file.resolve().parent / sweep.base).resolve()
     if not base.exists():
@@ -138,7 +142,8 @@ def run_sweep(
     store.write_manifest(out_dir, manifest)
     hist = str(out_dir / "cases") if sweep.histories else None
     tasks = [Task(str(base), c, sweep.fatigue, hist) for c in cases if c.name not in finished]
-    runner = _dask(tasks, scheduler) if scheduler else _local(tasks, workers)
+    use_pool = workers > 1 if pool is None else pool
+    runner = _dask(tasks, scheduler) if scheduler else _local(tasks, workers, use_pool)
     done = len(finished)
     for outcome in runner:
         if outcome.ok:
