@@ -6,8 +6,6 @@ stderr and exit code 2, never a traceback.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Annotated
 
@@ -16,6 +14,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from loadcalc.atomic import atomic_text, atomic_write
 from loadcalc.errors import ConfigError, LoadcalcError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__.splitlines()[0])
@@ -327,7 +326,7 @@ def export(
     if not cases:
         _fail(f"{results}: no load case in the table loads part '{part}'")
     text = WRITERS[format](part, cases)
-    _write_text(output, text)
+    atomic_text(output, text)
     out.print(f"wrote {len(cases)} load cases of {part} to {output}")
 
 
@@ -390,22 +389,6 @@ def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
     return out
 
 
-def _write_text(path: Path, text: str) -> None:
-    """Write a text file atomically (temporary file, then rename)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-
-
 def _print_phases(result) -> None:
     soil = result.histories.soil
     if soil is None:
@@ -452,19 +435,8 @@ def _print_peaks(result, top: int) -> None:
 
 
 def _save_figure(fig, path: Path) -> None:
-    """Write a figure atomically (temporary file, then rename)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=path.suffix)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=120)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a figure is an ordinary file
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    """Write a figure atomically."""
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, format=path.suffix[1:] or "png"))
 
 
 def main() -> None:  # pragma: no cover

@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import html
 import os
-import tempfile
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ import h5py
 import numpy as np
 
 from loadcalc import __version__
+from loadcalc.atomic import atomic_text, atomic_write
 from loadcalc.errors import ConfigError, Issue
 from loadcalc.plotting import envelope_figure, history_figure
 from loadcalc.results.channels import channel_unit
@@ -71,18 +71,9 @@ def _csv(path: Path) -> list[dict]:
 
 
 def _save(fig, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=100)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     import matplotlib.pyplot as plt
 
+    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
     plt.close(fig)
 
 
@@ -203,13 +194,4 @@ def write_report(results: Path, output: Path, histories: dict[str, Path], top: i
     else:
         blocks = run_blocks(results, figures, top)
     render = render_html if output.suffix.lower() in (".html", ".htm") else render_markdown
-    text = render(blocks, output.parent)
-    fd, tmp = tempfile.mkstemp(dir=output.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, output)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    atomic_text(output, render(blocks, output.parent))

@@ -16,34 +16,18 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from loadcalc.atomic import atomic_write
 from loadcalc.results.extremes import N_SECTORS, SweepExtremes
 from loadcalc.results.peaks import PeakTable
 from loadcalc.sweep.worker import Outcome
 
 MANIFEST = "manifest.json"
-
-
-def _atomic(path: Path, write: Callable[[Path], None]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}-", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(Path(tmp))
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def read_manifest(out_dir: Path) -> dict | None:
@@ -55,7 +39,7 @@ def read_manifest(out_dir: Path) -> dict | None:
 
 def write_manifest(out_dir: Path, manifest: dict) -> None:
     text = json.dumps(manifest, indent=1, sort_keys=True)
-    _atomic(out_dir / MANIFEST, lambda p: p.write_text(text, encoding="utf-8"))
+    atomic_write(out_dir / MANIFEST, lambda p: p.write_text(text, encoding="utf-8"))
 
 
 def _strings(values) -> np.ndarray:
@@ -82,7 +66,7 @@ def save_outcome(out_dir: Path, o: Outcome) -> None:
             f["damage"] = o.damage
             f["damage"].attrs["channels"] = list(o.fatigue_channels)
 
-    _atomic(out_dir / "cases" / f"{o.name}.h5", write)
+    atomic_write(out_dir / "cases" / f"{o.name}.h5", write)
 
 
 def load_outcome(out_dir: Path, name: str) -> Outcome:
@@ -168,8 +152,8 @@ def write_tables(
                 w.writerow([c["name"], f"{c['weight']:.6g}", c["parameters"], c["status"],
                             c.get("error", ""), f"{c.get('wall', 0.0):.3f}"])  # fmt: skip
 
-    _atomic(out_dir / "extremes.h5", extremes_h5)
-    _atomic(out_dir / "envelope.csv", envelope_csv)
-    _atomic(out_dir / "fatigue.csv", fatigue_csv)
-    _atomic(out_dir / "cases.csv", cases_csv)
-    _atomic(out_dir / "extremes.csv", extremes_csv)  # last: the sweep's tables are complete
+    atomic_write(out_dir / "extremes.h5", extremes_h5)
+    atomic_write(out_dir / "envelope.csv", envelope_csv)
+    atomic_write(out_dir / "fatigue.csv", fatigue_csv)
+    atomic_write(out_dir / "cases.csv", cases_csv)
+    atomic_write(out_dir / "extremes.csv", extremes_csv)  # last: the sweep's tables are complete
