@@ -94,6 +94,14 @@ tool:
   lift_cylinder: lift
   tilt_cylinder: tilt
   tilt_rollback: extend
+  bucket:                         # digging geometry ([W] §2.3, Figs 10–11); illustrative, 3 m³ class
+    width: 2.90                   # cutting width w [m]
+    edge_thickness: 0.025         # bolt-on cutting edge [m]; Bekker b = ½ of it ([W] §2.3)
+    edge_angle_deg: 37.7          # floor at the lip in the bucket frame: level when dumped 37.7°
+    edge_length: 0.20             # cutting-edge plate L_BOC [m]
+    floor_length: 1.10            # bucket-floor curve length, L_T,crit [m]
+    heaped_capacity: 3.0          # SAE J742 [m³]
+    rated_payload: 5000.0         # [kg]
 stops:                            # bucket stop blocks on the boom: rotation of the bucket relative to
   bucket:                         # the boom from the design pose [deg]; + rolls back
     body: bucket
@@ -102,6 +110,10 @@ stops:                            # bucket stop blocks on the boom: rotation of 
     angle_max_deg: 20.0            # roll-back stop
     stiffness: 5.0e7              # [N·m/rad]
     damping: 5.0e5                # [N·m·s/rad]
+vehicle:                          # rimpull relation [W] (33)–(34)
+  operating_mass: 17000.0         # [kg]
+  tyre_friction: 0.6              # μ_d, tyres on a loose pile floor [-]
+  first_gear_speed: 2.0           # V_gear1 [m/s], [W] Table 1
 hydraulics:                       # same circuit data as the Powerllel example
   oil_density: 900.0              # [kg/m³]
   bulk_modulus: 2.0e9             # [Pa]

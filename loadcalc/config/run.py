@@ -50,6 +50,12 @@ class Dig(_Strict):
         description="edge advance into the pile at which the soil loads are fully mobilised "
         "(they ramp from zero at rest) [m/s]",
     )
+    wedge_transfer_time: float = Field(
+        default=0.3,
+        ge=0.0,
+        description="the last soil wedge joins the payload over this time after filling [s] "
+        "(0: at once, as [W])",
+    )
     settle_time: float = Field(
         default=0.5, ge=0.0, description="levers closed after full roll, then the run ends [s]"
     )

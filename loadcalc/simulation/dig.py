@@ -48,6 +48,8 @@ class DigSolution(Solution):
     phase: np.ndarray  # (ns,) phase code (1 crowding, 2 filling, 3 rollback, 4 settle)
     phase_start: np.ndarray  # (ns,) start time of the sample's phase [s]
     area0: np.ndarray  # (ns,) wedge area at the start of filling [m²] (0 before)
+    wedge_end: np.ndarray  # (ns,) wedge area at the end of filling [m²] (0 before)
+    t_end: np.ndarray  # (ns,) time filling ended [s] (0 before)
     transitions: tuple[Transition, ...]
     end_reason: str
 
@@ -106,13 +108,14 @@ def simulate_dig(
     count = [0]
     last = [0.0]
     now = [0.0]
-    ts, ys, phases, starts, areas = [], [], [], [], []
+    ts, ys, phases, starts, areas, wedges, ends = [], [], [], [], [], [], []
     transitions: list[Transition] = []
     phase, t, y, t0, area0 = 1, 0.0, np.asarray(y0, float), 0.0, 0.0
+    wedge_end, t_filled = 0.0, 0.0
     end_reason = "duration"
     start_wall = time.perf_counter()
     while True:
-        cur = dig.with_phase(t0, area0)
+        cur = dig.with_phase(t0, area0, wedge_end, t_filled)
         pt, pw, npg = dig.lever_time[phase], dig.lever_throw[phase], dig.lever_n[phase]
         code = phase
 
@@ -165,6 +168,8 @@ def simulate_dig(
             phases.append(np.full(seg.t.size, phase, dtype=np.int64))
             starts.append(np.full(seg.t.size, t0))
             areas.append(np.full(seg.t.size, area0))
+            wedges.append(np.full(seg.t.size, wedge_end))
+            ends.append(np.full(seg.t.size, t_filled))
             if seg.event is not None:
                 fired = (names[seg.event], seg.t_end, seg.y_end)
             else:
@@ -178,6 +183,8 @@ def simulate_dig(
         new = phase + 1
         if phase == 1:
             area0 = float(observe(t, y)[_OBS["wedge_area"]])
+        elif phase == 2:
+            wedge_end, t_filled = float(observe(t, y)[_OBS["wedge_area"]]), t
         transitions.append(Transition(t, phase, new, reason))
         phase, t0 = new, t
     wall = time.perf_counter() - start_wall
@@ -191,6 +198,8 @@ def simulate_dig(
         phase=np.concatenate(phases),
         phase_start=np.concatenate(starts),
         area0=np.concatenate(areas),
+        wedge_end=np.concatenate(wedges),
+        t_end=np.concatenate(ends),
         transitions=tuple(transitions),
         end_reason=end_reason,
     )

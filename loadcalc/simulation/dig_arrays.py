@@ -31,9 +31,15 @@ class DigArrays:
     lever_throw: np.ndarray  # (5, n_cyl, k)
     lever_n: np.ndarray  # (5, n_cyl)
 
-    def with_phase(self, t0: float, area0: float) -> DigArrays:
+    def with_phase(
+        self, t0: float, area0: float, wedge_end: float = 0.0, t_end: float = 0.0
+    ) -> DigArrays:
+        """A copy for one phase: its start time, the initial wedge area, and the wedge area
+        and time at the end of filling (for the wedge's transfer into the payload)."""
         dp, digf = self.dp.copy(), self.digf.copy()
         dp[C.DP_AREA0] = area0
+        dp[C.DP_WEDGE_END] = wedge_end
+        dp[C.DP_T_END] = t_end
         digf[L.DF_T0] = t0
         return replace(self, dp=dp, digf=digf)
 
@@ -98,6 +104,7 @@ def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
     dp[C.DP_RIMPULL] = rimpull_max(vehicle.operating_mass, vehicle.tyre_friction, machine.gravity)
     dp[C.DP_RHO_LO], dp[C.DP_RHO_HI] = rho_lo, rho_hi
     dp[C.DP_VMOB] = dig.mobilisation_speed
+    dp[C.DP_TRANSFER] = dig.wedge_transfer_time
 
     keys = list(model.compiled.param_keys)
     n = model.n_ind

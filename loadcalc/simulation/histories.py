@@ -79,7 +79,7 @@ def time_histories(
         out, throws, exts, payload, ok = k.dig_sample_inputs(
             sol.t, sol.y, qd0, model.prm, dig.lever_time, dig.lever_throw, dig.lever_n,
             model.newton_tol, model.newton_max_iter, sol.phase, sol.phase_start, sol.area0,
-            dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf,
+            sol.wedge_end, sol.t_end, dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf,
         )  # fmt: skip
         if not ok:
             raise SimulationError("the linkage left its assembly between output samples")

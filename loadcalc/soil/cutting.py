@@ -47,7 +47,9 @@ from loadcalc.soil.wedge import critical_beta, wedge_force
 # soil parameter vector (from the soil file, SI and rad)
 SP_GAMMA, SP_PHI, SP_DELTA, SP_C, SP_CA, SP_Q, SP_THETA, SP_N, SP_KC, SP_KPHI = range(10)
 N_SP = 10
-# dig parameter vector (machine, run, phase)
+# dig parameter vector (machine, run, phase); DP_WEDGE_END, DP_T_END: the wedge area [m²] and
+# the time [s] at the end of filling, DP_TRANSFER: how long that wedge takes to join the
+# payload [s] (see wedge_transfer)
 (
     DP_G,
     DP_WIDTH,
@@ -60,8 +62,11 @@ N_SP = 10
     DP_RHO_HI,
     DP_AREA0,
     DP_VMOB,
-) = range(11)
-N_DP = 11
+    DP_WEDGE_END,
+    DP_T_END,
+    DP_TRANSFER,
+) = range(14)
+N_DP = 14
 # outputs of edge_state
 OUT_NAMES = (
     "phase",
@@ -176,6 +181,17 @@ def _speed_residual(v, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp):
     loads = _edge_loads(phase, v, depth, rho, beta, vx, vy, ca, sa, sp, dp)
     h = loads[1] * ca - loads[0] * sa
     return v - max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+
+
+@kernel
+def wedge_transfer(t, dp):
+    """Share [0…1] of the last wedge still outside the payload at time t [s] after filling:
+    it joins the payload linearly over DP_TRANSFER seconds ([W] move it at once and note that
+    in reality the transfer is more gradual; a step in the carried mass rings the linkage
+    like a dropped load). 0 with DP_TRANSFER = 0."""
+    if dp[DP_TRANSFER] <= 0.0:
+        return 0.0
+    return min(max(1.0 - (t - dp[DP_T_END]) / dp[DP_TRANSFER], 0.0), 1.0)
 
 
 @kernel

@@ -105,16 +105,21 @@ def test_lift_pressure_jumps_when_filling_begins():
 
 
 def test_payload_at_the_volume_limit(dig):
-    """Filling ends at the heaped capacity (an event, located by the integrator): the payload
-    then carried is γ × capacity, and it stays constant through rollback."""
+    """Filling ends at the heaped capacity (an event, located by the integrator): once the last
+    wedge has joined (over wedge_transfer_time, continuously from the filling payload), the
+    payload is γ × capacity and stays so."""
     run, res = dig
-    soil = res.histories.soil
+    soil, t = res.histories.soil, res.histories.t
     assert soil.transitions[1].reason == "volume_limit"
-    carried = soil.payload_mass[soil.values["phase"] >= 3]
+    t3 = soil.transitions[1].time
     expected = run.soil.density * run.machine.tool.bucket.heaped_capacity
-    assert carried == pytest.approx(np.full(carried.size, expected), rel=1e-6)
+    full = soil.payload_mass[t > t3 + run.dig.wedge_transfer_time]
+    assert full == pytest.approx(np.full(full.size, expected), rel=1e-6)
     filling = soil.payload_mass[_phase_samples(res, 2)]
     assert filling[0] < 0.05 * expected and np.all(filling < expected)
+    first = soil.payload_mass[np.flatnonzero(t > t3)[0]]
+    step = expected / run.dig.wedge_transfer_time * run.output_interval
+    assert first - filling[-1] < 2 * step + 1e-9  # no jump: the transfer is gradual
 
 
 def test_operator_follows_the_template_within_the_speed_band(dig):
@@ -286,11 +291,12 @@ LIBRARY_RUNS = sorted(p.name for p in (ROOT / "configs" / "runs").glob("dig_*.ya
 
 @pytest.mark.parametrize("name", LIBRARY_RUNS)
 def test_shipped_dig_runs_follow_their_triggers(name):
-    """Every shipped dig run passes crowding → filling → rollback → settle, and the 1 → 2
+    """Every shipped dig run (both loaders) passes crowding → filling → rollback → settle, and
+    the payload reaches the bucket in full after the wedge transfer; the 1 → 2
     trigger it reports is the criterion that holds at the last crowding sample (the speed has
     fallen to V_crit with the engagement short of L_T,crit, or the reverse)."""
     run = load_run(ROOT / "configs" / "runs" / name).run
-    res = run_case(run, numeric_model("powerllel"))
+    res = run_case(run, numeric_model(run.machine.name.removesuffix("_loader")))
     soil = res.histories.soil
     assert [(x.from_phase, x.to_phase) for x in soil.transitions] == [(1, 2), (2, 3), (3, 4)]
     i = np.flatnonzero(soil.values["phase"] == 1)[-1]
@@ -301,3 +307,11 @@ def test_shipped_dig_runs_follow_their_triggers(name):
     else:
         assert engaged == pytest.approx(floor, abs=0.01) and speed > v_crit
     assert res.histories.reactions.residual.max() < 1e-8 * res.histories.reactions.scale.max()
+    # the last wedge joins the payload linearly over wedge_transfer_time after filling
+    t, mass = res.histories.t, soil.payload_mass
+    t3 = soil.transitions[1].time
+    late = t > t3 + run.dig.wedge_transfer_time + 0.01
+    if late.any():
+        assert np.ptp(mass[late]) < 1e-9 * mass[late].max()
+        ramp = (t > t3 + 0.05) & (t < t3 + run.dig.wedge_transfer_time - 0.05)
+        assert np.all(np.diff(mass[ramp]) > 0)

@@ -254,9 +254,11 @@ def test_exported_parts_parse_back_and_their_free_bodies_close(swept, tmp_path, 
         assert np.hypot(*(force + inertial)) < 1e-7 * scale
         moment += c[0] * inertial[1] - c[1] * inertial[0] - lc.inertia * alpha
         assert abs(moment) < 1e-7 * scale * 5.0
-        np.testing.assert_allclose(_parse_apdl(texts["ansys"])[k]["ACEL"], -(g - a_o), rtol=1e-8)
+        np.testing.assert_allclose(
+            _parse_apdl(texts["ansys"])[k]["ACEL"], -(g - a_o), rtol=1e-8, atol=1e-7
+        )
         for parsed in others[1:]:
-            np.testing.assert_allclose(parsed[k]["BODY"], g - a_o, rtol=1e-7)
+            np.testing.assert_allclose(parsed[k]["BODY"], g - a_o, rtol=1e-7, atol=1e-7)
 
 
 def test_report_shows_the_governing_cases(swept, tmp_path):

@@ -1,0 +1,16 @@
+# Dig cycle of the shipped Z-bar loader in the [W] Table 1 soil (tilt extension rolls back):
+# `loadcalc run configs/runs/dig_zbar_table1.yaml`.
+machine: ../machines/zbar_loader.yaml
+operator: ../operators/dig_short_cycle.yaml
+soil: ../soils/worley_table1.yaml
+dig:
+  pile_distance: 0.30             # edge to pile toe at t = 0 [m]
+  critical_speed: 0.5             # Phase 1 → 2 [m/s], [W] §2.3.1
+  # rake_limit_deg: Phase 2 → 3 below this rake [deg]; default max(θ − δ, 10°): 20° here
+  settle_time: 0.5                # after full roll [s]
+duration: 10.0                    # longest the cycle may take [s]
+initial_pose: {lift: 1.205, tilt: 2.036}  # [m]: bucket floor level, lip 5 cm above grade
+initial_rod_pressure: 1.0e6       # [Pa]
+output_interval: 0.002            # [s]
+solver: {method: LSODA, rtol: 1.0e-6}
+output_dir: ../../out/dig_zbar_table1
