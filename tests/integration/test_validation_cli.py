@@ -67,14 +67,14 @@ def test_shipped_and_test_machines_validate(name):
 
 SHIPPED = sorted(
     str(p.relative_to(ROOT))
-    for sub in ("soils", "operators", "runs")
+    for sub in ("soils", "operators", "runs", "sweeps")
     for p in (ROOT / "configs" / sub).glob("*.yaml")
 )
 
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_every_shipped_config_validates(name):
-    """Soil, operator and run files are recognised by their keys and pass their checks."""
+    """Soil, operator, run and sweep files are recognised by their keys and pass their checks."""
     result = runner.invoke(app, ["validate", str(ROOT / name)])
     assert result.exit_code == 0, result.output
     assert result.output.strip().endswith("ok")
