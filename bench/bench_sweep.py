@@ -47,6 +47,40 @@ def _run(workers: int, pool: bool = True) -> tuple[float, int, int, float]:
     return wall, summary.cases, len(summary.failed), peak[0]
 
 
+def large(n: int) -> None:
+    """A real n-case sweep on 2 workers (`python bench/bench_sweep.py --cases 1000`): every
+    library soil × Latin-hypercube samples of pile distance and operator gains."""
+    per_soil = -(-n // 19)
+    spec = Sweep.model_validate(
+        {
+            "name": "bench_large",
+            "base": SWEEP["base"],
+            "parameters": [
+                SWEEP["parameters"][0],
+                {
+                    "latin_hypercube": {
+                        "samples": per_soil,
+                        "seed": 1,
+                        "ranges": {
+                            "dig.pile_distance": [0.1, 0.6],
+                            "operator.dig.band_gain.lift": [1.0, 6.0],
+                            "operator.dig.band_gain.tilt": [0.5, 3.0],
+                        },
+                    }
+                },
+            ],
+        }
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        sweep_file = Path(tmp) / "bench_large.yaml"
+        sweep_file.write_text("# bench\n")
+        start = time.perf_counter()
+        summary = run_sweep(spec, sweep_file, Path(tmp) / "out", workers=2)
+        wall = time.perf_counter() - start
+    print(f"{summary.cases} cases on 2 workers: {wall / 60:.2f} min ({summary.cases / wall:.2f} "
+          f"cases/s), {len(summary.failed)} failed")  # fmt: skip
+
+
 def main() -> None:
     run_sweep(  # warm the model cache (derive/compile once) outside the timing
         Sweep.model_validate({**SWEEP, "parameters": [{"cases": [{}]}]}),
@@ -69,4 +103,9 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    if len(sys.argv) == 3 and sys.argv[1] == "--cases":
+        large(int(sys.argv[2]))
+    else:
+        main()

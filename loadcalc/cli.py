@@ -1,4 +1,5 @@
-"""Command-line interface (typer): the only place that prints or writes user files.
+"""Command-line interface (typer): the only place that prints or writes user files. This
+module holds validate, kinematics and run; :mod:`loadcalc.cli_workflow` the workflow commands.
 
 Every user error (bad file, linkage that does not assemble) ends as one line per problem on
 stderr and exit code 2, never a traceback.
@@ -11,21 +12,11 @@ from typing import Annotated
 
 import numpy as np
 import typer
-from rich.console import Console
 from rich.table import Table
 
-from loadcalc.atomic import atomic_text, atomic_write
+from loadcalc.atomic import atomic_write
+from loadcalc.cli_common import app, err, fail, out
 from loadcalc.errors import ConfigError, LoadcalcError
-
-app = typer.Typer(add_completion=False, no_args_is_help=True, help=__doc__.splitlines()[0])
-out = Console()
-err = Console(stderr=True)
-
-
-def _fail(message: str) -> None:
-    for line in message.splitlines():
-        err.print(line, markup=False, highlight=False, soft_wrap=True)
-    raise typer.Exit(2)
 
 
 def _model(path: Path):
@@ -65,9 +56,9 @@ def validate(
         model = _model(machine_file)
         problems = check_workspace(model, n=grid)
     except LoadcalcError as exc:
-        _fail(str(exc))
+        fail(str(exc))
     if problems:
-        _fail("\n".join(f"{machine_file}: cylinders: {p}" for p in problems))
+        fail("\n".join(f"{machine_file}: cylinders: {p}" for p in problems))
     out.print("ok")
 
 
@@ -86,7 +77,7 @@ def kinematics(
         model = _model(machine_file)
         ws = workspace(model, n=grid)
     except (LoadcalcError, ValueError) as exc:
-        _fail(f"{machine_file}: {exc}" if not isinstance(exc, ConfigError) else str(exc))
+        fail(f"{machine_file}: {exc}" if not isinstance(exc, ConfigError) else str(exc))
     table = Table(title=f"{model.machine.name}: workspace over the stroke grid")
     for col in (
         "lift L [m]",
@@ -180,213 +171,23 @@ def run(
             config_yaml,
         )
     except InitialStateError as exc:
-        _fail(f"{run_file}: {exc}")
+        fail(f"{run_file}: {exc}")
     except SimulationError as exc:
-        _fail(f"{run_file}: solver: {exc}")
+        fail(f"{run_file}: solver: {exc}")
     except LoadcalcError as exc:
-        _fail(str(exc))
+        fail(str(exc))
     except OSError as exc:
-        _fail(f"{exc.filename or out_dir}: cannot write results: {exc.strerror or exc}")
+        fail(f"{exc.filename or out_dir}: cannot write results: {exc.strerror or exc}")
     _print_phases(result)
     _print_peaks(result, top)
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
     if plot is not None:
         if result.histories.soil is None:
-            _fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
+            fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
         from loadcalc.plotting import dig_cycle_figure
 
         _save_figure(dig_cycle_figure(model, result.histories), plot)
         out.print(f"wrote {plot}")
-
-
-@app.command()
-def sweep(
-    sweep_file: Path,
-    output: Annotated[Path, typer.Option("-o", "--output", help="output directory")],
-    workers: Annotated[int, typer.Option(help="local worker processes")] = 1,
-    scheduler: Annotated[
-        str | None, typer.Option(help="Dask scheduler address (instead of local workers)")
-    ] = None,
-    resume: Annotated[bool, typer.Option(help="continue an interrupted sweep in OUTPUT")] = False,
-):
-    """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-    from loadcalc.config.loader import load_sweep
-    from loadcalc.sweep.runner import run_sweep
-
-    try:
-        spec = load_sweep(sweep_file)
-        with Progress(
-            TextColumn("cases"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[last]}"),
-            TimeElapsedColumn(),
-            console=err,
-            transient=True,
-        ) as bar:
-            task = bar.add_task("sweep", total=None, last="")
-
-            def on_case(outcome, done, total):
-                mark = "" if outcome.ok else " FAILED"
-                bar.update(task, completed=done, total=total, last=f"{outcome.name}{mark}")
-
-            summary = run_sweep(
-                spec, sweep_file, output, workers=workers, scheduler=scheduler, resume=resume,
-                on_case=on_case,
-            )  # fmt: skip
-    except LoadcalcError as exc:
-        _fail(str(exc))
-    except OSError as exc:
-        _fail(f"{exc.filename or output}: cannot write results: {exc.strerror or exc}")
-    for name, error in summary.failed:
-        err.print(f"case {name} failed: {error}")
-    ok = summary.cases - len(summary.failed)
-    out.print(
-        f"{summary.cases} cases ({summary.ran} run now), {ok} finished, "
-        f"{len(summary.failed)} failed; tables in {output}"
-    )
-    if summary.extremes is None:
-        raise typer.Exit(2)
-
-
-@app.command()
-def compare(
-    baseline: Path,
-    current: Path,
-    tolerance: Annotated[str, typer.Option(help="allowed growth, e.g. 5% or 0.05")] = "5%",
-    show: Annotated[int, typer.Option(help="largest changes listed")] = 20,
-):
-    """Compare peak/extreme/fatigue tables of two results; exit 1 if a load grew beyond the
-    tolerance (the CI gate), 0 otherwise."""
-    from loadcalc.results.compare import compare as compare_tables
-    from loadcalc.results.compare import parse_tolerance
-
-    try:
-        tol = parse_tolerance(tolerance)
-        changes = compare_tables(baseline, current, tol)
-    except LoadcalcError as exc:
-        _fail(str(exc))
-    grew = [c for c in changes if c.status == "grew"]
-    moved = [c for c in changes if c.status in ("grew", "shrank", "missing", "new")]
-    moved.sort(key=lambda c: -abs(c.relative) if c.relative == c.relative else 0.0)
-    if moved:
-        table = Table(title=f"changes beyond {tol:.1%} ({len(moved)} of {len(changes)} rows)")
-        for col in ("file", "row", "baseline", "current", "change", "status"):
-            table.add_column(col, justify="right" if col in ("baseline", "current", "change")
-                             else "left")  # fmt: skip
-        for c in moved[:show]:
-            change = f"{c.relative:+.1%}" if c.relative == c.relative else "–"
-            table.add_row(c.file, c.key, f"{c.baseline:.6g}", f"{c.current:.6g}", change, c.status)
-        out.print(table)
-    n_same = len(changes) - len(moved)
-    out.print(f"{len(changes)} rows: {n_same} within {tol:.1%}, {len(grew)} grew")
-    if grew:
-        raise typer.Exit(1)
-
-
-@app.command()
-def export(
-    results: Path,
-    part: Annotated[str, typer.Option(help="the structural part (a body of the machine)")],
-    format: Annotated[str, typer.Option("--format", help="ansys, abaqus, nastran or csv")] = "csv",
-    output: Annotated[Path, typer.Option("-o", "--output", help="file to write")] = Path(
-        "loads.txt"
-    ),
-):
-    """Write the load cases governing one part (from a run's peaks or a sweep's extremes) for
-    FEA: pin forces in the part frame and its accelerations for inertia relief."""
-    from loadcalc.results.fea_export import WRITERS
-    from loadcalc.results.loadcases import governs_part, part_load_case
-    from loadcalc.results.store_read import read_table
-
-    if format not in WRITERS:
-        _fail(f"--format: '{format}' is not one of {', '.join(WRITERS)}")
-    try:
-        table = read_table(results)
-    except LoadcalcError as exc:
-        _fail(str(exc))
-    cases = []
-    for r in range(len(table.channel)):
-        machine = table.machines[table.case[r]]
-        if part not in machine.bodies:
-            names = ", ".join(machine.bodies)
-            _fail(f"--part: '{part}' is not a body of {machine.name} ({names})")
-        if governs_part(machine, part, table.channel[r]):
-            label = f"{table.channel[r]} {table.kind[r]}"
-            try:
-                lc = part_load_case(
-                    machine, part, table.names, table.concurrent[r], label, table.case[r],
-                    float(table.time[r]),
-                )  # fmt: skip
-            except KeyError as exc:
-                _fail(f"{results}: the table has no channel {exc}: rerun with this loadcalc")
-            cases.append(lc)
-    if not cases:
-        _fail(f"{results}: no load case in the table loads part '{part}'")
-    text = WRITERS[format](part, cases)
-    atomic_text(output, text)
-    out.print(f"wrote {len(cases)} load cases of {part} to {output}")
-
-
-@app.command()
-def report(
-    results: Path,
-    output: Annotated[Path, typer.Option("-o", "--output", help="report.md or report.html")] = Path(
-        "report.md"
-    ),
-    governing: Annotated[int, typer.Option(help="governing cases plotted over time")] = 3,
-):
-    """Write a report of a run's or a sweep's results: tables and plots (Markdown or HTML).
-
-    For a sweep, the governing cases are re-run (deterministic) into RESULTS/governing/ when
-    their full results were not kept."""
-    from loadcalc.results.report import governing_cases, write_report
-
-    try:
-        histories: dict[str, Path] = {}
-        if (results / "extremes.h5").exists():
-            histories = _governing_histories(results, governing_cases(results, governing))
-        output.parent.mkdir(parents=True, exist_ok=True)
-        write_report(results, output, histories)
-    except LoadcalcError as exc:
-        _fail(str(exc))
-    except OSError as exc:
-        _fail(f"{exc.filename or output}: {exc.strerror or exc}")
-    out.print(f"wrote {output}")
-
-
-def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
-    """results.h5 of each governing case: kept by the sweep, or re-run now."""
-    import json
-
-    from loadcalc.config.loader import load_sweep
-    from loadcalc.sweep.expand import expand
-    from loadcalc.sweep.worker import Task, run_task
-
-    manifest = json.loads((results / "manifest.json").read_text(encoding="utf-8"))
-    out = {}
-    todo = []
-    for case in cases:
-        kept = results / "cases" / case / "results.h5"
-        again = results / "governing" / case / "results.h5"
-        out[case] = kept if kept.exists() else again
-        if not out[case].exists():
-            todo.append(case)
-    if todo:
-        sweep_file = Path(manifest.get("sweep_file", ""))
-        if not sweep_file.is_file():
-            _fail(f"{results}: the sweep file {sweep_file} is gone: cannot re-run {todo[0]}")
-        spec = load_sweep(sweep_file)
-        base = str((sweep_file.parent / spec.base).resolve())
-        by_name = {c.name: c for c in expand(spec, sweep_file)}
-        with err.status(f"re-running {len(todo)} governing case(s) for their time histories"):
-            for case in todo:
-                o = run_task(Task(base, by_name[case], spec.fatigue, str(results / "governing")))
-                if not o.ok:
-                    _fail(f"{results}: governing case {case} failed again: {o.error}")
-    return out
 
 
 def _print_phases(result) -> None:
@@ -437,6 +238,9 @@ def _print_peaks(result, top: int) -> None:
 def _save_figure(fig, path: Path) -> None:
     """Write a figure atomically."""
     atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, format=path.suffix[1:] or "png"))
+
+
+from loadcalc import cli_workflow  # noqa: E402, F401  (registers sweep, compare, export, report)
 
 
 def main() -> None:  # pragma: no cover
