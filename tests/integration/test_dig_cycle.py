@@ -315,3 +315,34 @@ def test_shipped_dig_runs_follow_their_triggers(name):
         assert np.ptp(mass[late]) < 1e-9 * mass[late].max()
         ramp = (t > t3 + 0.05) & (t < t3 + run.dig.wedge_transfer_time - 0.05)
         assert np.all(np.diff(mass[ramp]) > 0)
+
+
+def test_dig_right_hand_side_without_numba_matches(dig):
+    """The generated dig right-hand side run as plain Python (the model compiled without numba)
+    gives the compiled derivatives, soil loads and payload included, in every phase."""
+    from loadcalc.numeric.model import NumericModel
+    from loadcalc.simulation.arrays import circuit_arrays
+    from loadcalc.simulation.dig_arrays import dig_arrays
+
+    run, res = dig
+    jit = res.model
+    py = NumericModel(run.machine, jit=False)
+    arrays = circuit_arrays(run.machine, run.operator)
+    dig_a = dig_arrays(jit, run)
+    sol = res.solution
+    n = jit.n_ind
+    for phase in (1, 2, 3):
+        i = np.flatnonzero(sol.phase == phase)[len(np.flatnonzero(sol.phase == phase)) // 2]
+        cur = dig_a.with_phase(sol.phase_start[i], sol.area0[i], sol.wedge_end[i], sol.t_end[i])
+        y = np.ascontiguousarray(sol.y[i])
+        out = []
+        for m in (jit, py):
+            qd = m.assemble(y[:n])[n:].copy()
+            args = (qd, m.prm, arrays.fpar, arrays.valve_throw, arrays.valve_area, arrays.valve_n,
+                    cur.lever_time[phase], cur.lever_throw[phase], cur.lever_n[phase],
+                    arrays.gpar, arrays.stop_index, arrays.stop_par, m.newton_tol,
+                    m.newton_max_iter, phase, cur.gains, cur.sp, cur.dp, cur.table, cur.digi,
+                    cur.digf)  # fmt: skip
+            out.append(m.k.dig_rhs(sol.t[i], y, *args))
+        scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))
+        assert np.all(np.abs(out[0] - out[1]) <= 1e-9 * scale), phase
