@@ -1,9 +1,9 @@
 """Integrate a dig cycle phase by phase ([W] §2.3, Fig. 7): crowding, filling, rollback, then
-a short settling time with the levers closed. Each phase is one ``solve_ivp`` call whose
-terminal events are the phase's exits (``loadcalc.soil.phases``), detected on the accepted
-steps and located on the step's interpolant (:mod:`loadcalc.simulation.stepping`); the state
-at the event is where the next phase starts, so a transition is located to the integrator's
-accuracy, not to an output sample.
+a short settling time with the levers released. Each phase is one integration whose terminal
+events are the phase's exits (``loadcalc.soil.phases``), detected on the accepted steps and
+located on the step's interpolant (:mod:`loadcalc.simulation.stepping`); the state at the
+event is where the next phase starts, so a transition is located to the integrator's accuracy,
+not to an output sample.
 
 States y = [L, dL/dt, P_pis, P_rod (n each), s, S]: cylinder lengths [m], rates [m/s], chamber
 pressures [Pa], vehicle travel [m] and swept area [m²].
@@ -174,8 +174,6 @@ def simulate_dig(
                 fired = (names[seg.event], seg.t_end, seg.y_end)
             else:
                 t, y = seg.t_end, seg.y_end
-        elif fired is None:
-            t_end = t
         if fired is None:
             end_reason = "settled" if phase == SETTLE else "duration"
             break
