@@ -23,6 +23,9 @@ def sweep(
         str | None, typer.Option(help="Dask scheduler address (instead of local workers)")
     ] = None,
     resume: Annotated[bool, typer.Option(help="continue an interrupted sweep in OUTPUT")] = False,
+    histories: Annotated[
+        bool, typer.Option(help="keep every case's full results.h5 (the file's histories: true)")
+    ] = False,
 ):
     """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
@@ -32,6 +35,8 @@ def sweep(
 
     try:
         spec = load_sweep(sweep_file)
+        if histories:
+            spec = spec.model_copy(update={"histories": True})
         with Progress(
             TextColumn("cases"),
             BarColumn(),
