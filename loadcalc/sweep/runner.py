@@ -36,10 +36,22 @@ class SweepSummary:
     extremes: SweepExtremes | None
 
 
-def inputs_hash(sweep_file: Path, base: Path) -> str:
-    """Hash of the sweep file and its base run file (what --resume must find unchanged)."""
-    text = sweep_file.read_bytes() + b"|" + base.read_bytes()
-    return hashlib.sha256(text).hexdigest()
+def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
+    """Hash of every input file: the sweep, its base run, the files the base run names and the
+    files the cases name (what --resume must find unchanged)."""
+    from loadcalc.config.loader import read_yaml
+
+    files = {sweep_file.resolve(), base}
+    doc = read_yaml(base)
+    for key in ("machine", "operator", "soil"):
+        if isinstance(doc, dict) and isinstance(doc.get(key), str):
+            files.add((base.parent / doc[key]).resolve())
+    for case in cases:
+        files.update(Path(p).resolve() for p in case.references.values())
+    digest = hashlib.sha256()
+    for path in sorted(files):
+        digest.update(str(path).encode() + b"\0" + (path.read_bytes() if path.exists() else b""))
+    return digest.hexdigest()
 
 
 _PRELOAD = ["numpy", "scipy.integrate", "h5py", "loadcalc.simulation.case", "loadcalc.sweep.worker"]
@@ -108,7 +120,7 @@ def run_sweep(
     if not base.exists():
         raise ConfigError([Issue(str(sweep_file), "base", f"file not found: {sweep.base}")])
     cases = expand(sweep, sweep_file)
-    key = inputs_hash(sweep_file, base)
+    key = inputs_hash(sweep_file, base, cases)
     manifest = store.read_manifest(out_dir) if resume else None
     if manifest is not None and manifest.get("inputs") != key:
         raise ConfigError(

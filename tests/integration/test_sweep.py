@@ -315,3 +315,21 @@ def test_bad_workflow_input_is_a_one_line_error(swept, tmp_path, args, words):
     assert res.exit_code == 2, res.output
     lines = [x for x in res.output.strip().splitlines() if x]
     assert len(lines) == 1 and words in lines[0] and "Traceback" not in res.output
+
+
+def test_resume_refuses_changed_inputs(tmp_path):
+    """After a soil file a case uses has changed, --resume is a clear error, not a mixed table."""
+    configs = DATA.parent.parent / "configs"
+    soil = tmp_path / "soil.yaml"
+    soil.write_text((configs / "soils" / "worley_table1.yaml").read_text())
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(
+        f"name: t\nbase: {configs / 'runs' / 'dig_table1.yaml'}\n"
+        f"parameters:\n  - cases: [{{soil: {soil}}}]\n"
+    )
+    out = tmp_path / "out"
+    first = runner.invoke(app, ["sweep", str(sweep), "-o", str(out)])
+    assert first.exit_code == 0, first.output
+    soil.write_text(soil.read_text().replace("density: 1400.0", "density: 1500.0"))
+    res = runner.invoke(app, ["sweep", str(sweep), "-o", str(out), "--resume"])
+    assert res.exit_code == 2 and "inputs changed" in res.output
