@@ -220,11 +220,14 @@ def _print_peaks(result, top: int) -> None:
         ],
         kind="stable",
     )
-    shown = [i for i in order if ch.unit(peaks.channel[i]) == "N"][:top]
+    soil = [i for i in range(len(peaks.channel)) if peaks.channel[i].startswith("soil.")]
+    shown = [i for i in order if ch.unit(peaks.channel[i]) == "N" and i not in soil][:top]
     shown += [i for i in range(len(peaks.channel)) if ch.unit(peaks.channel[i]) == "Pa"]
+    shown += soil  # the dig loads at the cutting edge
+    units = {"N": (1e3, "kN"), "N*m": (1e3, "kN·m"), "Pa": (1e6, "MPa")}
     for i in shown:
         unit = ch.unit(peaks.channel[i])
-        scale, label = (1e3, "kN") if unit == "N" else (1e6, "MPa") if unit == "Pa" else (1, unit)
+        scale, label = units.get(unit, (1.0, unit))
         table.add_row(
             peaks.channel[i],
             peaks.kind[i],
