@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from loadcalc.errors import ConfigError, Issue
+from loadcalc.results.channels import channel_unit
 
 FILES = ("extremes.csv", "peaks.csv", "fatigue.csv")
 
@@ -37,7 +38,7 @@ def _rows(path: Path) -> dict[str, tuple[float, str]]:
                 key = f"{row['channel']} DEL m={row['m']}"
                 out[key] = (float(row["DEL (weighted)"]), row["unit"])
             else:
-                unit = row.get("unit", "")
+                unit = row.get("unit") or channel_unit(row["channel"])  # peaks.csv has none
                 out[f"{row['channel']} {row['kind']}"] = (float(row["value"]), unit)
         return out
 

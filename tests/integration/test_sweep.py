@@ -333,3 +333,20 @@ def test_resume_refuses_changed_inputs(tmp_path):
     soil.write_text(soil.read_text().replace("density: 1400.0", "density: 1500.0"))
     res = runner.invoke(app, ["sweep", str(sweep), "-o", str(out), "--resume"])
     assert res.exit_code == 2 and "inputs changed" in res.output
+
+
+def test_compare_of_run_peak_tables_scales_each_unit_alone(tmp_path):
+    """peaks.csv has no unit column: units come from the channel names, so a 10 % rise of a pin
+    force is 10 %, not diluted by the pressures' scale."""
+    from loadcalc.results.compare import compare as compare_tables
+
+    base, cur = tmp_path / "base", tmp_path / "cur"
+    base.mkdir()
+    cur.mkdir()
+    header = "channel,kind,time [s],value\n"
+    rows = ["joint.J1.resultant,max,1.0,100000.0", "cylinder.lift.pressure_piston,max,1.0,2.5e7"]
+    (base / "peaks.csv").write_text(header + "\n".join(rows) + "\n")
+    rows[0] = "joint.J1.resultant,max,1.0,110000.0"
+    (cur / "peaks.csv").write_text(header + "\n".join(rows) + "\n")
+    (change,) = [c for c in compare_tables(base, cur, 0.05) if c.status == "grew"]
+    assert change.key == "joint.J1.resultant max" and change.relative == pytest.approx(0.10)
