@@ -169,3 +169,31 @@ def envelope_figure(joints: tuple[str, ...], envelope: np.ndarray) -> Figure:
         ax.set_title(f"{name} [kN]", fontsize=9)
         ax.tick_params(labelsize=7)
     return fig
+
+
+def trigger_figure(rows: list[dict], critical_speed: float, floor_length: float) -> Figure:
+    """[W] Fig. 12 for a set of soils. Left: depth and forward speed when crowding ended, by
+    trigger. Right: the lift piston pressure around that instant (t = 0), soil by soil.
+    ``rows``: name, trigger, depth [m], speed [m/s], t [s] and p [Pa] arrays (relative time)."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.5), layout="constrained")
+    marks = {"critical_speed": ("o", "speed"), "critical_engagement": ("s", "engagement")}
+    for trigger, (marker, label) in marks.items():
+        sel = [r for r in rows if r["trigger"] == trigger]
+        ax.scatter([r["speed"] for r in sel], [r["depth"] for r in sel], marker=marker,
+                   label=f"{label} ({len(sel)})")  # fmt: skip
+    ax.axvline(critical_speed, color="k", lw=0.8, ls="--")
+    ax.set_xlabel("forward speed at the end of crowding [m/s]")
+    ax.set_ylabel("cutting depth d [m]")
+    ax.set_title(f"what ends crowding (V_crit = {critical_speed} m/s, L_T,crit = {floor_length} m)",
+                 fontsize=9)  # fmt: skip
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    for r in rows:
+        bx.plot(r["t"], r["p"] / 1e6, lw=1, label=r["name"])
+    bx.axvline(0.0, color="k", lw=0.8, ls="--")
+    bx.set_xlabel("time from the start of filling [s]")
+    bx.set_ylabel("lift piston pressure [MPa]")
+    bx.set_title("the lift-pressure jump when the pile's support vanishes", fontsize=9)
+    bx.legend(fontsize=6, ncol=2)
+    bx.grid(alpha=0.3)
+    return fig
