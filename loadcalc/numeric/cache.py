@@ -14,12 +14,12 @@ import importlib.util
 import json
 import os
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 
 from loadcalc import __version__
+from loadcalc.atomic import atomic_text
 from loadcalc.model.topology import Topology
 
 CODEGEN_VERSION = "2"  # bump when generated code changes meaning
@@ -67,14 +67,6 @@ def cache_key(topo: Topology) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
-    with os.fdopen(fd, "w", encoding="utf-8") as fh:
-        fh.write(text)
-    os.replace(tmp, path)
-
-
 def _import(path: Path, key: str, jit: bool) -> ModuleType:
     name = f"loadcalc_generated_{key}_{'jit' if jit else 'py'}"
     if name in sys.modules:
@@ -106,8 +98,8 @@ def load_or_derive(topo: Topology, jit: bool | None = None) -> CompiledModel:
         from loadcalc.numeric.codegen import module_source
 
         model = derive(topo)
-        _write_atomic(source, module_source(model, key))
-        _write_atomic(meta, json.dumps({"param_keys": model.param_keys, "key": key}))
+        atomic_text(source, module_source(model, key))
+        atomic_text(meta, json.dumps({"param_keys": model.param_keys, "key": key}))
         derived = True
     param_keys = tuple(tuple(k) for k in json.loads(meta.read_text())["param_keys"])
     module = _import(source, key, jit)

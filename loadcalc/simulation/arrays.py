@@ -46,8 +46,9 @@ class CircuitArrays:
         )
 
 
-def _pad(rows: list[tuple[float, ...]]) -> tuple[np.ndarray, np.ndarray]:
-    width = max([len(r) for r in rows] + [1])
+def pad_rows(rows: list[tuple[float, ...]], width: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of unequal length as a zero-padded array (at least ``width`` wide) and the lengths."""
+    width = max([len(r) for r in rows] + [width])
     out = np.zeros((len(rows), width))
     for i, r in enumerate(rows):
         out[i, : len(r)] = r
@@ -86,10 +87,10 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
         lever = operator.levers.get(fname) if (operator is not None and fname) else None
         lt.append(lever.time if lever else ())
         lw.append(lever.throw if lever else ())
-    vt_a, vn = _pad(vt)
-    va_a, _ = _pad(va)
-    lt_a, ln = _pad(lt)
-    lw_a, _ = _pad(lw)
+    vt_a, vn = pad_rows(vt)
+    va_a, _ = pad_rows(va)
+    lt_a, ln = pad_rows(lt)
+    lw_a, _ = pad_rows(lw)
     standby = (
         hyd.pump.standby_pressure if hyd.pump.standby_pressure is not None else hyd.pump.margin
     )

@@ -11,6 +11,7 @@ import numpy as np
 from loadcalc.config.run import Run
 from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation import dig_layout as L
+from loadcalc.simulation.arrays import pad_rows
 from loadcalc.soil import cutting as C
 from loadcalc.soil.vehicle import rimpull_max
 
@@ -71,15 +72,14 @@ def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.n
                 row.append(((), ()))
         rows.append(row)
     width = max([len(t) for row in rows for t, _ in row] + [1])
-    lt = np.zeros((5, len(model.topology.cylinders), width))
-    lw = np.zeros_like(lt)
-    ln = np.zeros((5, len(model.topology.cylinders)), dtype=np.int64)
-    for code, row in enumerate(rows):
-        for i, (t, w) in enumerate(row):
-            lt[code, i, : len(t)] = t
-            lw[code, i, : len(w)] = w
-            ln[code, i] = len(t)
-    return lt, lw, ln
+    lt, lw, ln = [], [], []
+    for row in rows:
+        times, n = pad_rows([t for t, _ in row], width)
+        throws, _ = pad_rows([w for _, w in row], width)
+        lt.append(times)
+        lw.append(throws)
+        ln.append(n)
+    return np.stack(lt), np.stack(lw), np.stack(ln)
 
 
 def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
