@@ -34,6 +34,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_run.py
 	$(BIN)/python bench/bench_dig.py
 	$(BIN)/python bench/bench_sweep.py
+	$(BIN)/python bench/bench_contacts.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools

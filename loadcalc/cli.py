@@ -211,8 +211,13 @@ def _print_phases(result) -> None:
 def _print_peaks(result, top: int) -> None:
     peaks, ch = result.peaks, result.channels
     table = Table(title="peak loads (concurrent values in results.h5 /peaks and peaks.csv)")
-    for col in ("channel", "kind", "time [s]", "value", "unit"):
-        table.add_column(col, justify="right" if col in ("time [s]", "value") else "left")
+    for col in ("channel", "kind", "time [s]", "value", "unit", "phase", "mechanism"):
+        table.add_column(
+            col,
+            justify="right" if col in ("time [s]", "value") else "left",
+            no_wrap=col not in ("channel", "mechanism"),
+            overflow="fold",  # a narrow console folds the names, never cuts them
+        )
     order = np.argsort(
         [
             -abs(v) if ch.unit(c) == "N" else 0
@@ -234,6 +239,8 @@ def _print_peaks(result, top: int) -> None:
             f"{peaks.time[i]:.3f}",
             f"{peaks.value[i] / scale:.2f}",
             label,
+            peaks.phase[i],
+            peaks.mechanism[i],
         )
     out.print(table)
 

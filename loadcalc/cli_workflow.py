@@ -138,7 +138,7 @@ def export(
             try:
                 lc = part_load_case(
                     machine, part, table.names, table.concurrent[r], label, table.case[r],
-                    float(table.time[r]),
+                    float(table.time[r]), phase=table.phase[r], mechanism=table.mechanism[r],
                 )  # fmt: skip
             except KeyError as exc:
                 fail(f"{results}: the table has no channel {exc}: rerun with this loadcalc")
@@ -207,3 +207,6 @@ def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
                 if not o.ok:
                     fail(f"{results}: governing case {case} failed again: {o.error}")
     return out
+
+
+from loadcalc import cli_sensitivity  # noqa: E402, F401  (registers sensitivity)

@@ -197,3 +197,36 @@ def trigger_figure(rows: list[dict], critical_speed: float, floor_length: float)
     bx.legend(fontsize=6, ncol=2)
     bx.grid(alpha=0.3)
     return fig
+
+
+def tornado_figure(
+    title: str,
+    parameters: list[str],
+    factors: list[float],
+    changes: np.ndarray,
+    threshold: float | None = None,
+) -> Figure:
+    """Tornado chart of one peak: per parameter (in the given order, top down) one bar per
+    factor, the relative change of the peak [%] (``changes``: n_parameter × n_factor, [-]);
+    a failed case (NaN) has no bar and reads "failed"; dashed lines at ± ``threshold``."""
+    fig = Figure(figsize=(9, 1.4 + 0.5 * max(len(parameters), 1)), layout="constrained")
+    ax = fig.add_subplot()
+    y = np.arange(len(parameters))[::-1].astype(float)
+    height = 0.8 / max(len(factors), 1)
+    colours = matplotlib.colormaps["coolwarm"](np.linspace(0.1, 0.9, max(len(factors), 1)))
+    for k, factor in enumerate(factors):
+        at = y + (0.5 * (len(factors) - 1) - k) * height
+        percent = 100.0 * changes[:, k]
+        ax.barh(at, np.nan_to_num(percent), height, color=colours[k], label=f"×{factor:g}")
+        for j in np.flatnonzero(np.isnan(percent)):
+            ax.text(0.0, at[j], " failed", va="center", fontsize=7, color="0.3")
+    ax.set_yticks(y, parameters, fontsize=8)
+    ax.axvline(0.0, color="k", lw=0.8)
+    if threshold is not None:
+        for edge in (-100.0 * threshold, 100.0 * threshold):
+            ax.axvline(edge, color="0.5", lw=0.8, ls="--")
+    ax.set_xlabel("relative change of the peak [%] (+: its magnitude grew)")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="best", title="factor", title_fontsize=8)
+    ax.grid(axis="x", alpha=0.3)
+    return fig

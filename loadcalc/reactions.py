@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND
+from loadcalc.model.stop_geometry import pad_force, stop_geometry
 from loadcalc.numeric.model import BodyKinematics, NumericModel
 
 
@@ -97,11 +98,19 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
     for ext in topo.external_loads:
         value = lam[:, topo.load_names.index(ext.name)]
         i = index[ext.body]
-        if ext.kind in ("mz", "mz_pair"):
+        scale = np.maximum(scale, np.abs(value))
+        if ext.kind == "mz":
             moment[:, i] -= value
-            if ext.other is not None:
-                moment[:, index[ext.other]] += value
-            scale = np.maximum(scale, np.abs(value))
+            continue
+        if ext.kind == "pad":  # stop block: F·n at the pad, + on the body, − on the carrier
+            geo = stop_geometry(model.machine, ext.name.removeprefix("Fn_"))
+            th_c = angle[:, index[ext.other]] if ext.other is not None else np.zeros(n)
+            fv = pad_force(geo, value, th_c)
+            point = _body_point(model, ext.body, ext.point, cm[:, i, :], angle[:, i])
+            for body, sign in ((ext.body, 1.0), (ext.other, -1.0)):
+                if body is not None:
+                    force[:, index[body], :] -= sign * fv
+                    moment[:, index[body]] -= _cross(point - cm[:, index[body], :], sign * fv)
             continue
         point = tool[:, k_tool // 2, :]
         k_tool += 1
@@ -109,7 +118,6 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
         fv[:, 0 if ext.kind == "fx" else 1] = value
         force[:, i, :] -= fv
         moment[:, i] -= _cross(point - cm[:, i, :], fv)
-        scale = np.maximum(scale, np.abs(value))
 
     rhs = np.concatenate([force.reshape(n, 2 * nb), moment], axis=1)  # rows: fx,fy per body; mz
     n_unk = 2 * nj + 2 * nc
@@ -160,6 +168,14 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
         residual=residual,
         scale=scale,
     )
+
+
+def _body_point(model: NumericModel, body: str, point: str, cm, angle) -> np.ndarray:
+    """Ground-frame position (n, 2) of a rigid body's point from its mass centre and angle."""
+    b = model.machine.bodies[body]
+    d = np.asarray(b.points[point], float) - np.asarray(b.mass_centre, float)
+    c, s = np.cos(angle), np.sin(angle)
+    return cm + np.stack([c * d[0] - s * d[1], s * d[0] + c * d[1]], axis=-1)
 
 
 def _pin(topo, cname: str, end: str) -> str:

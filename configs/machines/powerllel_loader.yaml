@@ -69,6 +69,8 @@ bodies:                           # points in the body frame = ground coordinate
       J12: [3.4560, 0.6880]
       P3: [4.2522, -0.3589]
       payload: [4.2002, 0.5949]
+      stop_rollback: [3.3000, 1.1000]   # pads of the stop blocks
+      stop_dump: [3.0400, 0.5600]
 joints:                           # revolute; reaction = force on the first body by the second
   J1: {between: [boom.J1, ground.J1]}
   J4: {between: [y_link.J4, ground.J4]}
@@ -92,7 +94,14 @@ cylinders:
     barrel: {mass: 115.0, inertia: 30.0, cg_distance: 0.755}  # one cylinder
     rod: {mass: 62.0, inertia: 16.0, cg_distance: 0.671}
     friction: {coulomb: 1500.0, viscous: 5000.0}   # seal friction, one cylinder [N], [N·s/m]
-    end_stop: {stiffness: 2.0e8, damping: 2.0e6}   # [N/m], [N·s/m]
+    end_stop:                      # one cylinder; stiffness: the rod column E·A_rod/length_max
+      restitution: 0.5             # steel piston on steel head, at reference_speed [-]
+      reference_speed: 0.1         # [m/s]
+      cushion_length: 0.030        # cushioned stroke at each end [m]
+      # grooves sized so that at full pump flow the exhaust needs 1.2 × the drive pressure the
+      # pump can put across the piston at relief (P_relief·A_in/A_out): the piston decelerates
+      cushion_area_piston: 2.06e-5   # cap end: 0.242 m/s retracting, Δp 19.0 MPa [m²]
+      cushion_area_rod: 5.40e-6      # head end: 0.155 m/s extending, Δp 46.5 MPa [m²]
   tilt:
     barrel_end: ground.J2
     rod_end: bellcrank.J8
@@ -106,7 +115,12 @@ cylinders:
     barrel: {mass: 140.0, inertia: 27.0, cg_distance: 0.651}  # one cylinder
     rod: {mass: 75.0, inertia: 14.0, cg_distance: 0.579}
     friction: {coulomb: 2000.0, viscous: 6000.0}   # seal friction, one cylinder [N], [N·s/m]
-    end_stop: {stiffness: 2.0e8, damping: 2.0e6}   # [N/m], [N·s/m]
+    end_stop:                      # stiffness: the rod column E·A_rod/length_max
+      restitution: 0.5             # [-] at reference_speed
+      reference_speed: 0.1         # [m/s]
+      cushion_length: 0.030        # [m]
+      cushion_area_piston: 5.51e-5   # cap end: 0.358 m/s retracting, Δp 15.7 MPa [m²]
+      cushion_area_rod: 8.08e-6      # head end: 0.189 m/s extending, Δp 56.4 MPa [m²]
 tool:
   body: bucket
   hinge_joint: J12
@@ -123,14 +137,31 @@ tool:
     floor_length: 1.10            # bucket-floor curve length, L_T,crit [m]
     heaped_capacity: 3.0          # SAE J742 [m³]
     rated_payload: 5000.0         # [kg]
-stops:                            # bucket stop blocks on the boom: rotation of the bucket relative to
-  bucket:                         # the boom from the design pose [deg]; + rolls back
+stops:                            # bucket stop blocks on the boom: a pad on the bucket meets a block
+  rollback:                       # welded to the boom; rotation of the bucket relative to the boom
+    body: bucket                  # from the design pose [deg], + rolls back
+    relative_to: boom
+    pad: stop_rollback            # bucket point (0.44 m from J12) that meets the roll-back block
+    contact_angle_deg: 36.0
+    closes: increasing
+    pad_area: 0.015               # 100 × 150 mm steel block face [m²]
+    block_height: 0.040           # [m]
+    plate_thickness: 0.030        # boom side plate and bucket back plate [m]
+    plate_radius: 0.30            # free plate radius to the nearest stiffener [m]
+    restitution: 0.5              # steel on steel at reference_speed [-]
+    reference_speed: 0.2          # pad impact speed [m/s]
+  dump:                           # dump stop, ahead of the bellcrank–bucket-link toggle
     body: bucket
     relative_to: boom
-    angle_min_deg: -30.0           # dump stop, ahead of the bellcrank–bucket-link toggle
-    angle_max_deg: 36.0            # roll-back stop
-    stiffness: 5.0e7              # [N·m/rad]
-    damping: 5.0e5                # [N·m·s/rad]
+    pad: stop_dump                # bucket point (0.43 m from J12) that meets the dump block
+    contact_angle_deg: -30.0
+    closes: decreasing
+    pad_area: 0.015               # [m²]
+    block_height: 0.040           # [m]
+    plate_thickness: 0.030        # [m]
+    plate_radius: 0.30            # [m]
+    restitution: 0.5              # [-]
+    reference_speed: 0.2          # [m/s]
 vehicle:                          # rimpull relation [W] (33)–(34)
   operating_mass: 17000.0         # [kg]
   tyre_friction: 0.6              # μ_d, tyres on a loose pile floor [-]
@@ -140,9 +171,14 @@ hydraulics:                       # [W] §2.2 and Table 1
   bulk_modulus: 2.0e9             # effective, hoses included [Pa]
   tank_pressure: 0.0              # [Pa]
   laminar_band: 2.0e5             # orifice regularisation band [Pa]
-  pump:
+  pump:                           # load-sensing axial-piston pump, positive displacement ([W] §2.2)
     relief_pressure: 24.8e6       # system relief = max supply [Pa]
     margin: 2.0e6                 # load-sensing margin [Pa]
+    # 125 cm³/rev at 1920 rev/min, 95 % volumetric: 228 L/min, of the order of the implement
+    # pumps of 15–19 t wheel loaders (makers' specification sheets: about 200–280 L/min)
+    displacement: 1.25e-4         # [m³/rev]
+    shaft_speed: 32.0             # [rev/s]
+    volumetric_efficiency: 0.95   # [-]
   functions:
     lift:
       cylinder: lift

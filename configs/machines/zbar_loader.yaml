@@ -53,6 +53,8 @@ bodies:                           # points in the body frame = ground coordinate
       J10: [2.0944, 2.3091]
       P3: [3.2744, 1.8309]
       payload: [2.5053, 2.1895]
+      stop_rollback: [1.9500, 2.0500]   # pads of the stop blocks
+      stop_dump: [1.7500, 1.5500]
 joints:                           # revolute; reaction = force on the first body by the second
   J1: {between: [boom.J1, ground.J1]}
   J12: {between: [bucket.J12, boom.J12]}
@@ -73,6 +75,12 @@ cylinders:
     barrel: {mass: 130.0, inertia: 18.0, cg_distance: 0.45}  # one cylinder
     rod: {mass: 70.0, inertia: 9.0, cg_distance: 0.45}
     friction: {coulomb: 1500.0, viscous: 5000.0}    # seal friction, one cylinder [N], [N·s/m]
+    end_stop:                      # one cylinder; stiffness: the rod column E·A_rod/length_max
+      restitution: 0.5             # [-] at reference_speed
+      reference_speed: 0.1         # [m/s]
+      cushion_length: 0.030        # [m]; grooves by tools/size_cushions.py (factor 1.2)
+      cushion_area_piston: 1.87e-5   # [m²]
+      cushion_area_rod: 5.97e-6      # [m²]
   tilt:
     barrel_end: ground.J2
     rod_end: bellcrank.J8
@@ -86,6 +94,12 @@ cylinders:
     barrel: {mass: 150.0, inertia: 22.0, cg_distance: 0.45}  # one cylinder
     rod: {mass: 80.0, inertia: 11.0, cg_distance: 0.45}
     friction: {coulomb: 2000.0, viscous: 6000.0}    # seal friction, one cylinder [N], [N·s/m]
+    end_stop:
+      restitution: 0.5             # [-]
+      reference_speed: 0.1         # [m/s]
+      cushion_length: 0.030        # [m]
+      cushion_area_piston: 3.67e-5   # [m²]
+      cushion_area_rod: 1.21e-5      # [m²]
 tool:
   body: bucket
   hinge_joint: J12
@@ -102,14 +116,31 @@ tool:
     floor_length: 1.10            # bucket-floor curve length, L_T,crit [m]
     heaped_capacity: 3.0          # SAE J742 [m³]
     rated_payload: 5000.0         # [kg]
-stops:                            # bucket stop blocks on the boom: rotation of the bucket relative to
-  bucket:                         # the boom from the design pose [deg]; + rolls back
+stops:                            # bucket stop blocks on the boom (pads on the bucket): rotation of the
+  rollback:                       # bucket relative to the boom from the design pose [deg], + rolls back
     body: bucket
     relative_to: boom
-    angle_min_deg: -92.0           # dump stop
-    angle_max_deg: 20.0            # roll-back stop
-    stiffness: 5.0e7              # [N·m/rad]
-    damping: 5.0e5                # [N·m·s/rad]
+    pad: stop_rollback            # 0.41 m from J12
+    contact_angle_deg: 20.0
+    closes: increasing
+    pad_area: 0.015               # [m²]
+    block_height: 0.040           # [m]
+    plate_thickness: 0.030        # [m]
+    plate_radius: 0.30            # [m]
+    restitution: 0.5              # [-]
+    reference_speed: 0.2          # [m/s]
+  dump:
+    body: bucket
+    relative_to: boom
+    pad: stop_dump                # 0.38 m from J12
+    contact_angle_deg: -92.0
+    closes: decreasing
+    pad_area: 0.015               # [m²]
+    block_height: 0.040           # [m]
+    plate_thickness: 0.030        # [m]
+    plate_radius: 0.30            # [m]
+    restitution: 0.5              # [-]
+    reference_speed: 0.2          # [m/s]
 vehicle:                          # rimpull relation [W] (33)–(34)
   operating_mass: 17000.0         # [kg]
   tyre_friction: 0.6              # μ_d, tyres on a loose pile floor [-]
@@ -119,7 +150,12 @@ hydraulics:                       # same circuit data as the Powerllel example
   bulk_modulus: 2.0e9             # [Pa]
   tank_pressure: 0.0              # [Pa]
   laminar_band: 2.0e5             # [Pa]
-  pump: {relief_pressure: 24.8e6, margin: 2.0e6}   # [Pa]
+  pump:                           # same pump as the Powerllel example: 228 L/min
+    relief_pressure: 24.8e6       # [Pa]
+    margin: 2.0e6                 # [Pa]
+    displacement: 1.25e-4         # [m³/rev]
+    shaft_speed: 32.0             # [rev/s]
+    volumetric_efficiency: 0.95   # [-]
   functions:
     lift:
       cylinder: lift

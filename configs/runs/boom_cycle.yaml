@@ -2,7 +2,7 @@
 # Paths are relative to this file. Any field can be overridden: --set solver.rtol=1e-8
 machine: ../machines/powerllel_loader.yaml
 operator: ../operators/boom_cycle.yaml
-duration: 10.0                    # [s]
+duration: 18.0                    # [s]
 initial_pose: {lift: 1.70, tilt: 1.55}   # cylinder lengths [m]: boom down, bucket rolled back
 initial_rod_pressure: 1.0e6       # unloaded chamber at t = 0 [Pa]; the other holds statically
 output_interval: 0.002            # [s]

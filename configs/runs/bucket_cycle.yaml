@@ -1,7 +1,7 @@
 # Bucket cycle of the shipped Powerllel loader: `loadcalc run configs/runs/bucket_cycle.yaml`.
 machine: ../machines/powerllel_loader.yaml
 operator: ../operators/bucket_cycle.yaml
-duration: 12.5                    # [s]
+duration: 14.5                    # [s]
 initial_pose: {lift: 1.95, tilt: 2.34}   # cylinder lengths [m]: boom slightly raised, bucket at the dump stop
 initial_rod_pressure: 1.0e6       # [Pa]
 output_interval: 0.002            # [s]

@@ -81,6 +81,7 @@ def check_machine(data: dict, file: str) -> list[Issue]:
                 issues.append(Issue(file, f"joints.{jname}", f"joins body '{ends[0]}' to itself"))
             edges.append((ends[0], ends[1]))
 
+    joint_edges = list(edges)
     seen = {jname: f"joints.{jname}" for jname in joints}
     for cname, cyl in cylinders.items():
         cyl = _dict(cyl)
@@ -128,17 +129,49 @@ def check_machine(data: dict, file: str) -> list[Issue]:
     issues += _check_tool(_dict(data.get("tool")), bodies, cylinders, seen, file)
     issues += _check_circuit(_dict(data.get("hydraulics")), cylinders, file)
     for sname, stop in _dict(data.get("stops")).items():
-        for field in ("body", "relative_to"):
-            name = _dict(stop).get(field)
-            options = list(bodies) + ([GROUND] if field == "relative_to" else [])
-            if name is not None and name not in options:
-                issues.append(
-                    Issue(
-                        file,
-                        f"stops.{sname}.{field}",
-                        f"unknown body '{name}'{_suggest(str(name), options)}",
-                    )
+        issues += _check_stop(sname, _dict(stop), bodies, joint_edges, points_of, file)
+    return issues
+
+
+def _check_stop(sname: str, stop: dict, bodies: dict, edges, points_of, file: str) -> list[Issue]:
+    """A stop block's bodies exist and share a revolute joint, and its pad is a point of its
+    body away from that hinge."""
+    issues: list[Issue] = []
+    names = {}
+    for field in ("body", "relative_to"):
+        name = stop.get(field)
+        options = list(bodies) + ([GROUND] if field == "relative_to" else [])
+        if name is not None and name not in options:
+            issues.append(
+                Issue(
+                    file,
+                    f"stops.{sname}.{field}",
+                    f"unknown body '{name}'{_suggest(str(name), options)}",
                 )
+            )
+        else:
+            names[field] = name
+    body, carrier = names.get("body"), names.get("relative_to")
+    if body is None or carrier is None:
+        return issues
+    if (body, carrier) not in edges and (carrier, body) not in edges:
+        issues.append(
+            Issue(
+                file,
+                f"stops.{sname}.relative_to",
+                f"'{carrier}' and '{body}' share no revolute joint for the pad to swing about",
+            )
+        )
+    pad = stop.get("pad")
+    if isinstance(pad, str) and pad not in points_of(body):
+        options = list(points_of(body))
+        issues.append(
+            Issue(
+                file,
+                f"stops.{sname}.pad",
+                f"unknown point '{pad}' of '{body}'{_suggest(pad, options)}",
+            )
+        )
     return issues
 
 

@@ -22,19 +22,73 @@ class Friction(_Strict):
 
 
 class EndStop(_Strict):
-    """End of stroke: a hydraulic cushion near each end, then a stiff spring-damper beyond
-    length_min and length_max (the cylinder bottoms out). Values for one cylinder."""
+    """End of stroke, values for one cylinder: the cushion, then the piston meeting the head
+    (beyond length_max) or the cap (beyond length_min) as a Hunt–Crossley contact
+    (``loadcalc/stops.py``).
 
-    stiffness: PositiveFloat = Field(default=2e8, description="contact stiffness [N/m]")
-    damping: NonNegativeFloat = Field(default=2e6, description="contact damping [N·s/m]")
-    cushion_length: PositiveFloat = Field(default=0.05, description="cushioned stroke [m]")
-    cushion_damping: NonNegativeFloat = Field(
-        default=2e6, description="cushion damping at the end of stroke [N·s/m]"
+    Cushion ([W] names none; the physical device of mobile cylinders): over the last
+    ``cushion_length`` of stroke a spear or collar closes the main exhaust port and the oil of
+    the outflow chamber leaves through a groove (``cushion_area_piston`` at the cap end,
+    ``cushion_area_rod`` at the head end), an orifice in series
+    with the control valve (orifice law of the circuit, [W] eq 15). The throttle closes over
+    the first ``cushion_entry`` of the cushion (the spear's chamfer). Inflow into the chamber
+    bypasses the throttle through the cushion's check valve.
+    """
+
+    stiffness: PositiveFloat | None = Field(
+        default=None,
+        description="contact stiffness [N/m]; default (filled in by the cylinder) the rod "
+        "column's axial stiffness E·(π·d²/4)/length_max, the softest member in the load path "
+        "of a bottoming piston",
     )
+    elastic_modulus: PositiveFloat = Field(
+        default=2.1e11, description="Young's modulus of the rod for the default stiffness [Pa]"
+    )
+    restitution: float = Field(
+        default=0.5, gt=0.0, le=1.0, description="coefficient of restitution at reference_speed [-]"
+    )
+    reference_speed: PositiveFloat = Field(
+        default=0.1, description="impact speed at which the restitution holds [m/s]"
+    )
+    cushion_length: NonNegativeFloat = Field(
+        default=0.0, description="cushioned stroke at each end [m] (0: no cushion)"
+    )
+    cushion_entry: PositiveFloat = Field(
+        default=0.005, description="stroke over which the cushion throttle closes [m]"
+    )
+    cushion_area_piston: PositiveFloat | None = Field(
+        default=None,
+        description="groove (throttle) area of the cap-end cushion, piston side exhausting "
+        "near length_min [m²]",
+    )
+    cushion_area_rod: PositiveFloat | None = Field(
+        default=None,
+        description="groove (throttle) area of the head-end cushion, rod side exhausting near "
+        "length_max [m²]",
+    )
+
+    @model_validator(mode="after")
+    def _cushion(self) -> EndStop:
+        areas = (self.cushion_area_piston, self.cushion_area_rod)
+        if self.cushion_length > 0.0 and None in areas:
+            raise ValueError(
+                "a cushion (cushion_length > 0) needs cushion_area_piston and cushion_area_rod"
+            )
+        if self.cushion_length > 0.0 and self.cushion_entry > self.cushion_length:
+            raise ValueError("cushion_entry must not exceed cushion_length")
+        return self
+
+    def rod_column_stiffness(self, rod_diameter: float, length_max: float) -> float:
+        """Axial stiffness of the rod column E·(π·d²/4)/length_max [N/m], the default."""
+        return self.elastic_modulus * 0.25 * 3.141592653589793 * rod_diameter**2 / length_max
 
 
 class Pump(_Strict):
-    """Load-sensing pump: supply = highest load pressure + margin, capped by the relief."""
+    """Load-sensing, positive-displacement pump ([W] §2.2): supply = highest load pressure +
+    margin, capped by the relief; its flow is at most displacement × shaft speed × volumetric
+    efficiency (or ``max_flow``). Above that flow the margin collapses and every function's
+    meter-in flow is scaled by the same factor (flow sharing). Unlimited flow only with
+    ``unlimited_flow: true``."""
 
     relief_pressure: PositiveFloat = Field(description="system relief, maximum supply [Pa]")
     margin: PositiveFloat = Field(description="load-sensing margin ΔP above the load [Pa]")
@@ -42,10 +96,41 @@ class Pump(_Strict):
         default=None, description="supply with no function active [Pa] (default: margin)"
     )
     max_flow: PositiveFloat | None = Field(
-        default=None,
-        description="largest pump flow [m³/s]; above it every function's meter-in flow is "
-        "scaled by the same factor (flow sharing); default unlimited",
+        default=None, description="largest pump flow [m³/s] (instead of displacement × speed)"
     )
+    displacement: PositiveFloat | None = Field(
+        default=None, description="pump displacement per shaft revolution [m³/rev]"
+    )
+    shaft_speed: PositiveFloat | None = Field(
+        default=None, description="pump shaft speed at the rated engine speed [rev/s]"
+    )
+    volumetric_efficiency: float = Field(
+        default=0.95, gt=0.0, le=1.0, description="delivered / displaced flow [-]"
+    )
+    unlimited_flow: bool = Field(
+        default=False, description="true: no flow limit (an idealised pump; say so explicitly)"
+    )
+
+    @model_validator(mode="after")
+    def _flow(self) -> Pump:
+        by_speed = self.displacement is not None or self.shaft_speed is not None
+        if by_speed and (self.displacement is None or self.shaft_speed is None):
+            raise ValueError("displacement and shaft_speed go together")
+        given = sum([self.max_flow is not None, by_speed, self.unlimited_flow])
+        if given != 1:
+            raise ValueError(
+                "state the pump flow once: max_flow, or displacement with shaft_speed, "
+                "or unlimited_flow: true"
+            )
+        return self
+
+    def flow_limit(self) -> float:
+        """Largest delivered flow [m³/s] (inf when unlimited)."""
+        if self.unlimited_flow:
+            return float("inf")
+        if self.max_flow is not None:
+            return self.max_flow
+        return self.displacement * self.shaft_speed * self.volumetric_efficiency
 
 
 class Function(_Strict):

@@ -121,6 +121,9 @@ class Cylinder(_Strict):
             )
         if self.rod_diameter >= self.bore:
             raise ValueError(f"rod_diameter {self.rod_diameter} m must be below bore {self.bore} m")
+        if self.end_stop.stiffness is None:  # the validated model holds the number it uses
+            k = self.end_stop.rod_column_stiffness(self.rod_diameter, self.length_max)
+            object.__setattr__(self, "end_stop", self.end_stop.model_copy(update={"stiffness": k}))
         return self
 
 
@@ -176,22 +179,67 @@ class Tool(_Strict):
     bucket: Bucket | None = Field(default=None, description="digging geometry (soil runs)")
 
 
-class RotationalStop(_Strict):
-    """A stop block limiting one body's rotation relative to another (bucket roll-back and dump
-    stops on the boom). Angles are the change of the relative angle from the design pose."""
+class StopBlock(_Strict):
+    """A stop block: a pad point of ``body`` meets a block face on ``relative_to`` (the two
+    share a revolute joint, e.g. the bucket and the boom at the hinge pin), as a unilateral
+    Hunt–Crossley contact (``loadcalc/stops.py``).
 
-    body: Name = Field(description="the body whose rotation is limited (the bucket)")
-    relative_to: Name = Field(description="the body carrying the stop blocks (boom) or ground")
-    angle_min_deg: float = Field(description="lowest relative rotation from the design pose [deg]")
-    angle_max_deg: float = Field(description="highest relative rotation from the design pose [deg]")
-    stiffness: PositiveFloat = Field(default=5e7, description="contact stiffness [N·m/rad]")
-    damping: float = Field(default=5e5, ge=0.0, description="contact damping [N·m·s/rad]")
+    The pad swings about the shared hinge. Contact begins when the rotation of ``body``
+    relative to ``relative_to``, from the design pose, passes ``contact_angle_deg`` in the
+    direction ``closes``; the block face is the line through the pad's position at that
+    instant along the hinge–pad radius, so the pad force acts perpendicular to that radius,
+    at the pad, on both bodies (+ on ``body``, − on ``relative_to``). The pad barely slides on
+    the face (its motion is normal to it), so friction does no work there and is not modelled.
+    """
+
+    body: Name = Field(description="the body carrying the pad (the bucket)")
+    relative_to: Name = Field(description="the body carrying the block (the boom) or ground")
+    pad: Name = Field(description="point of ``body`` that touches the block [body frame]")
+    contact_angle_deg: float = Field(
+        ge=-180.0, le=180.0, description="relative rotation from the design pose at contact [deg]"
+    )
+    closes: Literal["increasing", "decreasing"] = Field(
+        description="contact when the relative rotation rises above (increasing: e.g. a "
+        "roll-back stop) or falls below (decreasing: a dump stop) contact_angle_deg"
+    )
+    pad_area: PositiveFloat = Field(description="contact face area of the block [m²]")
+    block_height: PositiveFloat = Field(description="height of the block, in compression [m]")
+    plate_thickness: PositiveFloat = Field(
+        description="thickness of the plates the block and the pad are welded to [m]"
+    )
+    plate_radius: PositiveFloat = Field(
+        description="free radius of those plates around the block, to their stiffeners [m]"
+    )
+    elastic_modulus: PositiveFloat = Field(default=2.1e11, description="steel [Pa]")
+    poisson_ratio: float = Field(default=0.3, ge=0.0, lt=0.5, description="steel [-]")
+    stiffness: PositiveFloat | None = Field(
+        default=None,
+        description="contact stiffness [N/m]; default from the block and plate geometry "
+        "(structural_stiffness)",
+    )
+    restitution: float = Field(
+        default=0.5, gt=0.0, le=1.0, description="coefficient of restitution at reference_speed [-]"
+    )
+    reference_speed: PositiveFloat = Field(
+        default=0.2, description="pad impact speed at which the restitution holds [m/s]"
+    )
 
     @model_validator(mode="after")
-    def _range(self) -> RotationalStop:
-        if self.angle_min_deg >= self.angle_max_deg:
-            raise ValueError("angle_min_deg must be below angle_max_deg")
+    def _stiffness(self) -> StopBlock:
+        if self.stiffness is None:  # the validated model always holds the number it uses
+            object.__setattr__(self, "stiffness", self.structural_stiffness())
         return self
+
+    def structural_stiffness(self) -> float:
+        """Stiffness from the structure [N/m]: the block column E·A/h in series with the two
+        plates it presses (boom side, bucket side), each a clamped circular plate under a
+        central load, k = 16·π·D/a², D = E·t³/(12·(1 − ν²)) (Roark's Formulas for Stress and
+        Strain, flat circular plate with fixed edge and central load)."""
+        e, t, a = self.elastic_modulus, self.plate_thickness, self.plate_radius
+        plate = 16.0 * 3.141592653589793 * e * t**3 / (12.0 * (1.0 - self.poisson_ratio**2))
+        plate /= a**2
+        column = e * self.pad_area / self.block_height
+        return 1.0 / (1.0 / column + 2.0 / plate)
 
 
 class Machine(_Strict):
@@ -206,5 +254,5 @@ class Machine(_Strict):
     cylinders: dict[Name, Cylinder] = Field(default_factory=dict)
     tool: Tool | None = None
     hydraulics: Hydraulics | None = None
-    stops: dict[Name, RotationalStop] = Field(default_factory=dict)
+    stops: dict[Name, StopBlock] = Field(default_factory=dict)
     vehicle: Vehicle | None = Field(default=None, description="vehicle (soil runs)")

@@ -33,3 +33,11 @@ def orifice_flow(area: float, cd: float, dp: float, density: float, p_laminar: f
     """Volume flow [m³/s] through ``area`` [m²] with discharge coefficient ``cd`` under the
     drop ``dp`` [Pa] (positive drives positive flow), oil ``density`` [kg/m³]; [W] eq (15)."""
     return area * cd * math.sqrt(2.0 / density) * signed_sqrt(dp, p_laminar)
+
+
+@kernel
+def series_area(area: float, throttle: float) -> float:
+    """Area [m²] of an orifice ``area`` in series with a throttle of inverse area g [1/m²]
+    (same discharge coefficient): the same flow passes both, the drops add, so
+    1/A² = 1/A_v² + g², A = A_v/sqrt(1 + (A_v·g)²)."""
+    return area / math.sqrt(1.0 + (area * throttle) ** 2)

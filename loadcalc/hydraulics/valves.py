@@ -5,7 +5,7 @@ Scalar functions (compiled by numba when present). Pressures in Pa, flows in m³
 
 from __future__ import annotations
 
-from loadcalc.hydraulics.orifice import orifice_flow
+from loadcalc.hydraulics.orifice import orifice_flow, series_area
 from loadcalc.numeric.jit import kernel
 
 
@@ -33,19 +33,26 @@ def valve_flows(
     c2_out: float,
     density: float,
     p_laminar: float,
+    throttle_pis: float,
+    throttle_rod: float,
 ):
     """(Q_pis into the piston chamber, Q_rod out of the rod chamber) [m³/s], [W] eqs (15)–(16).
 
     Throw ≥ 0 extends: the piston side is fed from the pump (C1 = C1_in) and the rod side
     exhausts to tank (C2 = C2_out). Throw < 0 retracts: the roles of pump and tank swap and the
-    coefficients are C1_out, C2_in (meter-in/meter-out switch of [W]).
+    coefficients are C1_out, C2_in (meter-in/meter-out switch of [W]). Flow leaving a chamber
+    passes its cushion throttle g [1/m²] in series (``loadcalc.hydraulics.cushion``; 0: none).
     """
     if throw >= 0.0:
-        q_pis = orifice_flow(area, c1_in, p_supply - p_pis, density, p_laminar)
-        q_rod = orifice_flow(area, c2_out, p_rod - p_tank, density, p_laminar)
+        dp_pis, c1 = p_supply - p_pis, c1_in
+        dp_rod, c2 = p_rod - p_tank, c2_out
     else:
-        q_pis = orifice_flow(area, c1_out, p_tank - p_pis, density, p_laminar)
-        q_rod = orifice_flow(area, c2_in, p_rod - p_supply, density, p_laminar)
+        dp_pis, c1 = p_tank - p_pis, c1_out
+        dp_rod, c2 = p_rod - p_supply, c2_in
+    a_pis = area if dp_pis >= 0.0 else series_area(area, throttle_pis)
+    a_rod = series_area(area, throttle_rod) if dp_rod > 0.0 else area
+    q_pis = orifice_flow(a_pis, c1, dp_pis, density, p_laminar)
+    q_rod = orifice_flow(a_rod, c2, dp_rod, density, p_laminar)
     return q_pis, q_rod
 
 

@@ -160,6 +160,26 @@ class _Builder:
         )
 
 
+def _pad_forces(bld: _Builder, ext, lam: sm.Symbol, N, material_point) -> list:
+    """A stop block's pad force lam·n (n fixed in the carrier, parameters ``stop``) at the pad:
+    + on the body's material point, − on the carrier's material point coinciding with it."""
+    stop = ext.name.removeprefix("Fn_")
+    n_local = (bld.sym("stop", stop, "nx"), bld.sym("stop", stop, "ny"))
+    th_c = bld.angle_of[ext.other] if ext.other is not None else sm.S.Zero
+    n = _rot(th_c, n_local)
+    r = bld.point_pos[(ext.body, ext.point)]
+    out = [(material_point(f"P_{stop}", r), lam * (n[0] * N.x + n[1] * N.y))]
+    if ext.other is not None:
+        o = bld.origin[ext.other]
+        v_o = bld.velocity(o)
+        w = bld.speed_of[ext.other]
+        vel = (v_o[0] - w * (r[1] - o[1]), v_o[1] + w * (r[0] - o[0]))
+        p = me.Point(f"C_{stop}")
+        p.set_vel(N, vel[0] * N.x + vel[1] * N.y)
+        out.append((p, -lam * (n[0] * N.x + n[1] * N.y)))
+    return out
+
+
 def derive(topo: Topology) -> SymbolicModel:
     """Form the Kane equations of ``topo`` (seconds; never simplifies, see SOLVER_NOTES)."""
     bld = _Builder(topo)
@@ -205,10 +225,11 @@ def derive(topo: Topology) -> SymbolicModel:
 
     tool_pos = []
     for ext, lam in zip(topo.external_loads, f_ext, strict=True):
-        if ext.kind in ("mz", "mz_pair"):
+        if ext.kind == "mz":
             forces.append((frames[ext.body], lam * N.z))
-            if ext.other is not None:
-                forces.append((frames[ext.other], -lam * N.z))
+            continue
+        if ext.kind == "pad":
+            forces += _pad_forces(bld, ext, lam, N, material_point)
             continue
         r = bld.point_pos[(ext.body, ext.point)]
         direction = N.x if ext.kind == "fx" else N.y

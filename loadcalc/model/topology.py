@@ -59,7 +59,8 @@ class ExternalLoad:
     """An applied load channel at a tool point: force component (ground frame) or moment."""
 
     name: str
-    kind: str  # "fx", "fy" [N], "mz" [N·m] on body, or "mz_pair" (+ on body, − on other)
+    kind: str  # "fx", "fy" [N], "mz" [N·m] on body, or "pad" (stop block: normal force [N]
+    # at the pad point, + on body, − on other; see loadcalc/model/stop_geometry.py)
     body: str
     point: str | None
     other: str | None = None
@@ -186,7 +187,8 @@ def build_topology(machine: Machine) -> Topology:
         external.append(ExternalLoad("Mz_tool", "mz", tb, None))
     for sname, stop in machine.stops.items():
         other = None if stop.relative_to == GROUND else stop.relative_to
-        external.append(ExternalLoad(f"Mz_{sname}", "mz_pair", stop.body, None, other))
+        points[stop.body].add(stop.pad)
+        external.append(ExternalLoad(f"Fn_{sname}", "pad", stop.body, stop.pad, other))
 
     return Topology(
         machine=machine.name,

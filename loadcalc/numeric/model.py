@@ -12,6 +12,7 @@ import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
 from loadcalc.errors import AssemblyError
+from loadcalc.model.stop_geometry import stop_geometry
 from loadcalc.model.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
 
@@ -39,6 +40,8 @@ def parameter_vector(keys: tuple[tuple[str, ...], ...], machine: Machine) -> np.
                 values.append(getattr(machine.bodies[key[1]], kind))
         elif kind == "cg":
             values.append(parts[key[1]][0].cg_distance)
+        elif kind == "stop":  # contact normal in the carrier frame
+            values.append(stop_geometry(machine, key[1]).normal[0 if key[2] == "nx" else 1])
         else:  # pragma: no cover - keys come from symbolic.py
             raise KeyError(key)
     return np.array(values, dtype=float)

@@ -5,7 +5,8 @@ joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.
 ``hydraulics.supply_pressure``; in a dig cycle also ``soil.f_v`` … (cutting-edge loads) and
 ``vehicle.speed``; every rigid body's mass-centre acceleration, angle, angular velocity and
 acceleration ``body.<name>.ax|ay|angle|omega|alpha`` (ground frame: a part's inertial load);
-the external loads ``load.<channel>``. Units per channel in :data:`UNITS`.
+the external loads ``load.<channel>``; the stop blocks' pad forces ``stop.<name>.force`` …
+(:func:`stop_channels`). Units per channel in :data:`UNITS`.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from loadcalc.model.stop_geometry import pad_force, penetration, stop_geometry
 from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation.histories import TimeHistories
 
@@ -42,6 +44,9 @@ UNITS = {
     "angle": "rad",
     "omega": "rad/s",
     "alpha": "rad/s^2",
+    "fx_carrier": "N",
+    "fy_carrier": "N",
+    "deflection": "m",
 }
 SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
 
@@ -66,6 +71,36 @@ def channel_unit(name: str) -> str:
     if name.startswith("load."):
         return "N*m" if name.split(".", 1)[1].startswith("Mz") else "N"
     return UNITS.get(name.rsplit(".", 1)[-1], "")
+
+
+def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarray]:
+    """Per stop block: its normal pad force ``stop.<s>.force``; the force on its body in the
+    ground frame (``fx``, ``fy``) and the body frame (``fx_local``, ``fy_local``); the force on
+    the carrier in the carrier frame (``fx_carrier``, ``fy_carrier``); the pad's penetration
+    into the block ``deflection`` [m] (loadcalc/model/stop_geometry.py)."""
+    out: dict[str, np.ndarray] = {}
+    bodies = [b.name for b in model.topology.bodies]
+    for name in model.machine.stops:
+        geo = stop_geometry(model.machine, name)
+        force = th.loads[:, list(model.load_names).index(f"Fn_{name}")]
+        a_body = th.angle[:, bodies.index(geo.body)]
+        a_carrier = th.angle[:, bodies.index(geo.carrier)] if geo.carrier else np.zeros_like(force)
+        world = pad_force(geo, force, a_carrier)
+        local = _to_frame(world, a_body)
+        carrier = _to_frame(-world, a_carrier)
+        out[f"stop.{name}.force"] = force
+        out[f"stop.{name}.fx"], out[f"stop.{name}.fy"] = world[:, 0], world[:, 1]
+        out[f"stop.{name}.fx_local"], out[f"stop.{name}.fy_local"] = local[:, 0], local[:, 1]
+        out[f"stop.{name}.fx_carrier"] = carrier[:, 0]
+        out[f"stop.{name}.fy_carrier"] = carrier[:, 1]
+        out[f"stop.{name}.deflection"] = penetration(geo, a_body, a_carrier)
+    return out
+
+
+def _to_frame(vec: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Ground-frame vectors (n, 2) in the frame of a body at ``angle`` (n,)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
 
 
 def channels(model: NumericModel, th: TimeHistories) -> Channels:
@@ -111,6 +146,9 @@ def channels(model: NumericModel, th: TimeHistories) -> Channels:
     for k, ext in enumerate(model.topology.external_loads):
         names.append(f"load.{ext.name}")
         cols.append(th.loads[:, 1 + n_cyl + k])
+    for name, col in stop_channels(model, th).items():
+        names.append(name)
+        cols.append(col)
     if th.soil is not None:
         for key in SOIL_CHANNELS:
             names.append(f"soil.{key}")

@@ -4,7 +4,9 @@ CSV. Pure (load cases in, text out); conventions in docs/fea_export.md.
 Pins are named nodes: ``PIN_<name>`` (APDL parameters set from NODE(x, y, 0), Abaqus node sets
 the user defines), Nastran grid points 9001, 9002, … in the order of the pin map printed at the
 top. Inertia relief: APDL ACEL/OMEGA/DOMEGA, Abaqus GRAV/ROTA/CENTRIF, Nastran GRAV/RFORCE —
-all about the part frame's origin, so that a point p sees g − (a_O + α×p − ω²p).
+all about the part frame's origin, so that a point p sees g − (a_O + α×p − ω²p). Each case's
+comment names what governs it (phase and mechanism, docs/results.md); the CSV has them as
+its last two columns.
 """
 
 from __future__ import annotations
@@ -24,29 +26,32 @@ def _pins(cases: list[PartLoadCase]) -> list[tuple[str, tuple[float, float]]]:
     return list(seen.items())
 
 
+def _governed(lc: PartLoadCase) -> str:
+    """'governed by <mechanism> (<phase>)', or '' for a row without a mechanism."""
+    if not lc.mechanism:
+        return ""
+    return f"governed by {lc.mechanism}" + (f" ({lc.phase})" if lc.phase else "")
+
+
 def _body_accel(lc: PartLoadCase) -> tuple[float, float]:
     """Linear part of the body-force field per unit mass: g − a_O (part frame) [m/s²]."""
     return lc.gravity[0] - lc.accel_origin[0], lc.gravity[1] - lc.accel_origin[1]
 
 
 def to_csv(part: str, cases: list[PartLoadCase]) -> str:
-    lines = ["load_case,label,case,time [s],point,x [m],y [m],fx [N],fy [N],mz [N*m]"]
+    lines = ["load_case,label,case,time [s],point,x [m],y [m],fx [N],fy [N],mz [N*m],phase,"
+             "mechanism"]  # fmt: skip
     for k, lc in enumerate(cases, 1):
+        head, tail = f"{k},{lc.label},{lc.case},{lc.time:.6g}", f",{lc.phase},{lc.mechanism}"
         for p in lc.loads:
             lines.append(
-                f"{k},{lc.label},{lc.case},{lc.time:.6g},{p.name},{p.point[0]:.9g},"
-                f"{p.point[1]:.9g},{p.force[0]:.9e},{p.force[1]:.9e},{p.moment:.9e}"
+                f"{head},{p.name},{p.point[0]:.9g},{p.point[1]:.9g},{p.force[0]:.9e},"
+                f"{p.force[1]:.9e},{p.moment:.9e}{tail}"
             )
         ax, ay = lc.accel_origin
-        lines.append(f"{k},{lc.label},{lc.case},{lc.time:.6g},ACCEL_ORIGIN,0,0,{ax:.9e},{ay:.9e},0")
-        lines.append(
-            f"{k},{lc.label},{lc.case},{lc.time:.6g},GRAVITY,0,0,{lc.gravity[0]:.9e},"
-            f"{lc.gravity[1]:.9e},0"
-        )
-        lines.append(
-            f"{k},{lc.label},{lc.case},{lc.time:.6g},OMEGA_ALPHA,0,0,{lc.omega:.9e},"
-            f"{lc.alpha:.9e},0"
-        )
+        lines.append(f"{head},ACCEL_ORIGIN,0,0,{ax:.9e},{ay:.9e},0{tail}")
+        lines.append(f"{head},GRAVITY,0,0,{lc.gravity[0]:.9e},{lc.gravity[1]:.9e},0{tail}")
+        lines.append(f"{head},OMEGA_ALPHA,0,0,{lc.omega:.9e},{lc.alpha:.9e},0{tail}")
     return "\n".join(lines) + "\n"
 
 
@@ -58,8 +63,9 @@ def to_apdl(part: str, cases: list[PartLoadCase]) -> str:
     for name, (x, y) in _pins(cases):
         out.append(f"PIN_{name} = NODE({x:.9g},{y:.9g},0)")
     for k, lc in enumerate(cases, 1):
-        out += [f"! load case {k}: {lc.label}, case {lc.case}, t = {lc.time:.6g} s",
-                "FDELE,ALL,ALL"]  # fmt: skip
+        out.append(f"! load case {k}: {lc.label}, case {lc.case}, t = {lc.time:.6g} s")
+        out += [f"! {_governed(lc)}"] if lc.mechanism else []
+        out.append("FDELE,ALL,ALL")
         for p in lc.loads:
             if p.force != (0.0, 0.0):
                 out.append(f"F,PIN_{p.name},FX,{p.force[0]:.9e}")
@@ -82,8 +88,9 @@ def to_abaqus(part: str, cases: list[PartLoadCase]) -> str:
     for name, (x, y) in _pins(cases):
         out.append(f"** PIN_{name}: {x:.9g}, {y:.9g}")
     for k, lc in enumerate(cases, 1):
-        out += [f"*STEP, NAME=LC{k}", f"** {lc.label}, case {lc.case}, t = {lc.time:.6g} s",
-                "*STATIC", "*CLOAD, OP=NEW"]  # fmt: skip
+        out += [f"*STEP, NAME=LC{k}", f"** {lc.label}, case {lc.case}, t = {lc.time:.6g} s"]
+        out += [f"** {_governed(lc)}"] if lc.mechanism else []
+        out += ["*STATIC", "*CLOAD, OP=NEW"]
         for p in lc.loads:
             if p.force != (0.0, 0.0):
                 out.append(f"PIN_{p.name}, 1, {p.force[0]:.9e}")
@@ -113,6 +120,7 @@ def to_nastran(part: str, cases: list[PartLoadCase]) -> str:
         out.append(
             f"$ SUBCASE {k}: LOAD = {sid}  ({lc.label}, case {lc.case}, t = {lc.time:.6g} s)"
         )
+        out += [f"$   {_governed(lc)}"] if lc.mechanism else []
         out.append(f"LOAD,{sid},1.0,1.0,{sid + 1},1.0,{sid + 2},1.0,{sid + 3}")
         for p in lc.loads:
             if p.force != (0.0, 0.0):

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import Machine
+from loadcalc.model.stop_geometry import pad_in_carrier, stop_geometry
 from loadcalc.model.topology import build_topology
 
 
@@ -45,6 +46,8 @@ class PartLoadCase:
     accel_cm: tuple[float, float]  # mass-centre acceleration, part frame [m/s²]
     omega: float  # [rad/s]
     alpha: float  # [rad/s²]
+    phase: str = ""  # dig phase of the row ("lever cycle" without soil)
+    mechanism: str = ""  # what governs the row, e.g. "pump relief tilt + stop rollback"
 
 
 def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
@@ -63,9 +66,10 @@ def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
 
 def part_load_case(
     machine: Machine, part: str, names: tuple[str, ...], values: np.ndarray, label: str,
-    case: str, time: float,
+    case: str, time: float, *, phase: str = "", mechanism: str = "",
 ) -> PartLoadCase:  # fmt: skip
-    """The part's free body at one instant, from the concurrent channel values of a row."""
+    """The part's free body at one instant, from the concurrent channel values of a row (and
+    the row's phase and mechanism, carried into the load case's label text)."""
     col = {n: i for i, n in enumerate(names)}
 
     def v(name: str) -> float:
@@ -87,16 +91,20 @@ def part_load_case(
         # the soil moment is about the cutting edge ([W] M_P3): a couple, applied there
         edge = tuple(body.points[tool.cutting_edge])
         loads.append(PointLoad(tool.cutting_edge, edge, (0.0, 0.0), v("load.Mz_tool")))
-    pins = {j.name: j for j in build_topology(machine).joints}
-    for name, stop in machine.stops.items():
-        sign = 1.0 if stop.body == part else -1.0 if stop.relative_to == part else 0.0
-        if sign:
-            # a couple between the two bodies, applied at the pin joining them (the stop
-            # blocks sit beside it); where a couple acts does not change the balance
-            joint = _shared_pin(pins, part, stop.body, stop.relative_to, machine)
-            point = tuple(body.points[_point_on(pins[joint], part)])
-            moment = sign * v(f"load.Mz_{name}")
-            loads.append(PointLoad(joint, point, (0.0, 0.0), moment))
+    for name, stop in machine.stops.items():  # a stop block's pad force, at the pad
+        geo = stop_geometry(machine, name)
+        force = np.array([v(f"stop.{name}.fx"), v(f"stop.{name}.fy")])
+        if stop.body == part:
+            f = to_part @ force
+            loads.append(PointLoad(f"stop_{name}", tuple(body.points[stop.pad]), (f[0], f[1]), 0.0))
+        elif stop.relative_to == part:
+            # at the block face (the pad's place at first contact, fixed in the carrier), with
+            # the couple of its small offset to where the pad presses now
+            face = pad_in_carrier(geo, geo.reference + geo.contact, 0.0)
+            now = pad_in_carrier(geo, v(f"body.{stop.body}.angle"), theta)
+            f = to_part @ -force
+            couple = (now[0] - face[0]) * f[1] - (now[1] - face[1]) * f[0]
+            loads.append(PointLoad(f"stop_{name}", tuple(face), (f[0], f[1]), couple))
     loads = _merge(loads)
     g = to_part @ np.array([0.0, -machine.gravity])
     a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
@@ -106,7 +114,7 @@ def part_load_case(
     a_o, a_cm = to_part @ a_o_w, to_part @ a_cm_w
     return PartLoadCase(
         label, case, time, tuple(loads), body.mass, body.inertia, tuple(body.mass_centre),
-        (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha,
+        (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha, phase, mechanism,
     )  # fmt: skip
 
 
@@ -123,24 +131,16 @@ def _merge(loads: list[PointLoad]) -> list[PointLoad]:
     return list(merged.values())
 
 
-def _shared_pin(pins, part: str, a: str, b: str, machine: Machine) -> str:
-    """The joint between bodies a and b (the part is one of them), else the part's first pin."""
-    for j in pins.values():
-        if {j.on, j.by} == {a, b}:
-            return j.name
-    return part_pins(machine, part)[0][0]
-
-
-def _point_on(joint, part: str) -> str:
-    return joint.on_point if joint.on == part else joint.by_point
-
-
 def governs_part(machine: Machine, part: str, channel: str) -> bool:
-    """Rows that load this part: its pins' channels (and the soil channels for the tool)."""
+    """Rows that load this part: its pins' channels, its stop blocks' pad forces (and the
+    soil channels for the tool)."""
     joints = {j for j, _, _ in part_pins(machine, part)}
     kind, _, rest = channel.partition(".")
     if kind == "joint":
         return rest.split(".")[0] in joints
+    if kind == "stop":
+        stop = machine.stops.get(rest.split(".")[0])
+        return stop is not None and part in (stop.body, stop.relative_to)
     return kind == "soil" and machine.tool is not None and machine.tool.body == part
 
 

@@ -1,6 +1,6 @@
 """Peak loads with concurrent values (the balanced load cases FEA needs; cf. pCrunch
-``extremes``): for each selected channel its extreme, the time, and every channel's value at
-that same sample."""
+``extremes``): for each selected channel its extreme, the time, every channel's value at
+that same sample, and the dig phase and mechanism governing it (:mod:`.mechanism`)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.results.channels import Channels
+from loadcalc.results.mechanism import SampleLabels
 
 
 @dataclass(frozen=True)
@@ -22,11 +23,14 @@ class PeakTable:
     sample: np.ndarray  # (n_rows,) int, index into the time histories
     names: tuple[str, ...]  # concurrent channel names
     concurrent: np.ndarray  # (n_rows, n_channels)
+    phase: tuple[str, ...]  # dig phase at the sample ("lever cycle" without soil)
+    mechanism: tuple[str, ...]  # what governs it, e.g. "pump relief tilt + stop rollback"
 
 
 def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     """Default peaks: max resultant of every joint; max and min of every cylinder's chamber
-    pressures and force; in a dig cycle the max of every soil load (F_V, F_H, M, F, P, H)."""
+    pressures and force; the max pad force of every stop block; in a dig cycle the max of every
+    soil load (F_V, F_H, M, F, P, H)."""
     out = [(n, "max") for n in names if n.startswith("joint.") and n.endswith(".resultant")]
     for n in names:
         if n.startswith("cylinder.") and n.rsplit(".", 1)[-1] in (
@@ -35,12 +39,16 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             "force",
         ):
             out += [(n, "max"), (n, "min")]
+    out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
     out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
     return out
 
 
-def peak_table(ch: Channels, requests: list[tuple[str, str]] | None = None) -> PeakTable:
-    """Extremes of the requested channels with all channels at the same instant."""
+def peak_table(
+    ch: Channels, requests: list[tuple[str, str]] | None = None, labels: SampleLabels | None = None
+) -> PeakTable:
+    """Extremes of the requested channels with all channels at the same instant, and the
+    phase and mechanism of that sample from ``labels`` (empty strings without)."""
     requests = peak_requests(ch.names) if requests is None else requests
     rows = []
     for name, kind in requests:
@@ -56,4 +64,12 @@ def peak_table(ch: Channels, requests: list[tuple[str, str]] | None = None) -> P
         sample=samples,
         names=ch.names,
         concurrent=ch.values[samples],
+        phase=_pick(labels.phase if labels else None, samples),
+        mechanism=_pick(labels.mechanism if labels else None, samples),
     )
+
+
+def _pick(per_sample: np.ndarray | None, samples: np.ndarray) -> tuple[str, ...]:
+    if per_sample is None:
+        return ("",) * samples.size
+    return tuple(str(x) for x in per_sample[samples])

@@ -1,8 +1,9 @@
 """The report writer: a run's or a sweep's results as Markdown or HTML with PNG figures.
 
 Content: what was run; for a sweep the cases (and failures), the governing load cases (extreme
-table), the pin envelopes and the damage-equivalent loads; for a run its phases and peaks; the
-time histories of the governing cases. Figures go to ``<report>_files/`` beside the report.
+table) grouped by the mechanism that governs them, the pin envelopes and the damage-equivalent
+loads; for a run its phases and peaks, grouped the same way; the time histories of the
+governing cases. Figures go to ``<report>_files/`` beside the report.
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ class Table:
     rows: list[tuple[str, ...]]
 
 
-Block = tuple[str, object]  # ("h1"|"h2"|"p"|"table"|"img", content)
+Block = tuple[str, object]  # ("h1"|"h2"|"h3"|"p"|"table"|"img", content)
+UNCLASSIFIED = "not classified"  # rows of files written before the mechanism columns
 
 
 def _scaled(value: float, unit: str) -> tuple[str, str]:
@@ -53,16 +55,57 @@ def governing_cases(results: Path, limit: int = 3) -> list[str]:
     return [c for c, _ in counts.most_common(limit)]
 
 
-def _extremes_table(results: Path, top: int) -> Table:
+def _by_mechanism(results: Path, top: int) -> list[Block]:
+    """The largest ``top`` pin and cylinder rows (each as a share of the largest row of its
+    unit), one table per mechanism (the group of the largest row first), after a summary of
+    every row's mechanism."""
     t = read_table(results)
+    units = [channel_unit(c) for c in t.channel]
+    largest: dict[str, float] = {}
+    for v, u in zip(t.value, units, strict=True):
+        largest[u] = max(largest.get(u, 0.0), abs(v))
+    share = [abs(v) / (largest[u] or 1.0) for v, u in zip(t.value, units, strict=True)]
     order = [
-        i for i in np.argsort(-np.abs(t.value)) if t.channel[i].startswith(("joint.", "cylinder."))
-    ]
-    rows = []
+        i for i in np.argsort(-np.array(share), kind="stable")
+        if t.channel[i].startswith(("joint.", "cylinder."))
+    ]  # fmt: skip
+    groups: dict[str, list[int]] = {}
     for i in order[:top]:
-        value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-        rows.append((t.channel[i], t.kind[i], value, unit, t.case[i], f"{t.time[i]:.3f}"))
-    return Table(("channel", "kind", "value", "unit", "case", "time [s]"), rows)
+        groups.setdefault(t.mechanism[i] or UNCLASSIFIED, []).append(i)
+    header = ("channel", "kind", "value", "unit", "case", "time [s]", "phase")
+    blocks: list[Block] = [("table", _mechanism_summary(t))]
+    for mechanism, rows in groups.items():
+        cells = []
+        for i in rows:
+            value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
+            cells.append((t.channel[i], t.kind[i], value, unit, t.case[i], f"{t.time[i]:.3f}",
+                          t.phase[i]))  # fmt: skip
+        blocks += [("h3", f"Governed by: {mechanism}"), ("table", Table(header, cells))]
+    return blocks
+
+
+def _mechanism_summary(t) -> Table:
+    """Per mechanism: how many rows it governs and its largest pin-force maximum (largest
+    first)."""
+    rows: dict[str, list[int]] = {}
+    for i, m in enumerate(t.mechanism):
+        rows.setdefault(m or UNCLASSIFIED, []).append(i)
+
+    def largest(idx: list[int]) -> int | None:
+        pins = [i for i in idx if t.channel[i].endswith(".resultant") and t.kind[i] == "max"]
+        return max(pins, key=lambda i: abs(t.value[i])) if pins else None
+
+    peak = {m: largest(idx) for m, idx in rows.items()}
+    ordered = sorted(rows, key=lambda m: -abs(t.value[peak[m]]) if peak[m] is not None else 0.0)
+    cells = []
+    for m in ordered:
+        i = peak[m]
+        pin = ("–", "–", "–") if i is None else (
+            f"{t.channel[i]} {t.kind[i]}", _scaled(t.value[i], "N")[0], t.case[i])  # fmt: skip
+        phases = ", ".join(sorted({t.phase[j] for j in rows[m]} - {""}))
+        cells.append((m, str(len(rows[m])), *pin, phases))
+    header = ("mechanism", "rows", "largest pin force", "kN", "case", "phases")
+    return Table(header, cells)
 
 
 def _csv(path: Path) -> list[dict]:
@@ -84,10 +127,11 @@ def sweep_blocks(results: Path, figures: Path, histories: dict[str, Path], top: 
     blocks: list[Block] = [
         ("h1", f"loadcalc report: sweep {results.name}"),
         ("p", f"loadcalc {__version__}; {len(cases)} cases, {len(failed)} failed."),
-        ("h2", "Governing load cases (largest extremes)"),
-        ("table", _extremes_table(results, top)),
+        ("h2", "Governing load cases (largest extremes) by mechanism"),
         ("p", "Each row is a balanced load case: extremes.csv holds every channel at that "
-              "instant (all pin forces, the body accelerations and the applied loads)."),
+              "instant (all pin forces, the body accelerations and the applied loads), and the "
+              "phase and mechanism governing it (docs/results.md)."),
+        *_by_mechanism(results, top),
     ]  # fmt: skip
     if failed:
         rows = [(c["case"], c["parameters"], c["error"]) for c in failed]
@@ -126,7 +170,7 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
                      r["reason"].decode()) for r in tr]  # fmt: skip
             blocks += [("h2", "Dig phases"),
                        ("table", Table(("from", "to", "time [s]", "ended by"), rows))]  # fmt: skip
-    blocks += [("h2", "Peak loads"), ("table", _extremes_table(results, top))]
+    blocks += [("h2", "Peak loads by mechanism"), *_by_mechanism(results, top)]
     blocks += _history_blocks({"run": results / "results.h5"}, figures)
     return blocks
 
@@ -149,6 +193,8 @@ def render_markdown(blocks: list[Block], base: Path) -> str:
             out.append(f"# {content}\n")
         elif kind == "h2":
             out.append(f"## {content}\n")
+        elif kind == "h3":
+            out.append(f"### {content}\n")
         elif kind == "p":
             out.append(f"{content}\n")
         elif kind == "img":
@@ -168,7 +214,7 @@ def render_html(blocks: list[Block], base: Path) -> str:
            "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px;"
            "font-size:13px}</style></head><body>"]  # fmt: skip
     for kind, content in blocks:
-        if kind in ("h1", "h2"):
+        if kind in ("h1", "h2", "h3"):
             out.append(f"<{kind}>{html.escape(str(content))}</{kind}>")
         elif kind == "p":
             out.append(f"<p>{html.escape(str(content))}</p>")

@@ -11,7 +11,8 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
     /hydraulics/supply_pressure; /hydraulics/<function>/throw, flow_piston, flow_rod
     /loads/<channel> (external loads, with attrs body and point)
     /soil/phase (int, attr names), soil loads and states, transitions (dig cycles only)
-    /peaks (compound table: channel, kind, time, value, then every concurrent channel)
+    /peaks (compound table: channel, kind, time, value, phase, mechanism (UTF-8), then every
+            concurrent channel)
     root attrs: loadcalc_version, config (resolved run, YAML), config_sha256, created_utc
 
 Files are written to temporary names in the output directory and renamed at the end, so an
@@ -52,13 +53,15 @@ def _ds(group: h5py.Group, name: str, data, units: str, **attrs) -> None:
 
 
 def _peak_records(peaks: PeakTable) -> np.ndarray:
+    text = h5py.string_dtype("utf-8")  # phase and mechanism: variable-length UTF-8
     fields = [("channel", "S64"), ("kind", "S3"), ("time", "f8"), ("value", "f8")]
-    fields += [(name, "f8") for name in peaks.names]
+    fields += [("phase", text), ("mechanism", text)] + [(name, "f8") for name in peaks.names]
     rec = np.zeros(len(peaks.channel), dtype=fields)
     rec["channel"] = [c.encode() for c in peaks.channel]
     rec["kind"] = [k.encode() for k in peaks.kind]
     rec["time"] = peaks.time
     rec["value"] = peaks.value
+    rec["phase"], rec["mechanism"] = peaks.phase, peaks.mechanism
     for j, name in enumerate(peaks.names):
         rec[name] = peaks.concurrent[:, j]
     return rec
@@ -130,7 +133,7 @@ def write_hdf5(
         loads = f.create_group("loads")
         n_cyl = len(topo.cylinders)
         for k, ext in enumerate(topo.external_loads):
-            unit = "N*m" if ext.kind in ("mz", "mz_pair") else "N"
+            unit = "N*m" if ext.kind == "mz" else "N"
             _ds(
                 loads,
                 ext.name,
@@ -140,11 +143,36 @@ def write_hdf5(
                 point=ext.point or "",
                 frame="ground",
             )
+        _write_stops(f, model, ch)
         if th.soil is not None:
             _write_soil(f, th)
         table = f.create_dataset("peaks", data=_peak_records(peaks))
         table.attrs["units"] = "time s; value and columns in the units of their channel"
         table.attrs["channel_units"] = [ch.unit(n) for n in peaks.names]
+
+
+def _write_stops(f: h5py.File, model, ch: Channels) -> None:
+    """/stops/<name>: each stop block's pad force (results/channels.stop_channels)."""
+    if not model.machine.stops:
+        return
+    g = f.create_group("stops")
+    for name, stop in model.machine.stops.items():
+        s = g.create_group(name)
+        s.attrs["body"], s.attrs["carrier"], s.attrs["pad"] = stop.body, stop.relative_to, stop.pad
+
+        def pair(suffix: str, _name=name) -> np.ndarray:
+            return np.column_stack(
+                [ch.column(f"stop.{_name}.fx{suffix}"), ch.column(f"stop.{_name}.fy{suffix}")]
+            )
+
+        _ds(s, "normal_force", ch.column(f"stop.{name}.force"), "N", meaning="pad force, >= 0")
+        _ds(s, "force", pair(""), "N", meaning="on the body by the block", frame="ground")
+        _ds(s, "force_local", pair("_local"), "N", meaning="on the body", frame=stop.body)
+        _ds(
+            s, "force_carrier", pair("_carrier"), "N", meaning="on the carrier by the pad",
+            frame=stop.relative_to,
+        )  # fmt: skip
+        _ds(s, "deflection", ch.column(f"stop.{name}.deflection"), "m", meaning="pad into block")
 
 
 def _write_soil(f: h5py.File, th: TimeHistories) -> None:
@@ -182,15 +210,16 @@ def _write_soil(f: h5py.File, th: TimeHistories) -> None:
 
 
 def write_peaks_csv(path: Path, peaks: PeakTable, ch: Channels) -> None:
-    """peaks.csv: one row per peak, its channel, kind, time, value and every concurrent value."""
+    """peaks.csv: one row per peak, its channel, kind, time, value, phase, mechanism and every
+    concurrent value."""
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
-        w.writerow(
-            ["channel", "kind", "time [s]", "value"] + [f"{n} [{ch.unit(n)}]" for n in peaks.names]
-        )
+        head = ["channel", "kind", "time [s]", "value", "phase", "mechanism"]
+        w.writerow(head + [f"{n} [{ch.unit(n)}]" for n in peaks.names])
         for r in range(len(peaks.channel)):
             w.writerow(
                 [peaks.channel[r], peaks.kind[r], f"{peaks.time[r]:.6g}", f"{peaks.value[r]:.9g}"]
+                + [peaks.phase[r], peaks.mechanism[r]]
                 + [f"{v:.9g}" for v in peaks.concurrent[r]]
             )
 

@@ -1,5 +1,6 @@
 """Read back what the result stores wrote: a run's peak table or a sweep's extreme table, with
-the machine of each row's case (for the FEA export and reports)."""
+the phase and mechanism of each row and the machine of each row's case (for the FEA export and
+reports)."""
 
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ from loadcalc.config.loader import machine_from_data
 from loadcalc.config.machine import Machine
 from loadcalc.errors import ConfigError, Issue
 
-_HEAD = ("channel", "kind", "case", "time", "value")
+_HEAD = ("channel", "kind", "case", "time", "value", "phase", "mechanism")
 
 
 @dataclass(frozen=True)
@@ -26,12 +27,22 @@ class TableRows:
     value: np.ndarray
     names: tuple[str, ...]
     concurrent: np.ndarray
+    phase: tuple[str, ...]  # dig phase of each row ("" in files without one)
+    mechanism: tuple[str, ...]  # what governs each row ("" in files without one)
     machines: dict[str, Machine]  # case → machine
     configs: dict[str, str]  # case → resolved run (YAML)
 
 
 def _machine(config: str, where: str) -> Machine:
     return machine_from_data(yaml.safe_load(config)["machine"], where)
+
+
+def text_column(rec: np.ndarray, field: str) -> tuple[str, ...]:
+    """A string field of a compound table as str: h5py hands variable-length strings inside a
+    compound type over as UTF-8 bytes; a table without the field gives empty strings."""
+    if field not in (rec.dtype.names or ()):
+        return ("",) * len(rec)
+    return tuple(v.decode("utf-8") if isinstance(v, bytes) else str(v) for v in rec[field])
 
 
 def read_table(results: Path) -> TableRows:
@@ -66,6 +77,8 @@ def read_table(results: Path) -> TableRows:
         value=np.asarray(rec["value"], float),
         names=names,
         concurrent=np.column_stack([rec[n] for n in names]).astype(float),
+        phase=text_column(rec, "phase"),
+        mechanism=text_column(rec, "mechanism"),
         machines=machines,
         configs=configs,
     )

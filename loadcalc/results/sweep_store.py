@@ -4,7 +4,8 @@
     DIR/cases/<case>.h5      a finished case: extreme rows, pin envelope, damage sums, its
                              resolved run (attr config)
     DIR/cases/<case>/        its full results.h5 and peaks.csv (only with histories)
-    DIR/extremes.csv, .h5    governing case per channel and kind, all concurrent channels
+    DIR/extremes.csv, .h5    governing case per channel and kind, its phase and mechanism, all
+                             concurrent channels
     DIR/envelope.csv         per pin and 10° sector, the largest force over all cases [N]
     DIR/fatigue.csv          damage-equivalent loads per channel and S-N exponent
     DIR/cases.csv            every case: name, weight, parameters, status, error, wall time
@@ -46,6 +47,9 @@ def _strings(values) -> np.ndarray:
     return np.array([v.encode() for v in values], dtype="S96")
 
 
+TEXT = h5py.string_dtype("utf-8")  # phase and mechanism: variable-length UTF-8
+
+
 def save_outcome(out_dir: Path, o: Outcome) -> None:
     """cases/<name>.h5 of a finished case."""
 
@@ -60,6 +64,8 @@ def save_outcome(out_dir: Path, o: Outcome) -> None:
             g["channel"], g["kind"] = _strings(e.channel), _strings(e.kind)
             g["time"], g["value"], g["sample"] = e.time, e.value, e.sample
             g["names"], g["concurrent"] = _strings(e.names), e.concurrent
+            g.create_dataset("phase", data=list(e.phase), dtype=TEXT)
+            g.create_dataset("mechanism", data=list(e.mechanism), dtype=TEXT)
             f["envelope"] = o.envelope
             f["envelope"].attrs["joints"] = list(o.envelope_joints)
             f["envelope"].attrs["units"] = "N"
@@ -76,9 +82,14 @@ def load_outcome(out_dir: Path, name: str) -> Outcome:
         def dec(key):
             return tuple(x.decode() for x in g[key][()])
 
+        def text(key):  # absent in case files of an older loadcalc: not classified
+            n = len(g["channel"])
+            return tuple(g[key].asstr()[()]) if key in g else ("",) * n
+
         table = PeakTable(
             channel=dec("channel"), kind=dec("kind"), time=g["time"][()], value=g["value"][()],
             sample=g["sample"][()], names=dec("names"), concurrent=g["concurrent"][()],
+            phase=text("phase"), mechanism=text("mechanism"),
         )  # fmt: skip
         return Outcome(
             name, int(f.attrs["index"]), True, "", float(f.attrs["wall_time"]), table,
@@ -102,25 +113,27 @@ def write_tables(
         with open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(
-                ["channel", "kind", "case", "time [s]", "value", "unit"]
+                ["channel", "kind", "case", "time [s]", "value", "unit", "phase", "mechanism"]
                 + [f"{n} [{units(n)}]" for n in extremes.names]
             )
             for r in range(len(extremes.channel)):
                 w.writerow(
                     [extremes.channel[r], extremes.kind[r], extremes.case[r],
                      f"{extremes.time[r]:.6g}", f"{extremes.value[r]:.9g}",
-                     units(extremes.channel[r])]
+                     units(extremes.channel[r]), extremes.phase[r], extremes.mechanism[r]]
                     + [f"{v:.9g}" for v in extremes.concurrent[r]]
                 )  # fmt: skip
 
     def extremes_h5(path: Path) -> None:
         fields = [("channel", "S64"), ("kind", "S3"), ("case", "S32"), ("time", "f8")]
-        fields += [("value", "f8")] + [(n, "f8") for n in extremes.names]
+        fields += [("value", "f8"), ("phase", TEXT), ("mechanism", TEXT)]
+        fields += [(n, "f8") for n in extremes.names]
         rec = np.zeros(len(extremes.channel), dtype=fields)
         rec["channel"] = _strings(extremes.channel)
         rec["kind"] = _strings(extremes.kind)
         rec["case"] = _strings(extremes.case)
         rec["time"], rec["value"] = extremes.time, extremes.value
+        rec["phase"], rec["mechanism"] = extremes.phase, extremes.mechanism
         for j, n in enumerate(extremes.names):
             rec[n] = extremes.concurrent[:, j]
         with h5py.File(path, "w") as f:

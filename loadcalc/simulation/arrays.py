@@ -11,8 +11,10 @@ import numpy as np
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.hydraulics.chamber import piston_area, rod_side_area
+from loadcalc.model.stop_geometry import stop_geometry
+from loadcalc.stops import hunt_crossley_alpha
 
-N_FPAR = 21
+N_FPAR = 24
 
 
 @dataclass(frozen=True)
@@ -29,7 +31,7 @@ class CircuitArrays:
     gpar: np.ndarray  # rho, beta, p_tank, p_lam, relief, margin, standby, g, max pump flow
     functions: tuple[str | None, ...]  # function name driving each cylinder
     stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of the other (-1)
-    stop_par: np.ndarray  # (n_stop, 5): design relative angle, min, max [rad], k, c
+    stop_par: np.ndarray  # (n_stop, 7): see stop_arrays
 
     def args(self) -> tuple:
         return (
@@ -81,8 +83,13 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
             va.append(f.valve_area)
         fr, stop = cyl.friction, cyl.end_stop
         row += [fr.coulomb * cyl.count, fr.viscous * cyl.count, fr.velocity_scale]
-        row += [stop.stiffness * cyl.count, stop.damping * cyl.count]
-        row += [stop.cushion_length, stop.cushion_damping * cyl.count]
+        k_stop = stop.stiffness * cyl.count
+        row += [k_stop, 1.0, hunt_crossley_alpha(stop.restitution, stop.reference_speed)]
+        grooves = [
+            0.0 if a is None or stop.cushion_length == 0.0 else 1.0 / (a * cyl.count)
+            for a in (stop.cushion_area_piston, stop.cushion_area_rod)
+        ]
+        row += [stop.cushion_length, stop.cushion_entry, *grooves]
         fpar[i] = row
         lever = operator.levers.get(fname) if (operator is not None and fname) else None
         lt.append(lever.time if lever else ())
@@ -104,7 +111,7 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
             hyd.pump.margin,
             standby,
             machine.gravity,
-            np.inf if hyd.pump.max_flow is None else hyd.pump.max_flow,
+            hyd.pump.flow_limit(),
         ]
     )
     stop_index, stop_par = stop_arrays(machine)
@@ -114,24 +121,26 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
 
 
 def stop_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
-    """Index and parameter arrays of the rotational stops (q = [lengths, body angles, ...])."""
+    """Index and parameter arrays of the stop blocks (q = [lengths, body angles, ...]); the
+    parameter columns are system.tmpl's SP_*: design relative angle, contact angle [rad], sign
+    (+1 closes on increasing rotation), pad radius [m], stiffness [N/m], exponent,
+    Hunt–Crossley α [s/m]."""
     n_cyl = len(machine.cylinders)
     bodies = list(machine.bodies)
     index = np.zeros((len(machine.stops), 2), dtype=np.int64)
-    par = np.zeros((len(machine.stops), 5))
-    for k, stop in enumerate(machine.stops.values()):
+    par = np.zeros((len(machine.stops), 7))
+    for k, (name, stop) in enumerate(machine.stops.items()):
+        geo = stop_geometry(machine, name)
         index[k, 0] = n_cyl + bodies.index(stop.body)
-        ref = machine.bodies[stop.body].angle_guess
-        if stop.relative_to in machine.bodies:
-            index[k, 1] = n_cyl + bodies.index(stop.relative_to)
-            ref -= machine.bodies[stop.relative_to].angle_guess
-        else:
-            index[k, 1] = -1
+        index[k, 1] = -1 if geo.carrier is None else n_cyl + bodies.index(geo.carrier)
+        alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)
         par[k] = [
-            ref,
-            np.radians(stop.angle_min_deg),
-            np.radians(stop.angle_max_deg),
+            geo.reference,
+            geo.contact,
+            geo.sign,
+            geo.radius,
             stop.stiffness,
-            stop.damping,
+            1.0,
+            alpha,
         ]
     return index, par

@@ -9,10 +9,12 @@ import numpy as np
 
 from loadcalc.config.run import Run
 from loadcalc.errors import LoadcalcError
+from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
 from loadcalc.numeric.model import NumericModel
 from loadcalc.results.channels import Channels, channels
+from loadcalc.results.mechanism import SampleLabels, classify
 from loadcalc.results.peaks import PeakTable, peak_table
-from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays, stop_arrays
+from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays
 from loadcalc.simulation.dig import simulate_dig
 from loadcalc.simulation.dig_arrays import dig_arrays
 from loadcalc.simulation.histories import TimeHistories, time_histories
@@ -28,6 +30,7 @@ class CaseResult:
     histories: TimeHistories
     channels: Channels
     peaks: PeakTable
+    labels: SampleLabels  # phase and mechanism of every sample
 
 
 class InitialStateError(LoadcalcError):
@@ -37,17 +40,19 @@ class InitialStateError(LoadcalcError):
 def initial_state(model: NumericModel, run: Run) -> np.ndarray:
     """y0: the initial pose at rest with chamber pressures holding it statically.
 
-    Raises InitialStateError when the pose presses a rotational stop (start inside the stops).
+    Raises InitialStateError when the pose presses a stop block (start clear of the stops).
     """
     lengths = np.array([run.initial_pose[c] for c in model.topology.cylinders])
     q0 = model.assemble(lengths)
-    index, par = stop_arrays(run.machine)
-    for name, (i, j), (ref, lo, hi, _, _) in zip(run.machine.stops, index, par, strict=True):
-        rel = q0[i] - ref - (q0[j] if j >= 0 else 0.0)
-        if not lo <= rel <= hi:
+    angle = dict(zip(model.topology.q_dep, q0[model.n_ind :], strict=True))
+    for name in run.machine.stops:
+        geo = stop_geometry(run.machine, name)
+        rel = relative_rotation(geo, angle[f"th_{geo.body}"], angle.get(f"th_{geo.carrier}", 0.0))
+        if geo.sign * (rel - geo.contact) > 0.0:
+            side = "above" if geo.sign > 0 else "below"
             raise InitialStateError(
-                f"initial_pose: stop '{name}' is at {np.degrees(rel):.1f}° there, outside "
-                f"{np.degrees(lo):.1f}…{np.degrees(hi):.1f}°"
+                f"initial_pose: stop '{name}' is at {np.degrees(rel):.1f}° there, {side} its "
+                f"contact angle {np.degrees(geo.contact):.1f}°"
             )
     forces = holding_forces(model, q0)
     p_tank = run.machine.hydraulics.tank_pressure
@@ -72,4 +77,7 @@ def run_case(
         sol = simulate_dig(model, arrays, dig, np.concatenate([y0, [0.0, 0.0]]), run, progress)
         th = time_histories(model, arrays, sol, dig)
     ch = channels(model, th)
-    return CaseResult(model, arrays, sol, th, ch, peak_table(ch))
+    throw = dict(zip(model.topology.cylinders, th.throw.T, strict=True))
+    transfer = run.dig.wedge_transfer_time if run.dig is not None else 0.0
+    labels = classify(run.machine, ch, throw, th.soil, transfer)
+    return CaseResult(model, arrays, sol, th, ch, peak_table(ch, labels=labels), labels)

@@ -116,7 +116,11 @@ def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
     digi[L.DI_INERTIA] = keys.index(("inertia", tool.body))
     digi[L.DI_CX] = keys.index(("cm", tool.body, "x"))
     digi[L.DI_CY] = keys.index(("cm", tool.body, "y"))
-    stops = [k for k, s in enumerate(machine.stops.values()) if s.body == tool.body]
+    stops = [  # the roll-back stop: on the tool, closing as the bucket curls (+ rotation)
+        k
+        for k, s in enumerate(machine.stops.values())
+        if s.body == tool.body and s.closes == "increasing"
+    ]
     digi[L.DI_ROLLSTOP] = stops[0] if stops else -1
     digi[L.DI_TILT] = model.topology.cylinders.index(tool.tilt_cylinder)
     digi[L.DI_TILTDIR] = 1 if tool.tilt_rollback == "extend" else -1

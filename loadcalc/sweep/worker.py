@@ -104,7 +104,7 @@ def run_task(task: Task) -> Outcome:
             )
         return Outcome(
             case.name, case.index, True, "", time.perf_counter() - start,
-            case_extremes(ch), joints, env, names, damage, config, _peak_rss(),
+            case_extremes(ch, result.labels), joints, env, names, damage, config, _peak_rss(),
         )  # fmt: skip
     except LoadcalcError as exc:
         message = str(exc).replace("\n", "; ")

@@ -42,6 +42,7 @@ hydraulics:
   pump:
     relief_pressure: 24.8e6   # [Pa]
     margin: 2.0e6             # [Pa]
+    unlimited_flow: true      # the idealised pump of the hand-derived motion
   functions:
     lift:
       cylinder: lift

@@ -7,6 +7,7 @@ import pytest
 
 from loadcalc.config.loader import load_run
 from loadcalc.kinematics import workspace
+from loadcalc.model.stop_geometry import stop_geometry
 from loadcalc.simulation.case import run_case
 from tests.conftest import ROOT
 
@@ -29,7 +30,7 @@ def test_boom_cycle_reaches_full_lift_holds_and_returns(boom):
     th, machine = boom.histories, boom.model.machine
     lift = machine.cylinders["lift"]
     t = th.t
-    hold = (t > 5.2) & (t < 6.4)
+    hold = (t > 10.2) & (t < 11.4)
     assert np.all(np.abs(th.q[hold, 0] - lift.length_max) < 3e-3)
     assert abs(th.q[-1, 0] - lift.length_min) < 3e-3
     assert np.max(th.pressure_piston[:, 0]) <= machine.hydraulics.pump.relief_pressure * 1.01
@@ -47,19 +48,19 @@ def _bucket_rotation(res):
 
 def test_bucket_cycle_reaches_full_roll(bucket):
     """From the dump stop the bucket rolls back (tilt retracting, tool.tilt_rollback = retract)
-    onto its roll-back stop on the boom and holds there, then dumps back onto the dump stop;
-    at rest on a stop the rotation is the limit minus moment/stiffness (the stop law)."""
+    onto its roll-back block on the boom and holds there, then dumps back onto the dump block;
+    at rest on a block the pad penetrates by F/k: the rotation is the contact angle plus
+    asin(F/(k·r)) (the Hunt–Crossley law at zero rate, n = 1; 0.01°)."""
     th, machine = bucket.histories, bucket.model.machine
     assert machine.tool.tilt_rollback == "retract"
-    stop = machine.stops["bucket"]
     rotation = _bucket_rotation(bucket)
-    k = np.degrees(1.0 / stop.stiffness)  # deg per N·m
-    moment = th.loads[:, bucket.model.load_names.index("Mz_bucket")]
     hold = (th.t > 5.8) & (th.t < 6.9)
-    assert np.all(moment[hold] < 0.0)  # the roll-back stop pushes the bucket towards dump
-    assert np.allclose(rotation[hold], stop.angle_max_deg - moment[hold] * k, atol=1e-2)
-    assert moment[-1] > 0.0
-    assert abs(rotation[-1] - (stop.angle_min_deg - moment[-1] * k)) < 1e-2
+    for name, when in (("rollback", hold), ("dump", th.t > th.t[-1] - 0.2)):
+        stop, geo = machine.stops[name], stop_geometry(machine, name)
+        force = th.loads[when, bucket.model.load_names.index(f"Fn_{name}")]
+        assert np.all(force > 0.0)
+        past = np.degrees(np.arcsin(force / (stop.stiffness * geo.radius)))
+        assert np.allclose(rotation[when], stop.contact_angle_deg + geo.sign * past, atol=1e-2)
     i = list(machine.cylinders).index("tilt")
     assert np.all(th.q[hold, i] > machine.cylinders["tilt"].length_min)  # the stop acted first
 
@@ -77,7 +78,7 @@ def test_initial_pose_against_a_stop_is_a_clear_error(tmp_path):
     finally:
         run_file.unlink()
     assert result.exit_code == 2
-    assert f"{run_file}: initial_pose: stop 'bucket' is at" in result.output
+    assert f"{run_file}: initial_pose: stop 'dump' is at" in result.output
     assert not (tmp_path / "results.h5").exists()
 
 

@@ -65,7 +65,8 @@ def test_end_stop_holds_a_cylinder_driven_into_it():
     th = res.histories
     over = th.q[:, 0].max() - cyl.length_max
     push = piston_area(cyl.bore) * th.pressure_piston.max()  # what the stop must carry [N]
-    assert 0.0 < over < push / cyl.end_stop.stiffness * 1.05
+    stiffness = cyl.end_stop.stiffness  # the rod column E·A_rod/length_max
+    assert 0.0 < over < push / stiffness * 1.05
     assert abs(th.q[-1, 0] - cyl.length_max) < 2e-3
     assert abs(th.u[-1, 0]) < 1e-3
     assert th.supply_pressure.max() <= 24.8e6 + 1.0
@@ -225,7 +226,9 @@ def test_pump_flow_limit_sets_the_extension_speed():
     """With the pump limited to 1.2 L/s (below the valve's demand at full throw), the rod
     extends at Q_max/A_pis while the lever is fully open (closed form, 1 %)."""
     q_max = 1.2e-3
-    res = _case(f"machine.hydraulics.pump.max_flow={q_max}")
+    res = _case(
+        "machine.hydraulics.pump.unlimited_flow=false", f"machine.hydraulics.pump.max_flow={q_max}"
+    )
     cyl = res.model.machine.cylinders["lift"]
     th = res.histories
     steady = (th.t > 0.6) & (th.t < 1.4)
@@ -242,8 +245,7 @@ def test_a_diverging_solver_is_a_one_line_error(tmp_path):
     out = tmp_path / "o"
     res = subprocess.run(
         [sys.executable, "-m", "loadcalc", "run", str(DATA / "pendulum_run.yaml"), "-o", str(out),
-         "--set", "machine.cylinders.lift.end_stop={stiffness: 1.0, damping: 0.0, "
-         "cushion_damping: 0.0}",
+         "--set", "machine.cylinders.lift.end_stop={stiffness: 1.0}",
          "--set", "operator.levers.lift={time: [0, 0.2, 20], throw: [0, 1, 1]}",
          "--set", "duration=20"],
         capture_output=True, text=True, timeout=300,

@@ -128,6 +128,43 @@ def test_a_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
     assert cases.count(",failed,") == 2 and cases.count(",done,") == 2
 
 
+def test_extreme_rows_carry_the_phase_and_mechanism_of_their_governing_case(swept):
+    """extremes.csv/.h5 name, per row, the phase and mechanism of the governing case's own
+    extreme row (cases/<case>.h5), as text."""
+    import pandas as pd
+
+    from loadcalc.results.sweep_store import load_outcome
+
+    out, _ = swept
+    csv = pd.read_csv(out / "extremes.csv")
+    assert list(csv.columns[5:8]) == ["unit", "phase", "mechanism"]
+    assert (csv["mechanism"].str.len() > 0).all() and (csv["phase"].str.len() > 0).all()
+    table = read_table(out)
+    assert table.mechanism == tuple(csv["mechanism"]) and table.phase == tuple(csv["phase"])
+    with h5py.File(out / "extremes.h5", "r") as f:
+        for field in ("phase", "mechanism"):
+            assert h5py.check_string_dtype(f["extremes"].dtype[field]).encoding == "utf-8"
+    for r in range(len(table.channel)):
+        own = load_outcome(out, table.case[r]).extremes
+        i = list(zip(own.channel, own.kind, strict=True)).index((table.channel[r], table.kind[r]))
+        assert own.time[i] == table.time[r]
+        assert (own.phase[i], own.mechanism[i]) == (table.phase[r], table.mechanism[r])
+
+
+def test_compare_ignores_the_phase_and_mechanism_columns(swept, tmp_path):
+    """A baseline written before the text columns compares row for row as before."""
+    import pandas as pd
+
+    out, _ = swept
+    old = tmp_path / "old"
+    old.mkdir()
+    table = pd.read_csv(out / "extremes.csv", dtype=str, keep_default_na=False)
+    table.drop(columns=["phase", "mechanism"]).to_csv(old / "extremes.csv", index=False)
+    (old / "fatigue.csv").write_text((out / "fatigue.csv").read_text())
+    changes = compare(old, out, 0.0)
+    assert changes and {c.status for c in changes} == {"same"}
+
+
 def test_compare_gates_on_growth(swept, tmp_path):
     out, _ = swept
     same = runner.invoke(app, ["compare", str(out), str(out), "--tolerance", "5%"])
@@ -205,7 +242,7 @@ def _parse_nastran(text):
     return cases
 
 
-@pytest.mark.parametrize("part", ["boom", "bellcrank"])
+@pytest.mark.parametrize("part", ["boom", "bellcrank", "bucket"])
 def test_exported_parts_parse_back_and_their_free_bodies_close(swept, tmp_path, part):
     """Every format reads back to the same pin loads (9 significant digits), and the load case
     balances the part: Σ pin forces + m·(g − a_cm) = 0 and the moment about its origin."""
@@ -238,7 +275,7 @@ def test_exported_parts_parse_back_and_their_free_bodies_close(swept, tmp_path, 
             x, y, fx, fy, mz = rows[p.name]
             assert (fx, fy, mz) == pytest.approx((*p.force, p.moment), rel=1e-8, abs=1e-6)
             for parsed in others:
-                pin = parsed[k][p.name]
+                pin = parsed[k].get(p.name, {})  # a zero load (stop clear) is not written
                 assert pin.get("FX", 0.0) == pytest.approx(fx, rel=1e-8, abs=1e-6)
                 assert pin.get("FY", 0.0) == pytest.approx(fy, rel=1e-8, abs=1e-6)
                 assert pin.get("MZ", 0.0) == pytest.approx(mz, rel=1e-8, abs=1e-6)

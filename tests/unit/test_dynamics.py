@@ -7,6 +7,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from loadcalc.kinematics import assemble_path
+from loadcalc.model.stop_geometry import stop_geometry
 from loadcalc.reactions import body_mass_properties, solve_reactions
 from loadcalc.simulation.initial import holding_forces
 from tests.conftest import MACHINES, random_poses
@@ -26,7 +27,7 @@ def _random_loads(model, rng):
     return channels
 
 
-def _ref_inputs(model, channels):
+def _ref_inputs(model, channels, rm, qr):
     cyl = {
         c: channels[f"F_{c}"] / model.machine.cylinders[c].count for c in model.topology.cylinders
     }
@@ -37,10 +38,15 @@ def _ref_inputs(model, channels):
             point_forces[label] = (tool.body, pt, channels[f"Fx_{label}"], channels[f"Fy_{label}"])
         moments[tool.body] = channels["Mz_tool"]
     for ext in model.topology.external_loads:
-        if ext.kind == "mz_pair":
-            moments[ext.body] = moments.get(ext.body, 0.0) + channels[ext.name]
-            if ext.other is not None:
-                moments[ext.other] = moments.get(ext.other, 0.0) - channels[ext.name]
+        if ext.kind == "pad":  # F·n at the pad on the body, −F·n at the same place on the carrier
+            k = rm.body_index(ext.other)
+            th = qr[3 * k + 2]
+            rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+            f = channels[ext.name] * (rot @ stop_geometry(model.machine, ext.name[3:]).normal)
+            p = ref.point_position(rm, qr, ext.body, ext.point)
+            on_carrier = rot.T @ (p - qr[3 * k : 3 * k + 2])
+            point_forces[ext.name] = (ext.body, ext.point, f[0], f[1])
+            point_forces[ext.name + "_carrier"] = (ext.other, on_carrier, -f[0], -f[1])
     return cyl, point_forces, moments
 
 
@@ -60,7 +66,7 @@ def test_kane_matches_lagrange_multiplier_formulation(model):
         names = list(model.machine.cylinders)
         qr = ref.assemble(rm, dict(zip(names, q[: model.n_ind], strict=True)))
         qdr = ref.velocities(rm, qr, dict(zip(names, rates, strict=True)))
-        cyl, pf, mz = _ref_inputs(model, channels)
+        cyl, pf, mz = _ref_inputs(model, channels, rm, qr)
         res = ref.accelerations(rm, qr, qdr, cyl, point_forces=pf, body_moments=mz)
 
         l_acc = np.array([res.length_acc[c] for c in names])
