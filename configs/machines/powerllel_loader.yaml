@@ -98,10 +98,11 @@ cylinders:
       restitution: 0.5             # steel piston on steel head, at reference_speed [-]
       reference_speed: 0.1         # [m/s]
       cushion_length: 0.030        # cushioned stroke at each end [m]
-      # grooves sized so that at full pump flow the exhaust needs 1.2 × the drive pressure the
-      # pump can put across the piston at relief (P_relief·A_in/A_out): the piston decelerates
-      cushion_area_piston: 2.06e-5   # cap end: 0.242 m/s retracting, Δp 19.0 MPa [m²]
-      cushion_area_rod: 5.40e-6      # head end: 0.155 m/s extending, Δp 46.5 MPa [m²]
+      cushion_entry: 0.030         # progressive: the spear's taper closes over the whole cushion
+      # grooves by tools/size_cushions.py: the piston driven by the pump at relief reaches the
+      # end of stroke at 0.02 m/s (full-flow speeds 0.155 m/s extending, 0.242 m/s retracting)
+      cushion_area_piston: 1.87e-6   # cap end [m²]
+      cushion_area_rod: 7.65e-7      # head end [m²]
   tilt:
     barrel_end: ground.J2
     rod_end: bellcrank.J8
@@ -119,8 +120,9 @@ cylinders:
       restitution: 0.5             # [-] at reference_speed
       reference_speed: 0.1         # [m/s]
       cushion_length: 0.030        # [m]
-      cushion_area_piston: 5.51e-5   # cap end: 0.358 m/s retracting, Δp 15.7 MPa [m²]
-      cushion_area_rod: 8.08e-6      # head end: 0.189 m/s extending, Δp 56.4 MPa [m²]
+      cushion_entry: 0.030         # [m]
+      cushion_area_piston: 3.37e-6   # cap end, from 0.358 m/s [m²]
+      cushion_area_rod: 9.37e-7      # head end, from 0.189 m/s [m²]
 tool:
   body: bucket
   hinge_joint: J12

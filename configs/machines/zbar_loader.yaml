@@ -78,9 +78,10 @@ cylinders:
     end_stop:                      # one cylinder; stiffness: the rod column E·A_rod/length_max
       restitution: 0.5             # [-] at reference_speed
       reference_speed: 0.1         # [m/s]
-      cushion_length: 0.030        # [m]; grooves by tools/size_cushions.py (factor 1.2)
-      cushion_area_piston: 1.87e-5   # [m²]
-      cushion_area_rod: 5.97e-6      # [m²]
+      cushion_length: 0.030        # [m]; grooves by tools/size_cushions.py (0.02 m/s at the end)
+      cushion_entry: 0.030         # progressive over the whole cushion [m]
+      cushion_area_piston: 2.96e-6   # [m²]
+      cushion_area_rod: 1.38e-6      # [m²]
   tilt:
     barrel_end: ground.J2
     rod_end: bellcrank.J8
@@ -98,8 +99,9 @@ cylinders:
       restitution: 0.5             # [-]
       reference_speed: 0.1         # [m/s]
       cushion_length: 0.030        # [m]
-      cushion_area_piston: 3.67e-5   # [m²]
-      cushion_area_rod: 1.21e-5      # [m²]
+      cushion_entry: 0.030         # [m]
+      cushion_area_piston: 3.72e-6   # [m²]
+      cushion_area_rod: 1.78e-6      # [m²]
 tool:
   body: bucket
   hinge_joint: J12
