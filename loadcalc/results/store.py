@@ -187,7 +187,6 @@ def _write_soil(f: h5py.File, th: TimeHistories) -> None:
         _ds(g, name, soil.values[name], unit, meaning=OUT_MEANING[name])
     _ds(g, "payload_mass", soil.payload_mass, "kg", meaning="mass carried at the payload centre")
     _ds(g, "position", soil.travel, "m", meaning="vehicle travel since t = 0")
-    _ds(g, "swept_area", soil.swept_area, "m^2", meaning="integral of d dchi in filling")
     _ds(
         g,
         "rimpull",

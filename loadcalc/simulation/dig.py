@@ -5,8 +5,8 @@ located on the step's interpolant (:mod:`loadcalc.simulation.stepping`); the sta
 event is where the next phase starts, so a transition is located to the integrator's accuracy,
 not to an output sample.
 
-States y = [L, dL/dt, P_pis, P_rod (n each), s, S]: cylinder lengths [m], rates [m/s], chamber
-pressures [Pa], vehicle travel [m] and swept area [m²].
+States y = [L, dL/dt, P_pis, P_rod (n each), s, P]: cylinder lengths [m], rates [m/s], chamber
+pressures [Pa], vehicle travel [m] and payload area [m²] (loadcalc.soil.accumulation).
 """
 
 from __future__ import annotations
@@ -47,7 +47,6 @@ class DigSolution(Solution):
 
     phase: np.ndarray  # (ns,) phase code (1 crowding, 2 filling, 3 rollback, 4 settle)
     phase_start: np.ndarray  # (ns,) start time of the sample's phase [s]
-    area0: np.ndarray  # (ns,) wedge area at the start of filling [m²] (0 before)
     wedge_end: np.ndarray  # (ns,) wedge area at the end of filling [m²] (0 before)
     t_end: np.ndarray  # (ns,) time filling ended [s] (0 before)
     transitions: tuple[Transition, ...]
@@ -108,14 +107,14 @@ def simulate_dig(
     count = [0]
     last = [0.0]
     now = [0.0]
-    ts, ys, phases, starts, areas, wedges, ends = [], [], [], [], [], [], []
+    ts, ys, phases, starts, wedges, ends = [], [], [], [], [], []
     transitions: list[Transition] = []
-    phase, t, y, t0, area0 = 1, 0.0, np.asarray(y0, float), 0.0, 0.0
+    phase, t, y, t0 = 1, 0.0, np.asarray(y0, float), 0.0
     wedge_end, t_filled = 0.0, 0.0
     end_reason = "duration"
     start_wall = time.perf_counter()
     while True:
-        cur = dig.with_phase(t0, area0, wedge_end, t_filled)
+        cur = dig.with_phase(t0, wedge_end, t_filled)
         pt, pw, npg = dig.lever_time[phase], dig.lever_throw[phase], dig.lever_n[phase]
         code = phase
 
@@ -167,7 +166,6 @@ def simulate_dig(
             ys.append(seg.y)
             phases.append(np.full(seg.t.size, phase, dtype=np.int64))
             starts.append(np.full(seg.t.size, t0))
-            areas.append(np.full(seg.t.size, area0))
             wedges.append(np.full(seg.t.size, wedge_end))
             ends.append(np.full(seg.t.size, t_filled))
             if seg.event is not None:
@@ -179,9 +177,7 @@ def simulate_dig(
             break
         reason, t, y = fired[0], float(fired[1]), np.asarray(fired[2], float)
         new = phase + 1
-        if phase == 1:
-            area0 = float(observe(t, y)[_OBS["wedge_area"]])
-        elif phase == 2:
+        if phase == 2:
             wedge_end, t_filled = float(observe(t, y)[_OBS["wedge_area"]]), t
         transitions.append(Transition(t, phase, new, reason))
         phase, t0 = new, t
@@ -195,7 +191,6 @@ def simulate_dig(
         wall_time=wall,
         phase=np.concatenate(phases),
         phase_start=np.concatenate(starts),
-        area0=np.concatenate(areas),
         wedge_end=np.concatenate(wedges),
         t_end=np.concatenate(ends),
         transitions=tuple(transitions),

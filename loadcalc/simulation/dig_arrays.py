@@ -23,7 +23,7 @@ class DigArrays:
     """Everything the dig kernels need besides the state and the circuit arrays."""
 
     sp: np.ndarray  # soil parameters (C.SP_*)
-    dp: np.ndarray  # dig parameters (C.DP_*); DP_AREA0 set per phase
+    dp: np.ndarray  # dig parameters (C.DP_*); DP_WEDGE_END, DP_T_END set per phase
     table: np.ndarray  # β(ρ) [rad]
     digi: np.ndarray  # int64 (L.DI_*)
     digf: np.ndarray  # float (L.DF_*); DF_T0 set per phase
@@ -32,13 +32,10 @@ class DigArrays:
     lever_throw: np.ndarray  # (5, n_cyl, k)
     lever_n: np.ndarray  # (5, n_cyl)
 
-    def with_phase(
-        self, t0: float, area0: float, wedge_end: float = 0.0, t_end: float = 0.0
-    ) -> DigArrays:
-        """A copy for one phase: its start time, the initial wedge area, and the wedge area
-        and time at the end of filling (for the wedge's transfer into the payload)."""
+    def with_phase(self, t0: float, wedge_end: float = 0.0, t_end: float = 0.0) -> DigArrays:
+        """A copy for one phase: its start time, and the wedge area and time at the end of
+        filling (for the wedge's transfer into the payload)."""
         dp, digf = self.dp.copy(), self.digf.copy()
-        dp[C.DP_AREA0] = area0
         dp[C.DP_WEDGE_END] = wedge_end
         dp[C.DP_T_END] = t_end
         digf[L.DF_T0] = t0
@@ -99,12 +96,14 @@ def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
     dp[C.DP_WIDTH] = bucket.width
     dp[C.DP_B] = bucket.penetration_width_factor * bucket.edge_thickness
     dp[C.DP_LBOC] = bucket.edge_length
+    dp[C.DP_FLOOR] = bucket.floor_length
     dp[C.DP_TOE] = edge_x0 + dig.pile_distance
     dp[C.DP_VGEAR] = vehicle.first_gear_speed
     dp[C.DP_RIMPULL] = rimpull_max(vehicle.operating_mass, vehicle.tyre_friction, machine.gravity)
     dp[C.DP_RHO_LO], dp[C.DP_RHO_HI] = rho_lo, rho_hi
     dp[C.DP_VMOB] = dig.mobilisation_speed
     dp[C.DP_TRANSFER] = dig.wedge_transfer_time
+    dp[C.DP_VMAX] = ops.speed_band[1]
 
     keys = list(model.compiled.param_keys)
     n = model.n_ind

@@ -20,7 +20,6 @@ class SoilHistories:
     values: dict[str, np.ndarray]
     payload_mass: np.ndarray  # (n,) [kg]
     travel: np.ndarray  # (n,) vehicle travel s [m]
-    swept_area: np.ndarray  # (n,) S [m²]
     phase_names: tuple[str, ...]
     transitions: tuple  # loadcalc.simulation.dig.Transition
     end_reason: str
@@ -78,8 +77,8 @@ def time_histories(
     else:
         out, throws, exts, payload, ok = k.dig_sample_inputs(
             sol.t, sol.y, qd0, model.prm, dig.lever_time, dig.lever_throw, dig.lever_n,
-            model.newton_tol, model.newton_max_iter, sol.phase, sol.phase_start, sol.area0,
-            sol.wedge_end, sol.t_end, dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf,
+            model.newton_tol, model.newton_max_iter, sol.phase, sol.phase_start, sol.wedge_end,
+            sol.t_end, dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf,
         )  # fmt: skip
         if not ok:
             raise SimulationError("the linkage left its assembly between output samples")
@@ -117,7 +116,6 @@ def time_histories(
             values={name: out[:, i] for i, name in enumerate(OUT_NAMES)},
             payload_mass=payload,
             travel=sol.y[:, 4 * n],
-            swept_area=sol.y[:, 4 * n + 1],
             phase_names=PHASE_NAMES,
             transitions=sol.transitions,
             end_reason=sol.end_reason,

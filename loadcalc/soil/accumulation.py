@@ -1,39 +1,60 @@
-"""Soil inertia and payload accumulation, [W] eqs (20)–(22) and (39)–(44).
+"""The soil wedge in front of the cutting edge and the payload it feeds, [W] eqs (39)–(44) in
+continuous form, capped by the bucket floor. Scalar kernels (compiled by numba when present);
+units m, m/s, rad, rad/s, m², m²/s.
 
-The paper steps (42)–(44) with a fixed Δt; loadcalc integrates their continuous forms with the
-mechanics (MODEL.md §4 reading): χ (travel along the pile surface), d (depth normal to it)
-and A (swept area) are states with
+[W] steps (42)–(44) with a fixed Δt; loadcalc integrates their continuous forms with the
+mechanics (the cutting edge's travel χ along the pile surface and depth d normal to it follow
+from the edge motion, see :mod:`loadcalc.soil.cutting`). Two readings where [W] is silent:
 
-    dχ/dt = v_P3·DP1 + V_FWD·cos θ                       ([W] 43 / Δt)
-    dd/dt = V_FWD·sin θ − v_P3·DP2                       ([W] 44 / Δt)
-    dA/dt = d·dχ/dt − d/dt(½·d²·cot ρ)                   ([W] 42 / Δt)
-
-so that A is the area swept by the cutting edge minus the current wedge triangle ½·d²·cot ρ,
-which stays separate until rollback. Units: m, m/s, rad, m², kg/m³, N.
+- **The wedge is capped by the floor.** The tool–soil contact length L_T = d/sin ρ cannot
+  exceed the bucket floor: soil above the floor's end is inside the bucket. The wedge that the
+  floor shears has depth d_w = min(d, L_floor·sin ρ) and area W = ½·d_w²·cot ρ; what the edge
+  cuts beyond it is payload.
+- **Payload only grows.** The payload area P (the soil inside the bucket, the current wedge
+  excluded) changes at dP/dt = max(d·dχ/dt − dW/dt, 0): the continuous form of [W] (42), area
+  swept by the edge minus the growth of the wedge; a wedge growing faster than the edge sweeps
+  (the edge plunging) takes its soil from the pile, not out of the bucket.
 """
 
 from __future__ import annotations
 
-import numpy as np
+import math
+
+from loadcalc.numeric.jit import kernel
 
 
-def cut_soil_speed(speed, beta, rho):
-    """Speed of the cut soil V′ = V/(cos β·(1 + tan β·cot ρ)) [m/s], [W] eqs (20)–(21)."""
-    return speed / (np.cos(beta) * (1.0 + np.tan(beta) / np.tan(rho)))
+@kernel
+def wedge_depth(depth: float, rake: float, floor_length: float) -> float:
+    """d_w = min(d, L_floor·sin ρ) [m]: the depth of the wedge the floor can hold."""
+    return min(depth, floor_length * math.sin(rake))
 
 
-def soil_inertia_force(gamma, speed, d, w, beta, rho):
-    """Force accelerating the accumulating soil γ·V²·d·w/(cos β·(1 + tan β·cot ρ)) [N], (22)."""
-    return gamma * speed**2 * d * w / (np.cos(beta) * (1.0 + np.tan(beta) / np.tan(rho)))
+@kernel
+def wedge_area(depth: float, rake: float, floor_length: float) -> float:
+    """W = ½·d_w²·cot ρ [m²], the wedge section (0 for d ≤ 0)."""
+    if depth <= 0.0:
+        return 0.0
+    d_w = wedge_depth(depth, rake, floor_length)
+    return 0.5 * d_w * d_w / math.tan(rake)
 
 
-def swept_area_rate(chi_rate, d, d_rate, rho, rho_rate):
-    """dA/dt [m²/s]: swept area rate, the continuous form of [W] eq (42)."""
-    cot = 1.0 / np.tan(rho)
-    wedge_rate = d * d_rate * cot - 0.5 * d**2 * rho_rate / np.sin(rho) ** 2
-    return chi_rate * d - wedge_rate
+@kernel
+def wedge_area_rate(
+    depth: float, depth_rate: float, rake: float, rake_rate: float, floor_length: float
+) -> float:
+    """dW/dt [m²/s] for d' = ``depth_rate`` ([W] 44) and ρ' = ``rake_rate``."""
+    if depth <= 0.0:
+        return 0.0
+    if depth < floor_length * math.sin(rake):  # W = ½·d²·cot ρ
+        return (
+            depth * depth_rate / math.tan(rake) - 0.5 * depth**2 * rake_rate / math.sin(rake) ** 2
+        )
+    return 0.5 * floor_length**2 * math.cos(2.0 * rake) * rake_rate  # W = ¼·L²·sin 2ρ
 
 
-def accumulated_mass(gamma, w, area):
-    """M_accum = γ·w·ΣA [kg], [W] eq (41)."""
-    return gamma * w * area
+@kernel
+def payload_rate(chi_rate: float, depth: float, wedge_rate: float) -> float:
+    """dP/dt = max(d·dχ/dt − dW/dt, 0) [m²/s]: [W] (42)–(43) per unit time, never negative."""
+    if depth <= 0.0:
+        return 0.0
+    return max(depth * chi_rate - wedge_rate, 0.0)

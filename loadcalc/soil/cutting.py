@@ -11,17 +11,26 @@ DP2 = (−sin θ, cos θ). For the cutting edge P3 at (x, y) moving at (v_x, v_y
     dχ/dt = v_P3·DP1 + V_FWD·cos θ                      [W] (43) as a rate
     ρ = θ − α                                           rake, α the cutting-edge inclination
 
-so d is algebraic in the states (its derivative is (44) exactly) and only the swept area
-S = ∫ d·dχ is integrated. The wedge factors are evaluated at ρ_w = ρ clipped to the table's
-range (lower end θ − δ: see :mod:`loadcalc.soil.wedge` and docs/dig_cycle.md), with β from a
-table of the admissible minimiser of N_γ over ρ_w (linear interpolation; N_γ is stationary in
-β there, so the error in N_γ is second order: < 1e-6 relative, tested).
+so d is algebraic in the states (its derivative is (44) exactly) and only the payload area P
+is integrated, dP/dt = max(d·dχ/dt − dW/dt, 0) with the wedge W capped by the bucket floor
+(:mod:`loadcalc.soil.accumulation`); the wedge force and L_T use the floor-capped wedge depth
+d_w = min(d, L_floor·sin ρ), the Bekker penetration the edge depth d. The wedge factors are
+evaluated at ρ_w = ρ clipped to the table's range (lower end θ − δ: see
+:mod:`loadcalc.soil.wedge` and docs/dig_cycle.md), with β from a table of the admissible
+minimiser of N_γ over ρ_w (linear interpolation; N_γ is stationary in β there, so the error in
+N_γ is second order: < 1e-6 relative, tested).
 
 Loads on the bucket at P3: F_H against the edge direction e_x = (cos α, sin α), F_V against the
 floor normal e_y = (−sin α, cos α) (the wedge presses the floor down), M about P3
 counter-clockwise. The horizontal resistance H that enters the rimpull relation is taken from
 the same force vector, H = F_H·cos α − F_V·sin α; (35) as printed has +F_V·sin α, which is this
 with the opposite sign convention for α or F_V, and the two agree for a level floor.
+
+While filling, the operator holds the forward speed at most at the top of the speed band
+(``DP_VMAX``): [W] omits the powertrain, so where (33) would drive the machine faster the
+operator's accelerator is taken to hold it there, the rimpull then being what the soil
+resists ([W] §3 has the operator keep the speed in the band; its template deviations alone
+cannot slow a machine the soil does not slow, see docs/dig_cycle.md).
 
 The cutting speed V in (23) is the edge speed relative to the pile, |v_P3 + V_FWD·e_x|. The
 soil only resists an edge that is driven into it ([W] §2.3 says so of P): every soil load is
@@ -40,6 +49,7 @@ import math
 import numpy as np
 
 from loadcalc.numeric.jit import kernel
+from loadcalc.soil.accumulation import payload_rate, wedge_area, wedge_area_rate, wedge_depth
 from loadcalc.soil.bekker import penetration_force
 from loadcalc.soil.phases import crowding_loads, filling_loads
 from loadcalc.soil.wedge import critical_beta, wedge_force
@@ -47,9 +57,10 @@ from loadcalc.soil.wedge import critical_beta, wedge_force
 # soil parameter vector (from the soil file, SI and rad)
 SP_GAMMA, SP_PHI, SP_DELTA, SP_C, SP_CA, SP_Q, SP_THETA, SP_N, SP_KC, SP_KPHI = range(10)
 N_SP = 10
-# dig parameter vector (machine, run, phase); DP_WEDGE_END, DP_T_END: the wedge area [m²] and
-# the time [s] at the end of filling, DP_TRANSFER: how long that wedge takes to join the
-# payload [s] (see wedge_transfer)
+# dig parameter vector (machine, run, phase); DP_FLOOR: bucket floor length [m] (caps the wedge);
+# DP_WEDGE_END, DP_T_END: the wedge area [m²] and the time [s] at the end of filling,
+# DP_TRANSFER: how long that wedge takes to join the payload [s] (see wedge_transfer);
+# DP_VMAX: the operator's highest forward speed while filling [m/s] (the speed band's top)
 (
     DP_G,
     DP_WIDTH,
@@ -60,13 +71,14 @@ N_SP = 10
     DP_RIMPULL,
     DP_RHO_LO,
     DP_RHO_HI,
-    DP_AREA0,
+    DP_FLOOR,
     DP_VMOB,
     DP_WEDGE_END,
     DP_T_END,
     DP_TRANSFER,
-) = range(14)
-N_DP = 14
+    DP_VMAX,
+) = range(15)
+N_DP = 15
 # outputs of edge_state
 OUT_NAMES = (
     "phase",
@@ -84,22 +96,23 @@ OUT_NAMES = (
     "horizontal_load",
     "vehicle_speed",
     "cutting_speed",
-    "swept_rate",
+    "payload_rate",
     "wedge_area",
     "payload_area",
+    "engaged_length",
 )
 N_OUT = len(OUT_NAMES)
 RAKE_MIN = math.radians(10.0)  # lowest rake the wedge factors are evaluated at [rad]
 OUT_UNITS = (
     "1", "m", "rad", "rad", "m", "N", "N", "N", "N", "N*m", "N", "N", "N", "m/s", "m/s",
-    "m^2/s", "m^2", "m^2",
+    "m^2/s", "m^2", "m^2", "m",
 )  # fmt: skip
 OUT_MEANING = {
     "phase": "1 crowding, 2 filling, 3 rollback, 4 settle",
     "depth": "cutting depth d normal to the pile surface",
     "rake": "rake angle rho = theta - alpha (unclipped)",
     "beta": "failure-plane angle minimising N_gamma",
-    "contact_length": "tool-soil contact length L_T = d/sin(rho)",
+    "contact_length": "tool-soil contact length L_T = d_w/sin(rho), at most the floor length",
     "wedge_force": "soil-wedge force F, [W] (23)",
     "penetration": "Bekker penetration force P, [W] (29)",
     "f_v": "F_V at P3 in the cutting-edge frame, presses the floor (normal)",
@@ -110,9 +123,10 @@ OUT_MEANING = {
     "horizontal_load": "horizontal terrain load H = tractive effort (rimpull) used",
     "vehicle_speed": "forward speed V_FWD, [W] (33)",
     "cutting_speed": "edge speed relative to the pile, V in (23)",
-    "swept_rate": "dA/dt swept by the edge",
-    "wedge_area": "current wedge 1/2 d^2 cot(rho)",
+    "payload_rate": "dP/dt: what the edge sweeps less the wedge's growth, never negative",
+    "wedge_area": "current wedge 1/2 d_w^2 cot(rho), d_w = min(d, L_floor sin(rho))",
     "payload_area": "payload section area (payload volume / w)",
+    "engaged_length": "edge engagement d/sin(rho) (the crowding trigger, uncapped)",
 }
 
 
@@ -153,14 +167,16 @@ def _smoothstep(x):
 
 @kernel
 def _edge_loads(phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp):
-    """(F_V, F_H, M, F, P, L_T, V_cut, mobilisation) with the vehicle at speed v_fwd."""
+    """(F_V, F_H, M, F, P, L_T, V_cut, mobilisation) with the vehicle at speed v_fwd: the
+    wedge of the floor-capped depth, the penetration at the edge depth."""
     width = dp[DP_WIDTH]
     v_cut = math.hypot(vx + v_fwd, vy)
     advance = (vx + v_fwd) * ca + vy * sa  # edge speed into the pile along its own direction
     mob = _smoothstep(advance / dp[DP_VMOB])
-    l_t = depth / math.sin(rho)
+    d_w = wedge_depth(depth, rho, dp[DP_FLOOR])
+    l_t = d_w / math.sin(rho)
     force = mob * wedge_force(
-        sp[SP_GAMMA], dp[DP_G], depth, width, sp[SP_C], sp[SP_CA], sp[SP_Q],
+        sp[SP_GAMMA], dp[DP_G], d_w, width, sp[SP_C], sp[SP_CA], sp[SP_Q],
         v_cut, beta, rho, sp[SP_PHI], sp[SP_DELTA], sp[SP_THETA],
     )  # fmt: skip
     pen = mob * penetration_force(sp[SP_KC], sp[SP_KPHI], sp[SP_N], dp[DP_B], depth, width)
@@ -195,13 +211,13 @@ def wedge_transfer(t, dp):
 
 
 @kernel
-def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
+def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp, dp, table):
     """Soil and vehicle quantities at one instant (names and units: OUT_NAMES, SI).
 
     phase 1 crowding (also the approach to the pile: no load while d ≤ 0), 2 filling,
     3 rollback and 4 settling (no cutting force, the vehicle held, the payload complete).
-    travel s [m], swept area S [m²], cutting edge (x, y) [m] and velocity (vx, vy) [m/s] in
-    the machine frame, α [rad].
+    travel s [m], payload area P [m²] (the state), cutting edge (x, y) [m] and velocity
+    (vx, vy) [m/s] in the machine frame, α [rad] and its rate [rad/s].
     """
     out = np.zeros(N_OUT)
     theta = sp[SP_THETA]
@@ -235,18 +251,25 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
                 else:
                     ga *= 0.5
                 b, gb = c, gc
+        if phase == 2 and v_fwd > dp[DP_VMAX]:  # the operator eases off the accelerator
+            v_fwd = dp[DP_VMAX]
         f_v, f_h, moment, force, pen, l_t, v_cut, mob = _edge_loads(
             phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp
         )
     fx = -f_h * ca + f_v * sa
     fy = -f_h * sa - f_v * ca
     chi_rate = vx * ct + vy * st + v_fwd * ct  # (43)
-    wedge = 0.5 * depth * depth / math.tan(rho) if depth > 0.0 else 0.0
-    swept_rate = depth * chi_rate if (phase == 2 and depth > 0.0) else 0.0
+    wedge = wedge_area(depth, rho, dp[DP_FLOOR])
+    rate = 0.0
+    if phase == 2 and depth > 0.0:
+        depth_rate = (vx + v_fwd) * st - vy * ct  # (44)
+        rho_rate = -alpha_rate if dp[DP_RHO_LO] < rake < dp[DP_RHO_HI] else 0.0
+        w_rate = wedge_area_rate(depth, depth_rate, rho, rho_rate, dp[DP_FLOOR])
+        rate = payload_rate(chi_rate, depth, w_rate)
     if phase == 2:
-        payload = max(swept + dp[DP_AREA0] - wedge, 0.0)
+        payload = payload_area
     elif phase >= 3:
-        payload = swept + dp[DP_AREA0]
+        payload = payload_area + dp[DP_WEDGE_END]
     else:
         payload = 0.0
     out[0] = phase
@@ -264,7 +287,8 @@ def edge_state(phase, travel, swept, x, y, vx, vy, alpha, sp, dp, table):
     out[12] = -fx
     out[13] = v_fwd
     out[14] = v_cut
-    out[15] = swept_rate
+    out[15] = rate
     out[16] = wedge
     out[17] = payload
+    out[18] = depth / math.sin(rho) if depth > 0.0 else 0.0
     return out

@@ -43,7 +43,7 @@ def test_phases_run_in_order_and_each_trigger_holds(dig):
     assert np.all(np.diff(phase) >= 0)  # never back to an earlier phase
     # the 1 → 2 trigger: at the last crowding sample one criterion is (just) reached
     i = np.flatnonzero(phase == 1)[-1]
-    speed, engaged = soil.values["vehicle_speed"][i], soil.values["contact_length"][i]
+    speed, engaged = soil.values["vehicle_speed"][i], soil.values["engaged_length"][i]
     floor = run.machine.tool.bucket.floor_length
     if tr[0].reason == "critical_speed":
         assert speed == pytest.approx(run.dig.critical_speed, abs=0.01) and engaged < floor
@@ -125,15 +125,17 @@ def test_payload_at_the_volume_limit(dig):
 def test_operator_follows_the_template_within_the_speed_band(dig):
     """Recompute the Phase 2 lever throws from the operator file and the recorded forward
     speed: template(t − t₂) + gain·e, e = V_lo − V below the band, V_hi − V above, clipped;
-    the tilt throw's sign flipped as this machine's tilt retraction rolls back."""
+    the tilt throw's sign flipped as this machine's tilt retraction rolls back. The speed
+    never exceeds the band's top (the operator eases off) and is inside the band for at least
+    90 % of filling."""
     run, res = dig
     th, ops = res.histories, run.operator.dig
     t2 = th.soil.transitions[0].time
     mask = _phase_samples(res, 2)
     v = th.soil.values["vehicle_speed"][mask]
     lo, hi = ops.speed_band
+    assert np.all(v <= hi) and np.mean(v >= lo) >= 0.9
     err = np.where(v < lo, lo - v, np.where(v > hi, hi - v, 0.0))
-    assert np.count_nonzero(err) > 0.5 * err.size  # the law acts on this run
     cyls = list(res.model.topology.cylinders)
     for fname, f in run.machine.hydraulics.functions.items():
         sign = -1.0 if f.cylinder == run.machine.tool.tilt_cylinder else 1.0
@@ -213,11 +215,14 @@ def test_written_soil_group(tmp_path):
             assert soil[name].attrs["units"]
         rimpull, speed = soil["rimpull"][()], soil["vehicle_speed"][()]
         assert rimpull.max() <= soil.attrs["rimpull_max"]
-        moving = (phase <= 2) & (speed > 0)
-        # (33): V = V_gear1·(1 − rimpull/rimpull_max) while the vehicle moves
-        v_gear = 2.0
-        expected = v_gear * (1 - rimpull[moving] / soil.attrs["rimpull_max"])
-        assert speed[moving] == pytest.approx(expected, abs=1e-9)
+        v_gear, v_top = 2.0, 0.5
+        free = (speed > 0) & ((phase == 1) | ((phase == 2) & (speed < v_top)))
+        # (33): V = V_gear1·(1 − rimpull/rimpull_max) while the vehicle moves freely …
+        expected = v_gear * (1 - rimpull / soil.attrs["rimpull_max"])
+        assert speed[free] == pytest.approx(expected[free], abs=1e-9)
+        # … and filling is held at most at the speed band's top, below what (33) would give
+        held = (phase == 2) & ~free
+        assert np.all(speed[held] == v_top) and np.all(expected[held] >= v_top - 1e-9)
         np.testing.assert_array_equal(f["loads/Fx_edge"][()], soil["force_x"][()])
         np.testing.assert_array_equal(f["loads/Mz_tool"][()], soil["moment"][()])
         tr = soil["transitions"][()]
@@ -291,8 +296,10 @@ LIBRARY_RUNS = sorted(p.name for p in (ROOT / "configs" / "runs").glob("dig_*.ya
 
 @pytest.mark.parametrize("name", LIBRARY_RUNS)
 def test_shipped_dig_runs_follow_their_triggers(name):
-    """Every shipped dig run (both loaders) passes crowding → filling → rollback → settle, and
-    the payload reaches the bucket in full after the wedge transfer; the 1 → 2
+    """Every shipped dig run (both loaders) passes crowding → filling → rollback → settle; the
+    wedge's contact length never exceeds the bucket floor and the payload never decreases from
+    filling on, most of it arriving while filling when the bucket fills to its limit; it reaches
+    the bucket in full after the wedge transfer; the 1 → 2
     trigger it reports is the criterion that holds at the last crowding sample (the speed has
     fallen to V_crit with the engagement short of L_T,crit, or the reverse)."""
     run = load_run(ROOT / "configs" / "runs" / name).run
@@ -300,13 +307,23 @@ def test_shipped_dig_runs_follow_their_triggers(name):
     soil = res.histories.soil
     assert [(x.from_phase, x.to_phase) for x in soil.transitions] == [(1, 2), (2, 3), (3, 4)]
     i = np.flatnonzero(soil.values["phase"] == 1)[-1]
-    speed, engaged = soil.values["vehicle_speed"][i], soil.values["contact_length"][i]
+    speed, engaged = soil.values["vehicle_speed"][i], soil.values["engaged_length"][i]
     floor, v_crit = run.machine.tool.bucket.floor_length, run.dig.critical_speed
     if soil.transitions[0].reason == "critical_speed":
         assert speed == pytest.approx(v_crit, abs=0.02) and engaged < floor
     else:
         assert engaged == pytest.approx(floor, abs=0.01) and speed > v_crit
     assert res.histories.reactions.residual.max() < 1e-8 * res.histories.reactions.scale.max()
+    # the wedge never reaches past the bucket floor, and the payload never falls (beyond the
+    # integrator's interpolation between steps, rtol 1e-6 of the state)
+    assert np.all(soil.values["contact_length"] <= floor * (1.0 + 1e-12))
+    mass = soil.payload_mass[soil.values["phase"] >= 2]
+    assert np.all(np.diff(mass) >= -1e-5 * mass.max())
+    # a bucket filled to its limit accumulated it while filling: the last wedge brings at most
+    # a third (filling that stops early, on the rake limit, leaves mostly the wedge)
+    if soil.transitions[1].reason in ("volume_limit", "mass_limit"):
+        filled = soil.payload_mass[np.flatnonzero(soil.values["phase"] == 2)[-1]]
+        assert filled >= 2.0 / 3.0 * soil.payload_mass[-1]
     # the last wedge joins the payload linearly over wedge_transfer_time after filling
     t, mass = res.histories.t, soil.payload_mass
     t3 = soil.transitions[1].time
@@ -333,7 +350,7 @@ def test_dig_right_hand_side_without_numba_matches(dig):
     n = jit.n_ind
     for phase in (1, 2, 3):
         i = np.flatnonzero(sol.phase == phase)[len(np.flatnonzero(sol.phase == phase)) // 2]
-        cur = dig_a.with_phase(sol.phase_start[i], sol.area0[i], sol.wedge_end[i], sol.t_end[i])
+        cur = dig_a.with_phase(sol.phase_start[i], sol.wedge_end[i], sol.t_end[i])
         y = np.ascontiguousarray(sol.y[i])
         out = []
         for m in (jit, py):

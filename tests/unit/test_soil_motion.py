@@ -1,16 +1,12 @@
-"""Vehicle speed, soil inertia and payload accumulation against closed forms."""
+"""Vehicle speed and payload accumulation (wedge capped by the floor, payload never
+decreasing) against closed forms."""
 
 from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from loadcalc.soil.accumulation import (
-    accumulated_mass,
-    cut_soil_speed,
-    soil_inertia_force,
-    swept_area_rate,
-)
+from loadcalc.soil.accumulation import payload_rate, wedge_area, wedge_area_rate
 from loadcalc.soil.vehicle import forward_speed, horizontal_load, rimpull_max
 
 
@@ -25,25 +21,39 @@ def test_rimpull_speed_relation():
     assert np.isclose(horizontal_load(10.0, 0.0, np.pi / 2), 10.0)
 
 
-def test_swept_mass_of_a_straight_edge_path():
-    """The edge runs into the pile on a straight line (travel χ = v·t, depth d = s·t, rake
-    fixed): integrating dA/dt gives the triangle under the path, ½·v·s·T², minus the current
-    wedge ½·d²·cot ρ; the swept mass is γ·w times that area (1e-9)."""
-    v, s, rho, gamma, w, t_end = 0.4, 0.15, np.radians(35.0), 1400.0, 2.9, 2.0
+def _payload_along(v, s, rho, floor, t_end):
+    """P(t_end) for an edge entering the pile on a straight line: travel χ = v·t along the
+    surface, depth d = s·t, rake fixed; the kernel's rates integrated."""
 
-    def rhs(t, y):
-        return [swept_area_rate(v, s * t, s, rho, 0.0)]
+    def rhs(t, _y):
+        d = s * t
+        return [payload_rate(v, d, wedge_area_rate(d, s, rho, 0.0, floor))]
 
-    sol = solve_ivp(rhs, (0.0, t_end), [0.0], rtol=1e-12, atol=1e-14)
+    sol = solve_ivp(rhs, (1e-12, t_end), [0.0], rtol=1e-12, atol=1e-14, max_step=t_end / 200)
+    return sol.y[0, -1]
+
+
+def test_payload_of_a_straight_edge_path():
+    """Below the floor cap the payload is the triangle under the path, ½·v·s·T², less the
+    current wedge ½·d²·cot ρ ([W] 41–42); once d > L_floor·sin ρ (at t_c) the wedge stops
+    growing and all the edge sweeps, v·s·t, is payload (closed forms, 1e-9)."""
+    v, s, rho, floor = 0.4, 0.15, np.radians(35.0), 1.1
+    t_end = 2.0  # d = 0.3 m < L·sin ρ = 0.63 m
     d = s * t_end
-    area = 0.5 * v * s * t_end**2 - 0.5 * d**2 / np.tan(rho)
-    assert np.isclose(sol.y[0, -1], area, rtol=1e-9)
-    assert np.isclose(accumulated_mass(gamma, w, sol.y[0, -1]), gamma * w * area, rtol=1e-9)
+    expected = 0.5 * v * s * t_end**2 - 0.5 * d**2 / np.tan(rho)
+    assert np.isclose(_payload_along(v, s, rho, floor, t_end), expected, rtol=1e-9)
+    assert np.isclose(wedge_area(d, rho, floor), 0.5 * d**2 / np.tan(rho), rtol=1e-12)
+    t_c, t_end = floor * np.sin(rho) / s, 6.0
+    at_cap = 0.5 * v * s * t_c**2 - 0.5 * (s * t_c) ** 2 / np.tan(rho)
+    expected = at_cap + 0.5 * v * s * (t_end**2 - t_c**2)
+    assert np.isclose(_payload_along(v, s, rho, floor, t_end), expected, rtol=1e-9)
+    assert np.isclose(wedge_area(s * t_end, rho, floor), 0.25 * floor**2 * np.sin(2 * rho))
 
 
-def test_soil_inertia_is_mass_flow_times_cut_speed():
-    """(22) is the momentum flux: mass flow γ·V·d·w times the cut-soil speed V′ of (20)–(21)."""
-    gamma, v, d, w = 1400.0, 0.5, 0.3, 2.9
-    beta, rho = np.radians(40.0), np.radians(50.0)
-    flux = gamma * v * d * w * cut_soil_speed(v, beta, rho)
-    assert np.isclose(soil_inertia_force(gamma, v, d, w, beta, rho), flux, rtol=1e-12)
+def test_payload_never_decreases():
+    """An edge plunging faster than it sweeps (v < s·cot ρ) grows the wedge from the pile and
+    leaves the payload at zero; an edge moving back out sweeps nothing into the bucket."""
+    s, rho, floor = 0.3, np.radians(35.0), 1.1
+    assert _payload_along(0.2, s, rho, floor, 1.5) == 0.0  # 0.2 < 0.3·cot 35° = 0.43
+    assert payload_rate(-0.5, 0.4, 0.0) == 0.0
+    assert payload_rate(0.5, 0.4, 0.1) == 0.5 * 0.4 - 0.1
