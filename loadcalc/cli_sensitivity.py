@@ -210,14 +210,11 @@ def _print(params, factors, verdicts, limit: float) -> None:
     for p in params:
         table.add_row(p.path, f"{p.value:.4g}", p.source, escape(p.description))
     out.print(table)
-    table = Table(title=f"governing peaks: robust when every |change| < {limit:.1%}")
-    table.add_column("channel", no_wrap=True)
-    table.add_column("kind")
-    table.add_column("base", justify="right", no_wrap=True)
-    table.add_column("largest change", justify="right")
-    table.add_column("verdict", overflow="fold")
+    out.print(f"governing peaks: robust when every |change| < {limit:.1%}, else the parameters")
+    out.print("that move them (change at the low / high factor), largest first:")
     for v in verdicts:
-        table.add_row(
-            v.channel, v.kind, _scaled(v.base_value, v.unit), f"{v.largest:.1%}", escape(v.text)
+        out.print(
+            f"  {v.channel} {v.kind} {_scaled(v.base_value, v.unit)} "
+            f"(largest {v.largest:.1%}): {escape(v.text)}",
+            soft_wrap=True,
         )
-    out.print(table)
