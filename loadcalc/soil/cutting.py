@@ -23,8 +23,7 @@ N_γ is second order: < 1e-6 relative, tested).
 Loads on the bucket at P3: F_H against the edge direction e_x = (cos α, sin α), F_V against the
 floor normal e_y = (−sin α, cos α) (the wedge presses the floor down), M about P3
 counter-clockwise. The horizontal resistance H that enters the rimpull relation is taken from
-the same force vector, H = F_H·cos α − F_V·sin α; (35) as printed has +F_V·sin α, which is this
-with the opposite sign convention for α or F_V, and the two agree for a level floor.
+the same force vector (:func:`loadcalc.soil.vehicle.horizontal_load`, [W] 35 as read there).
 
 While filling, the operator holds the forward speed at most at the top of the speed band
 (``DP_VMAX``): [W] omits the powertrain, so where (33) would drive the machine faster the
@@ -52,6 +51,7 @@ from loadcalc.numeric.jit import kernel
 from loadcalc.soil.accumulation import payload_rate, wedge_area, wedge_area_rate, wedge_depth
 from loadcalc.soil.bekker import penetration_force
 from loadcalc.soil.phases import crowding_loads, filling_loads
+from loadcalc.soil.vehicle import forward_speed, horizontal_load
 from loadcalc.soil.wedge import critical_beta, wedge_force
 
 # soil parameter vector (from the soil file, SI and rad)
@@ -193,10 +193,10 @@ def _edge_loads(phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp):
 
 
 @kernel
-def _speed_residual(v, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp):
+def _speed_residual(v, phase, depth, rho, beta, vx, vy, alpha, ca, sa, sp, dp):
     loads = _edge_loads(phase, v, depth, rho, beta, vx, vy, ca, sa, sp, dp)
-    h = loads[1] * ca - loads[0] * sa
-    return v - max(dp[DP_VGEAR] * (1.0 - h / dp[DP_RIMPULL]), 0.0)  # [W] (33)
+    h = horizontal_load(loads[0], loads[1], alpha)  # (35), read as in its docstring
+    return v - forward_speed(dp[DP_VGEAR], h, dp[DP_RIMPULL])  # (33)
 
 
 @kernel
@@ -234,15 +234,15 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
         # V_FWD solves V = V_gear1·(1 − H(V)/Rimpull_max): Illinois on [0, V_gear1], where
         # the residual rises monotonically from ≤ 0 to ≥ 0
         a, b = 0.0, dp[DP_VGEAR]
-        ga = _speed_residual(a, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp)
-        gb = _speed_residual(b, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp)
+        ga = _speed_residual(a, phase, depth, rho, beta, vx, vy, alpha, ca, sa, sp, dp)
+        gb = _speed_residual(b, phase, depth, rho, beta, vx, vy, alpha, ca, sa, sp, dp)
         v_fwd = b
         if ga >= 0.0:
             v_fwd = a
         elif gb > 0.0:
             for _ in range(60):
                 c = b - gb * (b - a) / (gb - ga)
-                gc = _speed_residual(c, phase, depth, rho, beta, vx, vy, ca, sa, sp, dp)
+                gc = _speed_residual(c, phase, depth, rho, beta, vx, vy, alpha, ca, sa, sp, dp)
                 v_fwd = c
                 if abs(gc) < 1e-13 * dp[DP_VGEAR]:
                     break

@@ -6,9 +6,9 @@ import numpy as np
 
 from loadcalc.hydraulics.chamber import (
     chamber_stiffness,
-    chamber_volumes,
     piston_area,
     piston_pressure_rate,
+    piston_volume,
 )
 from loadcalc.hydraulics.orifice import orifice_flow, signed_sqrt
 
@@ -48,7 +48,7 @@ def test_closed_chamber_stiffness_is_beta_a_squared_over_v():
     beta, a = 2e9, piston_area(0.125)
     dead = 1e-3
     stroke = 0.4
-    v_pis, _ = chamber_volumes(stroke, 0.8, a, 0.5 * a, dead, dead)
+    v_pis = piston_volume(stroke, a, dead)  # the kernel the compiled right-hand side calls
     retraction = -1e-3  # m/s: the piston moves in and compresses the closed column
     dp_dt = piston_pressure_rate(beta, 0.0, a, retraction, v_pis)  # [W] eq (18), Q = 0
     k_numeric = a * dp_dt / abs(retraction)  # dF/dx = A·(dP/dt)/|v|

@@ -12,13 +12,19 @@ from loadcalc.soil.vehicle import forward_speed, horizontal_load, rimpull_max
 
 def test_rimpull_speed_relation():
     """[W] (33)–(35): a 17 t machine with μ_d = 0.6 has 100.06 kN rimpull; half of it as
-    horizontal load halves the first-gear speed; more than all of it stops the machine."""
+    horizontal load halves the first-gear speed; more than all of it stops the machine. H is
+    the horizontal part of the force on the bucket: F_H along the edge, F_V into the floor."""
     r = rimpull_max(17000.0, 0.6)
     assert np.isclose(r, 9.81 * 0.6 * 17000.0)
     h = horizontal_load(0.0, 0.5 * r, 0.0)
     assert np.isclose(forward_speed(2.0, h, r), 1.0)
     assert forward_speed(2.0, 1.5 * r, r) == 0.0
-    assert np.isclose(horizontal_load(10.0, 0.0, np.pi / 2), 10.0)
+    alpha = np.radians(20.0)  # lip raised 20°: F_V presses the floor down and back
+    f_h, f_v = 30e3, 10e3
+    force = -f_h * np.array([np.cos(alpha), np.sin(alpha)]) - f_v * np.array(
+        [-np.sin(alpha), np.cos(alpha)]
+    )
+    assert np.isclose(horizontal_load(f_v, f_h, alpha), -force[0], rtol=1e-12)
 
 
 def _payload_along(v, s, rho, floor, t_end):
