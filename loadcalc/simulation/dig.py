@@ -61,24 +61,31 @@ def rake_limit(run: Run) -> float:
     return float(max(np.radians(run.soil.repose_deg - run.soil.delta_deg), RAKE_MIN))
 
 
+def _exit(phase, name: str, observable: str, threshold: float, direction: int):
+    """One terminal event of ``phase`` (a class of loadcalc.soil.phases), by its exit name."""
+    if name not in phase.exits:  # pragma: no cover - a programming error
+        raise KeyError(f"{phase.name} has no exit {name!r}")
+    return name, observable, threshold, direction
+
+
 def _exits(run: Run) -> dict[int, list[tuple[str, str, float, int]]]:
     """Per phase: (exit name, observable, threshold, direction) of its terminal events."""
     bucket, dig = run.machine.tool.bucket, run.dig
     filling = [
-        (Filling.exits[0], "rake", rake_limit(run), -1),
-        (Filling.exits[2], "volume", bucket.heaped_capacity, 1),
-        (Filling.exits[3], "depth", 0.0, -1),
-        (Filling.exits[4], "roll_margin", 0.0, -1),
+        _exit(Filling, "rake_limit", "rake", rake_limit(run), -1),
+        _exit(Filling, "volume_limit", "volume", bucket.heaped_capacity, 1),
+        _exit(Filling, "breakout", "depth", 0.0, -1),
+        _exit(Filling, "full_roll", "roll_margin", 0.0, -1),
     ]
     if bucket.rated_payload is not None:
-        filling.insert(1, (Filling.exits[1], "mass", bucket.rated_payload, 1))
+        filling.insert(1, _exit(Filling, "mass_limit", "mass", bucket.rated_payload, 1))
     return {
         1: [
-            (Crowding.exits[0], "vehicle_speed", dig.critical_speed, -1),
-            (Crowding.exits[1], "contact_length", bucket.floor_length, 1),
+            _exit(Crowding, "critical_speed", "vehicle_speed", dig.critical_speed, -1),
+            _exit(Crowding, "critical_engagement", "engaged_length", bucket.floor_length, 1),
         ],
         2: filling,
-        3: [(Rollback.exits[0], "roll_margin", 0.0, -1)],
+        3: [_exit(Rollback, "full_roll", "roll_margin", 0.0, -1)],
         SETTLE: [],
     }
 
@@ -145,7 +152,7 @@ def simulate_dig(
         names = [spec[0] for spec in exits[phase]]
         if phase == 2:
             events.append(_time_event(t0 + template_length))
-            names.append(Filling.exits[5])
+            names.append(_exit(Filling, "template_end", "", 0.0, 1)[0])
         fired = _already(events, names, t, y)
         t_end = min(duration, t + run.dig.settle_time) if phase == SETTLE else duration
         if fired is None and t_end > t:

@@ -36,7 +36,7 @@ SETTLE = 4
 # observables of dig_observe, for the phase events
 OBS_NAMES = (
     "vehicle_speed",  # [m/s]
-    "contact_length",  # L_T [m]
+    "engaged_length",  # d/sin ρ, the edge's engagement (uncapped L_T) [m]
     "rake",  # ρ [rad]
     "mass",  # accumulated + wedge mass [kg]
     "volume",  # accumulated + wedge volume [m³]

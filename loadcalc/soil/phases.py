@@ -2,40 +2,17 @@
 soil loads to F_V, F_H (cutting-edge BOC frame: normal and parallel to the edge motion) and
 the moment M about the cutting edge P3. Units: N, N·m, m, rad.
 
-The rules are scalar kernels (compiled with the system right-hand side); the classes name them
-and list the events that end each phase (the integrator turns those into solver events,
-:mod:`loadcalc.simulation.dig`).
+The rules are scalar kernels (the dig kernel, :mod:`loadcalc.soil.cutting`, calls them by
+phase); the classes name each phase and list the exits that end it (the integrator turns
+those into solver events, :mod:`loadcalc.simulation.dig`). Rollback and settling carry no
+cutting load.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from loadcalc.numeric.jit import kernel
-
-
-@dataclass(frozen=True)
-class WedgeState:
-    """What the load rules need: wedge force F ([W] 23), penetration force P ([W] 29),
-    δ, adhesion C_a, contact length L_T, cutting-edge length L_BOC and width w."""
-
-    force: float  # F [N]
-    penetration: float  # P [N]
-    delta: float  # δ [rad]
-    adhesion: float  # C_a [Pa]
-    contact_length: float  # L_T = d/sin ρ [m]
-    edge_length: float  # L_BOC [m]
-    width: float  # w [m]
-
-
-@dataclass(frozen=True)
-class EdgeLoads:
-    """Soil loads at the cutting edge P3 in the BOC frame."""
-
-    f_v: float  # normal to the edge motion [N]
-    f_h: float  # along the edge motion (resisting) [N]
-    moment: float  # about P3 [N·m]
 
 
 @kernel
@@ -67,10 +44,6 @@ class Crowding:
     code = 1
     exits = ("critical_speed", "critical_engagement")
 
-    @staticmethod
-    def loads(s: WedgeState) -> EdgeLoads:
-        return EdgeLoads(*crowding_loads(*_args(s)))
-
 
 class Filling:
     """Phase 2: lift and tilt move; support and the adhesion on L_BOC vanish ([W] 36–38)."""
@@ -86,10 +59,6 @@ class Filling:
         "template_end",
     )
 
-    @staticmethod
-    def loads(s: WedgeState) -> EdgeLoads:
-        return EdgeLoads(*filling_loads(*_args(s)))
-
 
 class Rollback:
     """Phase 3: the bucket rolls back out of the pile; no cutting force ([W] §2.3)."""
@@ -97,23 +66,3 @@ class Rollback:
     name = "rollback"
     code = 3
     exits = ("full_roll",)
-
-    @staticmethod
-    def loads(s: WedgeState) -> EdgeLoads:
-        del s
-        return EdgeLoads(0.0, 0.0, 0.0)
-
-
-def _args(s: WedgeState) -> tuple[float, ...]:
-    return (
-        s.force,
-        s.penetration,
-        s.delta,
-        s.adhesion,
-        s.contact_length,
-        s.edge_length,
-        s.width,
-    )
-
-
-PHASES = (Crowding, Filling, Rollback)

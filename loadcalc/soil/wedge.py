@@ -119,9 +119,3 @@ def wedge_force(gamma, g, d, w, cohesion, adhesion, surcharge, speed, beta, rho,
         + surcharge * d * n_surcharge(beta, rho, phi, delta, theta)
         + gamma * speed**2 * d * n_inertia(beta, rho, phi, delta)
     )
-
-
-@kernel
-def contact_lengths(d, beta, rho):
-    """(L_T, L_F) [m]: tool–soil contact length d/sin ρ and failure-plane length d/sin β."""
-    return d / np.sin(rho), d / np.sin(beta)
