@@ -4,14 +4,12 @@ m³/s, N, N·s/m, N/m."""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, NonNegativeFloat, PositiveFloat, model_validator
+from pydantic import Field, NonNegativeFloat, PositiveFloat, model_validator
+
+from loadcalc.config.strict import Strict
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Friction(_Strict):
+class Friction(Strict):
     """Cylinder seal friction, [H] eq (16): F_f = F_c·tanh(v/v_s) + c_v·v, opposing motion."""
 
     coulomb: NonNegativeFloat = Field(default=0.0, description="Coulomb friction force [N]")
@@ -21,7 +19,7 @@ class Friction(_Strict):
     )
 
 
-class EndStop(_Strict):
+class EndStop(Strict):
     """End of stroke, values for one cylinder: the cushion, then the piston meeting the head
     (beyond length_max) or the cap (beyond length_min) as a Hunt–Crossley contact
     (``loadcalc/stops.py``).
@@ -83,7 +81,7 @@ class EndStop(_Strict):
         return self.elastic_modulus * 0.25 * 3.141592653589793 * rod_diameter**2 / length_max
 
 
-class Pump(_Strict):
+class Pump(Strict):
     """Load-sensing, positive-displacement pump ([W] §2.2): supply = highest load pressure +
     margin, capped by the relief; its flow is at most displacement × shaft speed × volumetric
     efficiency (or ``max_flow``). Above that flow the margin collapses and every function's
@@ -133,7 +131,7 @@ class Pump(_Strict):
         return self.displacement * self.shaft_speed * self.volumetric_efficiency
 
 
-class Function(_Strict):
+class Function(Strict):
     """One hydraulic function: a control valve feeding one cylinder (count in parallel)."""
 
     cylinder: str = Field(description="the cylinder this valve drives")
@@ -173,7 +171,7 @@ class Function(_Strict):
         return self
 
 
-class Hydraulics(_Strict):
+class Hydraulics(Strict):
     """The circuit: fluid, pump, tank and one control valve per function."""
 
     oil_density: PositiveFloat = Field(default=900.0, description="oil density ρ_hyd [kg/m³]")

@@ -15,8 +15,6 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from pydantic import (
-    BaseModel,
-    ConfigDict,
     Field,
     NonNegativeFloat,
     PositiveFloat,
@@ -24,6 +22,7 @@ from pydantic import (
 )
 
 from loadcalc.config.circuit import EndStop, Friction, Hydraulics
+from loadcalc.config.strict import Strict
 
 Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
 PointRef = Annotated[
@@ -38,11 +37,7 @@ Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 GROUND = "ground"
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Ground(_Strict):
+class Ground(Strict):
     """Fixed points of the machine frame (the inertial frame)."""
 
     points: dict[Name, Vec2] = Field(
@@ -50,7 +45,7 @@ class Ground(_Strict):
     )
 
 
-class Body(_Strict):
+class Body(Strict):
     """A rigid body of the linkage; its frame is fixed to it, points given in that frame."""
 
     mass: PositiveFloat = Field(description="mass [kg]")
@@ -66,7 +61,7 @@ class Body(_Strict):
     )
 
 
-class Joint(_Strict):
+class Joint(Strict):
     """Revolute joint between two points; its reaction is the force on the first by the second."""
 
     between: tuple[PointRef, PointRef] = Field(
@@ -74,7 +69,7 @@ class Joint(_Strict):
     )
 
 
-class CylinderPart(_Strict):
+class CylinderPart(Strict):
     """Barrel or rod of a hydraulic cylinder, a body of its own sharing the cylinder axis."""
 
     mass: PositiveFloat = Field(description="mass of one cylinder's part [kg]")
@@ -88,7 +83,7 @@ class CylinderPart(_Strict):
     )
 
 
-class Cylinder(_Strict):
+class Cylinder(Strict):
     """Hydraulic cylinder between two points; its pin-to-pin length is an independent coordinate.
 
     ``count`` identical cylinders act in parallel in the plane: masses, inertias and force are
@@ -127,7 +122,7 @@ class Cylinder(_Strict):
         return self
 
 
-class Bucket(_Strict):
+class Bucket(Strict):
     """Digging geometry of the bucket ([W] §2.3, Figs 9–11); needed for soil runs only."""
 
     width: PositiveFloat = Field(description="cutting width w [m]")
@@ -154,7 +149,7 @@ class Bucket(_Strict):
     )
 
 
-class Vehicle(_Strict):
+class Vehicle(Strict):
     """The vehicle behind the linkage, for the rimpull relation [W] (33)–(34)."""
 
     operating_mass: PositiveFloat = Field(description="vehicle operating mass M_vehicle [kg]")
@@ -164,7 +159,7 @@ class Vehicle(_Strict):
     first_gear_speed: PositiveFloat = Field(description="first-gear speed V_gear1 [m/s]")
 
 
-class Tool(_Strict):
+class Tool(Strict):
     """The working tool (bucket): which body it is and its named points."""
 
     body: Name = Field(description="the tool body (the bucket)")
@@ -179,7 +174,7 @@ class Tool(_Strict):
     bucket: Bucket | None = Field(default=None, description="digging geometry (soil runs)")
 
 
-class StopBlock(_Strict):
+class StopBlock(Strict):
     """A stop block: a pad point of ``body`` meets a block face on ``relative_to`` (the two
     share a revolute joint, e.g. the bucket and the boom at the hinge pin), as a unilateral
     Hunt–Crossley contact (``loadcalc/stops.py``).
@@ -242,7 +237,7 @@ class StopBlock(_Strict):
         return 1.0 / (1.0 / column + 2.0 / plate)
 
 
-class Machine(_Strict):
+class Machine(Strict):
     """A planar linkage machine: the whole machine file."""
 
     name: Name

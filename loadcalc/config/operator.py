@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field, model_validator
+
+from loadcalc.config.strict import Strict
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Lever(_Strict):
+class Lever(Strict):
     """One lever: throw −1 (full retract) … 0 (closed) … +1 (full extend) at given times."""
 
     time: tuple[float, ...] = Field(description="breakpoint times, increasing [s]")
@@ -27,7 +25,7 @@ class Lever(_Strict):
         return self
 
 
-class DigCommands(_Strict):
+class DigCommands(Strict):
     """The operator of a dig cycle ([W] §3, Fig. 14), phase by phase.
 
     Phase 1 (crowding) keeps every lever closed. In Phase 2 (filling) the ``filling`` template
@@ -66,7 +64,7 @@ class DigCommands(_Strict):
         return self
 
 
-class Operator(_Strict):
+class Operator(Strict):
     """Lever programmes, one per function (a function without a lever stays closed)."""
 
     name: str

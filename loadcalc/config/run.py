@@ -5,18 +5,15 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat
+from pydantic import Field, PositiveFloat
 
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.config.soil import Soil
+from loadcalc.config.strict import Strict
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Solver(_Strict):
+class Solver(Strict):
     """Time integration (scipy.integrate.solve_ivp)."""
 
     method: Literal["LSODA", "BDF", "Radau", "RK45", "DOP853"] = Field(
@@ -29,7 +26,7 @@ class Solver(_Strict):
     max_step: PositiveFloat = Field(default=0.01, description="largest step [s]")
 
 
-class Dig(_Strict):
+class Dig(Strict):
     """The pile and the phase triggers of a dig cycle ([W] §2.3)."""
 
     pile_distance: float = Field(
@@ -61,7 +58,7 @@ class Dig(_Strict):
     )
 
 
-class Run(_Strict):
+class Run(Strict):
     """A resolved run: machine and operator inlined."""
 
     machine: Machine

@@ -5,13 +5,13 @@ Angles in degrees in the file (``*_deg``), everything else SI.
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field, NonNegativeFloat, PositiveFloat, model_validator
+from pydantic import Field, NonNegativeFloat, PositiveFloat, model_validator
+
+from loadcalc.config.strict import Strict
 
 
-class Soil(BaseModel):
+class Soil(Strict):
     """One soil with its source."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
 
     name: str
     source: str = Field(description="where the values come from, and which were chosen how")

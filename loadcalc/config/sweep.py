@@ -19,14 +19,12 @@ from __future__ import annotations
 
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveFloat, PositiveInt, model_validator
+from pydantic import Field, PositiveFloat, PositiveInt, model_validator
+
+from loadcalc.config.strict import Strict
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class LatinHypercube(_Strict):
+class LatinHypercube(Strict):
     samples: PositiveInt = Field(description="number of samples")
     seed: int = Field(description="random seed (the same seed gives the same samples)")
     ranges: dict[str, tuple[float, float]] = Field(description="path → [low, high]")
@@ -39,7 +37,7 @@ class LatinHypercube(_Strict):
         return self
 
 
-class Block(_Strict):
+class Block(Strict):
     """One parameter block: exactly one of grid, zip, latin_hypercube, cases."""
 
     grid: dict[str, list[Any]] | None = None
@@ -58,7 +56,7 @@ class Block(_Strict):
         return self
 
 
-class Fatigue(_Strict):
+class Fatigue(Strict):
     """Damage-equivalent loads: S-N slope(s) and cycle counts."""
 
     wohler_exponents: tuple[PositiveFloat, ...] = Field(
@@ -73,7 +71,7 @@ class Fatigue(_Strict):
     )
 
 
-class Sweep(_Strict):
+class Sweep(Strict):
     """A sweep file."""
 
     name: str

@@ -21,6 +21,7 @@ from types import ModuleType
 from loadcalc import __version__
 from loadcalc.atomic import atomic_text
 from loadcalc.model.topology import Topology
+from loadcalc.numeric.jit import JIT
 
 CODEGEN_VERSION = "2"  # bump when generated code changes meaning
 
@@ -80,10 +81,9 @@ def _import(path: Path, key: str, jit: bool) -> ModuleType:
 
 
 def jit_default() -> bool:
-    """Compile with numba unless LOADCALC_JIT=0 or numba is not installed."""
-    if os.environ.get("LOADCALC_JIT", "1") == "0":
-        return False
-    return importlib.util.find_spec("numba") is not None
+    """Compile with numba unless LOADCALC_JIT=0 or numba is not installed (the one switch,
+    :data:`loadcalc.numeric.jit.JIT`)."""
+    return JIT
 
 
 def load_or_derive(topo: Topology, jit: bool | None = None) -> CompiledModel:
