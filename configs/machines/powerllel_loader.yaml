@@ -2,14 +2,26 @@
 # the bellcrank pivots on a Y-link grounded in the front frame, not on the boom; 10 bodies
 # (6 rigid + 2 cylinders × barrel/rod), 2 degrees of freedom (the two cylinder lengths).
 #
-# ILLUSTRATIVE GEOMETRY: not a manufacturer's design. The pins are the feasibility study's
-# well-conditioned Powerllel layout (../shared/SOLVER_NOTES.md) scaled ×1.28 to the 15–19 t class
-# (≈ 17 t operating mass, ≈ 3 m³ bucket, 2.9 m wide); masses and inertias are estimates.
+# ILLUSTRATIVE GEOMETRY: not a manufacturer's design; 15–19 t class (≈ 17 t operating mass,
+# ≈ 3 m³ bucket, 2.9 m wide); masses and inertias are estimates. The boom, the lift cylinder
+# and the bucket's shape are the earlier layout's (a well-conditioned Powerllel layout from a
+# feasibility study, scaled ×1.28); the tilt side (J2, J4, J7, J8, J6) and the guide
+# four-bar (J9, J10, J11) are synthesised by tools/synthesise_powerllel.py, which prints the
+# figures below: tilt cylinder and Y-link on the loader tower above the boom pivot, the
+# bellcrank above the boom, the bucket link along the boom's top.
 # Frame origin: ground level under the front-frame boom pivots; x forward, y up.
-# Hinge pin J12: 0.55 m fully lowered, 4.09 m at full lift; cond(∂Φ/∂q_dep) ≤ 30 everywhere.
-# Tilt-cylinder RETRACTION rolls the bucket back (the rod side carries breakout); full dump at
-# full lift ≈ −42° (hinge→lip line). Near the lowest boom positions the full-dump range would
-# put the lip below grade: ground contact is not modelled by the linkage.
+# Hinge pin J12: 0.55 m fully lowered, 4.09 m at full lift; cond(∂Φ/∂q_dep) ≤ 31 everywhere.
+# Tilt-cylinder EXTENSION rolls the bucket back (the piston side carries breakout, as in [W]).
+# Dig pose: lift 1.75 m, tilt 1.278 m (floor level, lip 5.5 cm above grade); from there the
+# bucket rolls back 40° onto its roll-back stop, 25 mm of tilt stroke before full extension;
+# breakout ≈ 149 kN vertical at the lip (tilt mechanical advantage 0.30 × 499 kN, 24.8 MPa on
+# the piston). Full dump at full lift −48° (hinge→lip line) on the dump stop, 17 mm before full
+# retraction (−51° at the cylinder's end). Partly parallel lift: at a fixed tilt length the
+# bucket turns 33° while the boom turns 54° (the bucket counter-rotates relative to the boom),
+# so the roll-back stop closes before full extension from the ground to lift 1.95 m (hinge
+# 1.17 m) and the dump stop before full retraction from lift 1.85 m to full lift; beyond these
+# the cylinder's cushioned end limits the stroke. Near the lowest boom positions the full-dump
+# range would put the lip below grade: ground contact is not modelled by the linkage.
 # Units: m, kg, kg·m² (about the mass centre), Pa, m², m³, N, N·s/m. Bores: [W] Table 1.
 name: powerllel_loader
 description: "Illustrative Powerllel-type loader linkage, 17 t class, 3 m3 bucket"
@@ -17,9 +29,9 @@ gravity: 9.81                     # [m/s²]
 ground:
   points:                         # front-frame pivots [m]
     J1: [0.0000, 2.4800]
-    J2: [-0.5696, 2.0960]
+    J2: [-0.3260, 3.1477]
     J3: [0.2560, 0.1760]
-    J4: [0.3405, 1.8157]
+    J4: [-0.0096, 3.0280]
 bodies:                           # points in the body frame = ground coordinates at the design pose [m]
   boom:                            # boom (J1 frame, J5 lift rod, J11 guide link, J12 bucket hinge)
     mass: 2250.0                   # [kg]
@@ -28,49 +40,49 @@ bodies:                           # points in the body frame = ground coordinate
     points:
       J1: [0.0000, 2.4800]
       J5: [1.2800, 1.5840]
-      J11: [2.8160, 1.1360]
+      J11: [2.3405, 0.7936]
       J12: [3.4560, 0.6880]
   y_link:                          # Y-link (J4 frame, J7 bellcrank)
-    mass: 180.0                    # [kg]
-    inertia: 28.0                  # about the mass centre [kg·m²]
-    mass_centre: [0.2752, 2.4397]   # [m]
+    mass: 190.0                    # [kg]
+    inertia: 33.0                  # about the mass centre [kg·m²]
+    mass_centre: [0.6527, 3.0303]   # [m]
     points:
-      J4: [0.3405, 1.8157]
-      J7: [0.2099, 3.0637]
+      J4: [-0.0096, 3.0280]
+      J7: [1.3150, 3.0326]
   bellcrank:                       # bellcrank (J6 bucket link, J7 Y-link, J8 tilt rod)
     mass: 360.0                    # [kg]
-    inertia: 45.0                  # about the mass centre [kg·m²]
-    mass_centre: [0.8457, 2.7172]   # [m]
+    inertia: 46.0                  # about the mass centre [kg·m²]
+    mass_centre: [1.0979, 2.8980]   # [m]
     points:
-      J6: [1.0509, 2.1715]
-      J7: [0.2099, 3.0637]
-      J8: [1.2762, 2.9165]
+      J6: [1.2097, 2.1537]
+      J7: [1.3150, 3.0326]
+      J8: [0.7691, 3.5078]
   bucket_link:                     # bucket link (J6 bellcrank, J9 guide link, J10 bucket)
-    mass: 310.0                    # [kg]
-    inertia: 210.0                 # about the mass centre [kg·m²]
-    mass_centre: [2.6970, 1.6817]   # [m]
+    mass: 315.0                    # [kg]
+    inertia: 224.0                 # about the mass centre [kg·m²]
+    mass_centre: [2.6693, 1.5216]   # [m]
     points:
-      J6: [1.0509, 2.1715]
-      J9: [3.2000, 1.6096]
-      J10: [3.8400, 1.2640]
+      J6: [1.2097, 2.1537]
+      J9: [2.8673, 1.5208]
+      J10: [3.9308, 0.8903]
   guide_link:                      # guide link (J9 bucket link, J11 boom)
-    mass: 120.0                    # [kg]
-    inertia: 8.0                   # about the mass centre [kg·m²]
-    mass_centre: [3.0080, 1.3728]   # [m]
+    mass: 180.0                    # [kg]
+    inertia: 26.0                  # about the mass centre [kg·m²]
+    mass_centre: [2.6039, 1.1572]   # [m]
     points:
-      J9: [3.2000, 1.6096]
-      J11: [2.8160, 1.1360]
+      J9: [2.8673, 1.5208]
+      J11: [2.3405, 0.7936]
   bucket:                          # bucket: P3 cutting edge (lip), payload = SAE J742 heaped-load mass centre
     mass: 1450.0                   # [kg]
     inertia: 820.0                 # about the mass centre [kg·m²]
     mass_centre: [4.0600, 0.5217]   # [m]
     points:
-      J10: [3.8400, 1.2640]
+      J10: [3.9308, 0.8903]
       J12: [3.4560, 0.6880]
       P3: [4.2522, -0.3589]
       payload: [4.2002, 0.5949]
-      stop_rollback: [3.3000, 1.1000]   # pads of the stop blocks
-      stop_dump: [3.0400, 0.5600]
+      stop_rollback: [3.6540, 1.0921]   # pads of the stop blocks
+      stop_dump: [3.1411, 0.3665]
 joints:                           # revolute; reaction = force on the first body by the second
   J1: {between: [boom.J1, ground.J1]}
   J4: {between: [y_link.J4, ground.J4]}
@@ -111,10 +123,10 @@ cylinders:
     count: 1                       # identical cylinders in parallel
     bore: 0.160                    # [m], [W] Table 1
     rod_diameter: 0.110            # [m]
-    length_min: 1.4464             # pin to pin [m]
-    length_max: 2.5984             # pin to pin [m]
-    barrel: {mass: 140.0, inertia: 27.0, cg_distance: 0.651}  # one cylinder
-    rod: {mass: 75.0, inertia: 14.0, cg_distance: 0.579}
+    length_min: 0.9632             # pin to pin [m]
+    length_max: 1.5404             # pin to pin [m]
+    barrel: {mass: 95.0, inertia: 8.0, cg_distance: 0.433}  # one cylinder
+    rod: {mass: 50.0, inertia: 4.0, cg_distance: 0.385}
     friction: {coulomb: 2000.0, viscous: 6000.0}   # seal friction, one cylinder [N], [N·s/m]
     end_stop:                      # stiffness: the rod column E·A_rod/length_max
       restitution: 0.5             # [-] at reference_speed
@@ -130,11 +142,12 @@ tool:
   payload_centre: payload
   lift_cylinder: lift
   tilt_cylinder: tilt
-  tilt_rollback: retract
+  tilt_rollback: extend
   bucket:                         # digging geometry ([W] §2.3, Figs 10–11); illustrative, 3 m³ class
     width: 2.90                   # cutting width w [m]
     edge_thickness: 0.025         # bolt-on cutting edge [m]; Bekker b = ½ of it ([W] §2.3)
     edge_angle_deg: -23.0         # floor at the lip in the bucket frame: level when rolled back 23°
+                                  # (the dig pose: lift 1.75 m, tilt 1.278 m, lip 5.5 cm above grade)
     edge_length: 0.20             # cutting-edge plate L_BOC [m]
     floor_length: 1.10            # bucket-floor curve length, L_T,crit [m]
     heaped_capacity: 3.0          # SAE J742 [m³]
@@ -143,8 +156,8 @@ stops:                            # bucket stop blocks on the boom: a pad on the
   rollback:                       # welded to the boom; rotation of the bucket relative to the boom
     body: bucket                  # from the design pose [deg], + rolls back
     relative_to: boom
-    pad: stop_rollback            # bucket point (0.44 m from J12) that meets the roll-back block
-    contact_angle_deg: 36.0
+    pad: stop_rollback            # bucket point (0.45 m from J12) that meets the roll-back block
+    contact_angle_deg: 62.7       # 40° beyond the floor-level dig pose
     closes: increasing
     pad_area: 0.015               # 100 × 150 mm steel block face [m²]
     block_height: 0.040           # [m]
@@ -152,11 +165,11 @@ stops:                            # bucket stop blocks on the boom: a pad on the
     plate_radius: 0.30            # free plate radius to the nearest stiffener [m]
     restitution: 0.5              # steel on steel at reference_speed [-]
     reference_speed: 0.2          # pad impact speed [m/s]
-  dump:                           # dump stop, ahead of the bellcrank–bucket-link toggle
+  dump:                           # dump stop: hinge→lip −48° at full lift (no toggle in the strokes)
     body: bucket
     relative_to: boom
-    pad: stop_dump                # bucket point (0.43 m from J12) that meets the dump block
-    contact_angle_deg: -30.0
+    pad: stop_dump                # bucket point (0.45 m from J12) that meets the dump block
+    contact_angle_deg: -47.0
     closes: decreasing
     pad_area: 0.015               # [m²]
     block_height: 0.040           # [m]

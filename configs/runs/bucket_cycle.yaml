@@ -2,7 +2,7 @@
 machine: ../machines/powerllel_loader.yaml
 operator: ../operators/bucket_cycle.yaml
 duration: 14.5                    # [s]
-initial_pose: {lift: 1.95, tilt: 2.34}   # cylinder lengths [m]: boom slightly raised, bucket at the dump stop
+initial_pose: {lift: 1.95, tilt: 0.985}   # cylinder lengths [m]: boom slightly raised, bucket 4° off the dump stop
 initial_rod_pressure: 1.0e6       # [Pa]
 output_interval: 0.002            # [s]
 solver: {method: LSODA, rtol: 1.0e-6}

@@ -9,7 +9,7 @@ dig:
   # rake_limit_deg: Phase 2 → 3 below this rake [deg]; default max(θ − δ, 10°)
   settle_time: 0.5                # after full roll [s]
 duration: 10.0                    # longest the cycle may take [s]
-initial_pose: {lift: 1.74, tilt: 1.69}   # [m]: bucket floor level, lip 5 cm above grade
+initial_pose: {lift: 1.75, tilt: 1.278}   # [m]: bucket floor level, lip 5 cm above grade
 initial_rod_pressure: 1.0e6       # [Pa]
 output_interval: 0.002            # [s]
 solver: {method: LSODA, rtol: 1.0e-6}

@@ -3,7 +3,7 @@
 machine: ../../configs/machines/powerllel_loader.yaml
 operator: sensitivity_operator.yaml
 duration: 3.0                     # [s]; the test shortens it with --set duration=2.0
-initial_pose: {lift: 2.80, tilt: 1.55}   # cylinder lengths [m]
+initial_pose: {lift: 2.80, tilt: 1.44}   # cylinder lengths [m]
 initial_rod_pressure: 1.0e6       # [Pa]
 output_interval: 0.002            # [s]
 solver: {method: LSODA, rtol: 1.0e-6}

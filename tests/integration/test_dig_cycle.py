@@ -125,7 +125,8 @@ def test_payload_at_the_volume_limit(dig):
 def test_operator_follows_the_template_within_the_speed_band(dig):
     """Recompute the Phase 2 lever throws from the operator file and the recorded forward
     speed: template(t − t₂) + gain·e, e = V_lo − V below the band, V_hi − V above, clipped;
-    the tilt throw's sign flipped as this machine's tilt retraction rolls back. The speed
+    the tilt throw's sign flipped where tilt retraction rolls back (not on this machine: its
+    extension rolls back, as in [W], and its throws are the template's own). The speed
     never exceeds the band's top (the operator eases off) and is inside the band for at least
     90 % of filling."""
     run, res = dig
@@ -138,7 +139,8 @@ def test_operator_follows_the_template_within_the_speed_band(dig):
     err = np.where(v < lo, lo - v, np.where(v > hi, hi - v, 0.0))
     cyls = list(res.model.topology.cylinders)
     for fname, f in run.machine.hydraulics.functions.items():
-        sign = -1.0 if f.cylinder == run.machine.tool.tilt_cylinder else 1.0
+        retract = run.machine.tool.tilt_rollback == "retract"
+        sign = -1.0 if f.cylinder == run.machine.tool.tilt_cylinder and retract else 1.0
         lever = ops.filling[fname]
         template = np.interp(th.t[mask] - t2, lever.time, lever.throw)
         # more or less throw in the template's direction, never reversed
@@ -181,7 +183,7 @@ def test_payload_merge_equals_a_point_load_statically():
     from loadcalc.simulation.dig_arrays import dig_arrays
 
     arr = dig_arrays(model, run)
-    q = model.assemble([1.9, 1.8])
+    q = model.assemble([1.9, 1.5])  # inside both strokes
     mass = 3000.0
     prm = model.k.payload_parameters(model.prm, mass, arr.digi, arr.digf)
     _, x = model.k.dependent_speeds(q, np.zeros(model.n_ind), model.prm)

@@ -47,12 +47,14 @@ def _bucket_rotation(res):
 
 
 def test_bucket_cycle_reaches_full_roll(bucket):
-    """From the dump stop the bucket rolls back (tilt retracting, tool.tilt_rollback = retract)
-    onto its roll-back block on the boom and holds there, then dumps back onto the dump block;
-    at rest on a block the pad penetrates by F/k: the rotation is the contact angle plus
-    asin(F/(k·r)) (the Hunt–Crossley law at zero rate, n = 1; 0.01°)."""
+    """From the dump stop the bucket rolls back (tilt extending, tool.tilt_rollback = extend, as
+    in [W]) onto its roll-back block on the boom and holds there, then dumps back onto the dump
+    block; at rest on a block the pad penetrates by F/k: the rotation is the contact angle plus
+    asin(F/(k·r)) (the Hunt–Crossley law at zero rate, n = 1; 0.01°). The block, not the
+    cylinder's end, holds the bucket: the tilt stays short of full extension (the shipped
+    geometry reaches the roll-back stop 6 mm before it at this boom height)."""
     th, machine = bucket.histories, bucket.model.machine
-    assert machine.tool.tilt_rollback == "retract"
+    assert machine.tool.tilt_rollback == "extend"
     rotation = _bucket_rotation(bucket)
     hold = (th.t > 5.8) & (th.t < 6.9)
     for name, when in (("rollback", hold), ("dump", th.t > th.t[-1] - 0.2)):
@@ -62,15 +64,18 @@ def test_bucket_cycle_reaches_full_roll(bucket):
         past = np.degrees(np.arcsin(force / (stop.stiffness * geo.radius)))
         assert np.allclose(rotation[when], stop.contact_angle_deg + geo.sign * past, atol=1e-2)
     i = list(machine.cylinders).index("tilt")
-    assert np.all(th.q[hold, i] > machine.cylinders["tilt"].length_min)  # the stop acted first
+    assert np.all(th.q[hold, i] < machine.cylinders["tilt"].length_max)  # the stop acted first
 
 
 def test_initial_pose_against_a_stop_is_a_clear_error(tmp_path):
+    """A run starting inside a stop is refused before anything is written: the bucket-cycle
+    pose with the tilt at 0.965 m, inside its stroke (from 0.963 m) but past the dump stop (at
+    0.969 m for this boom height; the file's 0.985 m is 4° clear of it)."""
     from typer.testing import CliRunner
 
     from loadcalc.cli import app
 
-    text = (RUNS / "bucket_cycle.yaml").read_text().replace("tilt: 2.34", "tilt: 2.58")
+    text = (RUNS / "bucket_cycle.yaml").read_text().replace("tilt: 0.985", "tilt: 0.965")
     run_file = RUNS / "_tmp_bad_stop.yaml"
     run_file.write_text(text)
     try:

@@ -85,7 +85,12 @@ def test_every_peak_row_of_a_shipped_run_names_phase_and_mechanism(path):
 
 def test_table1_j10_peak_is_a_relief_stall_on_the_rollback_stop_not_soil():
     """The largest J10 load of the Table 1 cycle comes in settle with the tilt held at the
-    pump relief against the roll-back stop: both are named, the soil is not."""
+    pump relief against the roll-back stop: both are named, the soil is not. The hold is named
+    "pump relief tilt" while the fed chamber stays within 2 % of the relief, or, once the lever
+    is back, as the tilt valve's closure on it ("valve reversal tilt"): with the shipped
+    geometry (tilt extension rolls back) the peak comes 30 ms after the lever is back at zero,
+    the valve closed on the piston chamber at relief, whose trapped pressure rings at 97–99 %
+    of it; the state check below holds the physics either way."""
     run, res = _result(TABLE1)
     p, machine = res.peaks, run.machine
     r = list(zip(p.channel, p.kind, strict=True)).index(("joint.J10.resultant", "max"))
@@ -94,7 +99,8 @@ def test_table1_j10_peak_is_a_relief_stall_on_the_rollback_stop_not_soil():
     rollback = [n for n, s in machine.stops.items() if getattr(s, "closes", "increasing")
                 == "increasing"]  # fmt: skip
     assert p.phase[r] == "settle"
-    assert any(x.startswith(("relief tilt", "pump relief tilt")) for x in parts), parts
+    held_by = ("relief tilt", "pump relief tilt", "valve reversal tilt")
+    assert any(x.startswith(held_by) for x in parts), parts
     assert f"stop {rollback[0]}" in parts and "soil loading" not in parts
     k = p.sample[r]  # the state agrees: the block is loaded, the tilt chamber at relief
     stop = [f"stop.{rollback[0]}.force", f"load.Fn_{rollback[0]}", f"load.Mz_{rollback[0]}"]
@@ -144,8 +150,10 @@ def test_the_console_peak_table_shows_phase_and_mechanism(written, monkeypatch):
     cli._print_peaks(res, top=12)
     lines = sink.getvalue().splitlines()
     assert "phase" in lines[2] and "mechanism" in lines[2]
-    shown = [line for line in lines if line.startswith("│ joint.J10.resultant ")]
-    r = res.peaks.channel.index("joint.J10.resultant")
+    # the largest pin load's row (J10 with the earlier geometry, the Y-link pins J4/J7 now)
+    pins = [k for k, c in enumerate(res.peaks.channel) if c.startswith("joint.")]
+    r = max(pins, key=lambda k: abs(res.peaks.value[k]))
+    shown = [line for line in lines if line.startswith(f"│ {res.peaks.channel[r]} ")]
     cells = [c.strip() for c in shown[0].split("│")[1:-1]]
     assert cells[-2:] == [res.peaks.phase[r], res.peaks.mechanism[r]]
 
@@ -164,7 +172,8 @@ def test_the_report_groups_the_governing_rows_by_mechanism(written, tmp_path):
                 channel, kind = (c.strip() for c in line.split("|")[1:3])
                 r = [(c, k) for c, k in zip(res.peaks.channel, res.peaks.kind, strict=True)]
                 assert res.peaks.mechanism[r.index((channel, kind))] == head
-    r = res.peaks.channel.index("joint.J10.resultant")
+    pins = [k for k, c in enumerate(res.peaks.channel) if c.startswith("joint.")]
+    r = max(pins, key=lambda k: abs(res.peaks.value[k]))
     assert res.peaks.mechanism[r] in heads  # the largest pin load is among them
     summary = md.read_text().split("| mechanism | rows |")[1].split("\n\n")[0]
     counts = {

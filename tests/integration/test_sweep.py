@@ -307,10 +307,11 @@ def test_report_shows_the_governing_cases(swept, tmp_path):
     assert res.exit_code == 0, res.output
     text = md.read_text()
     table = read_table(out)
-    r = table.channel.index("joint.J12.resultant")
-    assert (
-        f"| joint.J12.resultant | max | {table.value[r] / 1e3:.1f} | kN | {table.case[r]} |" in text
-    )
+    # the largest pin load is listed (J12 with the earlier Powerllel geometry, the Y-link now)
+    pins = [i for i, c in enumerate(table.channel) if c.startswith("joint.")]
+    r = max(pins, key=lambda i: abs(table.value[i]))
+    row = f"| {table.channel[r]} | {table.kind[r]} | {table.value[r] / 1e3:.1f} | kN | "
+    assert f"{row}{table.case[r]} |" in text
     figures = sorted(p.name for p in (tmp_path / "report_files").glob("*.png"))
     assert "envelopes.png" in figures and len(figures) == 3
     for png in (tmp_path / "report_files").glob("*.png"):
