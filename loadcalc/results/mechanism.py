@@ -17,6 +17,8 @@ from loadcalc.config.machine import Machine
 from loadcalc.results.channels import Channels
 
 PRESSURE_TOL = 0.01  # a relief is reached within 1 % of its setting [-]
+TRAPPED = 0.90  # a stall pressure stays trapped while the chamber keeps this share of it [-]
+# (the closed oil column rings a few % about the trapped pressure)
 END_TOL = 1e-4  # a cylinder is at its end within 0.1 mm of it [m]
 SPEED_TOL = 1e-3  # "moving towards an end": faster than 1 mm/s [m/s]
 REVERSAL_WINDOW = 0.3  # a valve reversal counts this long after it [s]
@@ -142,7 +144,7 @@ def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
         for p, side in ((p_pis, 1.0), (p_rod, -1.0)):
             fed = side * u > lim.dead_band[i]  # the valve open, feeding this chamber
             stall = fed & at_pump_relief & (p >= supply - PRESSURE_TOL * lim.pump_relief)
-            held |= _held(stall, p >= (1.0 - 2.0 * PRESSURE_TOL) * lim.pump_relief)
+            held |= _held(stall, p >= TRAPPED * lim.pump_relief)
         pump.append((f"pump relief {c}", held))
         at_min = length <= lim.length_min[i] + END_TOL
         at_max = length >= lim.length_max[i] - END_TOL

@@ -85,12 +85,9 @@ def test_every_peak_row_of_a_shipped_run_names_phase_and_mechanism(path):
 
 def test_table1_j10_peak_is_a_relief_stall_on_the_rollback_stop_not_soil():
     """The largest J10 load of the Table 1 cycle comes in settle with the tilt held at the
-    pump relief against the roll-back stop: both are named, the soil is not. The hold is named
-    "pump relief tilt" while the fed chamber stays within 2 % of the relief, or, once the lever
-    is back, as the tilt valve's closure on it ("valve reversal tilt"): with the shipped
-    geometry (tilt extension rolls back) the peak comes 30 ms after the lever is back at zero,
-    the valve closed on the piston chamber at relief, whose trapped pressure rings at 97–99 %
-    of it; the state check below holds the physics either way."""
+    pump relief against the roll-back stop: both are named, the soil is not. The peak comes
+    30 ms after the lever is back at zero: the valve closed on the piston chamber at relief,
+    whose trapped pressure rings at 97–99 % of it, still read as the stall (≥ 90 %)."""
     run, res = _result(TABLE1)
     p, machine = res.peaks, run.machine
     r = list(zip(p.channel, p.kind, strict=True)).index(("joint.J10.resultant", "max"))
@@ -99,8 +96,7 @@ def test_table1_j10_peak_is_a_relief_stall_on_the_rollback_stop_not_soil():
     rollback = [n for n, s in machine.stops.items() if getattr(s, "closes", "increasing")
                 == "increasing"]  # fmt: skip
     assert p.phase[r] == "settle"
-    held_by = ("relief tilt", "pump relief tilt", "valve reversal tilt")
-    assert any(x.startswith(held_by) for x in parts), parts
+    assert "pump relief tilt" in parts, parts
     assert f"stop {rollback[0]}" in parts and "soil loading" not in parts
     k = p.sample[r]  # the state agrees: the block is loaded, the tilt chamber at relief
     stop = [f"stop.{rollback[0]}.force", f"load.Fn_{rollback[0]}", f"load.Mz_{rollback[0]}"]

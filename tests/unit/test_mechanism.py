@@ -92,10 +92,10 @@ def test_pump_relief_needs_the_fed_chamber_at_supply_and_an_open_valve():
 def test_the_stall_pressure_trapped_by_the_closing_valve_still_reads_as_pump_relief():
     """Stalled at the pump relief (rod fed at supply), then the lever closes: the supply drops
     to standby but the rod chamber keeps the relief pressure — still 'pump relief tilt' —
-    until it falls below 98 % of the setting; compressed back above it later, with no new
+    until it falls below 90 % of the setting; compressed back above it later, with no new
     stall, it is not. A chamber never fed at relief does not count either."""
     supply = [PUMP, PUMP, 2e6, 2e6, 2e6, 2e6, 2e6]
-    p_rod = [PUMP, PUMP, 24.9e6, 24.4e6, 24.0e6, 24.9e6, 24.9e6]
+    p_rod = [PUMP, PUMP, 24.9e6, 22.5e6, 22.0e6, 24.9e6, 24.9e6]  # 90 %: 22.32 MPa
     throw = [-0.8, -0.8, 0.0, 0.0, 0.0, 0.0, 0.0]
     ch = _channels(
         7, dt=1.0, hydraulics__supply_pressure=supply, cylinder__tilt__pressure_rod=p_rod
