@@ -365,3 +365,26 @@ def test_dig_right_hand_side_without_numba_matches(dig):
             out.append(m.k.dig_rhs(sol.t[i], y, *args))
         scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))
         assert np.all(np.abs(out[0] - out[1]) <= 1e-9 * scale), phase
+
+
+# [W] Fig. 17 and its text: filling over about 4–7 s, the final rollback over about 7–9 s
+W_FILLING, W_ROLLBACK = 3.0, 2.0  # [s]
+
+
+def test_table1_cycle_beside_w_fig17(dig):
+    """The Table 1 cycle has [W]'s shape (docs/dig_cycle.md): filling and rollback last within
+    a factor of 3 of [W]'s ≈ 3 s and ≈ 2 s (an illustrative machine, bucket and template: [W]
+    publish none of them), tilt extension rolls back so breakout is on the piston side, and
+    the tilt piston pressure rises over the final rollback (the last 30 % of it averages more
+    than the rest and than filling), as [W] Fig. 17 shows from 7 to 9 s."""
+    run, res = dig
+    tr = res.histories.soil.transitions
+    filling, rollback = tr[1].time - tr[0].time, tr[2].time - tr[1].time
+    assert W_FILLING / 3 <= filling <= 3 * W_FILLING
+    assert W_ROLLBACK / 3 <= rollback <= 3 * W_ROLLBACK
+    assert run.machine.tool.tilt_rollback == "extend"
+    p = res.histories.pressure_piston[:, list(res.model.topology.cylinders).index("tilt")]
+    rows = np.flatnonzero(_phase_samples(res, 3))
+    late, early = rows[int(0.7 * rows.size) :], rows[: int(0.7 * rows.size)]
+    assert p[late].mean() > 1.5 * p[early].mean()
+    assert p[late].mean() > p[_phase_samples(res, 2)].mean()
