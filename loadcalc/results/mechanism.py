@@ -135,10 +135,14 @@ def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
         p_pis = ch.column(f"cylinder.{c}.pressure_piston")
         p_rod = ch.column(f"cylinder.{c}.pressure_rod")
         length, speed = ch.column(f"cylinder.{c}.length"), ch.column(f"cylinder.{c}.velocity")
+        # in its cushion a chamber's pressure is the cushion's: the port relief downstream of
+        # the groove sees the lower line pressure (loadcalc/hydraulics/cushion.py)
+        cap_cushion = length < lim.length_min[i] + lim.cushion[i]
+        head_cushion = length > lim.length_max[i] - lim.cushion[i]
         if np.isfinite(lim.port_relief[i]):
             cracking = (1.0 - PRESSURE_TOL) * lim.port_relief[i]
-            relief += [(f"relief {c} piston port", p_pis >= cracking),
-                       (f"relief {c} rod port", p_rod >= cracking)]  # fmt: skip
+            relief += [(f"relief {c} piston port", (p_pis >= cracking) & ~cap_cushion),
+                       (f"relief {c} rod port", (p_rod >= cracking) & ~head_cushion)]  # fmt: skip
         u = throw.get(c, np.zeros(n))
         held = np.zeros(n, dtype=bool)
         for p, side in ((p_pis, 1.0), (p_rod, -1.0)):
@@ -149,8 +153,8 @@ def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
         at_min = length <= lim.length_min[i] + END_TOL
         at_max = length >= lim.length_max[i] - END_TOL
         ends += [(f"end stop {c} retracted", at_min), (f"end stop {c} extended", at_max)]
-        near_min = (length < lim.length_min[i] + lim.cushion[i]) & (speed < -SPEED_TOL)
-        near_max = (length > lim.length_max[i] - lim.cushion[i]) & (speed > SPEED_TOL)
+        near_min = cap_cushion & (speed < -SPEED_TOL)
+        near_max = head_cushion & (speed > SPEED_TOL)
         cushions += [(f"cushion {c} retracted", near_min & ~at_min),
                      (f"cushion {c} extended", near_max & ~at_max)]  # fmt: skip
     return relief, pump, ends, cushions

@@ -209,7 +209,7 @@ def test_static_hold_and_motion_only_when_nothing_else_acts():
 def test_every_label_lists_its_mechanisms_in_the_documented_order():
     """All mechanisms at once: the label lists them in ORDER, each once."""
     ch = _channels(
-        1, cylinder__tilt__pressure_piston=RELIEF, cylinder__tilt__pressure_rod=PUMP,
+        1, cylinder__tilt__pressure_piston=PUMP, cylinder__tilt__pressure_rod=RELIEF,
         hydraulics__supply_pressure=PUMP, load__Mz_bucket=1e5, cylinder__tilt__length=1.02,
         cylinder__tilt__velocity=-0.1, soil__f_h=1e4, soil__f_v=0.0, soil__moment=0.0,
     )  # fmt: skip
@@ -218,7 +218,7 @@ def test_every_label_lists_its_mechanisms_in_the_documented_order():
     throw = np.where(np.arange(n) < 20, 0.5, -0.5)
     label = sample_mechanisms(ch, LIMITS, {"tilt": throw}, np.full(n, "filling"), (0.0, 1.0))[-1]
     assert _parts(label) == [
-        "relief tilt piston port", "pump relief tilt", "stop bucket", "cushion tilt retracted",
+        "relief tilt rod port", "pump relief tilt", "stop bucket", "cushion tilt retracted",
         "soil loading", "payload transfer", "valve reversal tilt_valve",
     ]  # fmt: skip
     groups = [next(g for g in sorted(ORDER, key=len, reverse=True) if p.startswith(g))
@@ -261,3 +261,13 @@ def test_machine_limits_read_the_machine_file():
     assert lim.length_min.tolist() == [0.95] and lim.length_max.tolist() == [1.60]
     assert lim.port_relief.tolist() == [28.0e6] and lim.pump_relief == 24.8e6
     assert lim.dead_band.tolist() == [0.0] and lim.stops == ()
+
+
+def test_a_chamber_in_its_cushion_is_not_at_its_port_relief():
+    """Above the port-relief setting inside its cushion the pressure is the cushion's (the
+    relief sits downstream of the groove): no relief label, the cushion named instead."""
+    ch = _channels(1, cylinder__tilt__pressure_piston=RELIEF * 1.5, cylinder__tilt__length=1.02,
+                   cylinder__tilt__velocity=-0.1)  # fmt: skip
+    assert _parts(_labels(ch)[0]) == ["cushion tilt retracted"]
+    mid = _channels(1, cylinder__tilt__pressure_piston=RELIEF * 1.5)
+    assert "relief tilt piston port" in _parts(_labels(mid)[0])
