@@ -129,11 +129,13 @@ def check_machine(data: dict, file: str) -> list[Issue]:
     issues += _check_tool(_dict(data.get("tool")), bodies, cylinders, seen, file)
     issues += _check_circuit(_dict(data.get("hydraulics")), cylinders, file)
     for sname, stop in _dict(data.get("stops")).items():
-        issues += _check_stop(sname, _dict(stop), bodies, joint_edges, points_of, file)
+        issues += _check_stop(sname, _dict(stop), bodies, joints, joint_edges, points_of, file)
     return issues
 
 
-def _check_stop(sname: str, stop: dict, bodies: dict, edges, points_of, file: str) -> list[Issue]:
+def _check_stop(
+    sname: str, stop: dict, bodies: dict, joints: dict, edges, points_of, file: str
+) -> list[Issue]:
     """A stop block's bodies exist and share a revolute joint, and its pad is a point of its
     body away from that hinge."""
     issues: list[Issue] = []
@@ -172,7 +174,35 @@ def _check_stop(sname: str, stop: dict, bodies: dict, edges, points_of, file: st
                 f"unknown point '{pad}' of '{body}'{_suggest(pad, options)}",
             )
         )
+    elif isinstance(pad, str) and _pad_radius(joints, body, carrier, pad, points_of) < 1e-3:
+        issues.append(
+            Issue(
+                file,
+                f"stops.{sname}.pad",
+                f"'{pad}' lies on the hinge of '{body}' and '{carrier}': the pad force would "
+                "have no lever arm (put the pad where the block meets the body)",
+            )
+        )
     return issues
+
+
+def _pad_radius(joints: dict, body: str, carrier: str, pad: str, points_of) -> float:
+    """Distance [m] of the pad from the hinge joining ``body`` and ``carrier`` (inf when the
+    data do not give it: other checks report that)."""
+    for joint in joints.values():
+        between = _dict(joint).get("between")
+        if not isinstance(between, list | tuple) or len(between) != 2:
+            continue
+        refs = [r.split(".") for r in between if isinstance(r, str) and _REF.match(r)]
+        if len(refs) == 2 and {refs[0][0], refs[1][0]} == {body, carrier}:
+            hinge = next(point for b, point in refs if b == body)
+            points = points_of(body)
+            try:
+                (x0, y0), (x1, y1) = points[hinge], points[pad]
+                return ((float(x1) - float(x0)) ** 2 + (float(y1) - float(y0)) ** 2) ** 0.5
+            except (KeyError, TypeError, ValueError):
+                return float("inf")
+    return float("inf")
 
 
 def _check_circuit(circuit: dict, cylinders: dict, file: str) -> list[Issue]:

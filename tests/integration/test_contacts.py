@@ -193,3 +193,31 @@ def test_the_pump_flow_must_be_stated(tmp_path):
     bad.write_text(text)
     with pytest.raises(ConfigError, match="hydraulics.pump.*state the pump flow once"):
         load_machine(bad)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "reason"),
+    [
+        ("    pad: pad\n", "    pad: J12\n", "stops.rollback.pad", "lies on the hinge"),
+        ("    pad: pad\n", "    pad: padd\n", "stops.rollback.pad", "unknown point 'padd'"),
+        ("    relative_to: boom\n", "    relative_to: ground\n", "stops.rollback.relative_to",
+         "share no revolute joint"),
+        ("    closes: increasing\n", "    closes: up\n", "stops.rollback.closes", "increasing"),
+    ],
+)  # fmt: skip
+def test_a_bad_stop_block_is_a_one_line_error(tmp_path, old, new, field, reason):
+    """A stop whose pad is missing or on the hinge, or whose bodies share no hinge, is a
+    validation error naming the file and the field, exit code 2."""
+    from typer.testing import CliRunner
+
+    from loadcalc.cli import app
+
+    text = (DATA / "clamp_bucket.yaml").read_text()
+    assert old in text
+    bad = tmp_path / "bad_stop.yaml"
+    bad.write_text(text.replace(old, new))
+    result = CliRunner().invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert any(
+        ln.startswith(f"{bad}: {field}: ") and reason in ln for ln in result.output.splitlines()
+    ), result.output
