@@ -221,3 +221,39 @@ def test_a_bad_stop_block_is_a_one_line_error(tmp_path, old, new, field, reason)
     assert any(
         ln.startswith(f"{bad}: {field}: ") and reason in ln for ln in result.output.splitlines()
     ), result.output
+
+
+def test_pad_forces_written_and_read_back(tmp_path):
+    """`loadcalc run` of the bucket cycle writes /stops/<name> (h5py) and a pad-force row in
+    peaks.csv (pandas): the ground-frame pad force has the magnitude of the normal force, the
+    carrier's copy is its opposite (rotated back by the carrier's angle), and the peak row is
+    the history's maximum, labelled as that stop's contact."""
+    import subprocess
+    import sys
+
+    import h5py
+    import pandas as pd
+
+    from tests.conftest import ROOT
+
+    out = tmp_path / "bucket"
+    run = ROOT / "configs" / "runs" / "bucket_cycle.yaml"
+    proc = subprocess.run([sys.executable, "-m", "loadcalc", "run", str(run), "-o", str(out)],
+                          capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    peaks = pd.read_csv(out / "peaks.csv")
+    with h5py.File(out / "results.h5", "r") as f:
+        for name in ("rollback", "dump"):
+            g = f[f"stops/{name}"]
+            normal, force, carrier = (g[k][()] for k in ("normal_force", "force", "force_carrier"))
+            assert g["normal_force"].attrs["units"] == "N" and normal.max() > 1e5
+            assert np.all(normal >= 0.0)
+            assert np.allclose(np.hypot(*force.T), normal, rtol=1e-9, atol=1e-6)
+            theta = f[f"bodies/{g.attrs['carrier']}/angle"][()]
+            c, s = np.cos(theta), np.sin(theta)
+            back = np.column_stack([c * carrier[:, 0] - s * carrier[:, 1],
+                                    s * carrier[:, 0] + c * carrier[:, 1]])  # fmt: skip
+            assert np.allclose(back, -force, rtol=1e-9, atol=1e-6)
+            row = peaks[(peaks["channel"] == f"stop.{name}.force") & (peaks["kind"] == "max")]
+            assert len(row) == 1 and row["value"].iloc[0] == pytest.approx(normal.max())
+            assert f"stop {name}" in row["mechanism"].iloc[0]
