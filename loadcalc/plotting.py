@@ -10,7 +10,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from dataclasses import dataclass  # noqa: E402
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -18,6 +17,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from loadcalc.kinematics import all_point_positions  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
+from loadcalc.results.history_data import HistoryData, history_data  # noqa: E402
 
 
 def draw_poses(model: NumericModel, poses: list[np.ndarray], labels: list[str]) -> Figure:
@@ -69,36 +69,6 @@ def _shade_phases(axes, t: np.ndarray, phase: np.ndarray, names: tuple[str, ...]
             0.5 * (t[a] + t[b]), 1.02, names[code], transform=axes[0].get_xaxis_transform(),
             ha="center", va="bottom", fontsize=8,
         )  # fmt: skip
-
-
-@dataclass(frozen=True)
-class HistoryData:
-    """What the time-history figure shows (SI): from a run in memory or from results.h5."""
-
-    t: np.ndarray
-    pressures: dict[str, tuple[np.ndarray, np.ndarray]]  # cylinder → (piston, rod) [Pa]
-    pins: dict[str, np.ndarray]  # joint → force resultant [N]
-    soil: dict[str, np.ndarray] | None = None  # f_h, f_v, moment, horizontal_load, speed
-    phase: np.ndarray | None = None
-    phase_names: tuple[str, ...] = ()
-    payload: np.ndarray | None = None  # [kg]
-
-
-def history_data(model: NumericModel, th) -> HistoryData:
-    """HistoryData of a run in memory (TimeHistories)."""
-    cyl = model.topology.cylinders
-    pressures = {c: (th.pressure_piston[:, i], th.pressure_rod[:, i]) for i, c in enumerate(cyl)}
-    pins = {
-        j: np.hypot(*th.reactions.force[:, k, :].T) for k, j in enumerate(th.reactions.joint_names)
-    }
-    if th.soil is None:
-        return HistoryData(th.t, pressures, pins)
-    v = th.soil.values
-    soil = {k: v[k] for k in ("f_h", "f_v", "moment", "horizontal_load", "vehicle_speed")}
-    return HistoryData(
-        th.t, pressures, pins, soil, v["phase"].astype(int), th.soil.phase_names,
-        th.soil.payload_mass,
-    )  # fmt: skip
 
 
 def history_figure(data: HistoryData, title: str = "") -> Figure:

@@ -25,14 +25,6 @@ def _dict(value: Any) -> dict:
     return value if isinstance(value, dict) else {}
 
 
-def cylinder_joint_names(machine) -> dict[str, tuple[str, str]]:
-    """Names of each cylinder's two pin joints: {cylinder: (barrel-end name, rod-end name)}."""
-    return {
-        name: (cyl.barrel_joint or f"{name}_barrel_pin", cyl.rod_joint or f"{name}_rod_pin")
-        for name, cyl in machine.cylinders.items()
-    }
-
-
 def mobility_count(n_bodies: int, n_joints: int, n_cylinders: int) -> int:
     """Planar Gruebler count 3·bodies − 2·(revolute + prismatic), cylinder parts counted."""
     bodies = n_bodies + 2 * n_cylinders

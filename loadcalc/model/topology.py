@@ -17,7 +17,6 @@ import hashlib
 import json
 from dataclasses import asdict, dataclass, field
 
-from loadcalc.config.checks import cylinder_joint_names
 from loadcalc.config.machine import GROUND, Machine
 
 PIN = "pin"  # name of the single point of a cylinder barrel or rod body
@@ -110,6 +109,14 @@ class Topology:
         structure.pop("machine")
         payload = json.dumps(structure, sort_keys=True, default=str)
         return hashlib.sha256(payload.encode()).hexdigest()
+
+
+def cylinder_joint_names(machine: Machine) -> dict[str, tuple[str, str]]:
+    """Names of each cylinder's two pin joints: {cylinder: (barrel-end name, rod-end name)}."""
+    return {
+        name: (cyl.barrel_joint or f"{name}_barrel_pin", cyl.rod_joint or f"{name}_rod_pin")
+        for name, cyl in machine.cylinders.items()
+    }
 
 
 def _cylinder_pins(machine: Machine) -> list[PinJoint]:

@@ -98,7 +98,7 @@ def load_or_derive(topo: Topology, jit: bool | None = None) -> CompiledModel:
         from loadcalc.numeric.codegen import module_source
 
         model = derive(topo)
-        atomic_text(source, module_source(model, key))
+        atomic_text(source, module_source(model, key, CODEGEN_VERSION))
         atomic_text(meta, json.dumps({"param_keys": model.param_keys, "key": key}))
         derived = True
     param_keys = tuple(tuple(k) for k in json.loads(meta.read_text())["param_keys"])

@@ -86,7 +86,7 @@ def read_table(results: Path) -> TableRows:
 
 def read_histories(results_h5: Path):
     """The time-history figure's data from a run's results.h5."""
-    from loadcalc.plotting import HistoryData
+    from loadcalc.results.history_data import HistoryData
 
     with h5py.File(results_h5, "r") as f:
         t = f["time"][()]

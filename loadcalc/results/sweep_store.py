@@ -25,8 +25,8 @@ import numpy as np
 
 from loadcalc.atomic import atomic_write
 from loadcalc.results.extremes import N_SECTORS, SweepExtremes
+from loadcalc.results.outcome import Outcome
 from loadcalc.results.peaks import PeakTable
-from loadcalc.sweep.worker import Outcome
 
 MANIFEST = "manifest.json"
 

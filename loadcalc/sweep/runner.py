@@ -24,8 +24,9 @@ from loadcalc.results import sweep_store as store
 from loadcalc.results.channels import channel_unit
 from loadcalc.results.extremes import SweepExtremes, sweep_envelope, sweep_extremes
 from loadcalc.results.fatigue import damage_equivalent_load, weighted_sums
+from loadcalc.results.outcome import Outcome
 from loadcalc.sweep.expand import Case, describe, expand
-from loadcalc.sweep.worker import Outcome, Task, run_task
+from loadcalc.sweep.worker import Task, run_task
 
 
 @dataclass(frozen=True)

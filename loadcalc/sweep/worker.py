@@ -12,11 +12,9 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from loadcalc.config.sweep import Fatigue
 from loadcalc.errors import LoadcalcError
-from loadcalc.results.peaks import PeakTable
+from loadcalc.results.outcome import Outcome
 from loadcalc.sweep.expand import Case
 
 _COMPILED: dict[str, object] = {}  # topology digest → CompiledModel, per process
@@ -28,24 +26,6 @@ class Task:
     case: Case
     fatigue: Fatigue
     histories_dir: str | None  # write the full results.h5 here (None: not asked)
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """What a case reduces to (picklable)."""
-
-    name: str
-    index: int
-    ok: bool
-    error: str
-    wall: float  # [s]
-    extremes: PeakTable | None
-    envelope_joints: tuple[str, ...]
-    envelope: np.ndarray | None  # (n_joint, N_SECTORS) [N]
-    fatigue_channels: tuple[str, ...]
-    damage: np.ndarray | None  # (n_channel, n_exponent) damage sums
-    config: str = ""  # the resolved run (YAML): machine geometry for the FEA export
-    peak_rss_mb: float = 0.0  # the worker process's peak resident memory so far [MB]
 
 
 def _peak_rss() -> float:
