@@ -19,8 +19,8 @@ os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache
 
 from loadcalc.config.loader import load_run  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
+from loadcalc.pipeline import initial_state, run_case  # noqa: E402
 from loadcalc.simulation.arrays import circuit_arrays  # noqa: E402
-from loadcalc.simulation.case import initial_state, run_case  # noqa: E402
 from loadcalc.simulation.dig_arrays import dig_arrays  # noqa: E402
 
 RUN = ROOT / "configs" / "runs" / "dig_table1.yaml"

@@ -18,8 +18,8 @@ os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache
 
 from loadcalc.config.loader import load_run  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
+from loadcalc.pipeline import run_case  # noqa: E402
 from loadcalc.results.store import write_run  # noqa: E402
-from loadcalc.simulation.case import run_case  # noqa: E402
 
 RUNS = ["boom_cycle", "bucket_cycle"]
 

@@ -139,8 +139,8 @@ def run(
 
     from loadcalc.config.loader import load_run
     from loadcalc.numeric.model import NumericModel
+    from loadcalc.pipeline import InitialStateError, run_case
     from loadcalc.results.store import remove_previous, write_run
-    from loadcalc.simulation.case import InitialStateError, run_case
     from loadcalc.simulation.integrate import SimulationError
 
     try:

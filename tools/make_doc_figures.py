@@ -14,8 +14,8 @@ import yaml
 from loadcalc.atomic import atomic_write
 from loadcalc.config.loader import load_run
 from loadcalc.numeric.model import NumericModel
+from loadcalc.pipeline import run_case
 from loadcalc.plotting import dig_cycle_figure, trigger_figure
-from loadcalc.simulation.case import run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "figures"

@@ -16,6 +16,7 @@ from __future__ import annotations
 import csv
 import datetime as dt
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import h5py
 import numpy as np
@@ -23,7 +24,9 @@ import yaml
 
 from loadcalc import __version__
 from loadcalc.atomic import atomic_text, atomic_write
-from loadcalc.sweep.sensitivity import Parameter, SensitivityTable, Verdict
+
+if TYPE_CHECKING:  # the records come from the sweep stage above; only their types here
+    from loadcalc.sweep.sensitivity import Parameter, SensitivityTable, Verdict
 
 CSV = "sensitivity.csv"
 HDF5 = "sensitivity.h5"

@@ -55,7 +55,7 @@ def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
     return digest.hexdigest()
 
 
-_PRELOAD = ["numpy", "scipy.integrate", "h5py", "loadcalc.simulation.case", "loadcalc.sweep.worker"]
+_PRELOAD = ["numpy", "scipy.integrate", "h5py", "loadcalc.pipeline", "loadcalc.sweep.worker"]
 
 
 def _context():

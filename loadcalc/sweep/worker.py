@@ -48,9 +48,9 @@ def _model(machine):
 def run_task(task: Task) -> Outcome:
     """Load, simulate and reduce one case; any error becomes a failed Outcome."""
     from loadcalc.config.loader import load_run
+    from loadcalc.pipeline import run_case
     from loadcalc.results.extremes import case_extremes, pin_envelope
     from loadcalc.results.fatigue import case_damage
-    from loadcalc.simulation.case import run_case
 
     start = time.perf_counter()
     case = task.case

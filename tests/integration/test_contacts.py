@@ -12,9 +12,9 @@ from loadcalc.config.loader import load_machine, load_run
 from loadcalc.errors import ConfigError
 from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
+from loadcalc.pipeline import run_case
 from loadcalc.reactions import solve_reactions
 from loadcalc.simulation.arrays import circuit_arrays
-from loadcalc.simulation.case import run_case
 from loadcalc.stops import hunt_crossley_alpha, hunt_crossley_force
 from tests.conftest import DATA
 

@@ -8,7 +8,7 @@ import pytest
 from loadcalc.config.loader import load_run
 from loadcalc.kinematics import workspace
 from loadcalc.model.stop_geometry import stop_geometry
-from loadcalc.simulation.case import run_case
+from loadcalc.pipeline import run_case
 from tests.conftest import ROOT
 
 RUNS = ROOT / "configs" / "runs"

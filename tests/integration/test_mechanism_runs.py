@@ -15,13 +15,13 @@ import yaml
 from rich.console import Console
 
 from loadcalc.config.loader import load_run
+from loadcalc.pipeline import run_case
 from loadcalc.results.fea_export import WRITERS
 from loadcalc.results.loadcases import governs_part, part_load_case
 from loadcalc.results.mechanism import NO_SOIL_PHASE
 from loadcalc.results.report import write_report
 from loadcalc.results.store import write_run
 from loadcalc.results.store_read import read_table
-from loadcalc.simulation.case import run_case
 from loadcalc.simulation.dig import PHASE_NAMES
 from tests.conftest import ROOT
 

@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
 from loadcalc.hydraulics.chamber import piston_area
-from loadcalc.simulation.case import run_case
+from loadcalc.pipeline import run_case
 from loadcalc.simulation.initial import holding_forces
 from tests.conftest import DATA
 

@@ -16,8 +16,8 @@ from loadcalc import cli_common
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
 from loadcalc.errors import ConfigError
+from loadcalc.pipeline import run_case
 from loadcalc.results.extremes import extreme_requests
-from loadcalc.simulation.case import run_case
 from loadcalc.sweep import sensitivity as sens
 from tests.conftest import DATA, ROOT
 

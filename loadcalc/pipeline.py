@@ -1,4 +1,7 @@
-"""One run from a resolved run file to its load tables; connects the stages, nothing more."""
+"""One run from a resolved run file to its load tables; connects the stages, nothing more.
+
+It sits above every stage (config → model → numeric → simulation → results), so no stage
+imports another stage above it."""
 
 from __future__ import annotations
 
