@@ -55,13 +55,14 @@ def _derivation_split() -> dict:
     from loadcalc.config.loader import load_machine
     from loadcalc.model.symbolic import derive
     from loadcalc.model.topology import build_topology
+    from loadcalc.numeric.cache import CODEGEN_VERSION
     from loadcalc.numeric.codegen import module_source
 
     topo = build_topology(load_machine(MACHINE))
     t0 = time.perf_counter()
     model = derive(topo)
     t1 = time.perf_counter()
-    src = module_source(model, "bench")
+    src = module_source(model, "bench", CODEGEN_VERSION)
     t2 = time.perf_counter()
     return {"kane": t1 - t0, "codegen": t2 - t1, "lines": src.count("\n")}
 
