@@ -56,6 +56,7 @@ def _kernel_sources() -> str:
     root = Path(__file__).resolve().parents[1]
     names = ["numeric/kernels.tmpl", "numeric/system.tmpl", "numeric/dig.tmpl"]
     names += ["numeric/codegen.py", "stops.py", "simulation/dig_layout.py"]
+    names += ["simulation/circuit_layout.py"]
     names += [f"{pkg}/{p.name}" for pkg in ("hydraulics", "soil") for p in
               sorted((root / pkg).glob("*.py"))]  # fmt: skip
     return "".join((root / n).read_text(encoding="utf-8") for n in names)

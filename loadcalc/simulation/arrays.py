@@ -12,9 +12,52 @@ from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.model.stop_geometry import stop_geometry
+from loadcalc.simulation.circuit_layout import (
+    FP_AP,
+    FP_AR,
+    FP_AS,
+    FP_C1I,
+    FP_C1O,
+    FP_C2I,
+    FP_C2O,
+    FP_ECU,
+    FP_FC,
+    FP_FV,
+    FP_GCP,
+    FP_GCR,
+    FP_KMU,
+    FP_KREL,
+    FP_KS,
+    FP_LCU,
+    FP_LEAK,
+    FP_LMAX,
+    FP_LMIN,
+    FP_NS,
+    FP_PPORT,
+    FP_VDP,
+    FP_VDR,
+    FP_VS,
+    GP_BETA,
+    GP_G,
+    GP_MARGIN,
+    GP_PLAM,
+    GP_PT,
+    GP_QMAX,
+    GP_RELIEF,
+    GP_RHO,
+    GP_STANDBY,
+    N_FPAR,
+    N_GPAR,
+    N_SPAR,
+    SP_ALPHA,
+    SP_K,
+    SP_LIM,
+    SP_N,
+    SP_R,
+    SP_REF,
+    SP_SIGN,
+)
 from loadcalc.stops import hunt_crossley_alpha
-
-N_FPAR = 24
 
 
 @dataclass(frozen=True)
@@ -70,27 +113,35 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
         a_r = rod_side_area(cyl.bore, cyl.rod_diameter) * cyl.count
         fname, f = by_cylinder.get(cname, (None, None))
         names.append(fname)
-        row = [a_p, a_r, cyl.length_min, cyl.length_max]
-        if f is None:
-            row += [1e-3, 1e-3, 0.7, 0.7, 0.7, 0.7, hyd.pump.relief_pressure, 1e-7, 1e-7, 0.0]
+        row = fpar[i]
+        row[[FP_AP, FP_AR, FP_LMIN, FP_LMAX]] = a_p, a_r, cyl.length_min, cyl.length_max
+        if f is None:  # no valve: closed, tiny dead volumes, relief at the pump's
+            row[[FP_VDP, FP_VDR, FP_C1I, FP_C1O, FP_C2I, FP_C2O]] = 1e-3, 1e-3, 0.7, 0.7, 0.7, 0.7
+            row[[FP_PPORT, FP_KREL, FP_KMU]] = hyd.pump.relief_pressure, 1e-7, 1e-7
             vt.append(())
             va.append(())
         else:
-            row += [f.dead_volume_piston, f.dead_volume_rod, f.c1_in, f.c1_out, f.c2_in, f.c2_out]
-            row += [f.port_relief_pressure, f.relief_conductance, f.makeup_conductance]
-            row += [f.leakage_area]
+            row[[FP_VDP, FP_VDR]] = f.dead_volume_piston, f.dead_volume_rod
+            row[[FP_C1I, FP_C1O, FP_C2I, FP_C2O]] = f.c1_in, f.c1_out, f.c2_in, f.c2_out
+            row[[FP_PPORT, FP_KREL, FP_KMU]] = (
+                f.port_relief_pressure, f.relief_conductance, f.makeup_conductance,
+            )  # fmt: skip
+            row[FP_LEAK] = f.leakage_area
             vt.append(f.valve_throw)
             va.append(f.valve_area)
         fr, stop = cyl.friction, cyl.end_stop
-        row += [fr.coulomb * cyl.count, fr.viscous * cyl.count, fr.velocity_scale]
-        k_stop = stop.stiffness * cyl.count
-        row += [k_stop, 1.0, hunt_crossley_alpha(stop.restitution, stop.reference_speed)]
+        row[[FP_FC, FP_FV, FP_VS]] = (
+            fr.coulomb * cyl.count,
+            fr.viscous * cyl.count,
+            fr.velocity_scale,
+        )
+        alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)
+        row[[FP_KS, FP_NS, FP_AS]] = stop.stiffness * cyl.count, 1.0, alpha
         grooves = [
             0.0 if a is None or stop.cushion_length == 0.0 else 1.0 / (a * cyl.count)
             for a in (stop.cushion_area_piston, stop.cushion_area_rod)
         ]
-        row += [stop.cushion_length, stop.cushion_entry, *grooves]
-        fpar[i] = row
+        row[[FP_LCU, FP_ECU, FP_GCP, FP_GCR]] = stop.cushion_length, stop.cushion_entry, *grooves
         lever = operator.levers.get(fname) if (operator is not None and fname) else None
         lt.append(lever.time if lever else ())
         lw.append(lever.throw if lever else ())
@@ -101,19 +152,12 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
     standby = (
         hyd.pump.standby_pressure if hyd.pump.standby_pressure is not None else hyd.pump.margin
     )
-    gpar = np.array(
-        [
-            hyd.oil_density,
-            hyd.bulk_modulus,
-            hyd.tank_pressure,
-            hyd.laminar_band,
-            hyd.pump.relief_pressure,
-            hyd.pump.margin,
-            standby,
-            machine.gravity,
-            hyd.pump.flow_limit(),
-        ]
-    )
+    gpar = np.zeros(N_GPAR)
+    gpar[[GP_RHO, GP_BETA, GP_PT, GP_PLAM]] = (
+        hyd.oil_density, hyd.bulk_modulus, hyd.tank_pressure, hyd.laminar_band,
+    )  # fmt: skip
+    gpar[[GP_RELIEF, GP_MARGIN, GP_STANDBY]] = hyd.pump.relief_pressure, hyd.pump.margin, standby
+    gpar[[GP_G, GP_QMAX]] = machine.gravity, hyd.pump.flow_limit()
     stop_index, stop_par = stop_arrays(machine)
     return CircuitArrays(
         fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names), stop_index, stop_par
@@ -122,25 +166,16 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
 
 def stop_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
     """Index and parameter arrays of the stop blocks (q = [lengths, body angles, ...]); the
-    parameter columns are system.tmpl's SP_*: design relative angle, contact angle [rad], sign
-    (+1 closes on increasing rotation), pad radius [m], stiffness [N/m], exponent,
-    Hunt–Crossley α [s/m]."""
+    parameter columns are the SP_* of loadcalc/simulation/circuit_layout.py."""
     n_cyl = len(machine.cylinders)
     bodies = list(machine.bodies)
     index = np.zeros((len(machine.stops), 2), dtype=np.int64)
-    par = np.zeros((len(machine.stops), 7))
+    par = np.zeros((len(machine.stops), N_SPAR))
     for k, (name, stop) in enumerate(machine.stops.items()):
         geo = stop_geometry(machine, name)
         index[k, 0] = n_cyl + bodies.index(stop.body)
         index[k, 1] = -1 if geo.carrier is None else n_cyl + bodies.index(geo.carrier)
         alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)
-        par[k] = [
-            geo.reference,
-            geo.contact,
-            geo.sign,
-            geo.radius,
-            stop.stiffness,
-            1.0,
-            alpha,
-        ]
+        par[k, [SP_REF, SP_LIM, SP_SIGN, SP_R]] = geo.reference, geo.contact, geo.sign, geo.radius
+        par[k, [SP_K, SP_N, SP_ALPHA]] = stop.stiffness, 1.0, alpha
     return index, par
