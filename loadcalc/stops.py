@@ -53,6 +53,20 @@ def cylinder_stop_force(
     return 0.0
 
 
+@kernel
+def pad_penetration(rotation: float, rate: float, contact: float, sign: float, radius: float):
+    """(δ, δ̇) [m, m/s] of a stop block's pad (loadcalc/model/stop_geometry.py): past contact by
+    Δ = sign·(rotation − contact) > 0 the pad swinging on radius r about the shared hinge is
+    r·sin Δ into the face, moving in at r·cos Δ·sign·rate; (0, 0) before contact. ``rotation``
+    and ``rate`` are the relative rotation [rad] and its rate [rad/s]; Δ is held at most π/2
+    (an absurd trial state of the integrator must not pull the pad back out)."""
+    past = sign * (rotation - contact)
+    if past <= 0.0:
+        return 0.0, 0.0
+    past = min(past, 0.5 * math.pi)
+    return radius * math.sin(past), radius * math.cos(past) * sign * rate
+
+
 def restitution_of(a: float) -> float:
     """Coefficient of restitution e of the Hunt–Crossley law at α·v₀ = ``a`` (the exact
     relation above, solved for e by bisection)."""

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
+from loadcalc.stops import pad_penetration
 
 
 @dataclass(frozen=True)
@@ -86,10 +87,12 @@ def relative_rotation(geo: StopGeometry, angle_body, angle_carrier):
     return np.asarray(angle_body) - np.asarray(angle_carrier) - geo.reference
 
 
-def penetration(geo: StopGeometry, angle_body, angle_carrier):
-    """δ = r·sin Δ where the pad is past the face (Δ > 0), else 0 [m]."""
-    excess = geo.sign * (relative_rotation(geo, angle_body, angle_carrier) - geo.contact)
-    return np.where(excess > 0.0, geo.radius * np.sin(np.minimum(excess, np.pi / 2)), 0.0)
+def penetration(geo: StopGeometry, angle_body, angle_carrier) -> np.ndarray:
+    """δ [m] at every sample: the compiled law's own penetration (loadcalc.stops)."""
+    rotation = np.atleast_1d(relative_rotation(geo, angle_body, angle_carrier))
+    return np.array(
+        [pad_penetration(r, 0.0, geo.contact, geo.sign, geo.radius)[0] for r in rotation]
+    )
 
 
 def pad_in_carrier(geo: StopGeometry, angle_body, angle_carrier) -> np.ndarray:

@@ -92,16 +92,12 @@ def test_table1_j10_peak_is_a_relief_stall_on_the_rollback_stop_not_soil():
     p, machine = res.peaks, run.machine
     r = list(zip(p.channel, p.kind, strict=True)).index(("joint.J10.resultant", "max"))
     parts = p.mechanism[r].split(" + ")
-    # the roll-back stop: the one stop of the older model, the block closing on roll back now
-    rollback = [n for n, s in machine.stops.items() if getattr(s, "closes", "increasing")
-                == "increasing"]  # fmt: skip
+    rollback = [n for n, s in machine.stops.items() if s.closes == "increasing"]
     assert p.phase[r] == "settle"
     assert "pump relief tilt" in parts, parts
     assert f"stop {rollback[0]}" in parts and "soil loading" not in parts
     k = p.sample[r]  # the state agrees: the block is loaded, the tilt chamber at relief
-    stop = [f"stop.{rollback[0]}.force", f"load.Fn_{rollback[0]}", f"load.Mz_{rollback[0]}"]
-    contact = [res.channels.column(c)[k] for c in stop if c in res.channels.names]
-    assert contact and contact[0] != 0.0
+    assert res.channels.column(f"stop.{rollback[0]}.force")[k] > 0.0
     side = "pressure_rod" if machine.tool.tilt_rollback == "retract" else "pressure_piston"
     held = res.channels.column(f"cylinder.tilt.{side}")[k]
     assert held >= 0.98 * machine.hydraulics.pump.relief_pressure
