@@ -18,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache"))
 
 from loadcalc.config.loader import load_run  # noqa: E402
+from loadcalc.numeric.kernel_args import Case, no_dig  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
 from loadcalc.pipeline import initial_state, run_case  # noqa: E402
 from loadcalc.simulation.arrays import circuit_arrays  # noqa: E402
@@ -27,32 +28,25 @@ RUN = ROOT / "configs" / "runs" / "dig_table1.yaml"
 
 
 def _rhs_cost(model, run, calls: int = 20000) -> tuple[float, float]:
-    """µs per dig_rhs call (filling, edge in the pile) and per system_rhs at the same state."""
+    """µs per right-hand-side call from Python (filling, edge in the pile) and per call of the
+    same kernel without soil at the same state (the structures are unboxed on every call;
+    inside the compiled integrator they are not)."""
     arrays = circuit_arrays(run.machine, run.operator)
-    dig = dig_arrays(model, run).with_phase(0.0, 0.05)
+    digs = dig_arrays(model, run)
     n = model.n_ind
     y = np.concatenate([initial_state(model, run), [0.9, 0.0]])  # 0.9 m travelled: in the pile
     qd = model.assemble(y[:n])[n:].copy()
-    pt, pw, npg = dig.lever_time[2], dig.lever_throw[2], dig.lever_n[2]
-    fp, vt, va, nv = arrays.fpar, arrays.valve_throw, arrays.valve_area, arrays.valve_n
-    gp, si, sp = arrays.gpar, arrays.stop_index, arrays.stop_par
-    tol, it = model.newton_tol, model.newton_max_iter
-    args = (qd, model.prm, fp, vt, va, nv, pt, pw, npg, gp, si, sp, tol, it, 2)
-    args += (dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf)
-    model.k.dig_rhs(0.5, y, *args)
-    t0 = time.perf_counter()
-    for _ in range(calls):
-        model.k.dig_rhs(0.5, y, *args)
-    t_dig = (time.perf_counter() - t0) / calls * 1e6
     ext = np.zeros(len(model.load_names) - 1 - n)
-    plain = (qd, model.prm, fp, vt, va, nv, pt, pw, npg, gp, si, sp, ext, tol, it)
-    y4 = y[: 4 * n].copy()
-    model.k.system_rhs(0.5, y4, *plain)
-    t0 = time.perf_counter()
-    for _ in range(calls):
-        model.k.system_rhs(0.5, y4, *plain)
-    t_plain = (time.perf_counter() - t0) / calls * 1e6
-    return t_dig, t_plain
+    filling = Case(model.linkage, arrays.circuit, digs.levers(2), ext, digs.phase(2, 0.0, 0.05))
+    plain = Case(model.linkage, arrays.circuit, digs.levers(2), ext, no_dig(n))
+    out = []
+    for case, state in ((filling, y), (plain, y[: 4 * n].copy())):
+        model.k.case_rhs(0.5, state, qd, case)
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            model.k.case_rhs(0.5, state, qd, case)
+        out.append((time.perf_counter() - t0) / calls * 1e6)
+    return out[0], out[1]
 
 
 def main() -> None:

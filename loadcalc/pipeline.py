@@ -40,13 +40,19 @@ class InitialStateError(LoadcalcError):
     """The run's initial pose is not a valid starting state (message names the field)."""
 
 
-def initial_state(model: NumericModel, run: Run) -> np.ndarray:
-    """y0: the initial pose at rest with chamber pressures holding it statically.
+def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
+    """q at the run's initial cylinder lengths (assembled once per run and handed on)."""
+    return model.assemble([run.initial_pose[c] for c in model.topology.cylinders])
+
+
+def initial_state(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> np.ndarray:
+    """y0: the initial pose q0 (default: :func:`initial_pose`) at rest with chamber pressures
+    holding it statically.
 
     Raises InitialStateError when the pose presses a stop block (start clear of the stops).
     """
-    lengths = np.array([run.initial_pose[c] for c in model.topology.cylinders])
-    q0 = model.assemble(lengths)
+    q0 = initial_pose(model, run) if q0 is None else q0
+    lengths = q0[: model.n_ind].copy()
     angle = dict(zip(model.topology.q_dep, q0[model.n_ind :], strict=True))
     for name in run.machine.stops:
         geo = stop_geometry(run.machine, name)
@@ -69,16 +75,19 @@ def run_case(
     """Simulate ``run`` and reduce it to time histories, channels and the peak table."""
     model = model or NumericModel(run.machine)
     arrays = circuit_arrays(run.machine, run.operator)
-    y0 = initial_state(model, run)
+    q0 = initial_pose(model, run)
+    y0 = initial_state(model, run, q0)
     if run.soil is None:
         sol = simulate(
-            model, arrays, y0, run.duration, run.solver, run.output_interval, progress=progress
-        )
-        th = time_histories(model, arrays, sol)
+            model, arrays, y0, run.duration, run.solver, run.output_interval, progress=progress,
+            q0=q0,
+        )  # fmt: skip
+        th = time_histories(model, arrays, sol, q0=q0)
     else:
-        dig = dig_arrays(model, run)
-        sol = simulate_dig(model, arrays, dig, np.concatenate([y0, [0.0, 0.0]]), run, progress)
-        th = time_histories(model, arrays, sol, dig)
+        dig = dig_arrays(model, run, q0)
+        y0 = np.concatenate([y0, [0.0, 0.0]])
+        sol = simulate_dig(model, arrays, dig, y0, run, progress, q0=q0)
+        th = time_histories(model, arrays, sol, dig, q0=q0)
     ch = channels(model, th)
     throw = dict(zip(model.topology.cylinders, th.throw.T, strict=True))
     transfer = run.dig.wedge_transfer_time if run.dig is not None else 0.0

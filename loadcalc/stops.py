@@ -19,9 +19,10 @@ Scalar kernels (compiled by numba when present); the inversion is plain Python (
 
 from __future__ import annotations
 
+import functools
 import math
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 @kernel
@@ -74,8 +75,10 @@ def restitution_of(a: float) -> float:
         return 1.0
     target = a - math.log1p(a)
     lo, hi = 0.0, min(1.0, (1.0 - 1e-15) / a)
-    for _ in range(200):
+    for _ in range(200):  # until the bracket is one float wide
         mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
         if -a * mid - math.log1p(-a * mid) < target:
             lo = mid
         else:
@@ -83,6 +86,7 @@ def restitution_of(a: float) -> float:
     return 0.5 * (lo + hi)
 
 
+@functools.lru_cache(maxsize=256)
 def hunt_crossley_alpha(restitution: float, reference_speed: float) -> float:
     """Damping factor α [s/m] that gives restitution e at impact speed v_ref [m/s].
 
@@ -92,8 +96,10 @@ def hunt_crossley_alpha(restitution: float, reference_speed: float) -> float:
     if restitution == 1.0:
         return 0.0
     lo, hi = 0.0, 1.0 / restitution  # restitution_of decreases from 1 to 0 on this interval
-    for _ in range(200):
+    for _ in range(200):  # until the bracket is one float wide
         mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
         if restitution_of(mid) > restitution:
             lo = mid
         else:

@@ -6,5 +6,5 @@ duration: 18.0                    # [s]
 initial_pose: {lift: 1.70, tilt: 1.47}   # cylinder lengths [m]: boom down, bucket rolled back
 initial_rod_pressure: 1.0e6       # unloaded chamber at t = 0 [Pa]; the other holds statically
 output_interval: 0.002            # [s]
-solver: {method: LSODA, rtol: 1.0e-6}
+solver: {method: NDF, rtol: 1.0e-6}
 output_dir: ../../out/boom_cycle

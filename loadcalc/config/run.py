@@ -14,16 +14,25 @@ from loadcalc.config.strict import Strict
 
 
 class Solver(Strict):
-    """Time integration (scipy.integrate.solve_ivp)."""
+    """Time integration: the compiled NDF integrator, or one of scipy.integrate.solve_ivp's."""
 
-    method: Literal["LSODA", "BDF", "Radau", "RK45", "DOP853"] = Field(
-        default="LSODA", description="integrator"
+    method: Literal["NDF", "LSODA", "BDF", "Radau", "RK45", "DOP853"] = Field(
+        default="NDF",
+        description="integrator: NDF, the compiled variable-order NDF/BDF of loadcalc "
+        "(docs/solver.md); the others are scipy's, for reference",
     )
     rtol: PositiveFloat = Field(default=1e-6, description="relative tolerance [-]")
     atol_length: PositiveFloat = Field(default=1e-8, description="absolute tol., lengths [m]")
     atol_velocity: PositiveFloat = Field(default=1e-6, description="absolute tol., rates [m/s]")
     atol_pressure: PositiveFloat = Field(default=100.0, description="absolute tol., pressures [Pa]")
     max_step: PositiveFloat = Field(default=0.01, description="largest step [s]")
+    max_order: int = Field(
+        default=2,
+        ge=1,
+        le=5,
+        description="highest order of the NDF integrator [-]: orders 1-2 are A-stable, so a "
+        "lightly damped hydraulic mode is not amplified (orders 3-5 can be, docs/solver.md)",
+    )
 
 
 class Dig(Strict):

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 def piston_area(bore: float) -> float:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from loadcalc.hydraulics.orifice import orifice_flow
 from loadcalc.hydraulics.valves import relief_flow
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 @kernel

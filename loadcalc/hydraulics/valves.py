@@ -6,7 +6,7 @@ Scalar functions (compiled by numba when present). Pressures in Pa, flows in m³
 from __future__ import annotations
 
 from loadcalc.hydraulics.orifice import orifice_flow, series_area
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 @kernel

@@ -20,8 +20,8 @@ from types import ModuleType
 
 from loadcalc import __version__
 from loadcalc.atomic import atomic_text
+from loadcalc.jit import JIT
 from loadcalc.model.topology import Topology
-from loadcalc.numeric.jit import JIT
 
 CODEGEN_VERSION = "2"  # bump when generated code changes meaning
 
@@ -51,13 +51,12 @@ def cache_dir() -> Path:
 
 
 def _kernel_sources() -> str:
-    """Text of the templates and of the scalar physics kernels the generated code calls: numba
+    """Text of the kernel modules and of the scalar physics kernels the generated code calls: numba
     does not notice when a called module changes, so they are part of the key."""
     root = Path(__file__).resolve().parents[1]
-    names = ["numeric/kernels.tmpl", "numeric/system.tmpl", "numeric/dig.tmpl"]
-    names += ["numeric/codegen.py", "stops.py", "simulation/dig_layout.py"]
-    names += ["simulation/circuit_layout.py"]
-    names += [f"{pkg}/{p.name}" for pkg in ("hydraulics", "soil") for p in
+    names = ["numeric/codegen.py", "stops.py", "numeric/dig_layout.py"]
+    names += ["numeric/circuit_layout.py"]
+    names += [f"{pkg}/{p.name}" for pkg in ("hydraulics", "soil", "numeric/kernels") for p in
               sorted((root / pkg).glob("*.py"))]  # fmt: skip
     return "".join((root / n).read_text(encoding="utf-8") for n in names)
 
@@ -83,7 +82,7 @@ def _import(path: Path, key: str, jit: bool) -> ModuleType:
 
 def jit_default() -> bool:
     """Compile with numba unless LOADCALC_JIT=0 or numba is not installed (the one switch,
-    :data:`loadcalc.numeric.jit.JIT`)."""
+    :data:`loadcalc.jit.JIT`)."""
     return JIT
 
 

@@ -7,6 +7,7 @@ installed or ``LOADCALC_JIT=0``). No sympy is needed to run it.
 
 from __future__ import annotations
 
+import ast
 from importlib.resources import files
 
 import sympy as sm
@@ -40,7 +41,7 @@ N_LOAD = {n_load}
 '''
 
 
-TEMPLATES = ("kernels.tmpl", "system.tmpl", "dig.tmpl")  # solver kernels appended to every module
+KERNELS = "loadcalc.numeric.kernels"  # hand-written kernels spliced after the generated code
 VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha"})
 
 
@@ -156,6 +157,34 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
             [("tool_pos", _pairs(model.tool_pos)), ("tool_vel", _pairs(model.tool_vel))],
         )
     )
-    for template in TEMPLATES:
-        parts.append(files("loadcalc.numeric").joinpath(template).read_text(encoding="utf-8"))
+    parts.extend(kernel_source(name) for name in kernel_names())
     return "\n\n".join(parts)
+
+
+def kernel_names() -> tuple[str, ...]:
+    """The kernel modules, in splicing order (loadcalc.numeric.kernels.SOURCES)."""
+    from loadcalc.numeric.kernels import SOURCES
+
+    return SOURCES
+
+
+def kernel_source(name: str) -> str:
+    """Source of the kernel module ``name`` ready to follow the generated functions: its
+    docstring and its imports of the generated names and of the other kernels dropped (those
+    names are defined above it in the model module)."""
+    text = files(KERNELS).joinpath(f"{name}.py").read_text(encoding="utf-8")
+    lines = text.splitlines()
+    drop: set[int] = set()
+    tree = ast.parse(text)
+    for node in tree.body:
+        internal = isinstance(node, ast.ImportFrom) and (node.module or "").startswith(KERNELS)
+        docstring = (
+            node is tree.body[0]
+            and isinstance(node, ast.Expr)
+            and isinstance(node.value, ast.Constant)
+            and isinstance(node.value.value, str)
+        )
+        if internal or docstring:
+            drop.update(range(node.lineno - 1, node.end_lineno))
+    kept = [line for i, line in enumerate(lines) if i not in drop]
+    return f"# ---- kernels: {KERNELS}.{name} ----\n" + "\n".join(kept).strip() + "\n"

@@ -15,6 +15,7 @@ from loadcalc.errors import AssemblyError
 from loadcalc.model.stop_geometry import stop_geometry
 from loadcalc.model.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
+from loadcalc.numeric.kernel_args import Linkage
 
 
 def parameter_vector(keys: tuple[tuple[str, ...], ...], machine: Machine) -> np.ndarray:
@@ -77,6 +78,11 @@ class NumericModel:
         self.newton_tol = 1e-12
         self.newton_max_iter = 25
         self._guess = self.design_pose()[self.n_ind :]
+
+    @property
+    def linkage(self) -> Linkage:
+        """The machine's numbers as the kernels take them."""
+        return Linkage(self.prm, self.newton_tol, self.newton_max_iter)
 
     # ---- poses ------------------------------------------------------------------------
     def design_pose(self) -> np.ndarray:

@@ -1,6 +1,6 @@
-"""Pack a machine's circuit and an operator's levers into the arrays of the compiled system
-right-hand side (``system.tmpl``). Cylinders in topology order; a cylinder without a function
-keeps its valve closed."""
+"""Pack a machine's circuit and an operator's levers into the arrays of the compiled
+right-hand side (:mod:`loadcalc.numeric.kernels.circuit`). Cylinders in topology order; a
+cylinder without a function keeps its valve closed."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.model.stop_geometry import stop_geometry
-from loadcalc.simulation.circuit_layout import (
+from loadcalc.numeric.circuit_layout import (
     FP_AP,
     FP_AR,
     FP_AS,
@@ -57,12 +57,13 @@ from loadcalc.simulation.circuit_layout import (
     SP_REF,
     SP_SIGN,
 )
+from loadcalc.numeric.kernel_args import Circuit, Levers
 from loadcalc.stops import hunt_crossley_alpha
 
 
 @dataclass(frozen=True)
 class CircuitArrays:
-    """Everything ``system_rhs`` needs besides the state; see system.tmpl for the columns."""
+    """The circuit and lever tables of a run; columns: loadcalc.numeric.circuit_layout."""
 
     fpar: np.ndarray  # (n_cyl, N_FPAR)
     valve_throw: np.ndarray  # (n_cyl, m) padded
@@ -76,19 +77,18 @@ class CircuitArrays:
     stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of the other (-1)
     stop_par: np.ndarray  # (n_stop, 7): see stop_arrays
 
-    def args(self) -> tuple:
-        return (
-            self.fpar,
-            self.valve_throw,
-            self.valve_area,
-            self.valve_n,
-            self.lever_time,
-            self.lever_throw,
-            self.lever_n,
-            self.gpar,
-            self.stop_index,
-            self.stop_par,
-        )
+    @property
+    def circuit(self) -> Circuit:
+        """The circuit as the kernels take it."""
+        return Circuit(
+            self.fpar, self.valve_throw, self.valve_area, self.valve_n, self.gpar,
+            self.stop_index, self.stop_par,
+        )  # fmt: skip
+
+    @property
+    def levers(self) -> Levers:
+        """The operator's lever tables as the kernels take them."""
+        return Levers(self.lever_time, self.lever_throw, self.lever_n)
 
 
 def pad_rows(rows: list[tuple[float, ...]], width: int = 1) -> tuple[np.ndarray, np.ndarray]:
@@ -166,7 +166,7 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
 
 def stop_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
     """Index and parameter arrays of the stop blocks (q = [lengths, body angles, ...]); the
-    parameter columns are the SP_* of loadcalc/simulation/circuit_layout.py."""
+    parameter columns are the SP_* of loadcalc/numeric/circuit_layout.py."""
     n_cyl = len(machine.cylinders)
     bodies = list(machine.bodies)
     index = np.zeros((len(machine.stops), 2), dtype=np.int64)

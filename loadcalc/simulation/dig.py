@@ -3,7 +3,7 @@ a short settling time with the levers released. Each phase is one integration wh
 events are the phase's exits (``loadcalc.soil.phases``), detected on the accepted steps and
 located on the step's interpolant (:mod:`loadcalc.simulation.stepping`); the state at the
 event is where the next phase starts, so a transition is located to the integrator's accuracy,
-not to an output sample.
+not to an output sample. The compiled NDF integrator does both inside one call per phase.
 
 States y = [L, dL/dt, P_pis, P_rod (n each), s, P]: cylinder lengths [m], rates [m/s], chamber
 pressures [Pa], vehicle travel [m] and payload area [m²] (loadcalc.soil.accumulation).
@@ -18,11 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.run import Run
+from loadcalc.numeric.dig_layout import OBS_NAMES, SETTLE
+from loadcalc.numeric.kernel_args import Case
 from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.dig_arrays import DigArrays
-from loadcalc.simulation.dig_layout import OBS_NAMES, SETTLE
 from loadcalc.simulation.integrate import SimulationError, Solution, failure_message, tolerances
+from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
 from loadcalc.simulation.stepping import integrate_to_event
 from loadcalc.soil.cutting import RAKE_MIN
 from loadcalc.soil.phases import Crowding, Filling, Rollback
@@ -97,15 +99,14 @@ def simulate_dig(
     y0: np.ndarray,
     run: Run,
     progress: Callable[[float], None] | None = None,
+    q0: np.ndarray | None = None,
 ) -> DigSolution:
     """Integrate the dig cycle from y0 until full roll plus the settling time (or the run's
     duration, whichever comes first) and sample every ``run.output_interval``."""
-    k, n, prm, solver = model.k, model.n_ind, model.prm, run.solver
+    k, n, solver = model.k, model.n_ind, run.solver
     duration, dt = run.duration, run.output_interval
-    qd = model.assemble(y0[:n])[n:].copy()
-    fpar, vt, va, nv = arrays.fpar, arrays.valve_throw, arrays.valve_area, arrays.valve_n
-    gpar, sidx, spar = arrays.gpar, arrays.stop_index, arrays.stop_par
-    tol, iters = model.newton_tol, model.newton_max_iter
+    qd = (model.assemble(y0[:n]) if q0 is None else q0)[n:].copy()
+    ext = np.zeros(len(model.load_names) - 1 - n)
     atol = np.concatenate([tolerances(n, solver), [solver.atol_length, solver.atol_length]])
     grid = np.arange(0.0, duration + 0.5 * dt, dt)
     grid = grid[grid <= duration]
@@ -121,31 +122,27 @@ def simulate_dig(
     end_reason = "duration"
     start_wall = time.perf_counter()
     while True:
-        cur = dig.with_phase(t0, wedge_end, t_filled)
-        pt, pw, npg = dig.lever_time[phase], dig.lever_throw[phase], dig.lever_n[phase]
-        code = phase
+        case = Case(
+            model.linkage, arrays.circuit, dig.levers(phase), ext,
+            dig.phase(phase, t0, wedge_end, t_filled),
+        )  # fmt: skip
 
-        rhs_args = (qd, prm, fpar, vt, va, nv, pt, pw, npg, gpar, sidx, spar, tol, iters, code)
-        rhs_args += (cur.gains, cur.sp, cur.dp, cur.table, cur.digi, cur.digf)
-        obs_args = (qd, prm, fpar, sidx, spar, tol, iters, code, cur.sp, cur.dp, cur.table)
-        obs_args += (cur.digi, cur.digf)
-
-        def fun(tt, yy, rhs_args=rhs_args):
+        def fun(tt, yy, case=case):
             count[0] += 1
             now[0] = tt
             if progress is not None and tt - last[0] > 0.01 * duration:
                 last[0] = tt
                 progress(tt)
-            return k.dig_rhs(tt, np.ascontiguousarray(yy), *rhs_args)
+            return k.case_rhs(tt, np.ascontiguousarray(yy), qd, case)
 
         memo: dict = {}
 
-        def observe(tt, yy, obs_args=obs_args, memo=memo):
+        def observe(tt, yy, case=case, memo=memo):
             # the events of a step all ask at the same (t, y): evaluate once
             key = (tt, yy.tobytes())
             if memo.get("key") != key:
                 memo["key"] = key
-                memo["obs"] = k.dig_observe(tt, np.ascontiguousarray(yy), *obs_args)
+                memo["obs"] = k.case_observe(tt, np.ascontiguousarray(yy), qd, case)
             return memo["obs"]
 
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
@@ -157,11 +154,25 @@ def simulate_dig(
         t_end = min(duration, t + run.dig.settle_time) if phase == SETTLE else duration
         if fired is None and t_end > t:
             mask = (grid > t) | ((grid == 0.0) & (t == 0.0))
+            t_eval = grid[mask & (grid <= t_end)]
             try:
-                seg = integrate_to_event(
-                    fun, t, y, t_end, grid[mask & (grid <= t_end)], events,
-                    method=solver.method, rtol=solver.rtol, atol=atol, max_step=solver.max_step,
-                )  # fmt: skip
+                if solver.method == "NDF":
+                    seg, counters = integrate_segment(
+                        model, case, qd, t, y, t_end, t_eval, rtol=solver.rtol, atol=atol,
+                        max_step=solver.max_step, max_order=solver.max_order,
+                        events=tuple((_OBS[s[1]], s[2], s[3]) for s in exits[phase]),
+                        t_event=t0 + template_length if phase == 2 else np.inf,
+                    )  # fmt: skip
+                    count[0] += counters.rhs
+                    if progress is not None:
+                        progress(seg.t_end)
+                else:
+                    seg = integrate_to_event(
+                        fun, t, y, t_end, t_eval, events, method=solver.method,
+                        rtol=solver.rtol, atol=atol, max_step=solver.max_step,
+                    )  # fmt: skip
+            except IntegrationFailure as exc:
+                raise SimulationError(f"{PHASE_NAMES[phase]}: {exc}") from None
             except (ValueError, RuntimeError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
                 message = failure_message(exc, now[0])
                 raise SimulationError(f"{PHASE_NAMES[phase]}: {message}") from None

@@ -1,16 +1,17 @@
 """Pack a dig run (soil, pile, bucket, vehicle, operator commands) into the arrays of the
-compiled dig right-hand side (``numeric/dig.tmpl``); SI units, angles in rad."""
+compiled dig kernels (:mod:`loadcalc.numeric.kernels.dig`); SI units, angles in rad."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from loadcalc.config.run import Run
+from loadcalc.numeric import dig_layout as L
+from loadcalc.numeric.kernel_args import Dig, Levers
 from loadcalc.numeric.model import NumericModel
-from loadcalc.simulation import dig_layout as L
 from loadcalc.simulation.arrays import pad_rows
 from loadcalc.soil import cutting as C
 from loadcalc.soil.vehicle import rimpull_max
@@ -32,14 +33,22 @@ class DigArrays:
     lever_throw: np.ndarray  # (5, n_cyl, k)
     lever_n: np.ndarray  # (5, n_cyl)
 
-    def with_phase(self, t0: float, wedge_end: float = 0.0, t_end: float = 0.0) -> DigArrays:
-        """A copy for one phase: its start time, and the wedge area and time at the end of
-        filling (for the wedge's transfer into the payload)."""
+    def phase(self, code: int, t0: float, wedge_end: float = 0.0, t_end: float = 0.0) -> Dig:
+        """The Dig of one phase: its code, its start time, and the wedge area and time at the
+        end of filling (for the wedge's transfer into the payload)."""
         dp, digf = self.dp.copy(), self.digf.copy()
         dp[C.DP_WEDGE_END] = wedge_end
         dp[C.DP_T_END] = t_end
         digf[L.DF_T0] = t0
-        return replace(self, dp=dp, digf=digf)
+        return Dig(code, self.gains, self.sp, dp, self.table, self.digi, digf)
+
+    def levers(self, code: int) -> Levers:
+        """The lever tables of phase ``code``."""
+        return Levers(self.lever_time[code], self.lever_throw[code], self.lever_n[code])
+
+    def levers_by_phase(self) -> tuple[Levers, ...]:
+        """The lever tables of every phase code 0…4."""
+        return tuple(self.levers(code) for code in range(self.lever_n.shape[0]))
 
 
 def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -79,8 +88,9 @@ def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.n
     return np.stack(lt), np.stack(lw), np.stack(ln)
 
 
-def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
-    """Arrays for a dig run (the run has passed ``check_run``: soil, dig, bucket, vehicle)."""
+def dig_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> DigArrays:
+    """Arrays for a dig run (the run has passed ``check_run``: soil, dig, bucket, vehicle);
+    q0 the assembled initial pose (solved here if not given)."""
     machine, soil, dig, ops = run.machine, run.soil, run.dig, run.operator.dig
     tool, bucket, vehicle = machine.tool, machine.tool.bucket, machine.vehicle
     phi, delta, theta = (math.radians(a) for a in (soil.phi_deg, soil.delta_deg, soil.repose_deg))
@@ -90,7 +100,10 @@ def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
         soil.density, phi, delta, soil.cohesion, soil.adhesion, soil.surcharge, theta,
     ]  # fmt: skip
     sp[[C.SP_N, C.SP_KC, C.SP_KPHI]] = [soil.bekker_n, soil.bekker_kc, soil.bekker_kphi]
-    edge_x0 = model.body_kinematics(*_rest(model, run)).tool_pos[0, 0]
+    if q0 is None:
+        q0 = model.assemble([run.initial_pose[c] for c in model.topology.cylinders])
+    rest = np.zeros(q0.size)
+    edge_x0 = model.body_kinematics(q0, rest, rest).tool_pos[0, 0]
     dp = np.zeros(C.N_DP)
     dp[C.DP_G] = machine.gravity
     dp[C.DP_WIDTH] = bucket.width
@@ -144,10 +157,3 @@ def dig_arrays(model: NumericModel, run: Run) -> DigArrays:
         gains[i] = sign * ops.band_gain.get(fname, 0.0)
     lt, lw, ln = _tables(model, run)
     return DigArrays(sp, dp, table, digi, digf, gains, lt, lw, ln)
-
-
-def _rest(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(q, u, du) of the initial pose at rest."""
-    lengths = [run.initial_pose[c] for c in model.topology.cylinders]
-    q = model.assemble(lengths)
-    return q, np.zeros(q.size), np.zeros(q.size)

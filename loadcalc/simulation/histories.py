@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.model import BodyKinematics, NumericModel
 from loadcalc.reactions import Reactions, solve_reactions
 from loadcalc.simulation.arrays import CircuitArrays
@@ -54,56 +55,39 @@ class TimeHistories:
 
 
 def time_histories(
-    model: NumericModel, arrays: CircuitArrays, sol: Solution, dig=None
+    model: NumericModel, arrays: CircuitArrays, sol: Solution, dig=None, q0=None
 ) -> TimeHistories:
     """Recompute the full state at every output sample of ``sol`` (one compiled loop).
 
     ``dig`` (a :class:`~loadcalc.simulation.dig_arrays.DigArrays`, with ``sol`` a
     :class:`~loadcalc.simulation.dig.DigSolution`) adds the soil loads, the payload (merged
     into the bucket for the accelerations, applied as its weight and inertial force at the
-    payload centre for the pin reactions) and the soil histories.
+    payload centre for the pin reactions) and the soil histories. ``q0``: the assembled pose
+    at the first sample (solved here if not given).
     """
     n = model.n_ind
     ns = sol.t.size
     n_ext = len(model.load_names) - 1 - n
-    qd0 = model.assemble(sol.y[0, :n])[n:]
+    qd0 = (model.assemble(sol.y[0, :n]) if q0 is None else q0)[n:].copy()
     k = model.k
     soil = None
     if dig is None:
-        throws = k.lever_table(sol.t, arrays.lever_time, arrays.lever_throw, arrays.lever_n)
+        case = Case(model.linkage, arrays.circuit, arrays.levers, np.zeros(n_ext), no_dig(n))
+        throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
         payload = np.zeros(ns)
-        digi, digf = np.zeros(16, dtype=np.int64), np.zeros(16)
     else:
+        case = Case(
+            model.linkage, arrays.circuit, dig.levers(0), np.zeros(n_ext), dig.phase(0, 0.0)
+        )
         out, throws, exts, payload, ok = k.dig_sample_inputs(
-            sol.t, sol.y, qd0, model.prm, dig.lever_time, dig.lever_throw, dig.lever_n,
-            model.newton_tol, model.newton_max_iter, sol.phase, sol.phase_start, sol.wedge_end,
-            sol.t_end, dig.gains, dig.sp, dig.dp, dig.table, dig.digi, dig.digf,
+            sol.t, sol.y, qd0, case, dig.levers_by_phase(), sol.phase, sol.phase_start,
+            sol.wedge_end, sol.t_end,
         )  # fmt: skip
         if not ok:
             raise SimulationError("the linkage left its assembly between output samples")
-        digi, digf = dig.digi, dig.digf
     (q, u, du, lam, throw, ps, qvp, qvr, force, cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok) = (
-        k.sample_histories(
-            sol.t,
-            sol.y,
-            qd0,
-            model.prm,
-            arrays.fpar,
-            arrays.valve_throw,
-            arrays.valve_area,
-            arrays.valve_n,
-            arrays.gpar,
-            arrays.stop_index,
-            arrays.stop_par,
-            throws,
-            exts,
-            payload,
-            digi,
-            digf,
-            model.newton_tol,
-            model.newton_max_iter,
-        )  # fmt: skip
+        k.sample_histories(sol.t, sol.y, qd0, case, throws, exts, payload)
     )
     if not ok:
         raise SimulationError("the linkage left its assembly between output samples")

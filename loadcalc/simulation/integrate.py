@@ -1,8 +1,9 @@
-"""Integrate the hydraulically driven linkage (scipy ``solve_ivp``) over a run.
+"""Integrate the hydraulically driven linkage over a run: the compiled NDF integrator
+(:mod:`loadcalc.simulation.ndf`), or scipy's ``solve_ivp`` for reference.
 
 States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)] for the n cylinders in topology order
 (m, m/s, Pa, Pa). The dependent coordinates are solved by Newton inside every right-hand-side
-call (warm-started, see ``system.tmpl``).
+call (warm-started, see :func:`loadcalc.numeric.kernels.case.case_rhs`).
 """
 
 from __future__ import annotations
@@ -12,12 +13,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from loadcalc.config.run import Solver
 from loadcalc.errors import LoadcalcError
+from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation.arrays import CircuitArrays
+from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
 
 
 class SimulationError(LoadcalcError):
@@ -64,15 +66,16 @@ def simulate(
     output_interval: float,
     external: np.ndarray | None = None,
     progress: Callable[[float], None] | None = None,
+    q0: np.ndarray | None = None,
 ) -> Solution:
-    """Integrate from y0 over [0, duration] and sample every ``output_interval``."""
+    """Integrate from y0 over [0, duration] and sample every ``output_interval``; q0 is the
+    assembled pose at y0 (solved here if not given)."""
     k = model.k
     n = model.n_ind
-    q0 = model.assemble(y0[:n])
+    q0 = model.assemble(y0[:n]) if q0 is None else q0
     qd = q0[n:].copy()
     ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
-    args = (*arrays.args(), ext, model.newton_tol, model.newton_max_iter)
-    prm = model.prm
+    case = Case(model.linkage, arrays.circuit, arrays.levers, np.asarray(ext, float), no_dig(n))
     count = [0]
     last = [0.0]
 
@@ -84,11 +87,26 @@ def simulate(
         if progress is not None and t - last[0] > 0.01 * duration:
             last[0] = t
             progress(t)
-        return k.system_rhs(t, y, qd, prm, *args)
+        return k.case_rhs(t, y, qd, case)
 
     t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
     t_eval = t_eval[t_eval <= duration]
+    atol = tolerances(n, solver)
     start = time.perf_counter()
+    if solver.method == "NDF":
+        try:
+            seg, counters = integrate_segment(
+                model, case, qd, 0.0, y0, duration, t_eval,
+                rtol=solver.rtol, atol=atol, max_step=solver.max_step,
+                max_order=solver.max_order,
+            )  # fmt: skip
+        except IntegrationFailure as exc:
+            raise SimulationError(str(exc)) from None
+        if progress is not None:
+            progress(duration)
+        return Solution(seg.t, seg.y, counters.rhs, time.perf_counter() - start)
+    from scipy.integrate import solve_ivp  # the reference methods only (0.5 s to import)
+
     try:
         sol = solve_ivp(
             fun,
@@ -97,7 +115,7 @@ def simulate(
             method=solver.method,
             t_eval=t_eval,
             rtol=solver.rtol,
-            atol=tolerances(n, solver),
+            atol=atol,
             max_step=solver.max_step,
         )
     except (ValueError, np.linalg.LinAlgError, ZeroDivisionError) as exc:

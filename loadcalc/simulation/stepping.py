@@ -14,10 +14,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import BDF, DOP853, LSODA, RK45, Radau
-from scipy.optimize import brentq
-
-METHODS = {"LSODA": LSODA, "BDF": BDF, "Radau": Radau, "RK45": RK45, "DOP853": DOP853}
 
 
 @dataclass(frozen=True)
@@ -57,7 +53,11 @@ def integrate_to_event(
 
     Raises RuntimeError when the solver fails (message from scipy).
     """
-    solver = METHODS[method](fun, t0, y0, t_end, rtol=rtol, atol=atol, max_step=max_step)
+    import scipy.integrate  # only the scipy methods need it (0.5 s to import)
+
+    solver = getattr(scipy.integrate, method)(
+        fun, t0, y0, t_end, rtol=rtol, atol=atol, max_step=max_step
+    )
     g_old = [float(e(t0, y0)) for e in events]
     ts: list[np.ndarray] = []
     ys: list[np.ndarray] = []
@@ -95,6 +95,8 @@ def _locate(event: Callable, dense, t_old: float, t_new: float) -> float:
         return t_old
     if a * b > 0.0:  # the interpolant does not bracket the crossing: take the step's end
         return t_new
+    from scipy.optimize import brentq
+
     return brentq(lambda t: float(event(t, dense(t))), t_old, t_new, xtol=1e-9, rtol=1e-12)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 @kernel

@@ -47,7 +47,7 @@ import math
 
 import numpy as np
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 from loadcalc.soil.accumulation import payload_rate, wedge_area, wedge_area_rate, wedge_depth
 from loadcalc.soil.bekker import penetration_force
 from loadcalc.soil.phases import crowding_loads, filling_loads
@@ -102,6 +102,12 @@ OUT_NAMES = (
     "engaged_length",
 )
 N_OUT = len(OUT_NAMES)
+# their positions in edge_state's output vector (one definition with OUT_NAMES)
+(
+    O_PHASE, O_DEPTH, O_RAKE, O_BETA, O_CONTACT_LENGTH, O_WEDGE_FORCE, O_PENETRATION, O_F_V,
+    O_F_H, O_MOMENT, O_FORCE_X, O_FORCE_Y, O_HORIZONTAL_LOAD, O_VEHICLE_SPEED, O_CUTTING_SPEED,
+    O_PAYLOAD_RATE, O_WEDGE_AREA, O_PAYLOAD_AREA, O_ENGAGED_LENGTH,
+) = range(N_OUT)  # fmt: skip
 RAKE_MIN = math.radians(10.0)  # lowest rake the wedge factors are evaluated at [rad]
 OUT_UNITS = (
     "1", "m", "rad", "rad", "m", "N", "N", "N", "N", "N*m", "N", "N", "N", "m/s", "m/s",
@@ -272,23 +278,23 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
         payload = payload_area + dp[DP_WEDGE_END]
     else:
         payload = 0.0
-    out[0] = phase
-    out[1] = depth
-    out[2] = rake
-    out[3] = beta
-    out[4] = l_t
-    out[5] = force
-    out[6] = pen
-    out[7] = f_v
-    out[8] = f_h
-    out[9] = moment
-    out[10] = fx
-    out[11] = fy
-    out[12] = -fx
-    out[13] = v_fwd
-    out[14] = v_cut
-    out[15] = rate
-    out[16] = wedge
-    out[17] = payload
-    out[18] = depth / math.sin(rho) if depth > 0.0 else 0.0
+    out[O_PHASE] = phase
+    out[O_DEPTH] = depth
+    out[O_RAKE] = rake
+    out[O_BETA] = beta
+    out[O_CONTACT_LENGTH] = l_t
+    out[O_WEDGE_FORCE] = force
+    out[O_PENETRATION] = pen
+    out[O_F_V] = f_v
+    out[O_F_H] = f_h
+    out[O_MOMENT] = moment
+    out[O_FORCE_X] = fx
+    out[O_FORCE_Y] = fy
+    out[O_HORIZONTAL_LOAD] = -fx
+    out[O_VEHICLE_SPEED] = v_fwd
+    out[O_CUTTING_SPEED] = v_cut
+    out[O_PAYLOAD_RATE] = rate
+    out[O_WEDGE_AREA] = wedge
+    out[O_PAYLOAD_AREA] = payload
+    out[O_ENGAGED_LENGTH] = depth / math.sin(rho) if depth > 0.0 else 0.0
     return out

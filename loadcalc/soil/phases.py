@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 @kernel

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 
 def rimpull_max(mass: float, mu_d: float, g: float = 9.81) -> float:

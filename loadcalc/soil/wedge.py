@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.numeric.jit import kernel
+from loadcalc.jit import kernel
 
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 

@@ -6,5 +6,5 @@ duration: 3.0                     # [s]; the test shortens it with --set duratio
 initial_pose: {lift: 2.80, tilt: 1.44}   # cylinder lengths [m]
 initial_rod_pressure: 1.0e6       # [Pa]
 output_interval: 0.002            # [s]
-solver: {method: LSODA, rtol: 1.0e-6}
+solver: {method: NDF, rtol: 1.0e-6}
 output_dir: ../../out/sensitivity_run

@@ -52,11 +52,7 @@ def _loads(model, arrays, y, q):
     n = model.n_ind
     ext = np.zeros(len(model.load_names) - 1 - n)  # the stop channels are overwritten
     u = model.speeds(q, np.zeros(n))
-    a = arrays
-    return model.k.load_channels(
-        np.zeros(n), y, q, u, a.fpar, a.valve_throw, a.valve_area, a.valve_n, a.gpar,
-        a.stop_index, a.stop_par, ext,
-    )[0]  # fmt: skip
+    return model.k.load_channels(np.zeros(n), y, q, u, arrays.circuit, ext)[0]
 
 
 def test_bucket_clamped_on_its_stop_matches_hand_statics(clamp):

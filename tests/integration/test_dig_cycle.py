@@ -15,6 +15,7 @@ import pytest
 
 from loadcalc.config.loader import load_run
 from loadcalc.hydraulics.chamber import piston_area
+from loadcalc.numeric.kernel_args import Case
 from loadcalc.pipeline import run_case
 from loadcalc.simulation.initial import holding_forces
 from tests.conftest import ROOT, numeric_model
@@ -352,17 +353,14 @@ def test_dig_right_hand_side_without_numba_matches(dig):
     n = jit.n_ind
     for phase in (1, 2, 3):
         i = np.flatnonzero(sol.phase == phase)[len(np.flatnonzero(sol.phase == phase)) // 2]
-        cur = dig_a.with_phase(sol.phase_start[i], sol.wedge_end[i], sol.t_end[i])
+        cur = dig_a.phase(phase, sol.phase_start[i], sol.wedge_end[i], sol.t_end[i])
         y = np.ascontiguousarray(sol.y[i])
+        ext = np.zeros(len(jit.load_names) - 1 - n)
         out = []
         for m in (jit, py):
             qd = m.assemble(y[:n])[n:].copy()
-            args = (qd, m.prm, arrays.fpar, arrays.valve_throw, arrays.valve_area, arrays.valve_n,
-                    cur.lever_time[phase], cur.lever_throw[phase], cur.lever_n[phase],
-                    arrays.gpar, arrays.stop_index, arrays.stop_par, m.newton_tol,
-                    m.newton_max_iter, phase, cur.gains, cur.sp, cur.dp, cur.table, cur.digi,
-                    cur.digf)  # fmt: skip
-            out.append(m.k.dig_rhs(sol.t[i], y, *args))
+            case = Case(m.linkage, arrays.circuit, dig_a.levers(phase), ext, cur)
+            out.append(m.k.case_rhs(sol.t[i], y, qd, case))
         scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))
         assert np.all(np.abs(out[0] - out[1]) <= 1e-9 * scale), phase
 

@@ -1,5 +1,5 @@
 """Index layout of the integer and float dig arrays passed to the compiled dig right-hand side
-(``numeric/dig.tmpl``); built by :mod:`loadcalc.simulation.dig_arrays`."""
+(:mod:`loadcalc.numeric.kernels.dig`); built by :mod:`loadcalc.simulation.dig_arrays`."""
 
 # integer array digi
 DI_BUCKET = 0  # q index of the bucket angle
@@ -33,7 +33,7 @@ N_DF = 11
 # full roll, levers closed, no cutting
 SETTLE = 4
 
-# observables of dig_observe, for the phase events
+# observables of case_observe, for the phase events
 OBS_NAMES = (
     "vehicle_speed",  # [m/s]
     "engaged_length",  # d/sin ρ, the edge's engagement (uncapped L_T) [m]
@@ -44,3 +44,7 @@ OBS_NAMES = (
     "roll_margin",  # distance to full roll: stop [rad] or tilt stroke [m], whichever is less
     "wedge_area",  # ½·d²·cot ρ [m²]
 )
+N_OBS = len(OBS_NAMES)
+(
+    OB_SPEED, OB_ENGAGED, OB_RAKE, OB_MASS, OB_VOLUME, OB_DEPTH, OB_ROLL_MARGIN, OB_WEDGE,
+) = range(N_OBS)  # fmt: skip

@@ -1,0 +1,73 @@
+"""The named structures the compiled kernels take (:mod:`loadcalc.numeric.kernels`).
+
+numba reads a NamedTuple's fields by name, so a kernel asks for ``case.circuit.fpar`` instead of
+the fourteenth positional array. The packers fill them: :mod:`loadcalc.simulation.arrays`
+(circuit, levers), :mod:`loadcalc.simulation.dig_arrays` (dig); the column layouts of the
+packed tables are :mod:`loadcalc.numeric.circuit_layout`,
+:mod:`loadcalc.numeric.dig_layout` and :mod:`loadcalc.soil.cutting` (SP_*, DP_*). SI units.
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from loadcalc.numeric import dig_layout as L
+from loadcalc.soil import cutting as C
+
+
+class Linkage(NamedTuple):
+    """The machine's numbers for the generated model and its position solve."""
+
+    prm: np.ndarray  # model parameters, in the order of the compiled model's param_keys
+    newton_tol: float  # step size that ends Newton on the loop closures [m, rad]
+    newton_max_iter: int
+
+
+class Circuit(NamedTuple):
+    """Hydraulic circuit and stop blocks (columns: circuit_layout FP_*, GP_*, SP_*)."""
+
+    fpar: np.ndarray  # (n_cyl, N_FPAR) per cylinder
+    valve_throw: np.ndarray  # (n_cyl, m) spool-area table: throw [-], zero-padded
+    valve_area: np.ndarray  # (n_cyl, m) [m²]
+    valve_n: np.ndarray  # (n_cyl,) int: table lengths
+    gpar: np.ndarray  # (N_GPAR,) oil, pump and gravity
+    stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of its carrier (-1)
+    stop_par: np.ndarray  # (n_stop, N_SPAR)
+
+
+class Levers(NamedTuple):
+    """Lever throw against time per cylinder: piecewise linear tables, zero-padded."""
+
+    time: np.ndarray  # (n_cyl, k) [s]
+    throw: np.ndarray  # (n_cyl, k) [-], + extends
+    n: np.ndarray  # (n_cyl,) int: table lengths (0: valve closed)
+
+
+class Dig(NamedTuple):
+    """Soil, pile, bucket and operator of a dig phase; ``phase`` 0: not a dig cycle."""
+
+    phase: int  # 1 crowding, 2 filling, 3 rollback, 4 settling (dig_layout)
+    gains: np.ndarray  # (n_cyl,) speed-band gain [s/m], sign of the rolling/lifting direction
+    sp: np.ndarray  # (N_SP,) soil (cutting SP_*)
+    dp: np.ndarray  # (N_DP,) dig and phase parameters (cutting DP_*)
+    table: np.ndarray  # β(ρ) [rad], the wedge's failure angle over the rake table
+    digi: np.ndarray  # (N_DI,) int indices (dig_layout DI_*)
+    digf: np.ndarray  # (N_DF,) floats (dig_layout DF_*)
+
+
+class Case(NamedTuple):
+    """Everything a right-hand side needs besides the time, the state and the warm start."""
+
+    linkage: Linkage
+    circuit: Circuit
+    levers: Levers
+    ext: np.ndarray  # external load channels held constant (zeros in dig cycles) [N, N·m]
+    dig: Dig
+
+
+def no_dig(n_cyl: int) -> Dig:
+    """The Dig of a run without soil (phase 0; arrays of the right types, never read)."""
+    return Dig(
+        0, np.zeros(n_cyl), np.zeros(C.N_SP), np.zeros(C.N_DP), np.zeros(2),
+        np.zeros(L.N_DI, dtype=np.int64), np.zeros(L.N_DF),
+    )  # fmt: skip

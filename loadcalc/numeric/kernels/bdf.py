@@ -1,0 +1,362 @@
+"""Compiled stiff integrator of a run: variable-order, variable-step NDF/BDF with events.
+
+The method is that of scipy's ``BDF`` (Shampine & Reichelt 1997, "The MATLAB ODE Suite",
+SIAM J. Sci. Comput. 18: the numerical differentiation formulas of orders 1–5 in the
+backward-difference form, quasi-constant step size, simplified Newton with a Jacobian reused
+until Newton converges slowly, error estimate from the difference of order k + 1), written
+here as compiled code so that the right-hand side is called without leaving machine code:
+one call integrates a whole phase of a run. The Jacobian is by forward differences, one
+right-hand side per state.
+
+Terminal events are observables of :func:`case_observe` crossing a threshold in a given
+direction (and optionally a time): the crossing is detected on the accepted states and
+located on the step's interpolant by the Illinois method to 1e-10 s; where the interpolant
+does not bracket it, the event is put at the step's end.
+
+States and ``case`` are those of :func:`case_rhs`; times [s].
+"""
+
+import math
+
+import numpy as np
+
+from loadcalc.numeric.kernels.case import case_observe, case_rhs
+from loadcalc.numeric.kernels.generated import njit
+from loadcalc.numeric.kernels.linkage import lu_factor, lu_solve
+
+MAX_ORDER = 5
+NEWTON_MAXITER = 4
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+EPS = np.finfo(np.float64).eps
+KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
+GAMMA = np.array([0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0, 137.0 / 60.0])
+ALPHA = (1.0 - KAPPA) * GAMMA
+ERROR_CONST = KAPPA * GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
+
+OK, EVENT, STEP_TOO_SMALL, NOT_FINITE = 0, 1, -1, -2  # status codes
+
+
+@njit(cache=True)
+def _rms(x):
+    return math.sqrt(np.sum(x * x) / x.size)
+
+
+@njit(cache=True)
+def _compute_r(order, factor):
+    """The matrix that rescales the differences to a step ``factor`` times the current."""
+    m = np.zeros((order + 1, order + 1))
+    m[0, :] = 1.0
+    for i in range(1, order + 1):
+        for j in range(1, order + 1):
+            m[i, j] = (i - 1 - factor * j) / i
+    for i in range(1, order + 1):
+        for j in range(order + 1):
+            m[i, j] *= m[i - 1, j]
+    return m
+
+
+@njit(cache=True)
+def _change_d(d, order, factor):
+    """Rescale the backward differences d (in place) to a new step size."""
+    ru = _compute_r(order, factor) @ _compute_r(order, 1.0)
+    d[: order + 1] = ru.T @ d[: order + 1].copy()
+
+
+@njit(cache=True)
+def _dense(t, t_new, h, order, d):
+    """The step's interpolating polynomial at t (h signed, d after the step)."""
+    y = d[0].copy()
+    p = 1.0
+    for j in range(1, order + 1):
+        p *= (t - (t_new - h * (j - 1))) / (h * j)
+        y += d[j] * p
+    return y
+
+
+@njit(cache=True)
+def _jacobian(t, y, f, qd, case, atol, rtol):
+    """∂f/∂y by forward differences (one right-hand side per state)."""
+    n = y.size
+    jac = np.empty((n, n))
+    for j in range(n):
+        step = math.sqrt(EPS) * max(abs(y[j]), atol[j] / rtol)
+        yp = y.copy()
+        yp[j] += step
+        step = yp[j] - y[j]
+        jac[:, j] = (case_rhs(t, yp, qd, case) - f) / step
+    return jac
+
+
+@njit(cache=True)
+def _events(t, y, qd, case, ev_obs, ev_thr, t_event):
+    """Event functions at (t, y): observables minus thresholds, then t − t_event."""
+    g = np.empty(ev_obs.size + 1)
+    if ev_obs.size > 0:
+        obs = case_observe(t, y, qd, case)
+        for i in range(ev_obs.size):
+            g[i] = obs[ev_obs[i]] - ev_thr[i]
+    g[ev_obs.size] = t - t_event
+    return g
+
+
+@njit(cache=True)
+def _crossed(g_old, g_new, direction):
+    if direction > 0:
+        return g_old < 0.0 <= g_new
+    if direction < 0:
+        return g_old > 0.0 >= g_new
+    return (g_old < 0.0 <= g_new) or (g_old > 0.0 >= g_new)
+
+
+@njit(cache=True)
+def _locate(i, t_old, t_new, h, order, d, qd, case, ev_obs, ev_thr, t_event):
+    """Time of event i's crossing within the step, on the interpolant (Illinois method)."""
+    a, b = t_old, t_new
+    ga = _events(a, _dense(a, t_new, h, order, d), qd, case, ev_obs, ev_thr, t_event)[i]
+    gb = _events(b, _dense(b, t_new, h, order, d), qd, case, ev_obs, ev_thr, t_event)[i]
+    if ga == 0.0:
+        return t_old
+    if ga * gb > 0.0:  # the interpolant does not bracket the crossing: the step's end
+        return t_new
+    side = 0
+    for _ in range(200):
+        c = b - gb * (b - a) / (gb - ga)
+        gc = _events(c, _dense(c, t_new, h, order, d), qd, case, ev_obs, ev_thr, t_event)[i]
+        if gc == 0.0 or abs(b - a) < 1e-10:
+            return c
+        if gc * gb < 0.0:
+            a, ga = b, gb
+            side = 0
+        else:
+            if side == 1:
+                ga *= 0.5
+            side = 1
+        b, gb = c, gc
+    return b if ga * gb != 0.0 else c
+
+
+@njit(cache=True)
+def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, case, ev_obs,
+                   ev_thr, ev_dir, t_event):  # fmt: skip
+    """Integrate case_rhs from (t0, y0) to t_end or the first terminal event.
+
+    t_eval: sample times (ascending; those in [t0, stop] are filled); atol per state;
+    ev_obs, ev_thr, ev_dir: observable index (loadcalc.numeric.dig_layout OBS_NAMES),
+    threshold and direction (+1 rising, −1 falling, 0 either) of each event; t_event: a time
+    event (inf: none), reported as event index ev_obs.size. qd is the warm start of the
+    position solve (updated in place).
+
+    Returns (samples (k, n), k, status, event index or −1, t_stop, y_stop, counters) with
+    counters = [rhs calls, Jacobians, LU factorisations, accepted steps, rejected steps].
+    """
+    n = y0.size
+    count = np.zeros(5, dtype=np.int64)
+    out = np.empty((t_eval.size, n))
+    k_out = 0
+    while k_out < t_eval.size and t_eval[k_out] <= t0:
+        out[k_out] = y0
+        k_out += 1
+    t = t0
+    y = y0.copy()
+    f = case_rhs(t, y, qd, case)
+    count[0] += 1
+    if not np.all(np.isfinite(f)):
+        return out, k_out, NOT_FINITE, -1, t, y, count
+    g_old = _events(t, y, qd, case, ev_obs, ev_thr, t_event)
+    # initial step (Hairer, Nørsett & Wanner, as scipy's select_initial_step, order 1)
+    interval = t_end - t0
+    scale = atol + rtol * np.abs(y)
+    d0, d1 = _rms(y / scale), _rms(f / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, interval)
+    f1 = case_rhs(t + h0, y + h0 * f, qd, case)
+    count[0] += 1
+    d2 = _rms((f1 - f) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** 0.5
+    h_abs = min(100.0 * h0, h1, interval, max_step)
+
+    newton_tol = max(10.0 * EPS / rtol, min(0.03, rtol**0.5))
+    d = np.zeros((MAX_ORDER + 3, n))
+    d[0] = y
+    d[1] = f * h_abs
+    order = 1
+    n_equal = 0
+    jac = _jacobian(t, y, f, qd, case, atol, rtol)
+    count[0] += n
+    count[1] += 1
+    lu = np.empty((n, n))
+    piv = np.arange(n)
+    lu_ok = False
+    eta = 1.0  # rate / (1 − rate) of the last Newton solve's contraction
+    h_step, order_step, d_step = h_abs, order, d[: order + 1].copy()
+    while t < t_end:
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        if t_end - t <= min_step:  # a last sliver below the time resolution: done
+            break
+        if h_abs > max_step:
+            _change_d(d, order, max_step / h_abs)
+            h_abs = max_step
+            n_equal = 0
+        elif h_abs < min_step:
+            _change_d(d, order, min_step / h_abs)
+            h_abs = min_step
+            n_equal = 0
+        current_jac = False
+        accepted = False
+        y_new = y
+        dd = np.zeros(n)
+        n_iter = 0
+        t_new = t
+        scale = atol.copy()
+        while not accepted:
+            if h_abs < min_step:
+                return out, k_out, STEP_TOO_SMALL, -1, t, y, count
+            t_new = t + h_abs
+            if t_new > t_end:
+                t_new = t_end
+                _change_d(d, order, (t_new - t) / h_abs)
+                n_equal = 0
+                lu_ok = False
+            h = t_new - t
+            h_abs = h
+            y_pred = np.zeros(n)
+            for j in range(order + 1):
+                y_pred += d[j]
+            scale = atol + rtol * np.abs(y_pred)
+            psi = np.zeros(n)
+            for j in range(1, order + 1):
+                psi += d[j] * GAMMA[j]
+            psi /= ALPHA[order]
+            c = h / ALPHA[order]
+            converged = False
+            while not converged:
+                if not lu_ok:
+                    lu, piv = lu_factor(np.eye(n) - c * jac)
+                    count[2] += 1
+                    lu_ok = True
+                # simplified Newton on the NDF equations
+                y_new = y_pred.copy()
+                dd = np.zeros(n)
+                norm_old = -1.0
+                n_iter = 0
+                for it in range(NEWTON_MAXITER):
+                    n_iter = it + 1
+                    fk = case_rhs(t_new, y_new, qd, case)
+                    count[0] += 1
+                    if not np.all(np.isfinite(fk)):
+                        break
+                    dy = lu_solve(lu, piv, c * fk - psi - dd)
+                    norm = _rms(dy / scale)
+                    rate = norm / norm_old if norm_old > 0.0 else -1.0
+                    if rate >= 0.0 and (
+                        rate >= 1.0
+                        or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * norm > newton_tol
+                    ):
+                        break
+                    y_new += dy
+                    dd += dy
+                    # the contraction rate of the last Newton solve stands in for the first
+                    # iteration's (Hairer & Wanner, RADAU5's FACCON): a step whose first
+                    # correction is already small needs no second right-hand side
+                    if rate < 0.0 and eta * norm < newton_tol:
+                        converged = True
+                        eta = max(eta, EPS) ** 0.8
+                        break
+                    if norm == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * norm < newton_tol):
+                        converged = True
+                        if rate > 0.0:
+                            eta = rate / (1.0 - rate)
+                        break
+                    norm_old = norm
+                if not converged:
+                    eta = 1.0
+                    if current_jac:
+                        break
+                    fp = case_rhs(t_new, y_pred, qd, case)
+                    count[0] += 1
+                    if not np.all(np.isfinite(fp)):
+                        break
+                    jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
+                    count[0] += n
+                    count[1] += 1
+                    lu_ok = False
+                    current_jac = True
+            if not converged:
+                h_abs *= 0.5
+                _change_d(d, order, 0.5)
+                n_equal = 0
+                lu_ok = False
+                count[4] += 1
+                continue
+            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+            scale = atol + rtol * np.abs(y_new)
+            error_norm = _rms(ERROR_CONST[order] * dd / scale)
+            if error_norm > 1.0:
+                factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
+                h_abs *= factor
+                _change_d(d, order, factor)
+                n_equal = 0
+                count[4] += 1
+            else:
+                accepted = True
+        count[3] += 1
+        n_equal += 1
+        t_old = t
+        t = t_new
+        y = y_new
+        # update the differences: d^{j+1} y_n = d^j y_n − d^j y_{n−1}
+        d[order + 2] = dd - d[order + 1]
+        d[order + 1] = dd
+        for j in range(order, -1, -1):
+            d[j] += d[j + 1]
+        h_step, order_step = h_abs, order
+        d_step = d[: order + 1].copy()
+        if n_equal >= order + 1:
+            em = math.inf
+            ep = math.inf
+            if order > 1:
+                em = _rms(ERROR_CONST[order - 1] * d[order] / scale)
+            if order < max_order:
+                ep = _rms(ERROR_CONST[order + 1] * d[order + 2] / scale)
+            norms = np.array([em, error_norm, ep])
+            best, delta = -1.0, 0
+            for j in range(3):
+                fac = norms[j] ** (-1.0 / (order + j)) if norms[j] > 0.0 else math.inf
+                if fac > best:
+                    best, delta = fac, j - 1
+            order += delta
+            factor = min(MAX_FACTOR, safety * best)
+            h_abs *= factor
+            _change_d(d, order, factor)
+            n_equal = 0
+            lu_ok = False
+            h_step, order_step = h_abs, order
+            d_step = d[: order + 1].copy()
+        # events on the accepted states, located on the interpolant
+        g_new = _events(t, y, qd, case, ev_obs, ev_thr, t_event)
+        hit, t_stop = -1, t
+        for i in range(g_new.size):
+            direction = ev_dir[i] if i < ev_obs.size else 1
+            if _crossed(g_old[i], g_new[i], direction):
+                ti = _locate(
+                    i, t_old, t, h_step, order_step, d_step, qd, case, ev_obs, ev_thr, t_event
+                )
+                if hit < 0 or ti < t_stop:
+                    hit, t_stop = i, ti
+        g_old = g_new
+        while k_out < t_eval.size and t_eval[k_out] <= t_stop:
+            out[k_out] = _dense(t_eval[k_out], t, h_step, order_step, d_step)
+            k_out += 1
+        if not np.all(np.isfinite(y)):
+            return out, k_out, NOT_FINITE, -1, t, y, count
+        if hit >= 0:
+            y_stop = y if t_stop == t else _dense(t_stop, t, h_step, order_step, d_step)
+            return out, k_out, EVENT, hit, t_stop, y_stop, count
+    while k_out < t_eval.size and t_eval[k_out] <= t_end:
+        out[k_out] = _dense(t_eval[k_out], t, h_step, order_step, d_step)
+        k_out += 1
+    return out, k_out, OK, -1, t, y, count

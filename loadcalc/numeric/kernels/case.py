@@ -1,0 +1,232 @@
+"""Right-hand sides, event observables and output samples of a run.
+
+``case`` is a loadcalc.numeric.kernel_args.Case; ``case.dig.phase`` 0 is a run without
+soil (states [L, dL/dt, P_pis, P_rod]), 1–4 a dig phase (two more states, the vehicle's
+travel and the payload area; loadcalc.numeric.kernels.dig).
+"""
+
+import numpy as np
+
+from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, SP_LIM, SP_REF, SP_SIGN
+from loadcalc.numeric.dig_layout import (
+    DF_ENDTOL,
+    DF_T0,
+    DI_ROLLSTOP,
+    DI_TILT,
+    DI_TILTDIR,
+    N_OBS,
+    OB_DEPTH,
+    OB_ENGAGED,
+    OB_MASS,
+    OB_RAKE,
+    OB_ROLL_MARGIN,
+    OB_SPEED,
+    OB_VOLUME,
+    OB_WEDGE,
+)  # fmt: skip
+from loadcalc.numeric.kernels.circuit import chamber_rates, lever_throws, load_channels
+from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, payload_parameters
+from loadcalc.numeric.kernels.generated import (
+    N_BODY,
+    N_IND,
+    N_JOINT,
+    N_LOAD,
+    N_Q,
+    N_TOOL,
+    body_kinematics,
+    mass_forcing,
+    njit,
+)  # fmt: skip
+from loadcalc.numeric.kernels.linkage import (
+    accelerations,
+    dependent_speeds,
+    forcing,
+    positions_speeds,
+    solve,
+    solve_positions,
+)  # fmt: skip
+from loadcalc.soil.cutting import (
+    DP_T_END,
+    DP_WEDGE_END,
+    DP_WIDTH,
+    N_OUT,
+    O_DEPTH,
+    O_ENGAGED_LENGTH,
+    O_PAYLOAD_RATE,
+    O_RAKE,
+    O_VEHICLE_SPEED,
+    O_WEDGE_AREA,
+    SP_GAMMA,
+)  # fmt: skip
+
+
+@njit(cache=True)
+def case_rhs(t, y, qd_guess, case):
+    """dy/dt of the hydraulically driven linkage: mechanics (Kane) + chambers ([W] 17–18);
+    in a dig phase also the soil loads and payload, the vehicle's travel (ds/dt = V_FWD,
+    [W] 33) and the payload area (dP/dt, [W] 42–43).
+
+    qd_guess (dependent coordinates) is updated in place when Newton converged close to it,
+    so wild trial states of implicit solvers do not move the warm start to another branch.
+    NaN everywhere when the linkage does not assemble at y.
+    """
+    n = N_IND
+    link = case.linkage
+    prm = link.prm
+    q, u, x, ok = positions_speeds(
+        y[:n], y[n : 2 * n], qd_guess, prm, link.newton_tol, link.newton_max_iter
+    )
+    dig = case.dig
+    phase = dig.phase
+    if phase > 0:
+        o, throw, prm_s, ext, payload = dig_inputs(
+            t, y, q, u, case, case.levers, phase, dig.dp, dig.digf, N_LOAD - 1 - n
+        )
+    else:
+        o = np.zeros(0)
+        throw = lever_throws(t, case.levers)
+        prm_s = prm
+        ext = case.ext
+    lam, throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = load_channels(
+        throw, y, q, u, case.circuit, ext
+    )
+    mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
+    du = solve(mm, forcing(f0, b, lam))
+    if ok and np.max(np.abs(q[N_IND:] - qd_guess)) < 0.05:
+        qd_guess[:] = q[N_IND:]
+    dy = np.empty(y.shape[0])
+    chamber_rates(y, du, q_pis, q_rod, case.circuit.fpar, case.circuit.gpar, dy)
+    if phase > 0:
+        dy[4 * n] = o[O_VEHICLE_SPEED]
+        dy[4 * n + 1] = o[O_PAYLOAD_RATE]
+    if not ok:
+        dy[:] = np.nan
+    return dy
+
+
+@njit(cache=True)
+def case_observe(t, y, qd_guess, case):
+    """Observables of the phase events (loadcalc.numeric.dig_layout OBS_NAMES); qd_guess
+    is not changed."""
+    n = N_IND
+    link, dig, circuit = case.linkage, case.dig, case.circuit
+    obs = np.zeros(N_OBS)
+    if dig.phase == 0:
+        return obs
+    q, u, x, ok = positions_speeds(
+        y[:n], y[n : 2 * n], qd_guess, link.prm, link.newton_tol, link.newton_max_iter
+    )
+    o = edge_at(y, q, u, link.prm, dig.phase, dig, dig.dp)
+    area = y[4 * n + 1] + o[O_WEDGE_AREA]  # payload and wedge
+    margin = np.inf
+    k = dig.digi[DI_ROLLSTOP]
+    sidx, spar = circuit.stop_index, circuit.stop_par
+    if k >= 0:
+        rel = q[sidx[k, 0]] - spar[k, SP_REF]
+        if sidx[k, 1] >= 0:
+            rel -= q[sidx[k, 1]]
+        margin = spar[k, SP_SIGN] * (spar[k, SP_LIM] - rel)
+    i = dig.digi[DI_TILT]
+    fpar = circuit.fpar
+    if dig.digi[DI_TILTDIR] > 0:
+        margin = min(margin, fpar[i, FP_LMAX] - y[i] - dig.digf[DF_ENDTOL])
+    else:
+        margin = min(margin, y[i] - fpar[i, FP_LMIN] - dig.digf[DF_ENDTOL])
+    obs[OB_SPEED] = o[O_VEHICLE_SPEED]
+    obs[OB_ENGAGED] = o[O_ENGAGED_LENGTH]
+    obs[OB_RAKE] = o[O_RAKE]
+    obs[OB_MASS] = dig.sp[SP_GAMMA] * dig.dp[DP_WIDTH] * area
+    obs[OB_VOLUME] = dig.dp[DP_WIDTH] * area
+    obs[OB_DEPTH] = o[O_DEPTH]
+    obs[OB_ROLL_MARGIN] = margin
+    obs[OB_WEDGE] = o[O_WEDGE_AREA]
+    return obs
+
+
+@njit(cache=True)
+def sample_histories(ts, ys, qd0, case, throws, exts, payload):
+    """Everything at every output sample: coordinates, speeds, accelerations, load channels,
+    circuit quantities and body kinematics (one compiled loop instead of per-sample calls).
+
+    throws (ns, n) and exts (ns, n_ext) are the lever throws and external loads per sample;
+    payload (ns,) the payload mass carried by the tool [kg] (dig cycles, else zeros): the
+    accelerations include it, the body kinematics are those of the bare bodies."""
+    ns = ts.shape[0]
+    n = N_IND
+    link, digi, digf = case.linkage, case.dig.digi, case.dig.digf
+    prm = link.prm
+    out_q = np.empty((ns, N_Q))
+    out_u = np.empty((ns, N_Q))
+    out_du = np.empty((ns, N_Q))
+    out_lam = np.empty((ns, N_LOAD))
+    out_throw = np.empty((ns, n))
+    out_ps = np.empty(ns)
+    out_qvp = np.empty((ns, n))
+    out_qvr = np.empty((ns, n))
+    out_f = np.empty((ns, n))
+    cm_p = np.empty((ns, N_BODY, 2))
+    cm_v = np.empty((ns, N_BODY, 2))
+    cm_a = np.empty((ns, N_BODY, 2))
+    ang = np.empty((ns, N_BODY))
+    om = np.empty((ns, N_BODY))
+    al = np.empty((ns, N_BODY))
+    jp = np.empty((ns, N_JOINT, 2))
+    tp = np.empty((ns, N_TOOL, 2))
+    tv = np.empty((ns, N_TOOL, 2))
+    ok_all = True
+    qd = qd0.copy()
+    for s in range(ns):
+        y = ys[s]
+        q, ok, it, step = solve_positions(y[:n], qd, prm, link.newton_tol, link.newton_max_iter)
+        ok_all = ok_all and ok
+        qd = q[N_IND:].copy()
+        u, x = dependent_speeds(q, y[n : 2 * n], prm)
+        lam, throw, ps, qvp, qvr, q_pis, q_rod, force = load_channels(
+            throws[s], y, q, u, case.circuit, exts[s]
+        )
+        du, u = accelerations(q, y[n : 2 * n], payload_parameters(prm, payload[s], digi, digf), lam)
+        k = body_kinematics(q, u, du, prm)
+        out_q[s], out_u[s], out_du[s], out_lam[s] = q, u, du, lam
+        out_throw[s], out_ps[s], out_qvp[s], out_qvr[s], out_f[s] = throw, ps, qvp, qvr, force
+        cm_p[s], cm_v[s], cm_a[s] = k[0], k[1], k[2]
+        ang[s], om[s], al[s] = k[3], k[4], k[5]
+        jp[s], tp[s], tv[s] = k[6], k[7], k[8]
+    return (out_q, out_u, out_du, out_lam, out_throw, out_ps, out_qvp, out_qvr, out_f,
+            cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok_all)  # fmt: skip
+
+
+@njit(cache=True)
+def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_ends):
+    """Per output sample of a dig cycle: soil state (ns, N_OUT), lever throws, external loads,
+    payload mass. ``by_phase`` holds the Levers of every phase code (a tuple); phases, t0s,
+    wedge_ends and t_ends give each sample's phase, its start time, the wedge at the end of
+    filling and when filling ended."""
+    ns = ts.shape[0]
+    n = N_IND
+    n_ext = N_LOAD - 1 - n
+    link = case.linkage
+    soil = np.empty((ns, N_OUT))
+    throws = np.empty((ns, n))
+    exts = np.empty((ns, n_ext))
+    payload = np.empty(ns)
+    qd = qd0.copy()
+    dps = case.dig.dp.copy()
+    dfs = case.dig.digf.copy()
+    ok_all = True
+    for s in range(ns):
+        y = np.ascontiguousarray(ys[s])
+        q, ok, it, step = solve_positions(
+            y[:n], qd, link.prm, link.newton_tol, link.newton_max_iter
+        )
+        ok_all = ok_all and ok
+        qd = q[N_IND:].copy()
+        u, x = dependent_speeds(q, np.ascontiguousarray(y[n : 2 * n]), link.prm)
+        dps[DP_WEDGE_END] = wedge_ends[s]
+        dps[DP_T_END] = t_ends[s]
+        dfs[DF_T0] = t0s[s]
+        p = phases[s]
+        o, throw, prm_s, ext, m_p = dig_inputs(
+            ts[s], y, q, u, case, by_phase[p], p, dps, dfs, n_ext
+        )
+        soil[s], throws[s], exts[s], payload[s] = o, throw, ext, m_p
+    return soil, throws, exts, payload, ok_all

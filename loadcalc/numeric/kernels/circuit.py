@@ -1,0 +1,259 @@
+"""The hydraulic circuit at one state: lever throws, valve and relief flows, cylinder forces,
+load channels and chamber pressure rates ([W] 15–19 through loadcalc.hydraulics, the stop law
+of loadcalc.stops). States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)], n = N_IND cylinders in
+topology order; the structures are those of loadcalc.numeric.kernel_args."""
+
+import numpy as np
+
+from loadcalc.hydraulics.chamber import (
+    cylinder_force,
+    piston_pressure_rate,
+    piston_volume,
+    rod_pressure_rate,
+    rod_volume,
+)
+from loadcalc.hydraulics.cushion import cushion_throttle, throttled_relief_flow
+from loadcalc.hydraulics.cylinder import friction_force
+from loadcalc.hydraulics.valves import makeup_flow, supply_pressure, valve_flows
+from loadcalc.numeric.circuit_layout import (
+    FP_AP,
+    FP_AR,
+    FP_AS,
+    FP_C1I,
+    FP_C1O,
+    FP_C2I,
+    FP_C2O,
+    FP_ECU,
+    FP_FC,
+    FP_FV,
+    FP_GCP,
+    FP_GCR,
+    FP_KMU,
+    FP_KREL,
+    FP_KS,
+    FP_LCU,
+    FP_LEAK,
+    FP_LMAX,
+    FP_LMIN,
+    FP_NS,
+    FP_PPORT,
+    FP_VDP,
+    FP_VDR,
+    FP_VS,
+    GP_BETA,
+    GP_G,
+    GP_MARGIN,
+    GP_PLAM,
+    GP_PT,
+    GP_QMAX,
+    GP_RELIEF,
+    GP_RHO,
+    GP_STANDBY,
+    SP_ALPHA,
+    SP_K,
+    SP_LIM,
+    SP_N,
+    SP_R,
+    SP_REF,
+    SP_SIGN,
+)  # fmt: skip
+from loadcalc.numeric.kernels.generated import N_IND, N_LOAD, njit
+from loadcalc.stops import cylinder_stop_force, hunt_crossley_force, pad_penetration
+
+
+@njit(cache=True)
+def lever_throws(t, levers):
+    """Lever throw of every cylinder's function at time t [s] (piecewise linear tables)."""
+    throw = np.zeros(N_IND)
+    for i in range(N_IND):
+        k = levers.n[i]
+        if k > 0:
+            throw[i] = np.interp(t, levers.time[i, :k], levers.throw[i, :k])
+    return throw
+
+
+@njit(cache=True)
+def lever_table(ts, levers):
+    """Lever throws at every sample time (ns, N_IND)."""
+    out = np.empty((ts.shape[0], N_IND))
+    for s in range(ts.shape[0]):
+        out[s] = lever_throws(ts[s], levers)
+    return out
+
+
+@njit(cache=True)
+def circuit_state(throw, y, circuit):
+    """Supply pressure, net chamber flows and cylinder axial forces at state y and lever throws.
+
+    Returns (throw, p_supply, q_valve_pis, q_valve_rod, q_pis_net, q_rod_net, force) where the
+    valve flows are [W] (15)-(16), the net flows add port reliefs and make-up valves (q_pis into
+    the piston chamber, q_rod out of the rod chamber), and force is A_pis·P_pis − A_rod·P_rod
+    ([W] 19) minus seal friction plus the end-stop contact force, all cylinders of a function.
+    """
+    n = N_IND
+    fpar, gpar = circuit.fpar, circuit.gpar
+    vt, va, nv = circuit.valve_throw, circuit.valve_area, circuit.valve_n
+    area = np.zeros(n)
+    highest = -np.inf
+    for i in range(n):
+        a = np.interp(abs(throw[i]), vt[i, : nv[i]], va[i, : nv[i]]) if nv[i] > 0 else 0.0
+        area[i] = a + fpar[i, FP_LEAK]
+        if throw[i] > 0.0 and a > 0.0:
+            highest = max(highest, y[2 * n + i])
+        elif throw[i] < 0.0 and a > 0.0:
+            highest = max(highest, y[3 * n + i])
+    ps = supply_pressure(highest, gpar[GP_MARGIN], gpar[GP_RELIEF], gpar[GP_STANDBY])
+    p_tank = gpar[GP_PT]
+    qv_pis = np.zeros(n)
+    qv_rod = np.zeros(n)
+    q_pis = np.zeros(n)
+    q_rod = np.zeros(n)
+    force = np.zeros(n)
+    g_pis = np.zeros(n)
+    g_rod = np.zeros(n)
+    for i in range(n):
+        length = y[i]
+        g_pis[i] = cushion_throttle(
+            length - fpar[i, FP_LMIN], fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCP]
+        )
+        g_rod[i] = cushion_throttle(
+            fpar[i, FP_LMAX] - length, fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCR]
+        )
+        qp, qr = valve_flows(
+            throw[i],
+            area[i],
+            ps,
+            p_tank,
+            y[2 * n + i],
+            y[3 * n + i],
+            fpar[i, FP_C1I],
+            fpar[i, FP_C1O],
+            fpar[i, FP_C2I],
+            fpar[i, FP_C2O],
+            gpar[GP_RHO],
+            gpar[GP_PLAM],
+            g_pis[i],
+            g_rod[i],
+        )
+        qv_pis[i], qv_rod[i] = qp, qr
+    # flow sharing: the pump delivers at most GP_QMAX; every meter-in flow is scaled alike
+    demand = 0.0
+    for i in range(n):
+        if throw[i] > 0.0:
+            demand += max(qv_pis[i], 0.0)
+        elif throw[i] < 0.0:
+            demand += max(-qv_rod[i], 0.0)
+    if demand > gpar[GP_QMAX]:
+        share = gpar[GP_QMAX] / demand
+        for i in range(n):
+            if throw[i] > 0.0 and qv_pis[i] > 0.0:
+                qv_pis[i] *= share
+            elif throw[i] < 0.0 and qv_rod[i] < 0.0:
+                qv_rod[i] *= share
+    for i in range(n):
+        p_pis, p_rod = y[2 * n + i], y[3 * n + i]
+        crack, k_rel = fpar[i, FP_PPORT], fpar[i, FP_KREL]
+        # what each chamber's valve orifice connects it to (meter-in/meter-out switch)
+        down_pis, down_rod = (ps, p_tank) if throw[i] >= 0.0 else (p_tank, ps)
+        q_pis[i] = (
+            qv_pis[i]
+            - throttled_relief_flow(
+                p_pis,
+                down_pis,
+                area[i],
+                g_pis[i],
+                crack,
+                k_rel,
+                fpar[i, FP_C1O],
+                gpar[GP_RHO],
+                gpar[GP_PLAM],
+            )
+            + makeup_flow(p_pis, p_tank, fpar[i, FP_KMU])
+        )
+        q_rod[i] = (
+            qv_rod[i]
+            + throttled_relief_flow(
+                p_rod,
+                down_rod,
+                area[i],
+                g_rod[i],
+                crack,
+                k_rel,
+                fpar[i, FP_C2O],
+                gpar[GP_RHO],
+                gpar[GP_PLAM],
+            )
+            - makeup_flow(p_rod, p_tank, fpar[i, FP_KMU])
+        )
+        length, vel = y[i], y[n + i]
+        force[i] = (
+            cylinder_force(p_pis, p_rod, fpar[i, FP_AP], fpar[i, FP_AR])
+            - friction_force(vel, fpar[i, FP_FC], fpar[i, FP_FV], fpar[i, FP_VS])
+            + cylinder_stop_force(
+                length,
+                vel,
+                fpar[i, FP_LMIN],
+                fpar[i, FP_LMAX],
+                fpar[i, FP_KS],
+                fpar[i, FP_NS],
+                fpar[i, FP_AS],
+            )
+        )
+    return throw, ps, qv_pis, qv_rod, q_pis, q_rod, force
+
+
+@njit(cache=True)
+def chamber_volumes(y, fpar):
+    """Piston and rod chamber volumes [m³] of every cylinder (loadcalc/hydraulics/chamber.py)."""
+    n = N_IND
+    v_pis = np.empty(n)
+    v_rod = np.empty(n)
+    for i in range(n):
+        stroke = y[i] - fpar[i, FP_LMIN]
+        full = fpar[i, FP_LMAX] - fpar[i, FP_LMIN]
+        v_pis[i] = piston_volume(stroke, fpar[i, FP_AP], fpar[i, FP_VDP])
+        v_rod[i] = rod_volume(stroke, full, fpar[i, FP_AR], fpar[i, FP_VDR])
+    return v_pis, v_rod
+
+
+@njit(cache=True)
+def load_channels(throw, y, q, u, circuit, ext):
+    """Load-channel vector: gravity, cylinder forces, external loads, then the stop blocks'
+    pad forces (loadcalc/model/stop_geometry.py: relative rotation of body sidx[k, 0] to its
+    carrier sidx[k, 1] (-1: ground) past contact, penetration r·sin, Hunt-Crossley law)."""
+    n = N_IND
+    throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(throw, y, circuit)
+    sidx, spar = circuit.stop_index, circuit.stop_par
+    lam = np.zeros(N_LOAD)
+    lam[0] = circuit.gpar[GP_G]
+    lam[1 : 1 + n] = force
+    lam[1 + n :] = ext
+    n_stop = sidx.shape[0]
+    for k in range(n_stop):
+        rel = q[sidx[k, 0]] - spar[k, SP_REF]
+        rate = u[sidx[k, 0]]
+        if sidx[k, 1] >= 0:
+            rel -= q[sidx[k, 1]]
+            rate -= u[sidx[k, 1]]
+        depth, depth_rate = pad_penetration(
+            rel, rate, spar[k, SP_LIM], spar[k, SP_SIGN], spar[k, SP_R]
+        )
+        if depth > 0.0:
+            lam[N_LOAD - n_stop + k] = hunt_crossley_force(
+                depth, depth_rate, spar[k, SP_K], spar[k, SP_N], spar[k, SP_ALPHA]
+            )
+    return lam, throw, ps, qv_pis, qv_rod, q_pis, q_rod, force
+
+
+@njit(cache=True)
+def chamber_rates(y, du, q_pis, q_rod, fpar, gpar, dy):
+    """Fill dy[:4n]: dL/dt, d²L/dt² (from Kane) and the chamber pressure rates ([W] 17-18)."""
+    n = N_IND
+    v_pis, v_rod = chamber_volumes(y, fpar)
+    beta = gpar[GP_BETA]
+    for i in range(n):
+        vel = y[n + i]
+        dy[i] = vel
+        dy[n + i] = du[i]
+        dy[2 * n + i] = piston_pressure_rate(beta, q_pis[i], fpar[i, FP_AP], vel, v_pis[i])
+        dy[3 * n + i] = rod_pressure_rate(beta, q_rod[i], fpar[i, FP_AR], vel, v_rod[i])

@@ -1,0 +1,162 @@
+"""Kinematics of the closed-loop linkage: position solve, dependent speeds, Kane's
+accelerations ([W] 11–14 and the Kane equations of the generated module), and the small dense
+LU factorisation they use (the matrices are at most a few tens square: written out, it costs a
+fraction of a LAPACK call's overhead)."""
+
+import numpy as np
+
+from loadcalc.numeric.kernels.generated import N_IND, N_Q, closure, mass_forcing, njit
+
+
+@njit(cache=True)
+def lu_factor(a):
+    """LU factors with partial pivoting of a small dense matrix (a copy; a is kept)."""
+    n = a.shape[0]
+    lu = a.copy()
+    piv = np.arange(n)
+    for k in range(n):
+        p = k
+        big = abs(lu[k, k])
+        for i in range(k + 1, n):
+            if abs(lu[i, k]) > big:
+                big, p = abs(lu[i, k]), i
+        if p != k:
+            for j in range(n):
+                lu[k, j], lu[p, j] = lu[p, j], lu[k, j]
+            piv[k], piv[p] = piv[p], piv[k]
+        if lu[k, k] != 0.0:
+            for i in range(k + 1, n):
+                lu[i, k] /= lu[k, k]
+                f = lu[i, k]
+                for j in range(k + 1, n):
+                    lu[i, j] -= f * lu[k, j]
+    return lu, piv
+
+
+@njit(cache=True)
+def lu_solve(lu, piv, b):
+    """x with A·x = b from the factors of :func:`lu_factor` (b a vector)."""
+    n = b.shape[0]
+    x = np.empty(n)
+    for i in range(n):
+        x[i] = b[piv[i]]
+    for i in range(n):
+        for j in range(i):
+            x[i] -= lu[i, j] * x[j]
+    for i in range(n - 1, -1, -1):
+        for j in range(i + 1, n):
+            x[i] -= lu[i, j] * x[j]
+        x[i] /= lu[i, i]
+    return x
+
+
+@njit(cache=True)
+def lu_solve_matrix(lu, piv, b):
+    """X with A·X = B (B a matrix, column by column)."""
+    x = np.empty(b.shape)
+    for j in range(b.shape[1]):
+        x[:, j] = lu_solve(lu, piv, np.ascontiguousarray(b[:, j]))
+    return x
+
+
+@njit(cache=True)
+def solve(a, b):
+    """x with A·x = b for a small dense A (NaN where A is singular)."""
+    lu, piv = lu_factor(a)
+    return lu_solve(lu, piv, b)
+
+
+@njit(cache=True)
+def solve_positions(q_ind, qd_guess, prm, tol, max_iter):
+    """Newton on the loop closures for the dependent coordinates, warm-started at qd_guess.
+
+    After convergence one extra correction is taken, so the result is smooth in q_ind (a
+    stopping test alone leaves noise that implicit integrators turn into many extra steps).
+    Returns (q, converged, iterations, last step size).
+    """
+    q = np.empty(N_Q)
+    q[:N_IND] = q_ind
+    q[N_IND:] = qd_guess
+    step = np.inf
+    for it in range(max_iter):
+        phi, jd, ji = closure(q, prm)
+        dq = solve(jd, -phi)
+        q[N_IND:] += dq
+        step = np.max(np.abs(dq))
+        if step < tol:
+            phi, jd, ji = closure(q, prm)
+            q[N_IND:] += solve(jd, -phi)
+            return q, True, it + 1, step
+    return q, False, max_iter, step
+
+
+@njit(cache=True)
+def dependent_speeds(q, u_ind, prm):
+    """All speeds from the independent ones: u_dep = -A_d⁻¹·A_i·u_ind ([W] 11–14); also X."""
+    phi, jd, ji = closure(q, prm)
+    lu, piv = lu_factor(jd)
+    x = lu_solve_matrix(lu, piv, ji)
+    u = np.empty(N_Q)
+    u[:N_IND] = u_ind
+    for i in range(N_Q - N_IND):
+        u[N_IND + i] = 0.0
+        for j in range(N_IND):
+            u[N_IND + i] -= x[i, j] * u_ind[j]
+    return u, x
+
+
+@njit(cache=True)
+def positions_speeds(q_ind, u_ind, qd_guess, prm, tol, max_iter):
+    """Position solve and dependent speeds in one: (q, u, X, converged). X = ∂q_dep/∂q_ind
+    comes from the closure Jacobians of Newton's last correction (at q to within ``tol``)."""
+    q = np.empty(N_Q)
+    q[:N_IND] = q_ind
+    q[N_IND:] = qd_guess
+    ok = False
+    lu, piv = lu_factor(np.eye(N_Q - N_IND))
+    ji = np.zeros((N_Q - N_IND, N_IND))
+    for _ in range(max_iter):
+        phi, jd, ji = closure(q, prm)
+        lu, piv = lu_factor(jd)
+        dq = lu_solve(lu, piv, -phi)
+        q[N_IND:] += dq
+        if np.max(np.abs(dq)) < tol:
+            phi, jd, ji = closure(q, prm)
+            lu, piv = lu_factor(jd)
+            q[N_IND:] += lu_solve(lu, piv, -phi)
+            ok = True
+            break
+    x = lu_solve_matrix(lu, piv, ji)
+    u = np.empty(N_Q)
+    u[:N_IND] = u_ind
+    for i in range(N_Q - N_IND):
+        u[N_IND + i] = 0.0
+        for j in range(N_IND):
+            u[N_IND + i] -= x[i, j] * u_ind[j]
+    return q, u, x, ok
+
+
+@njit(cache=True)
+def forcing(f0, b, lam):
+    """Right-hand side of Kane's equations M·u' = F0 + B·λ."""
+    out = f0.copy()
+    for i in range(b.shape[0]):
+        for k in range(b.shape[1]):
+            out[i] += b[i, k] * lam[k]
+    return out
+
+
+@njit(cache=True)
+def accelerations(q, u_ind, prm, lam):
+    """All speed derivatives from Kane's equations with the load channels lam; also u."""
+    u, x = dependent_speeds(q, u_ind, prm)
+    mm, f0, b = mass_forcing(q, u, x.ravel(), prm)
+    return solve(mm, forcing(f0, b, lam)), u
+
+
+@njit(cache=True)
+def mechanics_rhs(q_ind, u_ind, qd_guess, prm, lam, tol, max_iter):
+    """Position solve, dependent speeds, mass matrix and forcing: one right-hand-side call."""
+    q, ok, it, step = solve_positions(q_ind, qd_guess, prm, tol, max_iter)
+    du, u = accelerations(q, u_ind, prm, lam)
+    return du, q, u, ok

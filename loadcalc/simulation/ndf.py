@@ -1,0 +1,79 @@
+"""Run the compiled NDF integrator (:mod:`loadcalc.numeric.kernels.bdf`) over one segment of
+a run: from a state to an end time or the first terminal event, sampled on a time grid."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.numeric.kernel_args import Case
+from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation.stepping import Segment
+
+STATUS = {
+    -1: "the step size fell below the time resolution (a load grew without bound or the "
+    "linkage left its assembly)",
+    -2: "the state became NaN (the linkage left its assembly or a load grew without bound)",
+}
+
+
+@dataclass(frozen=True)
+class Counters:
+    """Work of one or more segments."""
+
+    rhs: int = 0  # right-hand-side calls
+    jacobians: int = 0
+    factorisations: int = 0
+    steps: int = 0  # accepted
+    rejected: int = 0
+
+    def __add__(self, other: Counters) -> Counters:
+        return Counters(*(a + b for a, b in zip(self.astuple(), other.astuple(), strict=True)))
+
+    def astuple(self) -> tuple[int, ...]:
+        return (self.rhs, self.jacobians, self.factorisations, self.steps, self.rejected)
+
+
+class IntegrationFailure(RuntimeError):
+    """The compiled integrator stopped early (message: why and when)."""
+
+
+def integrate_segment(
+    model: NumericModel,
+    case: Case,
+    qd: np.ndarray,
+    t0: float,
+    y0: np.ndarray,
+    t_end: float,
+    t_eval: np.ndarray,
+    *,
+    rtol: float,
+    atol: np.ndarray,
+    max_step: float,
+    max_order: int = 5,
+    events: tuple[tuple[int, float, int], ...] = (),
+    t_event: float = np.inf,
+) -> tuple[Segment, Counters]:
+    """Integrate from (t0, y0) to t_end or the first event: ``events`` are (observable index
+    of dig_layout.OBS_NAMES, threshold, direction); ``t_event`` a time event, reported as
+    index ``len(events)``. ``qd`` (the warm start of the position solve) is updated.
+
+    Raises IntegrationFailure when the integrator stops early.
+    """
+    ev_obs = np.array([e[0] for e in events], dtype=np.int64)
+    ev_thr = np.array([e[1] for e in events], dtype=float)
+    ev_dir = np.array([e[2] for e in events], dtype=np.int64)
+    out, k, status, hit, t_stop, y_stop, count = model.k.integrate_case(
+        float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end),
+        np.ascontiguousarray(t_eval, dtype=float), float(rtol), np.asarray(atol, float),
+        float(max_step), int(max_order), qd, case, ev_obs, ev_thr, ev_dir, float(t_event),
+    )  # fmt: skip
+    counters = Counters(*(int(c) for c in count))
+    if status < 0:
+        raise IntegrationFailure(f"diverged near t = {t_stop:.4f} s: {STATUS[int(status)]}")
+    segment = Segment(
+        np.asarray(t_eval[:k], float), out[:k].copy(), None if hit < 0 else int(hit),
+        float(t_stop), np.asarray(y_stop, float),
+    )  # fmt: skip
+    return segment, counters
