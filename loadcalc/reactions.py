@@ -24,6 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND
+from loadcalc.dense import cholesky_solve
+from loadcalc.jit import kernel
 from loadcalc.model.stop_geometry import pad_force, stop_geometry
 from loadcalc.numeric.model import BodyKinematics, NumericModel
 
@@ -64,19 +66,30 @@ def _cross(r: np.ndarray, f: np.ndarray) -> np.ndarray:
 
 def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndarray) -> Reactions:
     """Reactions at every sample; ``kin[k]`` the body kinematics and ``lam[k]`` the loads."""
+    return reactions(
+        model,
+        np.stack([k.cm_pos for k in kin]),
+        np.stack([k.cm_acc for k in kin]),
+        np.stack([k.alpha for k in kin]),
+        np.stack([k.angle for k in kin]),
+        np.stack([k.joint_pos for k in kin]),
+        np.stack([k.tool_pos for k in kin]),
+        lam,
+    )
+
+
+def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam) -> Reactions:
+    """Reactions at n samples from the sampled body kinematics (arrays with the sample axis
+    first: mass centres and their accelerations (n, n_body, 2), angular accelerations and
+    angles (n, n_body), joint positions (n, n_joint, 2), tool points (n, n_tool, 2)) and the
+    load channels lam (n, n_load)."""
     topo = model.topology
-    n = len(kin)
     lam = np.atleast_2d(lam)
+    n = lam.shape[0]
     nb, nj, nc = len(topo.bodies), len(topo.joints), len(topo.cylinders)
     index = {b.name: i for i, b in enumerate(topo.bodies)}
     mass, inertia = body_mass_properties(model)
-
-    cm = np.stack([k.cm_pos for k in kin])  # (n, nb, 2)
-    acc = np.stack([k.cm_acc for k in kin])
-    alpha = np.stack([k.alpha for k in kin])
-    angle = np.stack([k.angle for k in kin])
-    jpos = np.stack([k.joint_pos for k in kin])  # (n, nj, 2)
-    tool = np.stack([k.tool_pos for k in kin]) if kin[0].tool_pos.size else None
+    tool = tool if tool.size else None
 
     # right-hand side: inertial minus applied loads
     force = mass[None, :, None] * acc
@@ -120,38 +133,24 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
         moment[:, i] -= _cross(point - cm[:, i, :], fv)
 
     rhs = np.concatenate([force.reshape(n, 2 * nb), moment], axis=1)  # rows: fx,fy per body; mz
-    n_unk = 2 * nj + 2 * nc
-    mat = np.zeros((n, 3 * nb, n_unk))
-    for k, j in enumerate(topo.joints):
-        for body, sign in ((j.on, 1.0), (j.by, -1.0)):
-            if body == GROUND:
-                continue
-            i = index[body]
-            r = jpos[:, k, :] - cm[:, i, :]
-            mat[:, 2 * i, 2 * k] += sign
-            mat[:, 2 * i + 1, 2 * k + 1] += sign
-            mat[:, 2 * nb + i, 2 * k] += -sign * r[:, 1]
-            mat[:, 2 * nb + i, 2 * k + 1] += sign * r[:, 0]
-    for c, cname in enumerate(topo.cylinders):
-        ib, ir = index[f"{cname}_barrel"], index[f"{cname}_rod"]
-        nrm = np.stack([-np.sin(angle[:, ib]), np.cos(angle[:, ib])], axis=-1)
-        a = jpos[:, topo.joints.index(topo.joint(_pin(topo, cname, "barrel"))), :]
-        b = jpos[:, topo.joints.index(topo.joint(_pin(topo, cname, "rod"))), :]
-        mid = 0.5 * (a + b)
-        col = 2 * nj + 2 * c
-        for i, sign in ((ir, 1.0), (ib, -1.0)):
-            mat[:, 2 * i, col] += sign * nrm[:, 0]
-            mat[:, 2 * i + 1, col] += sign * nrm[:, 1]
-            mat[:, 2 * nb + i, col] += sign * _cross(mid - cm[:, i, :], nrm)
-            mat[:, 2 * nb + i, col + 1] += sign
-    # least squares by the normal equations, batched; the columns are scaled to unit norm
-    # first, so the squared condition number stays small (cond(A) ≈ 10² for the loaders)
-    scale_col = np.linalg.norm(mat, axis=1, keepdims=True)
-    scaled = mat / scale_col
-    scaled_t = np.swapaxes(scaled, 1, 2)
-    sol = np.linalg.solve(scaled_t @ scaled, scaled_t @ rhs[..., None])[..., 0]
-    sol /= scale_col[:, 0, :]
-    residual = np.linalg.norm((mat @ sol[..., None])[..., 0] - rhs, axis=1)
+    joint_on = np.array([-1 if j.on == GROUND else index[j.on] for j in topo.joints])
+    joint_by = np.array([-1 if j.by == GROUND else index[j.by] for j in topo.joints])
+    pins = np.array(
+        [
+            [
+                index[f"{c}_barrel"],
+                index[f"{c}_rod"],
+                topo.joints.index(topo.joint(_pin(topo, c, "barrel"))),
+                topo.joints.index(topo.joint(_pin(topo, c, "rod"))),
+            ]
+            for c in topo.cylinders
+        ],
+        dtype=np.int64,
+    ).reshape(nc, 4)
+    sol, residual = newton_euler_solve(
+        np.ascontiguousarray(rhs), np.ascontiguousarray(jpos), np.ascontiguousarray(cm),
+        np.ascontiguousarray(angle), joint_on.astype(np.int64), joint_by.astype(np.int64), pins,
+    )  # fmt: skip
 
     jf = sol[:, : 2 * nj].reshape(n, nj, 2)
     on_angle = np.stack([angle[:, index[j.on]] for j in topo.joints], axis=1)
@@ -168,6 +167,86 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
         residual=residual,
         scale=scale,
     )
+
+
+@kernel
+def newton_euler_solve(rhs, jpos, cm, angle, joint_on, joint_by, pins):
+    """Least-squares reactions of every sample: (solution (n, 2·n_joint + 2·n_cyl), residual
+    norm (n,)) of A·x = rhs, rows fx, fy of every body then mz of every body.
+
+    Unknowns: the force of every joint on its ``on`` body (``joint_on``/``joint_by``: body
+    indices, −1 ground), then per cylinder (``pins``: barrel, rod, barrel pin, rod pin) the
+    guide's side force along the barrel's normal and its couple, on the rod, at the pins'
+    mid-point. Solved by the normal equations with the columns scaled to unit norm (cond(A)
+    ≈ 10² for the loaders, so the squared condition stays small) by Cholesky, A assembled per
+    sample."""
+    n, m = rhs.shape
+    nb, nj, nc = cm.shape[1], jpos.shape[1], pins.shape[0]
+    n_unk = 2 * nj + 2 * nc
+    sol = np.empty((n, n_unk))
+    residual = np.empty(n)
+    mat = np.zeros((m, n_unk))
+    ata = np.zeros((n_unk, n_unk))
+    atb = np.zeros(n_unk)
+    col_scale = np.zeros(n_unk)
+    nz = np.zeros(n_unk, dtype=np.int64)
+    val = np.zeros(n_unk)
+    for s in range(n):
+        mat[:] = 0.0
+        for k in range(nj):
+            for side in range(2):
+                body = joint_on[k] if side == 0 else joint_by[k]
+                sign = 1.0 if side == 0 else -1.0
+                if body < 0:
+                    continue
+                rx = jpos[s, k, 0] - cm[s, body, 0]
+                ry = jpos[s, k, 1] - cm[s, body, 1]
+                mat[2 * body, 2 * k] += sign
+                mat[2 * body + 1, 2 * k + 1] += sign
+                mat[2 * nb + body, 2 * k] -= sign * ry
+                mat[2 * nb + body, 2 * k + 1] += sign * rx
+        for c in range(nc):
+            ib, ir, ja, jb = pins[c, 0], pins[c, 1], pins[c, 2], pins[c, 3]
+            nx, ny = -np.sin(angle[s, ib]), np.cos(angle[s, ib])
+            mx = 0.5 * (jpos[s, ja, 0] + jpos[s, jb, 0])
+            my = 0.5 * (jpos[s, ja, 1] + jpos[s, jb, 1])
+            col = 2 * nj + 2 * c
+            for side in range(2):
+                i = ir if side == 0 else ib
+                sign = 1.0 if side == 0 else -1.0
+                mat[2 * i, col] += sign * nx
+                mat[2 * i + 1, col] += sign * ny
+                mat[2 * nb + i, col] += sign * ((mx - cm[s, i, 0]) * ny - (my - cm[s, i, 1]) * nx)
+                mat[2 * nb + i, col + 1] += sign
+        for j in range(n_unk):
+            acc = 0.0
+            for r in range(m):
+                acc += mat[r, j] * mat[r, j]
+            col_scale[j] = np.sqrt(acc) if acc > 0.0 else 1.0
+        ata[:] = 0.0
+        atb[:] = 0.0
+        for r in range(m):  # A is sparse: accumulate the outer products of each row's entries
+            cnt = 0
+            for j in range(n_unk):
+                if mat[r, j] != 0.0:
+                    nz[cnt] = j
+                    val[cnt] = mat[r, j] / col_scale[j]
+                    cnt += 1
+            for a in range(cnt):
+                atb[nz[a]] += val[a] * rhs[s, r]
+                for b in range(cnt):
+                    ata[nz[a], nz[b]] += val[a] * val[b]
+        x = cholesky_solve(ata, atb)
+        for j in range(n_unk):
+            sol[s, j] = x[j] / col_scale[j]
+        acc = 0.0
+        for r in range(m):
+            e = -rhs[s, r]
+            for j in range(n_unk):
+                e += mat[r, j] * sol[s, j]
+            acc += e * e
+        residual[s] = np.sqrt(acc)
+    return sol, residual
 
 
 def _body_point(model: NumericModel, body: str, point: str, cm, angle) -> np.ndarray:

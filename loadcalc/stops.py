@@ -22,6 +22,8 @@ from __future__ import annotations
 import functools
 import math
 
+import numpy as np
+
 from loadcalc.jit import kernel
 
 
@@ -66,6 +68,15 @@ def pad_penetration(rotation: float, rate: float, contact: float, sign: float, r
         return 0.0, 0.0
     past = min(past, 0.5 * math.pi)
     return radius * math.sin(past), radius * math.cos(past) * sign * rate
+
+
+@kernel
+def pad_penetrations(rotations, contact: float, sign: float, radius: float):
+    """δ [m] of :func:`pad_penetration` at every relative rotation of an array (at rest)."""
+    out = np.empty(rotations.shape[0])
+    for i in range(rotations.shape[0]):
+        out[i] = pad_penetration(rotations[i], 0.0, contact, sign, radius)[0]
+    return out
 
 
 def restitution_of(a: float) -> float:

@@ -12,5 +12,5 @@ duration: 10.0                    # longest the cycle may take [s]
 initial_pose: {lift: 1.75, tilt: 1.278}   # [m]: bucket floor level, lip 5 cm above grade
 initial_rod_pressure: 1.0e6       # [Pa]
 output_interval: 0.002            # [s]
-solver: {method: NDF, rtol: 1.0e-6}
+solver: {method: NDF, rtol: 1.0e-7}   # the fill volume is integrated to its limit: at 1e-6 its error moves that event by ms
 output_dir: ../../out/dig_lean_clay_wes_32pct

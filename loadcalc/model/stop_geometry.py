@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
-from loadcalc.stops import pad_penetration
+from loadcalc.stops import pad_penetrations
 
 
 @dataclass(frozen=True)
@@ -90,9 +90,7 @@ def relative_rotation(geo: StopGeometry, angle_body, angle_carrier):
 def penetration(geo: StopGeometry, angle_body, angle_carrier) -> np.ndarray:
     """δ [m] at every sample: the compiled law's own penetration (loadcalc.stops)."""
     rotation = np.atleast_1d(relative_rotation(geo, angle_body, angle_carrier))
-    return np.array(
-        [pad_penetration(r, 0.0, geo.contact, geo.sign, geo.radius)[0] for r in rotation]
-    )
+    return pad_penetrations(np.asarray(rotation, float), geo.contact, geo.sign, geo.radius)
 
 
 def pad_in_carrier(geo: StopGeometry, angle_body, angle_carrier) -> np.ndarray:

@@ -54,7 +54,7 @@ def _kernel_sources() -> str:
     """Text of the kernel modules and of the scalar physics kernels the generated code calls: numba
     does not notice when a called module changes, so they are part of the key."""
     root = Path(__file__).resolve().parents[1]
-    names = ["numeric/codegen.py", "stops.py", "numeric/dig_layout.py"]
+    names = ["numeric/codegen.py", "stops.py", "dense.py", "numeric/dig_layout.py"]
     names += ["numeric/circuit_layout.py"]
     names += [f"{pkg}/{p.name}" for pkg in ("hydraulics", "soil", "numeric/kernels") for p in
               sorted((root / pkg).glob("*.py"))]  # fmt: skip

@@ -215,9 +215,14 @@ def sample_mechanisms(
     still = _static(ch, lim)
     flags += [("static hold", quiet & still), ("motion", quiet & ~still)]
     active = np.vstack([active, quiet & still, quiet & ~still])
-    keys, inverse = np.unique(active.T, axis=0, return_inverse=True)
+    # each sample's combination of flags as the bits of one integer (object ints: any count)
+    bits = np.zeros(n, dtype=object) if len(flags) > 62 else np.zeros(n, dtype=np.int64)
+    for k in range(len(flags)):
+        bits = bits + active[k].astype(bits.dtype) * (1 << k)
+    keys, first, inverse = np.unique(bits, return_index=True, return_inverse=True)
     text = [
-        " + ".join(label for (label, _), on in zip(flags, key, strict=True) if on) for key in keys
+        " + ".join(label for (label, _), on in zip(flags, active[:, i], strict=True) if on)
+        for i in first
     ]
     return np.array(text, dtype=object)[np.ravel(inverse)]
 

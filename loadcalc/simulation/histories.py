@@ -8,8 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.numeric.kernel_args import Case, no_dig
-from loadcalc.numeric.model import BodyKinematics, NumericModel
-from loadcalc.reactions import Reactions, solve_reactions
+from loadcalc.numeric.model import NumericModel
+from loadcalc.reactions import Reactions, reactions
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.integrate import SimulationError, Solution
 
@@ -105,11 +105,7 @@ def time_histories(
             end_reason=sol.end_reason,
             rimpull_max=float(dig.dp[DP_RIMPULL]),
         )
-    kins = [
-        BodyKinematics(cm_p[s], cm_v[s], cm_a[s], ang[s], om[s], al[s], jp[s], tp[s], tv[s])
-        for s in range(ns)
-    ]
-    reac = solve_reactions(model, kins, lam)
+    reac = reactions(model, cm_p, cm_a, al, ang, jp, tp, lam)
     return TimeHistories(
         t=sol.t,
         q=q,

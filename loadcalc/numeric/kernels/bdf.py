@@ -20,9 +20,9 @@ import math
 
 import numpy as np
 
+from loadcalc.dense import lu_factor, lu_solve
 from loadcalc.numeric.kernels.case import case_observe, case_rhs
 from loadcalc.numeric.kernels.generated import njit
-from loadcalc.numeric.kernels.linkage import lu_factor, lu_solve
 
 MAX_ORDER = 5
 NEWTON_MAXITER = 4
@@ -59,8 +59,18 @@ def _compute_r(order, factor):
 @njit(cache=True)
 def _change_d(d, order, factor):
     """Rescale the backward differences d (in place) to a new step size."""
-    ru = _compute_r(order, factor) @ _compute_r(order, 1.0)
-    d[: order + 1] = ru.T @ d[: order + 1].copy()
+    r, u = _compute_r(order, factor), _compute_r(order, 1.0)
+    m = order + 1
+    ru = np.zeros((m, m))
+    for i in range(m):
+        for k in range(m):
+            for j in range(m):
+                ru[i, j] += r[i, k] * u[k, j]
+    old = d[:m].copy()
+    for j in range(m):
+        d[j] = 0.0
+        for i in range(m):
+            d[j] += ru[i, j] * old[i]
 
 
 @njit(cache=True)

@@ -7,6 +7,7 @@ travel and the payload area; loadcalc.numeric.kernels.dig).
 
 import numpy as np
 
+from loadcalc.dense import solve
 from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, SP_LIM, SP_REF, SP_SIGN
 from loadcalc.numeric.dig_layout import (
     DF_ENDTOL,
@@ -42,7 +43,6 @@ from loadcalc.numeric.kernels.linkage import (
     dependent_speeds,
     forcing,
     positions_speeds,
-    solve,
     solve_positions,
 )  # fmt: skip
 from loadcalc.soil.cutting import (
@@ -177,10 +177,11 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     qd = qd0.copy()
     for s in range(ns):
         y = ys[s]
-        q, ok, it, step = solve_positions(y[:n], qd, prm, link.newton_tol, link.newton_max_iter)
+        q, u, x, ok = positions_speeds(
+            y[:n], y[n : 2 * n], qd, prm, link.newton_tol, link.newton_max_iter
+        )
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
-        u, x = dependent_speeds(q, y[n : 2 * n], prm)
         lam, throw, ps, qvp, qvr, q_pis, q_rod, force = load_channels(
             throws[s], y, q, u, case.circuit, exts[s]
         )

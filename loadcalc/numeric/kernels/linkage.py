@@ -1,69 +1,10 @@
 """Kinematics of the closed-loop linkage: position solve, dependent speeds, Kane's
-accelerations ([W] 11–14 and the Kane equations of the generated module), and the small dense
-LU factorisation they use (the matrices are at most a few tens square: written out, it costs a
-fraction of a LAPACK call's overhead)."""
+accelerations ([W] 11–14 and the Kane equations of the generated module)."""
 
 import numpy as np
 
+from loadcalc.dense import lu_factor, lu_solve, lu_solve_matrix, solve
 from loadcalc.numeric.kernels.generated import N_IND, N_Q, closure, mass_forcing, njit
-
-
-@njit(cache=True)
-def lu_factor(a):
-    """LU factors with partial pivoting of a small dense matrix (a copy; a is kept)."""
-    n = a.shape[0]
-    lu = a.copy()
-    piv = np.arange(n)
-    for k in range(n):
-        p = k
-        big = abs(lu[k, k])
-        for i in range(k + 1, n):
-            if abs(lu[i, k]) > big:
-                big, p = abs(lu[i, k]), i
-        if p != k:
-            for j in range(n):
-                lu[k, j], lu[p, j] = lu[p, j], lu[k, j]
-            piv[k], piv[p] = piv[p], piv[k]
-        if lu[k, k] != 0.0:
-            for i in range(k + 1, n):
-                lu[i, k] /= lu[k, k]
-                f = lu[i, k]
-                for j in range(k + 1, n):
-                    lu[i, j] -= f * lu[k, j]
-    return lu, piv
-
-
-@njit(cache=True)
-def lu_solve(lu, piv, b):
-    """x with A·x = b from the factors of :func:`lu_factor` (b a vector)."""
-    n = b.shape[0]
-    x = np.empty(n)
-    for i in range(n):
-        x[i] = b[piv[i]]
-    for i in range(n):
-        for j in range(i):
-            x[i] -= lu[i, j] * x[j]
-    for i in range(n - 1, -1, -1):
-        for j in range(i + 1, n):
-            x[i] -= lu[i, j] * x[j]
-        x[i] /= lu[i, i]
-    return x
-
-
-@njit(cache=True)
-def lu_solve_matrix(lu, piv, b):
-    """X with A·X = B (B a matrix, column by column)."""
-    x = np.empty(b.shape)
-    for j in range(b.shape[1]):
-        x[:, j] = lu_solve(lu, piv, np.ascontiguousarray(b[:, j]))
-    return x
-
-
-@njit(cache=True)
-def solve(a, b):
-    """x with A·x = b for a small dense A (NaN where A is singular)."""
-    lu, piv = lu_factor(a)
-    return lu_solve(lu, piv, b)
 
 
 @njit(cache=True)
