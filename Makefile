@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 # generated models are cached inside the virtual environment
 export LOADCALC_CACHE_DIR ?= $(CURDIR)/$(VENV)/loadcalc-cache
 
-.PHONY: run test bench lint clean
+.PHONY: run test bench bench-peer lint clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -35,6 +35,11 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_dig.py
 	$(BIN)/python bench/bench_sweep.py
 	$(BIN)/python bench/bench_contacts.py
+
+## bench-peer: loadcalc beside the Exudyn peer on the boom cycle (installs the optional "bench" extra)
+bench-peer: $(STAMP)
+	$(BIN)/pip install --quiet -e '.[dev,bench]'
+	$(BIN)/python bench/bench_peer.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools

@@ -1,5 +1,6 @@
-"""Peak accuracy of a run against a reference run (rtol 1e-9): every peak of the peak table
-within 0.1 MPa (pressures) or 0.5 % of the largest peak of its kind (forces, moments)."""
+"""Peak accuracy of a run against a reference run (LSODA at rtol 1e-10): every peak of the
+peak table within 0.1 MPa (pressures) or 0.5 % of the largest peak of its kind (forces,
+moments)."""
 
 from __future__ import annotations
 
@@ -37,9 +38,9 @@ def verdict(dp: float, rel: float) -> str:
     return "within" if ok else "OUTSIDE"
 
 
-def describe(peaks, ref) -> str:
+def describe(peaks, ref, ref_rtol: str = "1e-10") -> str:
     dp, rel, worst = peak_errors(peaks, ref)
     return (
         f"pressure peaks within {dp / 1e6:.4f} MPa, other peaks within {100 * rel:.3f} % "
-        f"({worst or '-'}) of the rtol 1e-9 reference: {verdict(dp, rel)} 0.1 MPa / 0.5 %"
+        f"({worst or '-'}) of the rtol {ref_rtol} reference: {verdict(dp, rel)} 0.1 MPa / 0.5 %"
     )

@@ -1,18 +1,48 @@
-"""The one switch between compiled and pure-Python kernels.
+"""The one switch between compiled and pure-Python kernels, and where compiled code is kept.
 
 ``kernel`` is ``numba.njit(cache=True)`` when numba is installed and ``LOADCALC_JIT`` is not
 ``0``; otherwise it returns the function unchanged, so the same physics code runs either way.
-Physics functions decorated with it take and return scalars (floats).
+Physics functions decorated with it take and return scalars (floats) or arrays.
+
+numba keys a cached function by its own source file only: a kernel compiled with a callee
+inlined keeps the callee's old code when only the callee's file changes. So the compiled code
+of loadcalc is kept under the loadcalc cache directory (:func:`cache_dir`), in a folder named
+by a hash of all of loadcalc's sources (``NUMBA_CACHE_DIR``, unless the user has set it):
+any change of any source compiles afresh, and nothing stale can run.
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
 import os
+from pathlib import Path
 
 JIT = os.environ.get("LOADCALC_JIT", "1") != "0" and importlib.util.find_spec("numba") is not None
 
+
+def cache_dir() -> Path:
+    """``$LOADCALC_CACHE_DIR``, else ``$XDG_CACHE_HOME/loadcalc``, else ``~/.cache/loadcalc``."""
+    env = os.environ.get("LOADCALC_CACHE_DIR")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "loadcalc"
+
+
+def source_digest() -> str:
+    """Hash of every source file of the loadcalc package (a few milliseconds)."""
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
 if JIT:
+    if "NUMBA_CACHE_DIR" not in os.environ:
+        os.environ["NUMBA_CACHE_DIR"] = str(cache_dir() / f"numba-{source_digest()}")
     from numba import njit
 
     def kernel(func):

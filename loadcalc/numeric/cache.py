@@ -12,7 +12,6 @@ import hashlib
 import importlib.metadata
 import importlib.util
 import json
-import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +19,7 @@ from types import ModuleType
 
 from loadcalc import __version__
 from loadcalc.atomic import atomic_text
-from loadcalc.jit import JIT
+from loadcalc.jit import JIT, cache_dir
 from loadcalc.model.topology import Topology
 
 CODEGEN_VERSION = "2"  # bump when generated code changes meaning
@@ -40,14 +39,6 @@ class CompiledModel:
     param_keys: tuple[tuple[str, ...], ...]
     jit: bool
     derived: bool  # True when this call derived it (cache miss)
-
-
-def cache_dir() -> Path:
-    env = os.environ.get("LOADCALC_CACHE_DIR")
-    if env:
-        return Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "loadcalc"
 
 
 def _kernel_sources() -> str:

@@ -290,7 +290,7 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
     out[O_MOMENT] = moment
     out[O_FORCE_X] = fx
     out[O_FORCE_Y] = fy
-    out[O_HORIZONTAL_LOAD] = -fx
+    out[O_HORIZONTAL_LOAD] = horizontal_load(f_v, f_h, alpha)  # = −fx
     out[O_VEHICLE_SPEED] = v_fwd
     out[O_CUTTING_SPEED] = v_cut
     out[O_PAYLOAD_RATE] = rate

@@ -218,6 +218,9 @@ def test_written_soil_group(tmp_path):
             assert soil[name].attrs["units"]
         rimpull, speed = soil["rimpull"][()], soil["vehicle_speed"][()]
         assert rimpull.max() <= soil.attrs["rimpull_max"]
+        # H of (35) is the horizontal resistance of the force the soil puts on the bucket,
+        # which the pin loads see as Fx_edge: the rimpull carries −Fx_edge exactly
+        np.testing.assert_allclose(rimpull, -soil["force_x"][()], rtol=1e-12, atol=1e-6)
         v_gear, v_top = 2.0, 0.5
         free = (speed > 0) & ((phase == 1) | ((phase == 2) & (speed < v_top)))
         # (33): V = V_gear1·(1 − rimpull/rimpull_max) while the vehicle moves freely …
