@@ -217,6 +217,20 @@ def wedge_transfer(t, dp):
 
 
 @kernel
+def edge_geometry(travel, x, y, alpha, sp, dp):
+    """The cutting edge against the pile, no loads: depth d [m] normal to the surface, rake
+    ρ = θ − α [rad], ρ_w (ρ clipped to the wedge table) [rad], the wedge area ½·d_w²·cot ρ_w
+    [m²] and the engaged length d/sin ρ_w [m] (0 out of the pile); arguments as edge_state."""
+    theta = sp[SP_THETA]
+    depth = math.sin(theta) * (x + travel - dp[DP_TOE]) - math.cos(theta) * y
+    rake = theta - alpha
+    rho = min(max(rake, dp[DP_RHO_LO]), dp[DP_RHO_HI])
+    wedge = wedge_area(depth, rho, dp[DP_FLOOR])
+    engaged = depth / math.sin(rho) if depth > 0.0 else 0.0
+    return depth, rake, rho, wedge, engaged
+
+
+@kernel
 def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp, dp, table):
     """Soil and vehicle quantities at one instant (names and units: OUT_NAMES, SI).
 
@@ -228,9 +242,7 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
     out = np.zeros(N_OUT)
     theta = sp[SP_THETA]
     st, ct = math.sin(theta), math.cos(theta)
-    depth = st * (x + travel - dp[DP_TOE]) - ct * y
-    rake = theta - alpha
-    rho = min(max(rake, dp[DP_RHO_LO]), dp[DP_RHO_HI])
+    depth, rake, rho, wedge, engaged = edge_geometry(travel, x, y, alpha, sp, dp)
     beta = _interp_beta(rho, dp[DP_RHO_LO], dp[DP_RHO_HI], table)
     ca, sa = math.cos(alpha), math.sin(alpha)
     v_fwd = dp[DP_VGEAR] if phase <= 2 else 0.0  # rollback and after: the vehicle is held
@@ -265,7 +277,6 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
     fx = -f_h * ca + f_v * sa
     fy = -f_h * sa - f_v * ca
     chi_rate = vx * ct + vy * st + v_fwd * ct  # (43)
-    wedge = wedge_area(depth, rho, dp[DP_FLOOR])
     rate = 0.0
     if phase == 2 and depth > 0.0:
         depth_rate = (vx + v_fwd) * st - vy * ct  # (44)
@@ -296,5 +307,5 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
     out[O_PAYLOAD_RATE] = rate
     out[O_WEDGE_AREA] = wedge
     out[O_PAYLOAD_AREA] = payload
-    out[O_ENGAGED_LENGTH] = depth / math.sin(rho) if depth > 0.0 else 0.0
+    out[O_ENGAGED_LENGTH] = engaged
     return out

@@ -26,7 +26,7 @@ from loadcalc.numeric.dig_layout import (
     OB_WEDGE,
 )  # fmt: skip
 from loadcalc.numeric.kernels.circuit import chamber_rates, lever_throws, load_channels
-from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, payload_parameters
+from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, geometry_at, payload_parameters
 from loadcalc.numeric.kernels.generated import (
     N_BODY,
     N_IND,
@@ -50,12 +50,8 @@ from loadcalc.soil.cutting import (
     DP_WEDGE_END,
     DP_WIDTH,
     N_OUT,
-    O_DEPTH,
-    O_ENGAGED_LENGTH,
     O_PAYLOAD_RATE,
-    O_RAKE,
     O_VEHICLE_SPEED,
-    O_WEDGE_AREA,
     SP_GAMMA,
 )  # fmt: skip
 
@@ -107,7 +103,8 @@ def case_rhs(t, y, qd_guess, case):
 @njit(cache=True)
 def case_observe(t, y, qd_guess, case):
     """Observables of the phase events (loadcalc.numeric.dig_layout OBS_NAMES); qd_guess
-    is not changed."""
+    is not changed. The vehicle speed is only evaluated in crowding, the one phase it ends
+    (0 in the others); the rest is the edge's geometry."""
     n = N_IND
     link, dig, circuit = case.linkage, case.dig, case.circuit
     obs = np.zeros(N_OBS)
@@ -116,8 +113,10 @@ def case_observe(t, y, qd_guess, case):
     q, u, x, ok = positions_speeds(
         y[:n], y[n : 2 * n], qd_guess, link.prm, link.newton_tol, link.newton_max_iter
     )
-    o = edge_at(y, q, u, link.prm, dig.phase, dig, dig.dp)
-    area = y[4 * n + 1] + o[O_WEDGE_AREA]  # payload and wedge
+    depth, rake, rho, wedge, engaged = geometry_at(y, q, u, link.prm, dig, dig.dp)
+    if dig.phase == 1:  # the vehicle's speed (its root of [W] 33) ends crowding only
+        obs[OB_SPEED] = edge_at(y, q, u, link.prm, dig.phase, dig, dig.dp)[O_VEHICLE_SPEED]
+    area = y[4 * n + 1] + wedge  # payload and wedge
     margin = np.inf
     k = dig.digi[DI_ROLLSTOP]
     sidx, spar = circuit.stop_index, circuit.stop_par
@@ -132,14 +131,13 @@ def case_observe(t, y, qd_guess, case):
         margin = min(margin, fpar[i, FP_LMAX] - y[i] - dig.digf[DF_ENDTOL])
     else:
         margin = min(margin, y[i] - fpar[i, FP_LMIN] - dig.digf[DF_ENDTOL])
-    obs[OB_SPEED] = o[O_VEHICLE_SPEED]
-    obs[OB_ENGAGED] = o[O_ENGAGED_LENGTH]
-    obs[OB_RAKE] = o[O_RAKE]
+    obs[OB_ENGAGED] = engaged
+    obs[OB_RAKE] = rake
     obs[OB_MASS] = dig.sp[SP_GAMMA] * dig.dp[DP_WIDTH] * area
     obs[OB_VOLUME] = dig.dp[DP_WIDTH] * area
-    obs[OB_DEPTH] = o[O_DEPTH]
+    obs[OB_DEPTH] = depth
     obs[OB_ROLL_MARGIN] = margin
-    obs[OB_WEDGE] = o[O_WEDGE_AREA]
+    obs[OB_WEDGE] = wedge
     return obs
 
 

@@ -39,6 +39,7 @@ from loadcalc.soil.cutting import (
     O_PAYLOAD_AREA,
     O_VEHICLE_SPEED,
     SP_GAMMA,
+    edge_geometry,
     edge_state,
     wedge_transfer,
 )  # fmt: skip
@@ -77,6 +78,16 @@ def edge_at(y, q, u, prm, phase, dig, dp):
         phase, y[4 * n], y[4 * n + 1], tp[0, 0], tp[0, 1], tv[0, 0], tv[0, 1], alpha,
         u[digi[DI_BUCKET]], dig.sp, dp, dig.table,
     )  # fmt: skip
+
+
+@njit(cache=True)
+def geometry_at(y, q, u, prm, dig, dp):
+    """(depth, rake, ρ_w, wedge area, engaged length) of the edge at the linkage state
+    (loadcalc.soil.cutting.edge_geometry: no loads, no vehicle-speed root)."""
+    n = N_IND
+    tp, tv = tool_motion(q, u, prm)
+    alpha = q[dig.digi[DI_BUCKET]] + dig.digf[DF_ALPHA0]
+    return edge_geometry(y[4 * n], tp[0, 0], tp[0, 1], alpha, dig.sp, dp)
 
 
 @njit(cache=True)
