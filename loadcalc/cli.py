@@ -132,6 +132,12 @@ def run(
         Path | None,
         typer.Option("--plot", help="also draw the dig cycle (pressures, soil, pins) to a PNG"),
     ] = None,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into a non-empty directory that loadcalc did not create"
+        ),
+    ] = False,
 ):
     """Simulate a run file; write results.h5 and peaks.csv."""
     import yaml
@@ -140,15 +146,17 @@ def run(
     from loadcalc.config.loader import load_run
     from loadcalc.numeric.model import NumericModel
     from loadcalc.pipeline import InitialStateError, run_case
-    from loadcalc.results.store import remove_previous, write_run
+    from loadcalc.results.output_dir import claim, complete
+    from loadcalc.results.store import PEAKS, RESULTS, write_run
     from loadcalc.simulation.integrate import SimulationError
 
+    out_dir = None
     try:
         loaded = load_run(run_file, tuple(set_ or ()))
         out_dir = output if output is not None else loaded.output_dir
         with err.status("loading equations of motion (derived once per topology, then cached)"):
             model = NumericModel(loaded.run.machine)
-        remove_previous(out_dir)
+        claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
         duration = loaded.run.duration
         with Progress(
             TextColumn("simulating"),
@@ -170,14 +178,17 @@ def run(
             result.peaks,
             config_yaml,
         )
+        complete(out_dir, "run", [RESULTS, PEAKS])
     except InitialStateError as exc:
-        fail(f"{run_file}: {exc}")
+        _failed_run(out_dir, f"{run_file}: {exc}")
     except SimulationError as exc:
-        fail(f"{run_file}: solver: {exc}")
+        _failed_run(out_dir, f"{run_file}: solver: {exc}")
     except LoadcalcError as exc:
-        fail(str(exc))
+        _failed_run(out_dir, str(exc))
     except OSError as exc:
-        fail(f"{exc.filename or out_dir}: cannot write results: {exc.strerror or exc}")
+        _failed_run(
+            out_dir, f"{exc.filename or out_dir}: cannot write results: {exc.strerror or exc}"
+        )
     _print_phases(result)
     _print_peaks(result, top)
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
@@ -188,6 +199,15 @@ def run(
 
         _save_figure(dig_cycle_figure(model, result.histories), plot)
         out.print(f"wrote {plot}")
+
+
+def _failed_run(out_dir: Path | None, message: str) -> None:
+    """One-line error, exit 2; a directory the run had claimed is left as it was found."""
+    if out_dir is not None:
+        from loadcalc.results.output_dir import release
+
+        release(out_dir)
+    fail(message)
 
 
 def _print_phases(result) -> None:

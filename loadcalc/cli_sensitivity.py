@@ -35,12 +35,19 @@ def sensitivity(
     ] = None,
     workers: Annotated[int, typer.Option(min=1, help="local worker processes")] = 1,
     resume: Annotated[bool, typer.Option(help="continue an interrupted run in OUTPUT")] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into a non-empty directory that loadcalc did not create"
+        ),
+    ] = False,
 ):
     """Which governing peaks of a run rest on model parameters without a physical source: each
     parameter is multiplied by each factor (the others at base) and every peak's relative
     change is tabulated, plotted as a tornado per peak and judged robust or sensitive."""
     from loadcalc.config.loader import load_run, load_sweep, parse_override
     from loadcalc.results import sensitivity_store as store
+    from loadcalc.results.output_dir import claim, complete
     from loadcalc.sweep import sensitivity as sens
     from loadcalc.sweep.runner import run_sweep
 
@@ -54,13 +61,17 @@ def sensitivity(
             f"sensitivity-{run_file.stem}", str(run_file.resolve()), [c[2] for c in cases], about
         )
         _check_sweep_dir(output / store.SWEEP, doc if resume else None)
+        own = [store.CSV, store.HDF5]
+        claim(output, "sensitivity", own, overwrite=overwrite, fresh=not resume, field="--output")
+        claim(output / store.SWEEP.parent, "sweep", [], overwrite=True, fresh=not resume)
         sweep_file = store.write_sweep_file(output, doc)
         spec = load_sweep(sweep_file)
         summary = _run(run_sweep, spec, sweep_file, workers, resume)
         base, variations = _outcomes(spec, sweep_file, cases)
         table = sens.sensitivity_table(base, variations)
         verdicts = sens.verdicts(table, limit)
-        _write(output, table, params, verdicts, limit, factors, run_file)
+        figures = _write(output, table, params, verdicts, limit, factors, run_file)
+        complete(output, "sensitivity", own + figures)
     except LoadcalcError as exc:
         fail(str(exc))
     except OSError as exc:
@@ -182,18 +193,25 @@ def _outcomes(spec, sweep_file: Path, cases):
     return base, variations
 
 
-def _write(output: Path, table, params, verdicts, limit: float, factors, run_file: Path) -> None:
+def _write(
+    output: Path, table, params, verdicts, limit: float, factors, run_file: Path
+) -> list[str]:
+    """The tornado charts and the tables; returns the charts' names relative to ``output``."""
     from loadcalc.plotting import tornado_figure
     from loadcalc.results import sensitivity_store as store
     from loadcalc.sweep.sensitivity import tornado_data
 
+    figures = []
     for v in verdicts:
         names, fs, changes = tornado_data(table, v.channel, v.kind)
         title = f"{v.channel} {v.kind}: base {_scaled(v.base_value, v.unit)}, {run_file.name}"
         fig = tornado_figure(title, names, fs, changes, limit)
-        store.write_figure(store.tornado_path(output, v.channel, v.kind), fig)
+        path = store.tornado_path(output, v.channel, v.kind)
+        store.write_figure(path, fig)
+        figures.append(str(path.relative_to(output)))
     about = {"run_file": str(run_file.resolve()), "threshold": limit, "factors": list(factors)}
     store.write_tables(output, table, params, verdicts, about)
+    return figures
 
 
 def _scaled(value: float, unit: str) -> str:

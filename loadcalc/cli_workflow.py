@@ -26,6 +26,12 @@ def sweep(
     histories: Annotated[
         bool, typer.Option(help="keep every case's full results.h5 (the file's histories: true)")
     ] = False,
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into a non-empty directory that loadcalc did not create"
+        ),
+    ] = False,
 ):
     """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
@@ -54,7 +60,7 @@ def sweep(
 
             summary = run_sweep(
                 spec, sweep_file, output, workers=workers, scheduler=scheduler, resume=resume,
-                on_case=on_case,
+                on_case=on_case, overwrite=overwrite,
             )  # fmt: skip
     except LoadcalcError as exc:
         fail(str(exc))

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from loadcalc.errors import ConfigError, Issue
 from loadcalc.results.channels import channel_unit
+from loadcalc.results.output_dir import check_complete
 
 FILES = ("extremes.csv", "peaks.csv", "fatigue.csv")
 
@@ -44,7 +45,10 @@ def _rows(path: Path) -> dict[str, tuple[float, str]]:
 
 
 def compare(baseline: Path, current: Path, tolerance: float) -> list[Change]:
-    """Every row of the result files both directories share, classified."""
+    """Every row of the result files both directories share, classified; a directory whose
+    writer did not finish is refused (loadcalc.results.output_dir)."""
+    for where in (baseline, current):
+        check_complete(where)
     changes: list[Change] = []
     found = False
     for name in FILES:

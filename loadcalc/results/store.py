@@ -249,11 +249,3 @@ def write_run(out_dir: Path, model, arrays, th, ch, peaks, config_yaml: str) -> 
         for tmp in tmp_files:
             if os.path.exists(tmp):
                 os.unlink(tmp)
-
-
-def remove_previous(out_dir: Path) -> None:
-    """Delete an earlier run's results so a failed run leaves none behind."""
-    for name in (RESULTS, PEAKS):
-        p = out_dir / name
-        if p.exists():
-            p.unlink()

@@ -14,6 +14,7 @@ import yaml
 from loadcalc.config.loader import machine_from_data
 from loadcalc.config.machine import Machine
 from loadcalc.errors import ConfigError, Issue
+from loadcalc.results.output_dir import check_complete
 
 _HEAD = ("channel", "kind", "case", "time", "value", "phase", "mechanism")
 
@@ -46,7 +47,9 @@ def text_column(rec: np.ndarray, field: str) -> tuple[str, ...]:
 
 
 def read_table(results: Path) -> TableRows:
-    """The sweep's extremes (``extremes.h5``) or the run's peaks (``results.h5``)."""
+    """The sweep's extremes (``extremes.h5``) or the run's peaks (``results.h5``); a directory
+    whose writer did not finish is refused (loadcalc.results.output_dir)."""
+    check_complete(results)
     sweep, run = results / "extremes.h5", results / "results.h5"
     if sweep.exists():
         with h5py.File(sweep, "r") as f:

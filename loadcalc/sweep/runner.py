@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import hashlib
 import multiprocessing
-import shutil
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -25,6 +24,7 @@ from loadcalc.results.channels import channel_unit
 from loadcalc.results.extremes import SweepExtremes, sweep_envelope, sweep_extremes
 from loadcalc.results.fatigue import damage_equivalent_load, weighted_sums
 from loadcalc.results.outcome import Outcome
+from loadcalc.results.output_dir import claim, complete
 from loadcalc.sweep.expand import Case, describe, expand
 from loadcalc.sweep.worker import Task, run_task
 
@@ -111,11 +111,13 @@ def run_sweep(
     resume: bool = False,
     on_case: Callable[[Outcome, int, int], None] | None = None,
     pool: bool | None = None,
+    overwrite: bool = False,
 ) -> SweepSummary:
     """Run every pending case of ``sweep`` and write the sweep tables into ``out_dir``.
 
     Local cases run in ``workers`` processes, or in this process when ``pool`` is False
-    (default: a pool only for more than one worker)."""
+    (default: a pool only for more than one worker). ``out_dir`` must be new, empty or
+    loadcalc's (``overwrite``: any directory; loadcalc still replaces only its own files)."""
     sweep_file = Path(sweep_file)
     base = (sweep_file.resolve().parent / sweep.base).resolve()
     if not base.exists():
@@ -133,11 +135,14 @@ def run_sweep(
                 )
             ]
         )
+    tables = [store.MANIFEST, "extremes.csv", "extremes.h5", "envelope.csv", "fatigue.csv"]
+    files = tables + ["cases.csv"] + [f"cases/{c.name}.h5" for c in cases]
+    if sweep.histories:
+        files += [f"cases/{c.name}/{n}" for c in cases for n in ("results.h5", "peaks.csv")]
+    # a directory with a sweep manifest is loadcalc's (sweeps written before the marker too)
+    owned = overwrite or store.read_manifest(out_dir) is not None
+    claim(out_dir, "sweep", files, overwrite=owned, fresh=manifest is None, field="--output")
     if manifest is None:
-        for name in (store.MANIFEST, "extremes.csv", "extremes.h5", "envelope.csv", "fatigue.csv",
-                     "cases.csv"):  # fmt: skip
-            (out_dir / name).unlink(missing_ok=True)
-        shutil.rmtree(out_dir / "cases", ignore_errors=True)
         manifest = {"sweep": sweep.name, "inputs": key, "sessions": 0, "cases": {}}
     manifest["sweep_file"] = str(sweep_file.resolve())
     manifest["sessions"] += 1
@@ -172,7 +177,9 @@ def run_sweep(
         done += 1
         if on_case is not None:
             on_case(outcome, done, len(cases))
-    return _tables(out_dir, cases, manifest, len(tasks), sweep.fatigue)
+    summary = _tables(out_dir, cases, manifest, len(tasks), sweep.fatigue)
+    complete(out_dir, "sweep", files)
+    return summary
 
 
 def _entry(case: Case, status: str, session: int) -> dict:
