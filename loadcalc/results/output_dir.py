@@ -73,6 +73,8 @@ def claim(
     if out_dir.exists() and not out_dir.is_dir():
         raise ConfigError([Issue(str(out_dir), field, "exists and is not a directory")])
     marker = read_marker(out_dir) if out_dir.exists() else None
+    if marker is None and out_dir.exists() and _run_before_markers(out_dir):
+        overwrite = True  # a run directory of a loadcalc without markers: its own files
     if out_dir.exists() and marker is None and any(out_dir.iterdir()) and not overwrite:
         raise ConfigError(
             [
@@ -95,6 +97,21 @@ def claim(
             if tmp.is_file():
                 tmp.unlink()
     _write_marker(out_dir, kind, False, old + files)
+
+
+def _run_before_markers(out_dir: Path) -> bool:
+    """True when the directory holds only results.h5 (written by loadcalc: its root carries
+    ``loadcalc_version``) and peaks.csv, as runs wrote before the marker existed."""
+    names = {p.name for p in out_dir.iterdir()}
+    if "results.h5" not in names or not names <= {"results.h5", "peaks.csv"}:
+        return False
+    import h5py
+
+    try:
+        with h5py.File(out_dir / "results.h5", "r") as f:
+            return "loadcalc_version" in f.attrs
+    except OSError:
+        return False
 
 
 def remove_own(out_dir: Path, files: list[str]) -> None:

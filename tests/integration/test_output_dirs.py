@@ -101,3 +101,12 @@ def test_the_shipped_baseline_without_a_marker_is_read_as_it_is():
     base = ROOT / "configs" / "baselines" / "ci_small"
     result = runner.invoke(app, ["compare", str(base), str(base)])
     assert result.exit_code == 0, result.output
+
+
+def test_a_run_directory_from_before_the_marker_is_loadcalcs(tmp_path):
+    """results.h5 (with loadcalc's version in its root) and peaks.csv alone, no marker: a run
+    directory written before markers existed, replaced without a flag."""
+    assert _run(tmp_path).exit_code == 0
+    (tmp_path / MARKER).unlink()
+    assert _run(tmp_path).exit_code == 0
+    assert read_marker(tmp_path)["complete"] is True
