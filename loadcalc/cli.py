@@ -16,7 +16,7 @@ from rich.table import Table
 
 from loadcalc.atomic import atomic_write
 from loadcalc.cli_common import app, err, fail, out
-from loadcalc.errors import ConfigError, LoadcalcError
+from loadcalc.errors import AssemblyError, ConfigError, Issue, LoadcalcError
 
 
 def _model(path: Path):
@@ -44,8 +44,8 @@ def validate(
             loader.load_soil(machine_file)
         elif kind == "operator":
             loader.parse_model(loader.Operator, loader.read_yaml(machine_file), str(machine_file))
-        elif kind == "run":
-            loader.load_run(machine_file)
+        elif kind == "run":  # what `run` checks before it integrates: also the assembly
+            _check_run_file(machine_file, grid)
         elif kind == "sweep":
             from loadcalc.sweep.expand import expand
 
@@ -55,6 +55,8 @@ def validate(
             return
         model = _model(machine_file)
         problems = check_workspace(model, n=grid)
+    except AssemblyError as exc:
+        fail(f"{machine_file}: {exc}")
     except LoadcalcError as exc:
         fail(str(exc))
     if problems:
@@ -150,12 +152,13 @@ def run(
     from loadcalc.results.store import PEAKS, RESULTS, write_run
     from loadcalc.simulation.integrate import SimulationError
 
-    out_dir = None
+    out_dir, loaded = None, None
     try:
         loaded = load_run(run_file, tuple(set_ or ()))
         out_dir = output if output is not None else loaded.output_dir
         with err.status("loading equations of motion (derived once per topology, then cached)"):
             model = NumericModel(loaded.run.machine)
+        check_assembly(run_file, model)
         claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
         duration = loaded.run.duration
         with Progress(
@@ -183,6 +186,8 @@ def run(
         _failed_run(out_dir, f"{run_file}: {exc}")
     except SimulationError as exc:
         _failed_run(out_dir, f"{run_file}: solver: {exc}")
+    except AssemblyError as exc:
+        _failed_run(out_dir, f"{run_file}: initial_pose: {exc}")
     except LoadcalcError as exc:
         _failed_run(out_dir, str(exc))
     except OSError as exc:
@@ -199,6 +204,34 @@ def run(
 
         _save_figure(dig_cycle_figure(model, result.histories), plot)
         out.print(f"wrote {plot}")
+
+
+def _check_run_file(run_file: Path, grid: int) -> None:
+    """A run file's schema and cross-references, its machine's assembly over the strokes and
+    its initial state (raises LoadcalcError naming the run file)."""
+    from loadcalc.config.loader import load_run
+    from loadcalc.numeric.model import NumericModel
+    from loadcalc.pipeline import InitialStateError, initial_state
+
+    run = load_run(run_file).run
+    model = NumericModel(run.machine)
+    try:
+        initial_state(model, run)
+    except AssemblyError as exc:
+        raise ConfigError([Issue(str(run_file), "initial_pose", str(exc))]) from None
+    except InitialStateError as exc:
+        raise ConfigError([Issue(str(run_file), "", str(exc))]) from None
+    check_assembly(run_file, model, grid)
+
+
+def check_assembly(run_file: Path, model, grid: int = 9) -> None:
+    """The machine of a run assembles, well conditioned, over its stroke grid (as `validate`
+    checks a machine file); raises ConfigError naming the run file."""
+    from loadcalc.kinematics import check_workspace
+
+    problems = check_workspace(model, n=grid)
+    if problems:
+        raise ConfigError([Issue(str(run_file), "machine.cylinders", p) for p in problems])
 
 
 def _failed_run(out_dir: Path | None, message: str) -> None:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import re
 from dataclasses import dataclass
 from difflib import get_close_matches
 from pathlib import Path
@@ -24,32 +25,99 @@ from loadcalc.config.soil import Soil
 from loadcalc.errors import ConfigError, Issue
 
 M = TypeVar("M", bound=BaseModel)
-_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when available
+MAX_NODES = 1_000_000  # values in one parsed document, aliases counted each time they are used
+
+
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyaml when available
+    """The safe loader (no tag constructs anything but plain data), with duplicated keys an
+    error and the YAML 1.2 float syntax (``2.0e9``, ``1e-3``) read as numbers, not text."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                duplicate = key in seen
+            except TypeError:  # an unhashable key: the base class reports it
+                break
+            if duplicate:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicated key '{key}'", key_node.start_mark
+                )
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def _count(value: Any, budget: list[int]) -> None:
+    """Walk the parsed document, aliases included, until MAX_NODES values (ValueError)."""
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise ValueError(f"the document expands to more than {MAX_NODES:,} values")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _count(k, budget)
+            _count(v, budget)
+    elif isinstance(value, list):
+        for v in value:
+            _count(v, budget)
+
+
+def parse_yaml(text: str) -> Any:
+    """Parse YAML text with the loader above; raises yaml.YAMLError or ValueError (too big)."""
+    data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a safe loader
+    _count(data, [MAX_NODES])
+    return data
 
 
 @functools.lru_cache(maxsize=64)
 def _parse(text: str) -> Any:
     """Parsed YAML of a text; cached, so a sweep parses its shared files once per process
     (callers get a deep copy)."""
-    return yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader
+    return parse_yaml(text)
+
+
+def _yaml_problem(exc: yaml.YAMLError) -> tuple[str, str]:
+    """(where, what) of a YAML error: line and column, and the problem in a few words."""
+    mark = getattr(exc, "problem_mark", None)
+    where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    return where, problem
 
 
 def read_yaml(path: str | Path) -> Any:
-    """Parse a YAML file, turning a missing file or a syntax error into a ConfigError."""
+    """Parse a YAML file, turning a missing or unreadable file, text that is not UTF-8, a
+    syntax error, a duplicated key or an oversized document into a ConfigError."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
     except FileNotFoundError:
         raise ConfigError([Issue(str(path), "", "file not found")]) from None
+    except IsADirectoryError:
+        raise ConfigError([Issue(str(path), "", "is a directory, not a file")]) from None
     except OSError as exc:
         raise ConfigError([Issue(str(path), "", f"cannot read: {exc.strerror}")]) from None
     try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            [Issue(str(path), f"byte {exc.start}", "not UTF-8 text (a binary or mis-encoded file)")]
+        ) from None
+    if "\x00" in text:
+        raise ConfigError([Issue(str(path), "", "not a text file (it contains NUL bytes)")])
+    try:
         return copy.deepcopy(_parse(text))
     except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        where, problem = _yaml_problem(exc)
         raise ConfigError([Issue(str(path), where, f"malformed YAML: {problem}")]) from None
+    except (ValueError, RecursionError) as exc:
+        raise ConfigError([Issue(str(path), "", f"too large: {exc} (YAML aliases?)")]) from None
 
 
 def _dotted(loc: tuple[Any, ...]) -> str:
@@ -172,12 +240,17 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     keys = path.strip().split(".")
     if not all(keys):
         raise ValueError(f"override '{text}' has an empty path element")
-    return keys, yaml.safe_load(value)
+    try:
+        return keys, parse_yaml(value)
+    except yaml.YAMLError as exc:
+        raise ValueError(f"override '{text}': malformed value: {_yaml_problem(exc)[1]}") from None
 
 
 def _apply_override(doc: dict, keys: list[str], value: Any, text: str) -> None:
     node = doc
     for depth, key in enumerate(keys[:-1]):
+        if isinstance(node, dict) and node.get(key) is None:
+            node[key] = {}  # a section the file leaves to its defaults
         child = node.get(key) if isinstance(node, dict) else None
         if not isinstance(child, dict):
             where = ".".join(keys[: depth + 1])

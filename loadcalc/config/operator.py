@@ -40,7 +40,9 @@ class DigCommands(Strict):
     machine's tilt cylinder moves to roll back (``tool.tilt_rollback``).
     """
 
-    filling: dict[str, Lever] = Field(description="Phase 2 template, time from its start [s]")
+    filling: dict[str, Lever] = Field(
+        min_length=1, description="Phase 2 template, time from its start [s] (one lever at least)"
+    )
     rollback: dict[str, float] = Field(description="Phase 3 throws held until full roll [-]")
     speed_band: tuple[float, float] = Field(
         default=(0.25, 0.5), description="forward-speed band the operator keeps [m/s]"

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, PositiveFloat
+from pydantic import Field, PositiveFloat, model_validator
 
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
@@ -67,6 +67,22 @@ class Dig(Strict):
     )
 
 
+class Limits(Strict):
+    """Resource bounds checked before anything is allocated or integrated (docs/errors.md);
+    raise one here to run beyond it on purpose."""
+
+    max_samples: int = Field(
+        default=2_000_000,
+        gt=0,
+        description="output samples of a run, duration / output_interval + 1 [-] (about 2 kB "
+        "each in memory)",
+    )
+    max_duration: PositiveFloat = Field(default=3600.0, description="longest run [s]")
+    min_step: PositiveFloat = Field(
+        default=1.0e-6, description="smallest solver.max_step allowed [s]"
+    )
+
+
 class Run(Strict):
     """A resolved run: machine and operator inlined."""
 
@@ -89,3 +105,32 @@ class Run(Strict):
     soil: Soil | None = Field(default=None, description="the pile's soil (a dig cycle)")
     dig: Dig | None = Field(default=None, description="pile and phase triggers (a dig cycle)")
     output_dir: str = Field(default="out", description="where results go (relative to run file)")
+    limits: Limits = Field(default_factory=Limits)
+
+    @model_validator(mode="after")
+    def _within_limits(self) -> Run:
+        lim, problems = self.limits, []
+        if self.duration > lim.max_duration:
+            problems.append(
+                f"duration: {self.duration:g} s is longer than limits.max_duration "
+                f"({lim.max_duration:g} s; raise it to run longer)"
+            )
+        if self.output_interval > self.duration:
+            problems.append(
+                f"output_interval: {self.output_interval:g} s is longer than the run "
+                f"({self.duration:g} s): one sample, every peak at t = 0"
+            )
+        samples = self.duration / self.output_interval + 1.0
+        if samples > lim.max_samples:
+            problems.append(
+                f"output_interval: {samples:.3g} samples over {self.duration:g} s exceed "
+                f"limits.max_samples ({lim.max_samples:,}; raise it, or the interval)"
+            )
+        if self.solver.max_step < lim.min_step:
+            problems.append(
+                f"solver.max_step: {self.solver.max_step:g} s is below limits.min_step "
+                f"({lim.min_step:g} s): the run would take hours"
+            )
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self

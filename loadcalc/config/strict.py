@@ -1,12 +1,82 @@
-"""The one base of every config schema: unknown keys are errors, models are immutable."""
+"""The one base of every config schema: unknown keys are errors, models are immutable, every
+float is finite, and a number is a number (a YAML ``true`` or ``"12"`` where a number belongs is
+an error, not 1.0 or 12.0)."""
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict
+import types
+import typing
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, model_validator
+
+_NUMBERS = (int, float)
+
+
+def _wants_number(annotation: Any) -> bool:
+    """True when ``annotation`` accepts numbers and neither bool nor str."""
+    args = typing.get_args(annotation)
+    origin = typing.get_origin(annotation)
+    if origin in (typing.Union, types.UnionType):
+        kinds = [a for a in args if a is not type(None)]
+        return bool(kinds) and all(_wants_number(a) for a in kinds)
+    if origin is typing.Annotated:
+        return _wants_number(args[0])
+    return annotation in _NUMBERS
+
+
+def not_a_number(annotation: Any, value: Any) -> str | None:
+    """Why ``value`` is not acceptable as a number for ``annotation`` (None: it is, or the
+    field does not take numbers). Looks into lists, tuples and the values of dicts."""
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is typing.Annotated:
+        return not_a_number(args[0], value)
+    if origin in (typing.Union, types.UnionType):
+        kinds = [a for a in args if a is not type(None)]
+        if value is None:
+            return None
+        if len(kinds) == 1:
+            return not_a_number(kinds[0], value)
+    if _wants_number(annotation):
+        if isinstance(value, bool):
+            return f"expected a number, got {str(value).lower()}"
+        if isinstance(value, str):
+            return f"expected a number, got the text {value!r}"
+        return None
+    if origin in (list, tuple) and isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            arg = args[0] if origin is list or (len(args) == 2 and args[1] is Ellipsis) else None
+            if arg is None and i < len(args):
+                arg = args[i]
+            if arg is not None:
+                why = not_a_number(arg, item)
+                if why:
+                    return f"[{i}]: {why}"
+    if origin is dict and isinstance(value, dict) and len(args) == 2:
+        for key, item in value.items():
+            why = not_a_number(args[1], item)
+            if why:
+                return f"{key}: {why}"
+    return None
 
 
 class Strict(BaseModel):
     """A config section: extra keys rejected (with a close-match suggestion from the loader),
-    frozen after validation."""
+    frozen after validation, floats finite, no bool or text where a number belongs."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _numbers_are_numbers(cls, data: Any) -> Any:
+        if isinstance(data, dict):
+            problems = []
+            for name, info in cls.model_fields.items():
+                if name in data:
+                    why = not_a_number(info.annotation, data[name])
+                    if why:
+                        problems.append(f"{name}: {why}")
+            if problems:
+                raise ValueError("; ".join(problems))
+        return data

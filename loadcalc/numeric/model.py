@@ -119,10 +119,26 @@ class NumericModel:
         except (np.linalg.LinAlgError, ZeroDivisionError):
             ok, q = False, None
         if not ok or not np.all(np.isfinite(q)):
-            raise AssemblyError(
-                f"linkage does not assemble at lengths {np.round(qi, 4).tolist()} m"
-            )
+            raise AssemblyError(self._why_open(qi, q))
         return q
+
+    def _why_open(self, lengths: np.ndarray, q: np.ndarray | None) -> str:
+        """One line on a failed assembly: the pose, and the loop left most open."""
+        topo = self.topology
+        pose = ", ".join(f"{c} {x:.4g} m" for c, x in zip(topo.cylinders, lengths, strict=True))
+        text = f"linkage does not assemble at lengths {pose}"
+        if q is None or not np.all(np.isfinite(q)):
+            return text + " (the position solve diverged)"
+        phi = self.k.closure(q, self.prm)[0]
+        if phi.size != 2 * len(topo.cut_joints):
+            return text
+        gaps = np.hypot(phi[0::2], phi[1::2])
+        k = int(np.argmax(gaps))
+        joint = topo.joint(topo.cut_joints[k])
+        return (
+            f"{text}: the loop closed at joint {joint.name} ({joint.on}–{joint.by}) stays "
+            f"{gaps[k]:.3g} m open"
+        )
 
     def closure(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Loop-closure residual Φ [m] and its Jacobians ∂Φ/∂q_dep, ∂Φ/∂q_ind."""

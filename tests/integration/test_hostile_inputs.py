@@ -1,0 +1,157 @@
+"""Hostile input: every malformed, non-finite, mistyped or unbounded value is a one-line error
+naming the file and the field, exit code 2, no traceback and nothing written."""
+
+from __future__ import annotations
+
+import shutil
+import string
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from loadcalc.cli import app
+from tests.conftest import DATA, ROOT
+
+runner = CliRunner()
+RUN = DATA / "pendulum_run.yaml"
+
+
+def _one_line_error(result, *needles: str) -> str:
+    assert result.exit_code == 2, result.output
+    text = result.output.strip()
+    assert "Traceback" not in text
+    lines = text.splitlines()
+    assert len(lines) == 1, text
+    for needle in needles:
+        assert needle in lines[0], (needle, lines[0])
+    return lines[0]
+
+
+@pytest.fixture()
+def copied(tmp_path):
+    """The test arm's run, operator and machine files in a scratch directory."""
+    for name in ("pendulum_run.yaml", "pendulum_operator.yaml", "pendulum_hydraulic.yaml"):
+        shutil.copy(DATA / name, tmp_path / name)
+    return tmp_path
+
+
+def _run(path, *extra, out=None):
+    out = out or path.parent / "out"
+    return runner.invoke(app, ["run", str(path), "-o", str(out), *extra]), out
+
+
+def test_a_file_that_is_not_utf8_text(copied):
+    """A binary or mis-encoded file names the file and the byte."""
+    (copied / "pendulum_hydraulic.yaml").write_bytes(b"name: arm\nmass: \xff\xfe\x00\x01\n")
+    result, out = _run(copied / "pendulum_run.yaml")
+    _one_line_error(result, "pendulum_hydraulic.yaml", "not UTF-8")
+    assert not out.exists()
+
+
+def test_duplicated_keys_are_an_error_not_last_wins(copied):
+    path = copied / "pendulum_hydraulic.yaml"
+    text = path.read_text()
+    path.write_text(text.replace("name:", "name: first\nname:", 1))
+    result, _ = _run(copied / "pendulum_run.yaml")
+    _one_line_error(result, "pendulum_hydraulic.yaml", "duplicated key 'name'", "line ")
+
+
+@pytest.mark.parametrize(
+    ("override", "field", "reason"),
+    [
+        ("machine.gravity=true", "gravity", "expected a number, got true"),
+        ("machine.gravity='9.81'", "gravity", "expected a number, got the text"),
+        ("duration=.inf", "duration", "finite"),
+        ("output_interval=.nan", "output_interval", "finite"),
+        ("duration=1e9", "duration", "limits.max_duration"),
+        ("output_interval=1e-12", "output_interval", "limits.max_samples"),
+        ("solver.max_step=1e-9", "solver.max_step", "limits.min_step"),
+        ("output_interval=100", "output_interval", "longer than the run"),
+        ("duration=!!python/object/apply:os.system [true]", "duration", "malformed value"),
+        ("duration={a: 1, a: 2}", "duration", "duplicated key"),
+    ],
+)
+def test_bad_values_name_the_field(copied, override, field, reason):
+    """Numbers are numbers (no bool, no text), finite, within the documented bounds; --set
+    values go through the same safe loader."""
+    result, out = _run(copied / "pendulum_run.yaml", "--set", override)
+    _one_line_error(result, field, reason)
+    assert not out.exists()
+
+
+def test_the_bounds_can_be_raised_on_purpose(copied):
+    """limits.* raise a bound (here the step floor, for a short run)."""
+    result, _ = _run(
+        copied / "pendulum_run.yaml",
+        "--set", "duration=0.05", "--set", "solver.max_step=5e-7",
+        "--set", "limits.min_step=1e-7",
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+
+
+def test_an_alias_bomb_is_refused_before_it_expands(tmp_path):
+    """Nested YAML aliases that would expand to 10^9 values: refused by size."""
+    lines = ['a0: &a0 ["x"]'] + [
+        f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 10)}]" for i in range(1, 10)
+    ]
+    path = tmp_path / "bomb.yaml"
+    path.write_text("\n".join(lines) + "\nbodies: *a9\n")
+    result = runner.invoke(app, ["validate", str(path)])
+    _one_line_error(result, "bomb.yaml", "too large")
+
+
+def test_an_empty_filling_template_is_refused(tmp_path):
+    run = ROOT / "configs" / "runs" / "dig_table1.yaml"
+    result = runner.invoke(
+        app, ["run", str(run), "-o", str(tmp_path / "o"), "--set", "operator.dig.filling={}"]
+    )
+    _one_line_error(result, "dig.filling", "at least 1")
+
+
+_JUNK = st.one_of(
+    st.booleans(),
+    st.text(alphabet=string.ascii_letters + string.digits + ".-", min_size=1, max_size=6),
+    st.sampled_from([float("inf"), float("-inf"), float("nan"), 1e308, -1e308, 0.0, -1.0]),
+    st.lists(st.floats(allow_nan=False, allow_infinity=False), max_size=3),
+    st.none(),
+)
+
+
+def _numeric_paths(node, prefix=()):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _numeric_paths(v, (*prefix, k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _numeric_paths(v, (*prefix, i))
+    elif isinstance(node, (int, float)) and not isinstance(node, bool):
+        yield prefix
+
+
+MACHINE = yaml.safe_load((DATA / "pendulum_hydraulic.yaml").read_text())
+PATHS = sorted(_numeric_paths(MACHINE), key=str)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(path=st.sampled_from(PATHS), junk=_JUNK)
+def test_any_number_replaced_by_junk_is_valid_or_a_clear_error(tmp_path_factory, path, junk):
+    """Property: replace any number of the machine file by junk (bool, text, ±inf, NaN, huge,
+    zero, negative, a list, null); `validate` either accepts it (exit 0) or answers with one
+    line naming the file, exit 2, never a traceback."""
+    doc = yaml.safe_load((DATA / "pendulum_hydraulic.yaml").read_text())
+    node = doc
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = junk
+    target = tmp_path_factory.mktemp("mut") / "machine.yaml"
+    target.write_text(yaml.safe_dump(doc))
+    result = runner.invoke(app, ["validate", str(target)])
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+    if result.exit_code != 0:
+        assert result.exit_code == 2, result.output
+        first = result.output.strip().splitlines()[0]
+        assert str(target) in first
