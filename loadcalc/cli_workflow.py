@@ -75,6 +75,9 @@ def sweep(
     )
     if summary.extremes is None:
         raise typer.Exit(2)
+    if summary.failed:  # the tables are written, but a governing case may be among the failed
+        err.print(f"{len(summary.failed)} of {summary.cases} cases failed: the tables omit them")
+        raise typer.Exit(3)
 
 
 @app.command()

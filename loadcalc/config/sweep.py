@@ -80,3 +80,9 @@ class Sweep(Strict):
     parameters: list[Block] = Field(default_factory=list)
     fatigue: Fatigue = Field(default_factory=Fatigue)
     histories: bool = Field(default=False, description="write every case's full results.h5")
+    max_cases: int = Field(
+        default=100_000,
+        gt=0,
+        description="most cases the sweep may expand to (checked before expanding; raise it "
+        "on purpose)",
+    )

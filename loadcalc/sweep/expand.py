@@ -6,6 +6,7 @@ import glob
 import hashlib
 import itertools
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -99,11 +100,47 @@ def _label(value: Any) -> Any:
     return Path(value).stem if isinstance(value, str) and value.endswith(".yaml") else value
 
 
+def _bad_weight(value: Any) -> str | None:
+    """Why a case weight is unusable (None: it is a finite number ≥ 0)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return f"expected a number ≥ 0, got {value!r}"
+    if not math.isfinite(value) or value < 0:
+        return f"must be finite and ≥ 0, got {value}"
+    return None
+
+
 def expand(sweep: Sweep, sweep_file: str | Path) -> list[Case]:
     """The sweep's cases in a fixed order (blocks multiplied in file order)."""
     root = Path(sweep_file).resolve().parent
     file = str(sweep_file)
     blocks = [_block_cases(b, k, root, file) for k, b in enumerate(sweep.parameters)] or [[{}]]
+    issues = [
+        Issue(file, f"parameters[{k}]", "has no cases (an empty list of values?)")
+        for k, b in enumerate(blocks)
+        if not b
+    ]
+    if issues:
+        raise ConfigError(issues)
+    size = math.prod(len(b) for b in blocks)
+    if size > sweep.max_cases:
+        raise ConfigError(
+            [
+                Issue(
+                    file,
+                    "parameters",
+                    f"expands to {size:,} cases, more than max_cases ({sweep.max_cases:,}; "
+                    "raise it on purpose)",
+                )
+            ]
+        )
+    for k, b in enumerate(blocks):
+        for i, part in enumerate(b):
+            if "weight" in part:
+                why = _bad_weight(part["weight"])
+                if why:
+                    issues.append(Issue(file, f"parameters[{k}].weight[{i}]", why))
+    if issues:
+        raise ConfigError(issues)
     combos = []
     for parts in itertools.product(*blocks):
         merged: dict[str, Any] = {}

@@ -155,3 +155,34 @@ def test_any_number_replaced_by_junk_is_valid_or_a_clear_error(tmp_path_factory,
         assert result.exit_code == 2, result.output
         first = result.output.strip().splitlines()[0]
         assert str(target) in first
+
+
+def _sweep(tmp_path, parameters, **extra):
+    doc = {
+        "name": "hostile",
+        "base": str(ROOT / "configs" / "runs" / "dig_table1.yaml"),
+        "parameters": parameters,
+        **extra,
+    }
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return runner.invoke(app, ["sweep", str(path), "-o", str(tmp_path / "out")]), path
+
+
+@pytest.mark.parametrize(
+    ("parameters", "extra", "field", "reason"),
+    [
+        ([{"zip": {"dig.pile_distance": [0.2, 0.3], "weight": ["a", 1]}}], {}, "weight[0]",
+         "expected a number"),
+        ([{"zip": {"dig.pile_distance": [0.2, 0.3], "weight": [-1.0, 2.0]}}], {}, "weight[0]",
+         "≥ 0"),
+        ([{"grid": {"dig.pile_distance": []}}], {}, "parameters[0]", "no cases"),
+        ([{"grid": {"dig.pile_distance": list(range(100))}},
+          {"grid": {"dig.critical_speed": list(range(1, 101))}}], {"max_cases": 1000},
+         "parameters", "max_cases"),
+    ],
+)  # fmt: skip
+def test_bad_sweeps_are_refused_before_any_case_runs(tmp_path, parameters, extra, field, reason):
+    result, path = _sweep(tmp_path, parameters, **extra)
+    _one_line_error(result, str(path), field, reason)
+    assert not (tmp_path / "out").exists()

@@ -126,6 +126,10 @@ def test_a_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
         assert "dig.pile_distance" in error and "greater than or equal to 0" in error
     cases = (tmp_path / "out" / "cases.csv").read_text()
     assert cases.count(",failed,") == 2 and cases.count(",done,") == 2
+    # the command says so and exits 3, so a CI gate cannot pass on a partial envelope
+    res = runner.invoke(app, ["sweep", str(bad), "-o", str(tmp_path / "cli")])
+    assert res.exit_code == 3, res.output
+    assert "2 of 4 cases failed" in res.output
 
 
 def test_extreme_rows_carry_the_phase_and_mechanism_of_their_governing_case(swept):
