@@ -25,6 +25,9 @@ test: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
 	$(BIN)/pytest -q
+	for f in configs/machines/*.yaml configs/soils/*.yaml configs/operators/*.yaml \
+	         configs/runs/*.yaml configs/sweeps/*.yaml; do \
+	    $(BIN)/loadcalc validate --strict $$f > /dev/null || exit 1; done
 	$(BIN)/loadcalc sweep configs/sweeps/ci_small.yaml -o out/ci_small --workers 2
 	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5%
 

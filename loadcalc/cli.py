@@ -15,7 +15,7 @@ import typer
 from rich.table import Table
 
 from loadcalc.atomic import atomic_write
-from loadcalc.cli_common import app, err, fail, out
+from loadcalc.cli_common import app, err, fail, out, plausibility, status
 from loadcalc.errors import AssemblyError, ConfigError, Issue, LoadcalcError
 
 
@@ -24,7 +24,7 @@ def _model(path: Path):
     from loadcalc.numeric.model import NumericModel
 
     machine = load_machine(path)
-    with err.status("loading equations of motion (derived once per topology, then cached)"):
+    with status("loading equations of motion (derived once per topology, then cached)"):
         return NumericModel(machine)
 
 
@@ -32,29 +32,33 @@ def _model(path: Path):
 def validate(
     machine_file: Path,
     grid: Annotated[int, typer.Option(help="grid points per stroke")] = 9,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="values outside their plausible ranges are errors")
+    ] = False,
 ):
     """Check an input file. Machine: schema, names, mobility, assembly and conditioning over the
     strokes; soil, operator, run and sweep files: their schema and cross-references."""
-    from loadcalc.config import loader
+    from loadcalc.config import loader, plausible
     from loadcalc.kinematics import check_workspace
 
     try:
-        kind = loader.file_kind(loader.read_yaml(machine_file))
+        data = loader.read_yaml(machine_file)
+        kind = loader.file_kind(data)
         if kind == "soil":
             loader.load_soil(machine_file)
+            plausibility(plausible.soil_warnings(data, str(machine_file)), strict)
         elif kind == "operator":
             loader.parse_model(loader.Operator, loader.read_yaml(machine_file), str(machine_file))
         elif kind == "run":  # what `run` checks before it integrates: also the assembly
-            _check_run_file(machine_file, grid)
+            plausibility(_check_run_file(machine_file, grid), strict)
         elif kind == "sweep":
-            from loadcalc.sweep.expand import expand
-
-            expand(loader.load_sweep(machine_file), machine_file)
+            _check_sweep_file(machine_file)
         if kind in ("soil", "operator", "run", "sweep"):
             out.print("ok")
             return
         model = _model(machine_file)
         problems = check_workspace(model, n=grid)
+        plausibility(plausible.machine_warnings(data, str(machine_file)), strict)
     except AssemblyError as exc:
         fail(f"{machine_file}: {exc}")
     except LoadcalcError as exc:
@@ -140,6 +144,9 @@ def run(
             "--overwrite", help="write into a non-empty directory that loadcalc did not create"
         ),
     ] = False,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="values outside their plausible ranges are errors")
+    ] = False,
 ):
     """Simulate a run file; write results.h5 and peaks.csv."""
     import yaml
@@ -155,8 +162,9 @@ def run(
     out_dir, loaded = None, None
     try:
         loaded = load_run(run_file, tuple(set_ or ()))
+        plausibility(loaded.plausibility(), strict)
         out_dir = output if output is not None else loaded.output_dir
-        with err.status("loading equations of motion (derived once per topology, then cached)"):
+        with status("loading equations of motion (derived once per topology, then cached)"):
             model = NumericModel(loaded.run.machine)
         check_assembly(run_file, model)
         claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
@@ -168,6 +176,7 @@ def run(
             TimeElapsedColumn(),
             console=err,
             transient=True,
+            disable=not err.is_terminal,
         ) as bar:
             task = bar.add_task("run", total=duration)
             result = run_case(loaded.run, model, progress=lambda t: bar.update(task, completed=t))
@@ -206,14 +215,16 @@ def run(
         out.print(f"wrote {plot}")
 
 
-def _check_run_file(run_file: Path, grid: int) -> None:
+def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     """A run file's schema and cross-references, its machine's assembly over the strokes and
-    its initial state (raises LoadcalcError naming the run file)."""
+    its initial state (raises LoadcalcError naming the run file); returns the plausibility
+    warnings of its machine and soil."""
     from loadcalc.config.loader import load_run
     from loadcalc.numeric.model import NumericModel
     from loadcalc.pipeline import InitialStateError, initial_state
 
-    run = load_run(run_file).run
+    loaded = load_run(run_file)
+    run = loaded.run
     model = NumericModel(run.machine)
     try:
         initial_state(model, run)
@@ -222,6 +233,36 @@ def _check_run_file(run_file: Path, grid: int) -> None:
     except InitialStateError as exc:
         raise ConfigError([Issue(str(run_file), "", str(exc))]) from None
     check_assembly(run_file, model, grid)
+    return loaded.plausibility()
+
+
+def _check_sweep_file(sweep_file: Path) -> None:
+    """Every case of a sweep as its worker would load it: the base file, the case's files and
+    values (types, ranges, cross-references); each problem names the sweep file and the case.
+    Raises ConfigError with all of them."""
+    from loadcalc.config.loader import load_run, load_sweep
+    from loadcalc.sweep.expand import expand
+
+    spec = load_sweep(sweep_file)
+    base = (sweep_file.resolve().parent / spec.base).resolve()
+    if not base.exists():
+        raise ConfigError([Issue(str(sweep_file), "base", f"file not found: {spec.base}")])
+    issues: list[Issue] = []
+    for case in expand(spec, sweep_file):
+        try:
+            load_run(
+                base, references=case.references, assignments=case.assignments,
+                source=f"{sweep_file}: case {case.name}",
+            )  # fmt: skip
+        except ConfigError as exc:
+            issues += [
+                Issue(f"{sweep_file}: case {case.name} ({i.file})", i.field, i.reason)
+                for i in exc.issues
+            ]
+        if len(issues) >= 20:
+            break
+    if issues:
+        raise ConfigError(issues)
 
 
 def check_assembly(run_file: Path, model, grid: int = 9) -> None:
@@ -299,8 +340,11 @@ def _print_peaks(result, top: int) -> None:
 
 
 def _save_figure(fig, path: Path) -> None:
-    """Write a figure atomically."""
-    atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, format=path.suffix[1:] or "png"))
+    """Write a figure atomically; a place that cannot be written is a one-line error."""
+    try:
+        atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, format=path.suffix[1:] or "png"))
+    except OSError as exc:
+        fail(f"{exc.filename or path}: cannot write: {exc.strerror or exc}")
 
 
 from loadcalc import cli_workflow  # noqa: E402, F401  (registers sweep, compare, export, report)

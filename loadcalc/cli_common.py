@@ -14,8 +14,25 @@ out = Console()
 err = Console(stderr=True)
 
 
+def status(message: str):
+    """A spinner on stderr while a slow step runs, on a terminal only (elsewhere it would
+    leave a blank line in the log)."""
+    import contextlib
+
+    return err.status(message) if err.is_terminal else contextlib.nullcontext()
+
+
 def fail(message: str) -> None:
     """Print each line of ``message`` on stderr and exit with code 2."""
     for line in message.splitlines():
         err.print(line, markup=False, highlight=False, soft_wrap=True)
     raise typer.Exit(2)
+
+
+def plausibility(issues, strict: bool) -> None:
+    """Say every value outside its plausible range (loadcalc.config.plausible) on stderr, as
+    a warning; with ``strict`` they are errors (exit 2)."""
+    if strict and issues:
+        fail("\n".join(f"{i} (--strict)" for i in issues))
+    for issue in issues:
+        err.print(f"warning: {issue}", markup=False, highlight=False, soft_wrap=True)

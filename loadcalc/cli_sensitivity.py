@@ -161,7 +161,7 @@ def _run(run_sweep, spec, sweep_file: Path, workers: int, resume: bool):
 
     with Progress(
         TextColumn("cases"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-        console=err, transient=True,
+        console=err, transient=True, disable=not err.is_terminal,
     ) as bar:  # fmt: skip
         task = bar.add_task("sensitivity", total=None)
         return run_sweep(

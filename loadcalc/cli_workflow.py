@@ -10,7 +10,7 @@ import typer
 from rich.table import Table
 
 from loadcalc.atomic import atomic_text
-from loadcalc.cli_common import app, err, fail, out
+from loadcalc.cli_common import app, err, fail, out, status
 from loadcalc.errors import LoadcalcError
 
 
@@ -51,6 +51,7 @@ def sweep(
             TimeElapsedColumn(),
             console=err,
             transient=True,
+            disable=not err.is_terminal,
         ) as bar:
             task = bar.add_task("sweep", total=None, last="")
 
@@ -155,7 +156,10 @@ def export(
     if not cases:
         fail(f"{results}: no load case in the table loads part '{part}'")
     text = WRITERS[format](part, cases)
-    atomic_text(output, text)
+    try:
+        atomic_text(output, text)
+    except OSError as exc:
+        fail(f"{exc.filename or output}: cannot write: {exc.strerror or exc}")
     out.print(f"wrote {len(cases)} load cases of {part} to {output}")
 
 
@@ -210,7 +214,7 @@ def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
         spec = load_sweep(sweep_file)
         base = str((sweep_file.parent / spec.base).resolve())
         by_name = {c.name: c for c in expand(spec, sweep_file)}
-        with err.status(f"re-running {len(todo)} governing case(s) for their time histories"):
+        with status(f"re-running {len(todo)} governing case(s) for their time histories"):
             for case in todo:
                 o = run_task(Task(base, by_name[case], spec.fatigue, str(results / "governing")))
                 if not o.ok:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import copy
 import functools
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from difflib import get_close_matches
 from pathlib import Path
 from typing import Any, TypeVar, get_args
@@ -230,6 +230,16 @@ class LoadedRun:
     resolved: dict  # the fully resolved document (after overrides), for provenance
     run_file: Path
     output_dir: Path  # absolute
+    files: dict[str, str] = field(default_factory=dict)  # run, machine, operator, soil paths
+
+    def plausibility(self) -> list[Issue]:
+        """Values of the inlined machine and soil outside their plausible ranges."""
+        from loadcalc.config.plausible import machine_warnings, soil_warnings
+
+        out = machine_warnings(self.resolved["machine"], self.files.get("machine", ""))
+        if self.resolved.get("soil") is not None:
+            out += soil_warnings(self.resolved["soil"], self.files.get("soil", ""))
+        return out
 
 
 def parse_override(text: str) -> tuple[list[str], Any]:
@@ -257,6 +267,12 @@ def _apply_override(doc: dict, keys: list[str], value: Any, text: str) -> None:
             raise ValueError(f"override '{text}': '{where}' is not a section")
         node = child
     node[keys[-1]] = value
+
+
+def _via(run_file: Path, key: str, issues: list[Issue]) -> list[Issue]:
+    """Issues of a file the run file's ``key`` points to, named through the chain:
+    ``run.yaml → machine ../machines/x.yaml: field: reason``."""
+    return [Issue(f"{run_file} → {key} {i.file}", i.field, i.reason) for i in issues]
 
 
 def load_run(
@@ -295,7 +311,7 @@ def load_run(
         try:
             doc[key] = read_yaml(sub)
         except ConfigError as exc:
-            issues += exc.issues
+            issues += _via(run_file, key, exc.issues)
             continue
         files[key] = str(sub)
     if issues:
@@ -317,16 +333,16 @@ def load_run(
     try:
         machine_from_data(doc["machine"], files["machine"])
     except ConfigError as exc:
-        issues += exc.issues
+        issues += _via(run_file, "machine", exc.issues)
     try:
         parse_model(Operator, doc["operator"], files["operator"])
     except ConfigError as exc:
-        issues += exc.issues
+        issues += _via(run_file, "operator", exc.issues)
     if "soil" in files:
         try:
             parse_model(Soil, doc["soil"], files["soil"])
         except ConfigError as exc:
-            issues += exc.issues
+            issues += _via(run_file, "soil", exc.issues)
     if issues:
         raise ConfigError(issues)
     try:
@@ -337,4 +353,4 @@ def load_run(
     if issues:
         raise ConfigError(issues)
     out_dir = (run_file.parent / run.output_dir).resolve()
-    return LoadedRun(run, doc, run_file, out_dir)
+    return LoadedRun(run, doc, run_file, out_dir, files)

@@ -201,11 +201,17 @@ def render_markdown(blocks: list[Block], base: Path) -> str:
             out.append(f"![{Path(content).stem}]({os.path.relpath(content, base)})\n")
         else:
             t: Table = content
-            out.append("| " + " | ".join(t.header) + " |")
+            out.append("| " + " | ".join(_md_cell(h) for h in t.header) + " |")
             out.append("|" + "---|" * len(t.header))
-            out += ["| " + " | ".join(r) + " |" for r in t.rows]
+            out += ["| " + " | ".join(_md_cell(c) for c in r) + " |" for r in t.rows]
             out.append("")
     return "\n".join(out)
+
+
+def _md_cell(text: str) -> str:
+    """A table cell's text for Markdown: a '|' or a line break from an input string (a machine
+    name, a case parameter) cannot end the cell or the row."""
+    return str(text).replace("\\", "\\\\").replace("|", "\\|").replace("\n", " ")
 
 
 def render_html(blocks: list[Block], base: Path) -> str:

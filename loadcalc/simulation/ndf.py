@@ -36,7 +36,35 @@ class Counters:
 
 
 class IntegrationFailure(RuntimeError):
-    """The compiled integrator stopped early (message: why and when)."""
+    """The compiled integrator stopped early (message: why and when; ``y`` the last state)."""
+
+    def __init__(self, message: str, y: np.ndarray | None = None):
+        super().__init__(message)
+        self.y = y
+
+
+def out_of_range(model: NumericModel, fpar: np.ndarray, gpar: np.ndarray, y: np.ndarray) -> str:
+    """The first state of y that left its physical range, in words ('' if none did): a
+    cylinder beyond its stroke, a rate above 20 m/s, a pressure below −1 MPa or above ten
+    times the relief."""
+    from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, GP_RELIEF
+
+    n = model.n_ind
+    names = model.topology.cylinders
+    relief = gpar[GP_RELIEF]
+    for i, c in enumerate(names):
+        length, lo, hi = y[i], fpar[i, FP_LMIN], fpar[i, FP_LMAX]
+        if not np.isfinite(length) or not lo - 0.05 <= length <= hi + 0.05:
+            return f"cylinder '{c}' length {length:.4g} m, its stroke {lo:.4g}–{hi:.4g} m"
+    for i, c in enumerate(names):
+        if not np.isfinite(y[n + i]) or abs(y[n + i]) > 20.0:
+            return f"cylinder '{c}' rate {y[n + i]:.4g} m/s"
+    for side, k in (("piston", 2), ("rod", 3)):
+        for i, c in enumerate(names):
+            p = y[k * n + i]
+            if not np.isfinite(p) or p < -1e6 or p > 10.0 * relief:
+                return f"cylinder '{c}' {side}-side pressure {p:.4g} Pa"
+    return ""
 
 
 def integrate_segment(
@@ -71,7 +99,11 @@ def integrate_segment(
     )  # fmt: skip
     counters = Counters(*(int(c) for c in count))
     if status < 0:
-        raise IntegrationFailure(f"diverged near t = {t_stop:.4f} s: {STATUS[int(status)]}")
+        where = out_of_range(model, case.circuit.fpar, case.circuit.gpar, np.asarray(y_stop))
+        where = f"; first out of range: {where}" if where else ""
+        raise IntegrationFailure(
+            f"diverged near t = {t_stop:.4f} s: {STATUS[int(status)]}{where}", y_stop
+        )
     segment = Segment(
         np.asarray(t_eval[:k], float), out[:k].copy(), None if hit < 0 else int(hit),
         float(t_stop), np.asarray(y_stop, float),

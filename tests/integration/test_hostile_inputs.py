@@ -186,3 +186,47 @@ def test_bad_sweeps_are_refused_before_any_case_runs(tmp_path, parameters, extra
     result, path = _sweep(tmp_path, parameters, **extra)
     _one_line_error(result, str(path), field, reason)
     assert not (tmp_path / "out").exists()
+
+
+def test_an_implausible_value_is_said_and_strict_refuses_it(copied):
+    """A 1e14 Pa bulk modulus validates (it is a number) but is outside the plausible range
+    for oil: a warning naming file, field, value and range; --strict makes it an error."""
+    bulk = "machine.hydraulics.bulk_modulus=1e14"
+    result, out = _run(copied / "pendulum_run.yaml", "--set", bulk, "--set", "duration=0.1")
+    assert result.exit_code == 0, result.output
+    warning = next(line for line in result.output.splitlines() if line.startswith("warning:"))
+    assert "pendulum_hydraulic.yaml" in warning and "hydraulics.bulk_modulus" in warning
+    assert "1e+14 Pa" in warning and "3e+08–2.5e+09 Pa" in warning
+    result, out = _run(copied / "pendulum_run.yaml", "--set", bulk, "--strict", out=out / "s")
+    _one_line_error(result, "hydraulics.bulk_modulus", "--strict")
+    assert not (out / "s").exists()
+
+
+def test_every_plausible_range_is_documented():
+    from loadcalc.config.plausible import MACHINE, SOIL
+
+    text = (ROOT / "docs" / "errors.md").read_text()
+    for r in MACHINE + SOIL:
+        assert f"`{r.pattern}`" in text, r.pattern
+
+
+def test_validate_checks_every_case_of_a_sweep(tmp_path):
+    """validate expands a sweep and loads every case as its worker would: a bad value in one
+    case and a misspelt parameter path are reported with the sweep file, the case and the
+    field; a missing base file too."""
+    doc = {
+        "name": "bad",
+        "base": str(ROOT / "configs" / "runs" / "dig_table1.yaml"),
+        "parameters": [{"grid": {"dig.pile_distance": [0.2, -0.3], "dig.critical_spead": [0.5]}}],
+    }
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    lines = result.output.strip().splitlines()
+    assert all(line.startswith(f"{path}: case c000") for line in lines)
+    assert sum("dig.critical_spead: unknown field (did you mean 'critical_speed'?)" in x
+               for x in lines) == 2  # fmt: skip
+    assert sum("dig.pile_distance" in x for x in lines) == 1
+    path.write_text(yaml.safe_dump({**doc, "base": "missing.yaml"}))
+    _one_line_error(runner.invoke(app, ["validate", str(path)]), "base", "file not found")

@@ -110,3 +110,16 @@ def test_a_run_directory_from_before_the_marker_is_loadcalcs(tmp_path):
     (tmp_path / MARKER).unlink()
     assert _run(tmp_path).exit_code == 0
     assert read_marker(tmp_path)["complete"] is True
+
+
+def test_markdown_tables_survive_a_pipe_in_an_input_string(tmp_path):
+    """A '|' or a newline in a value from the inputs (a machine name, a case parameter) stays
+    inside its cell: the Markdown parser sees the table's own columns and rows."""
+    from markdown_it import MarkdownIt
+
+    from loadcalc.results.report import Table, render_markdown
+
+    table = Table(("case", "value"), [("soil a|b\nnext", "1"), ("plain", "2")])
+    html = MarkdownIt().enable("table").render(render_markdown([("table", table)], tmp_path))
+    assert html.count("<tr>") == 3 and html.count("<td>") == 4
+    assert "soil a|b next" in html

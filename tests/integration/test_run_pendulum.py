@@ -251,7 +251,12 @@ def test_a_diverging_solver_is_a_one_line_error(tmp_path):
         capture_output=True, text=True, timeout=300,
     )  # fmt: skip
     assert res.returncode == 2
-    lines = res.stderr.strip().splitlines()
+    text = res.stderr.strip().splitlines()
+    warnings = [x for x in text if x.startswith("warning:")]
+    lines = [x for x in text if not x.startswith("warning:")]
     assert len(lines) == 1 and "Traceback" not in res.stderr
+    # the 1 N/m stop was flagged as implausible before the run
+    assert len(warnings) == 1 and "end_stop.stiffness: 1 N/m is outside" in warnings[0]
     assert lines[0].startswith(f"{DATA / 'pendulum_run.yaml'}: solver: diverged near t = ")
+    assert "first out of range: cylinder 'lift' length" in lines[0]  # the state that blew up
     assert not (out / "results.h5").exists()
