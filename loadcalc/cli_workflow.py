@@ -34,11 +34,17 @@ def sweep(
     ] = False,
 ):
     """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
+    import signal
+
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from loadcalc.config.loader import load_sweep
     from loadcalc.sweep.runner import run_sweep
 
+    def stop(signum, frame):  # SIGTERM as Ctrl-C: stop between cases, the manifest intact
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
     try:
         spec = load_sweep(sweep_file)
         if histories:
@@ -67,6 +73,10 @@ def sweep(
         fail(str(exc))
     except OSError as exc:
         fail(f"{exc.filename or output}: cannot write results: {exc.strerror or exc}")
+    except KeyboardInterrupt:
+        message = f"{sweep_file}: interrupted; finished cases kept in {output}: use --resume"
+        err.print(message, markup=False, highlight=False, soft_wrap=True)
+        raise typer.Exit(130) from None
     for name, error in summary.failed:
         err.print(f"case {name} failed: {error}")
     ok = summary.cases - len(summary.failed)

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import hashlib
 import multiprocessing
+import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,7 +28,7 @@ from loadcalc.results.fatigue import damage_equivalent_load, weighted_sums
 from loadcalc.results.outcome import Outcome
 from loadcalc.results.output_dir import claim, complete
 from loadcalc.sweep.expand import Case, describe, expand
-from loadcalc.sweep.worker import Task, run_task
+from loadcalc.sweep.worker import Task, run_task, watch_parent
 
 
 @dataclass(frozen=True)
@@ -55,7 +57,7 @@ def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
     return digest.hexdigest()
 
 
-_PRELOAD = ["numpy", "scipy.integrate", "h5py", "loadcalc.pipeline", "loadcalc.sweep.worker"]
+_PRELOAD = ["numpy", "h5py", "loadcalc.pipeline", "loadcalc.sweep.worker"]
 
 
 def _context():
@@ -75,10 +77,39 @@ def _local(tasks: list[Task], workers: int, pool: bool) -> Iterator[Outcome]:
             yield run_task(task)
         return
     context = _context()
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-        futures = [pool.submit(run_task, t) for t in tasks]
-        for future in as_completed(futures):
-            yield future.result()
+    pending = list(tasks)
+    tries: dict[int, int] = {}  # pool losses a case was part of, by id
+    while pending:
+        # a case lost with its pool twice runs alone: if its worker dies again, it is the one
+        suspects = [t for t in pending if tries.get(id(t), 0) >= 2]
+        batch = suspects[:1] or pending
+        lost: list[Task] = []
+        with ProcessPoolExecutor(
+            max_workers=1 if suspects else workers, mp_context=context,
+            initializer=watch_parent, initargs=(os.getpid(),),
+        ) as pool:  # fmt: skip
+            futures = {pool.submit(run_task, t): t for t in batch}
+            try:
+                for future in as_completed(futures):
+                    try:
+                        yield future.result()
+                    except BrokenProcessPool:  # a worker died (killed, out of memory, a crash)
+                        lost.append(futures[future])
+            except BaseException:  # interrupted: drop the queued cases, do not wait for them
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
+        ran = {id(t) for t in batch} - {id(t) for t in lost}
+        pending = [t for t in pending if id(t) not in ran]
+        for t in lost:
+            tries[id(t)] = tries.get(id(t), 0) + 1
+        if lost and suspects:
+            t = lost[0]
+            pending.remove(t)
+            yield Outcome(
+                t.case.name, t.case.index, False,
+                "its worker process died (killed, out of memory or crashed), also when run alone",
+                0.0, None, (), None, (), None,
+            )  # fmt: skip
 
 
 def _dask(tasks: list[Task], address: str) -> Iterator[Outcome]:

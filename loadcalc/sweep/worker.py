@@ -45,6 +45,25 @@ def _model(machine):
     return NumericModel(machine, compiled=_COMPILED[digest])
 
 
+def watch_parent(pid: int, period: float = 1.0) -> None:
+    """Worker initializer: a daemon thread ends this worker when the sweep's process ``pid``
+    is gone (killed with SIGKILL, say), so no worker outlives the sweep."""
+    import os
+    import threading
+
+    def watch() -> None:
+        while True:
+            time.sleep(period)
+            try:
+                os.kill(pid, 0)
+            except ProcessLookupError:
+                os._exit(3)
+            except PermissionError:  # the pid was reused by another user's process
+                os._exit(3)
+
+    threading.Thread(target=watch, daemon=True, name="loadcalc-parent-watch").start()
+
+
 def run_task(task: Task) -> Outcome:
     """Load, simulate and reduce one case; any error becomes a failed Outcome."""
     from loadcalc.config.loader import load_run
