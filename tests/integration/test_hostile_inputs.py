@@ -230,3 +230,42 @@ def test_validate_checks_every_case_of_a_sweep(tmp_path):
     assert sum("dig.pile_distance" in x for x in lines) == 1
     path.write_text(yaml.safe_dump({**doc, "base": "missing.yaml"}))
     _one_line_error(runner.invoke(app, ["validate", str(path)]), "base", "file not found")
+
+
+RUN_DOC = yaml.safe_load((DATA / "pendulum_run.yaml").read_text())
+RUN_PATHS = sorted(_numeric_paths(RUN_DOC), key=str)
+OPERATOR_DOC = yaml.safe_load((DATA / "pendulum_operator.yaml").read_text())
+OPERATOR_PATHS = sorted(_numeric_paths(OPERATOR_DOC), key=str)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    which=st.sampled_from(["run", "operator"]),
+    pick=st.integers(min_value=0, max_value=10_000),
+    junk=_JUNK,
+)
+def test_any_number_of_the_run_or_operator_replaced_by_junk(tmp_path_factory, which, pick, junk):
+    """Property: the same contract for the run and operator files, through `validate` of the
+    run (which also assembles the initial pose and checks the strokes): exit 0, or exit 2 with
+    a first line naming the run file, never a traceback."""
+    tmp = tmp_path_factory.mktemp("mutrun")
+    for name in ("pendulum_run.yaml", "pendulum_operator.yaml", "pendulum_hydraulic.yaml"):
+        shutil.copy(DATA / name, tmp / name)
+    name, base, paths = (
+        ("pendulum_run.yaml", RUN_DOC, RUN_PATHS)
+        if which == "run"
+        else ("pendulum_operator.yaml", OPERATOR_DOC, OPERATOR_PATHS)
+    )
+    doc = yaml.safe_load(yaml.safe_dump(base))
+    path = paths[pick % len(paths)]
+    node = doc
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = junk
+    (tmp / name).write_text(yaml.safe_dump(doc))
+    result = runner.invoke(app, ["validate", str(tmp / "pendulum_run.yaml")])
+    assert "Traceback" not in result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit), result.output
+    if result.exit_code != 0:
+        assert result.exit_code == 2, result.output
+        assert str(tmp / "pendulum_run.yaml") in result.output.strip().splitlines()[0]
