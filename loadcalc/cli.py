@@ -52,7 +52,7 @@ def validate(
         elif kind == "run":  # what `run` checks before it integrates: also the assembly
             plausibility(_check_run_file(machine_file, grid), strict)
         elif kind == "sweep":
-            _check_sweep_file(machine_file)
+            plausibility(_check_sweep_file(machine_file, grid), strict)
         if kind in ("soil", "operator", "run", "sweep"):
             out.print("ok")
             return
@@ -236,11 +236,14 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     return loaded.plausibility()
 
 
-def _check_sweep_file(sweep_file: Path) -> None:
+def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
     """Every case of a sweep as its worker would load it: the base file, the case's files and
-    values (types, ranges, cross-references); each problem names the sweep file and the case.
-    Raises ConfigError with all of them."""
+    values (types, ranges, cross-references), its machine's assembly over the strokes and its
+    initial state; each problem names the sweep file and the case. Raises ConfigError with all
+    of them; returns the plausibility warnings (each once)."""
     from loadcalc.config.loader import load_run, load_sweep
+    from loadcalc.numeric.model import NumericModel
+    from loadcalc.pipeline import InitialStateError, initial_state
     from loadcalc.sweep.expand import expand
 
     spec = load_sweep(sweep_file)
@@ -248,21 +251,30 @@ def _check_sweep_file(sweep_file: Path) -> None:
     if not base.exists():
         raise ConfigError([Issue(str(sweep_file), "base", f"file not found: {spec.base}")])
     issues: list[Issue] = []
+    warnings: dict[str, Issue] = {}
+    models: dict[str, NumericModel] = {}
     for case in expand(spec, sweep_file):
+        where = f"{sweep_file}: case {case.name}"
         try:
-            load_run(
-                base, references=case.references, assignments=case.assignments,
-                source=f"{sweep_file}: case {case.name}",
-            )  # fmt: skip
+            loaded = load_run(
+                base, references=case.references, assignments=case.assignments, source=where
+            )
+            for w in loaded.plausibility():
+                warnings.setdefault(f"{w.file}{w.field}{w.reason}", w)
+            run = loaded.run
+            digest = run.machine.model_dump_json()
+            model = models.get(digest) or models.setdefault(digest, NumericModel(run.machine))
+            initial_state(model, run)
+            check_assembly(Path(where), model, grid)
         except ConfigError as exc:
-            issues += [
-                Issue(f"{sweep_file}: case {case.name} ({i.file})", i.field, i.reason)
-                for i in exc.issues
-            ]
+            issues += [Issue(f"{where} ({i.file})", i.field, i.reason) for i in exc.issues]
+        except (AssemblyError, InitialStateError) as exc:
+            issues.append(Issue(where, "initial_pose", str(exc)))
         if len(issues) >= 20:
             break
     if issues:
         raise ConfigError(issues)
+    return list(warnings.values())
 
 
 def check_assembly(run_file: Path, model, grid: int = 9) -> None:
