@@ -1,9 +1,11 @@
 """The one base of every config schema: unknown keys are errors, models are immutable, every
-float is finite, and a number is a number (a YAML ``true`` or ``"12"`` where a number belongs is
-an error, not 1.0 or 12.0)."""
+float is finite and within ±1e15 (beyond it no SI input is physical, and arithmetic on it
+overflows), and a number is a number (a YAML ``true`` or ``"12"`` where a number belongs is an
+error, not 1.0 or 12.0)."""
 
 from __future__ import annotations
 
+import math
 import types
 import typing
 from typing import Any
@@ -11,6 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, model_validator
 
 _NUMBERS = (int, float)
+LARGEST = 1.0e15  # no input quantity in SI units comes near it (stiffnesses reach ~1e12 N/m)
 
 
 def _wants_number(annotation: Any) -> bool:
@@ -43,6 +46,10 @@ def not_a_number(annotation: Any, value: Any) -> str | None:
             return f"expected a number, got {str(value).lower()}"
         if isinstance(value, str):
             return f"expected a number, got the text {value!r}"
+        if isinstance(value, float) and not math.isfinite(value):
+            return f"expected a finite number, got {value}"
+        if isinstance(value, (int, float)) and abs(value) > LARGEST:
+            return f"{value:g} is beyond ±{LARGEST:g}: not a physical value in SI units"
         return None
     if origin in (list, tuple) and isinstance(value, (list, tuple)):
         for i, item in enumerate(value):
