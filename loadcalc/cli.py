@@ -12,6 +12,7 @@ from typing import Annotated
 
 import numpy as np
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from loadcalc.atomic import atomic_write
@@ -94,7 +95,7 @@ def kinematics(
         "tilt MA [-]",
         "cond [-]",
     ):
-        table.add_column(col, justify="right")
+        table.add_column(escape(col), justify="right")
     for i, ll in enumerate(ws.lift_length):
         for j, lt in enumerate(ws.tilt_length):
             table.add_row(
@@ -162,6 +163,8 @@ def run(
     out_dir, loaded = None, None
     try:
         loaded = load_run(run_file, tuple(set_ or ()))
+        if plot is not None and loaded.run.soil is None:  # before anything runs
+            fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
         plausibility(loaded.plausibility(), strict)
         out_dir = output if output is not None else loaded.output_dir
         with status("loading equations of motion (derived once per topology, then cached)"):
@@ -207,8 +210,6 @@ def run(
     _print_peaks(result, top)
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
     if plot is not None:
-        if result.histories.soil is None:
-            fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
         from loadcalc.plotting import dig_cycle_figure
 
         _save_figure(dig_cycle_figure(model, result.histories), plot)
@@ -302,7 +303,7 @@ def _print_phases(result) -> None:
         return
     table = Table(title="dig phases")
     for col in ("phase", "from [s]", "to [s]", "ended by", "payload [kg]"):
-        table.add_column(col, justify="left" if col in ("phase", "ended by") else "right")
+        table.add_column(escape(col), justify="left" if col in ("phase", "ended by") else "right")
     t = result.histories.t
     starts = [0.0] + [tr.time for tr in soil.transitions]
     ends = [tr.time for tr in soil.transitions] + [float(t[-1])]
@@ -319,7 +320,7 @@ def _print_peaks(result, top: int) -> None:
     table = Table(title="peak loads (concurrent values in results.h5 /peaks and peaks.csv)")
     for col in ("channel", "kind", "time [s]", "value", "unit", "phase", "mechanism"):
         table.add_column(
-            col,
+            escape(col),
             justify="right" if col in ("time [s]", "value") else "left",
             no_wrap=col not in ("channel", "mechanism"),
             overflow="fold",  # a narrow console folds the names, never cuts them

@@ -14,6 +14,23 @@ out = Console()
 err = Console(stderr=True)
 
 
+def _version(value: bool) -> None:
+    if value:
+        from loadcalc import __version__
+
+        out.print(f"loadcalc {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="print the version and exit"
+    ),
+) -> None:
+    """loadcalc: peak structural design loads of loader and backhoe linkages."""
+
+
 def status(message: str):
     """A spinner on stderr while a slow step runs, on a terminal only (elsewhere it would
     leave a blank line in the log)."""

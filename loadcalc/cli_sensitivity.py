@@ -221,10 +221,10 @@ def _scaled(value: float, unit: str) -> str:
 
 def _print(params, factors, verdicts, limit: float) -> None:
     table = Table(title=f"parameters varied (×{', ×'.join(f'{f:g}' for f in factors)})")
-    table.add_column("parameter", no_wrap=True)
-    table.add_column("base value", justify="right")
-    table.add_column("from")
-    table.add_column("what it is")
+    table.add_column(escape("parameter"), no_wrap=True)
+    table.add_column(escape("base value"), justify="right")
+    table.add_column(escape("from"))
+    table.add_column(escape("what it is"))
     for p in params:
         table.add_row(p.path, f"{p.value:.4g}", p.source, escape(p.description))
     out.print(table)

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from loadcalc.atomic import atomic_text
@@ -114,8 +115,8 @@ def compare(
     if moved:
         table = Table(title=f"changes beyond {tol:.1%} ({len(moved)} of {len(changes)} rows)")
         for col in ("file", "row", "baseline", "current", "change", "status"):
-            table.add_column(col, justify="right" if col in ("baseline", "current", "change")
-                             else "left")  # fmt: skip
+            right = col in ("baseline", "current", "change")
+            table.add_column(escape(col), justify="right" if right else "left")
         for c in moved[:show]:
             change = f"{c.relative:+.1%}" if c.relative == c.relative else "–"
             table.add_row(c.file, c.key, f"{c.baseline:.6g}", f"{c.current:.6g}", change, c.status)
@@ -131,18 +132,21 @@ def export(
     results: Path,
     part: Annotated[str, typer.Option(help="the structural part (a body of the machine)")],
     format: Annotated[str, typer.Option("--format", help="ansys, abaqus, nastran or csv")] = "csv",
-    output: Annotated[Path, typer.Option("-o", "--output", help="file to write")] = Path(
-        "loads.txt"
-    ),
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="file to write (default: <part>.<format's suffix>)"),
+    ] = None,
 ):
     """Write the load cases governing one part (from a run's peaks or a sweep's extremes) for
     FEA: pin forces in the part frame and its accelerations for inertia relief."""
-    from loadcalc.results.fea_export import WRITERS
+    from loadcalc.results.fea_export import SUFFIXES, WRITERS
     from loadcalc.results.loadcases import governs_part, part_load_case
     from loadcalc.results.store_read import read_table
 
     if format not in WRITERS:
         fail(f"--format: '{format}' is not one of {', '.join(WRITERS)}")
+    if output is None:
+        output = Path(f"{part}{SUFFIXES[format]}")
     try:
         table = read_table(results)
     except LoadcalcError as exc:

@@ -9,6 +9,7 @@ tol·max(|base|, floor), the floor being 1 % of the largest baseline magnitude o
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -84,12 +85,16 @@ def compare(baseline: Path, current: Path, tolerance: float) -> list[Change]:
 
 
 def parse_tolerance(text: str) -> float:
-    """'5%' → 0.05, '0.05' → 0.05."""
+    """'5%' → 0.05, '0.05' → 0.05; a bare number ≥ 1 ('5') is refused as ambiguous."""
     t = text.strip()
     try:
         value = float(t[:-1]) / 100.0 if t.endswith("%") else float(t)
     except ValueError:
         raise ConfigError([Issue("--tolerance", t, "expected a number or a percentage")]) from None
-    if value < 0:
-        raise ConfigError([Issue("--tolerance", t, "must not be negative")])
+    if not math.isfinite(value) or value < 0:
+        raise ConfigError([Issue("--tolerance", t, "must be a finite number ≥ 0")])
+    if not t.endswith("%") and value >= 1.0:  # '5' could mean 5 % or 500 %
+        raise ConfigError(
+            [Issue("--tolerance", t, f"ambiguous: write {t}% for a percentage, or a fraction < 1")]
+        )
     return value

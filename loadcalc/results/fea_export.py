@@ -140,3 +140,4 @@ def to_nastran(part: str, cases: list[PartLoadCase]) -> str:
 
 
 WRITERS = {"csv": to_csv, "ansys": to_apdl, "abaqus": to_abaqus, "nastran": to_nastran}
+SUFFIXES = {"csv": ".csv", "ansys": ".mac", "abaqus": ".inp", "nastran": ".bdf"}  # default -o

@@ -211,12 +211,18 @@ def test_a_killed_run_leaves_no_results_file(tmp_path):
             str(tmp_path),
             "--set",
             "duration=600",
+            "--set",
+            "solver.rtol=1e-11",  # minutes of integration: the kill lands mid-run
         ],
         env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    time.sleep(4.0)
+    deadline = time.time() + 120
+    while time.time() < deadline and not (tmp_path / ".loadcalc").exists():
+        time.sleep(0.2)  # the run has claimed its directory: it is under way
+    time.sleep(1.0)
+    assert proc.poll() is None, "the run finished before it could be killed"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not (tmp_path / "results.h5").exists()
