@@ -7,8 +7,10 @@ Physics functions decorated with it take and return scalars (floats) or arrays.
 numba keys a cached function by its own source file only: a kernel compiled with a callee
 inlined keeps the callee's old code when only the callee's file changes. So the compiled code
 of loadcalc is kept under the loadcalc cache directory (:func:`cache_dir`), in a folder named
-by a hash of all of loadcalc's sources (``NUMBA_CACHE_DIR``, unless the user has set it):
-any change of any source compiles afresh, and nothing stale can run.
+by a hash of the sources compiled code can reach (``NUMBA_CACHE_DIR``, unless the user has set
+it): any change of them compiles afresh, and nothing stale can run. The workflow layers
+(:data:`NEVER_COMPILED`: result stores, sweeps, CLI, plots) hold no kernel and are imported by no
+module that does (a test checks both), so editing them keeps the compiled code.
 """
 
 from __future__ import annotations
@@ -30,11 +32,26 @@ def cache_dir() -> Path:
     return Path(base) / "loadcalc"
 
 
+NEVER_COMPILED = ("results", "sweep", "cli.py", "cli_common.py", "cli_workflow.py",
+                  "cli_sensitivity.py", "cli_schema.py", "plotting.py", "pipeline.py",
+                  "__main__.py")  # fmt: skip
+"""Top-level names (packages or modules) of loadcalc outside the compiled code's reach."""
+
+
+def compiled_sources() -> list[Path]:
+    """Every source file of loadcalc that compiled code can reach (all but NEVER_COMPILED)."""
+    root = Path(__file__).resolve().parent
+    return [
+        p for p in sorted(root.rglob("*.py"))
+        if p.relative_to(root).parts[0] not in NEVER_COMPILED
+    ]  # fmt: skip
+
+
 def source_digest() -> str:
-    """Hash of every source file of the loadcalc package (a few milliseconds)."""
+    """Hash of the source files compiled code can reach (a few milliseconds)."""
     root = Path(__file__).resolve().parent
     h = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")):
+    for path in compiled_sources():
         h.update(str(path.relative_to(root)).encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]

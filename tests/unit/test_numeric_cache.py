@@ -49,3 +49,36 @@ def test_pure_python_fallback_gives_the_compiled_numbers(model):
         du_jit, _ = model.accelerations(q, rates, lam)
         du_py, _ = py.accelerations(q, rates, lam)
         assert np.allclose(du_jit, du_py, rtol=1e-12, atol=1e-12 * np.max(np.abs(du_jit)))
+
+
+def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
+    """numba's cache folder is keyed by the sources outside NEVER_COMPILED. That is sound only
+    if no excluded module defines a kernel and no hashed module imports an excluded one (a
+    kernel cannot call into a module it does not import, nor read its constants)."""
+    import ast
+    from pathlib import Path
+
+    import loadcalc
+    from loadcalc.jit import NEVER_COMPILED, compiled_sources
+
+    root = Path(loadcalc.__file__).parent
+    hashed = set(compiled_sources())
+    every = set(root.rglob("*.py"))
+    assert hashed < every and root / "jit.py" in hashed and root / "cli.py" not in hashed
+    excluded = {n.removesuffix(".py") for n in NEVER_COMPILED}
+    for path in every - hashed:
+        text = path.read_text()
+        assert "@kernel" not in text and "njit" not in text and "kernel(" not in text, path
+    for path in hashed:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                mods = [node.module]
+            elif isinstance(node, ast.Import):
+                mods = [a.name for a in node.names]
+            else:
+                continue
+            for mod in mods:
+                parts = mod.split(".")
+                assert not (parts[0] == "loadcalc" and len(parts) > 1 and parts[1] in excluded), (
+                    f"{path} imports {mod}"
+                )
