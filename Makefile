@@ -3,6 +3,8 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+DECKS  := .venv-decks
+DECKS_STAMP := $(DECKS)/.installed
 
 # generated models are cached inside the virtual environment
 export LOADCALC_CACHE_DIR ?= $(CURDIR)/$(VENV)/loadcalc-cache
@@ -15,21 +17,28 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
+# the tests' reader of Nastran decks (pyNastran needs numpy < 2: an environment of its own)
+$(DECKS_STAMP): tests/readers/requirements-decks.txt
+	$(PYTHON) -m venv $(DECKS)
+	$(DECKS)/bin/pip install --quiet --no-deps -r tests/readers/requirements-decks.txt
+	touch $(DECKS_STAMP)
+
 ## run: the main job on the shipped example (the Powerllel loader's dig cycle in [W] Table 1 soil)
 run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
 	$(BIN)/loadcalc run configs/runs/dig_table1.yaml
 
 ## test: lint, the whole test suite, then the CI gate: a small sweep compared with its baseline
-test: $(STAMP)
+test: $(STAMP) $(DECKS_STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
-	$(BIN)/pytest -q
+	LOADCALC_BDF_PYTHON=$(CURDIR)/$(DECKS)/bin/python $(BIN)/pytest -q
 	for f in configs/machines/*.yaml configs/soils/*.yaml configs/operators/*.yaml \
 	         configs/runs/*.yaml configs/sweeps/*.yaml; do \
 	    $(BIN)/loadcalc validate --strict $$f > /dev/null || exit 1; done
 	$(BIN)/loadcalc sweep configs/sweeps/ci_small.yaml -o out/ci_small --workers 2
-	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5%
+	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5% \
+	    --tolerances configs/baselines/tolerances.yaml --junit out/gate.xml --json out/gate.json
 
 ## bench: speed and memory figures, printed
 bench: $(STAMP)
@@ -49,4 +58,4 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check loadcalc tests bench tools
 
 clean:
-	rm -rf $(VENV) out .pytest_cache
+	rm -rf $(VENV) $(DECKS) out .pytest_cache

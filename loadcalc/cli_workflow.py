@@ -3,6 +3,7 @@ the app of :mod:`loadcalc.cli`). Bad input ends as one line on stderr and exit c
 
 from __future__ import annotations
 
+from enum import StrEnum
 from pathlib import Path
 from typing import Annotated
 
@@ -96,85 +97,146 @@ def sweep(
 def compare(
     baseline: Path,
     current: Path,
-    tolerance: Annotated[str, typer.Option(help="allowed growth, e.g. 5% or 0.05")] = "5%",
+    tolerance: Annotated[
+        str, typer.Option(help="allowed growth of rows no --tolerances pattern matches: 5% or 0.05")
+    ] = "5%",
+    tolerances: Annotated[
+        Path | None,
+        typer.Option(help="YAML file of row patterns and their tolerances (the first match wins)"),
+    ] = None,
+    junit: Annotated[
+        Path | None, typer.Option(help="write the result as JUnit XML (a CI test report)")
+    ] = None,
+    json_file: Annotated[
+        Path | None, typer.Option("--json", help="write every row and its verdict as JSON")
+    ] = None,
     show: Annotated[int, typer.Option(help="largest changes listed")] = 20,
 ):
-    """Compare peak/extreme/fatigue tables of two results; exit 1 if a load grew beyond the
-    tolerance (the CI gate), 0 otherwise."""
+    """Compare peak/extreme/fatigue tables of two results (the CI gate): exit 1 if a load grew
+    beyond its tolerance or a baseline row is missing, 0 if not, 2 on bad input."""
+    import math
+
+    from loadcalc.results.compare import FAILING, parse_tolerance
     from loadcalc.results.compare import compare as compare_tables
-    from loadcalc.results.compare import parse_tolerance
+    from loadcalc.results.compare_output import write_json, write_junit
+    from loadcalc.results.tolerances import Tolerances, load_tolerances
 
     try:
         tol = parse_tolerance(tolerance)
-        changes = compare_tables(baseline, current, tol)
+        rules = load_tolerances(tolerances, tol) if tolerances is not None else Tolerances(tol)
+        changes = compare_tables(baseline, current, rules)
     except LoadcalcError as exc:
         fail(str(exc))
-    grew = [c for c in changes if c.status == "grew"]
-    moved = [c for c in changes if c.status in ("grew", "shrank", "missing", "new")]
-    moved.sort(key=lambda c: -abs(c.relative) if c.relative == c.relative else 0.0)
+    for pattern in rules.unused(c.key for c in changes):
+        message = f"warning: {tolerances}: {pattern}: sets the tolerance of no row"
+        err.print(message, markup=False, highlight=False, soft_wrap=True)
+    source = "" if tolerances is None else str(tolerances)
+    for path, write, args in (
+        (junit, write_junit, (changes, baseline, current, source)),
+        (json_file, write_json, (changes, baseline, current, tol, source)),
+    ):
+        if path is not None:
+            try:
+                write(path, *args)
+            except OSError as exc:
+                fail(f"{path}: cannot write: {exc.strerror or exc}")
+    count = {s: sum(c.status == s for c in changes) for s in FAILING + ("shrank", "new")}
+    moved = [c for c in changes if c.status in count]
+    moved.sort(
+        key=lambda c: (
+            c.status not in FAILING,
+            -abs(c.relative) if math.isfinite(c.relative) else -math.inf,
+        )
+    )
     if moved:
-        table = Table(title=f"changes beyond {tol:.1%} ({len(moved)} of {len(changes)} rows)")
-        for col in ("file", "row", "baseline", "current", "change", "status"):
-            right = col in ("baseline", "current", "change")
-            table.add_column(escape(col), justify="right" if right else "left")
+        files = ", ".join(dict.fromkeys(c.file for c in moved))  # the keys tell the files apart
+        table = Table(title=f"changes beyond tolerance in {files} ({len(moved)} of {len(changes)})")
+        for col in ("row", "baseline", "current", "change", "tol.", "status"):
+            right, wrap = col not in ("row", "status"), col in ("baseline", "current")
+            table.add_column(escape(col), justify="right" if right else "left", no_wrap=not wrap)
         for c in moved[:show]:
-            change = f"{c.relative:+.1%}" if c.relative == c.relative else "–"
-            table.add_row(c.file, c.key, f"{c.baseline:.6g}", f"{c.current:.6g}", change, c.status)
+            change = f"{c.relative:+.1%}" if math.isfinite(c.relative) else "–"
+            pair = (c.baseline, c.current)
+            values = [f"{v:.6g} {c.unit}" if math.isfinite(v) else "–" for v in pair]
+            gate = f"{c.tolerance:.1%}" if c.tolerance is not None else "skip"
+            table.add_row(c.key, *values, change, gate, c.status)
         out.print(table)
-    n_same = len(changes) - len(moved)
-    out.print(f"{len(changes)} rows: {n_same} within {tol:.1%}, {len(grew)} grew")
-    if grew:
+    n_same = sum(c.status == "same" for c in changes)
+    n_skipped = sum(c.status == "skipped" for c in changes)
+    bad = count["grew"] + count["missing"]
+    out.print(
+        f"{len(changes)} rows: {n_same} within tolerance, {count['grew']} grew, "
+        f"{count['missing']} missing, {count['shrank']} shrank, {count['new']} new"
+        + (f", {n_skipped} skipped" if n_skipped else "")
+        + f"; gate {'failed' if bad else 'passed'}",
+        soft_wrap=True,
+    )
+    if bad:
         raise typer.Exit(1)
+
+
+class ExportFormat(StrEnum):
+    csv = "csv"
+    ansys = "ansys"
+    abaqus = "abaqus"
+    nastran = "nastran"
+    nastran_deck = "nastran-deck"
 
 
 @app.command()
 def export(
     results: Path,
     part: Annotated[str, typer.Option(help="the structural part (a body of the machine)")],
-    format: Annotated[str, typer.Option("--format", help="ansys, abaqus, nastran or csv")] = "csv",
+    format: Annotated[
+        ExportFormat,
+        typer.Option(
+            "--format",
+            help="csv; ansys (APDL); abaqus; nastran (bulk data to include); nastran-deck "
+            "(a complete SOL 101 deck)",
+        ),
+    ] = ExportFormat.csv,
     output: Annotated[
         Path | None,
         typer.Option("-o", "--output", help="file to write (default: <part>.<format's suffix>)"),
     ] = None,
+    all_cases: Annotated[
+        bool,
+        typer.Option(
+            "--all-cases", help="also the least loads (minima of magnitudes, maxima below zero)"
+        ),
+    ] = False,
 ):
     """Write the load cases governing one part (from a run's peaks or a sweep's extremes) for
-    FEA: pin forces in the part frame and its accelerations for inertia relief."""
+    FEA: pin forces in the part frame and its accelerations for inertia relief; rows at the
+    same instant are one case."""
     from loadcalc.results.fea_export import SUFFIXES, WRITERS
-    from loadcalc.results.loadcases import governs_part, part_load_case
+    from loadcalc.results.loadcases import part_cases
     from loadcalc.results.store_read import read_table
 
-    if format not in WRITERS:
-        fail(f"--format: '{format}' is not one of {', '.join(WRITERS)}")
+    fmt = format.value
     if output is None:
-        output = Path(f"{part}{SUFFIXES[format]}")
+        output = Path(f"{part}{SUFFIXES[fmt]}")
     try:
         table = read_table(results)
     except LoadcalcError as exc:
         fail(str(exc))
-    cases = []
-    for r in range(len(table.channel)):
-        machine = table.machines[table.case[r]]
+    for machine in table.machines.values():
         if part not in machine.bodies:
             names = ", ".join(machine.bodies)
             fail(f"--part: '{part}' is not a body of {machine.name} ({names})")
-        if governs_part(machine, part, table.channel[r]):
-            label = f"{table.channel[r]} {table.kind[r]}"
-            try:
-                lc = part_load_case(
-                    machine, part, table.names, table.concurrent[r], label, table.case[r],
-                    float(table.time[r]), phase=table.phase[r], mechanism=table.mechanism[r],
-                )  # fmt: skip
-            except KeyError as exc:
-                fail(f"{results}: the table has no channel {exc}: rerun with this loadcalc")
-            cases.append(lc)
+    try:
+        cases = part_cases(table, part, every=all_cases)
+    except KeyError as exc:
+        fail(f"{results}: the table has no channel {exc}: rerun with this loadcalc")
     if not cases:
         fail(f"{results}: no load case in the table loads part '{part}'")
-    text = WRITERS[format](part, cases)
+    text = WRITERS[fmt](part, cases)
     try:
         atomic_text(output, text)
     except OSError as exc:
         fail(f"{exc.filename or output}: cannot write: {exc.strerror or exc}")
-    out.print(f"wrote {len(cases)} load cases of {part} to {output}")
+    rows = sum(len(lc.governs) for lc in cases)
+    out.print(f"wrote {len(cases)} load cases of {part} ({rows} extremes) to {output}")
 
 
 @app.command()

@@ -54,3 +54,15 @@ def random_poses(model, n: int, seed: int = 7) -> np.ndarray:
     hi = np.array([c.length_max for c in cyl])
     lengths = lo + (hi - lo) * (0.1 + 0.8 * rng.random((n, len(cyl))))
     return assemble_path(model, lengths)
+
+
+@pytest.fixture(scope="session")
+def small_sweep(tmp_path_factory):
+    """tests/data/sweep_small.yaml swept once per session: (output directory, summary). Tests
+    may add files beside the tables (a report's governing/) but must not change the tables."""
+    from loadcalc.config.loader import load_sweep
+    from loadcalc.sweep.runner import run_sweep
+
+    out = tmp_path_factory.mktemp("small_sweep")
+    summary = run_sweep(load_sweep(DATA / "sweep_small.yaml"), DATA / "sweep_small.yaml", out)
+    return out, summary

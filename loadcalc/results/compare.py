@@ -1,9 +1,12 @@
 """Compare two result sets (a run's peaks.csv or a sweep's extremes.csv and fatigue.csv) row by
 row: the CI gate on design loads.
 
-A row *grew* when its magnitude rose by more than the tolerance: |cur| − |base| >
+A row *grew* when its magnitude rose by more than its tolerance: |cur| − |base| >
 tol·max(|base|, floor), the floor being 1 % of the largest baseline magnitude of the same unit
-(so rows near zero, e.g. a chamber's minimum pressure, do not trip the gate on noise).
+(so rows near zero, e.g. a chamber's minimum pressure, do not trip the gate on noise). Each
+row's tolerance is the default or, with a tolerances file, the first pattern that matches its
+key (loadcalc.results.tolerances). The gate fails when a row grew or a baseline row is missing
+from the current results (:func:`failing`); a row only the current results have passes.
 """
 
 from __future__ import annotations
@@ -16,8 +19,10 @@ from pathlib import Path
 from loadcalc.errors import ConfigError, Issue
 from loadcalc.results.channels import channel_unit
 from loadcalc.results.output_dir import check_complete
+from loadcalc.results.tolerances import DEFAULT, Tolerances
 
 FILES = ("extremes.csv", "peaks.csv", "fatigue.csv")
+FAILING = ("grew", "missing")  # the statuses that fail the gate
 
 
 @dataclass(frozen=True)
@@ -25,29 +30,75 @@ class Change:
     file: str
     key: str  # channel and kind (or S-N exponent)
     unit: str
-    baseline: float
-    current: float
-    relative: float  # (|cur| − |base|) / max(|base|, floor)
-    status: str  # "grew", "shrank", "same", "missing", "new"
+    baseline: float  # nan for a new row
+    current: float  # nan for a missing row
+    relative: float  # (|cur| − |base|) / max(|base|, floor); nan for a missing or new row
+    status: str  # "grew", "shrank", "same", "missing", "new", "skipped"
+    tolerance: float | None = None  # the tolerance applied; None when the row is not gated
+    rule: str = DEFAULT  # the tolerances-file pattern that set it, or DEFAULT
+
+
+def failing(changes: list[Change]) -> list[Change]:
+    """The rows that fail the gate: grown beyond their tolerance, or missing."""
+    return [c for c in changes if c.status in FAILING]
+
+
+def _number(text: str | None, path: Path, key: str, column: str) -> float:
+    try:
+        value = float(text)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ConfigError(
+            [Issue(str(path), f"row {key}", f"{column}: '{text}' is not a number")]
+        ) from None
+    if not math.isfinite(value):
+        raise ConfigError([Issue(str(path), f"row {key}", f"{column}: '{text}' is not finite")])
+    return value
 
 
 def _rows(path: Path) -> dict[str, tuple[float, str]]:
-    with open(path, newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
-        out = {}
-        for row in reader:
-            if "DEL (weighted)" in row:
-                key = f"{row['channel']} DEL m={row['m']}"
-                out[key] = (float(row["DEL (weighted)"]), row["unit"])
-            else:
-                unit = row.get("unit") or channel_unit(row["channel"])  # peaks.csv has none
-                out[f"{row['channel']} {row['kind']}"] = (float(row["value"]), unit)
-        return out
+    """The rows of one result table by key; a table that is not one of loadcalc's (unreadable,
+    a column missing, a value not a finite number, a key twice) is a ConfigError."""
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            return _read_rows(csv.DictReader(fh), path)
+    except UnicodeDecodeError:
+        raise ConfigError([Issue(str(path), "", "not UTF-8 text")]) from None
+    except csv.Error as exc:
+        raise ConfigError([Issue(str(path), "", f"not a CSV table: {exc}")]) from None
+    except OSError as exc:
+        raise ConfigError([Issue(str(path), "", f"cannot read: {exc.strerror or exc}")]) from None
 
 
-def compare(baseline: Path, current: Path, tolerance: float) -> list[Change]:
-    """Every row of the result files both directories share, classified; a directory whose
-    writer did not finish is refused (loadcalc.results.output_dir)."""
+def _read_rows(reader: csv.DictReader, path: Path) -> dict[str, tuple[float, str]]:
+    fields = reader.fieldnames or []
+    fatigue = "DEL (weighted)" in fields
+    need = ("channel", "unit", "m", "DEL (weighted)") if fatigue else ("channel", "kind", "value")
+    absent = [c for c in need if c not in fields]
+    if absent:
+        what = "no header row" if not fields else f"no column {', '.join(absent)}"
+        raise ConfigError([Issue(str(path), "", f"{what}: not a loadcalc result table")])
+    out: dict[str, tuple[float, str]] = {}
+    for line, row in enumerate(reader, start=2):
+        if None in row.values():
+            raise ConfigError([Issue(str(path), f"line {line}", "fewer cells than the header")])
+        if fatigue:
+            key = f"{row['channel']} DEL m={row['m']}"
+            value, unit = _number(row["DEL (weighted)"], path, key, "DEL (weighted)"), row["unit"]
+        else:
+            key = f"{row['channel']} {row['kind']}"
+            unit = row.get("unit") or channel_unit(row["channel"])  # peaks.csv has none
+            value = _number(row["value"], path, key, "value")
+        if key in out:
+            raise ConfigError([Issue(str(path), f"line {line}", f"row {key} given twice")])
+        out[key] = (value, unit)
+    return out
+
+
+def compare(baseline: Path, current: Path, tolerance: float | Tolerances) -> list[Change]:
+    """Every row of the result files the two directories share, classified with its own
+    tolerance (a number: the same for every row); a directory whose writer did not finish, or
+    a table that is not a loadcalc result table, is refused (ConfigError)."""
+    rules = tolerance if isinstance(tolerance, Tolerances) else Tolerances(tolerance)
     for where in (baseline, current):
         check_complete(where)
     changes: list[Change] = []
@@ -65,18 +116,28 @@ def compare(baseline: Path, current: Path, tolerance: float) -> list[Change]:
         for value, unit in base.values():
             floors[unit] = max(floors.get(unit, 0.0), 0.01 * abs(value))
         for key, (bv, unit) in base.items():
+            tol, rule = rules.lookup(key)
             if key not in cur:
-                changes.append(Change(name, key, unit, bv, float("nan"), float("nan"), "missing"))
+                status = "skipped" if tol is None else "missing"
+                changes.append(Change(name, key, unit, bv, math.nan, math.nan, status, tol, rule))
                 continue
-            cv = cur[key][0]
+            cv, cunit = cur[key]
+            if unit and cunit and cunit != unit:
+                raise ConfigError(
+                    [Issue(str(c), f"row {key}", f"unit {cunit}, the baseline's is {unit}")]
+                )
             scale = max(abs(bv), floors.get(unit, 0.0), 1e-30)
             rel = (abs(cv) - abs(bv)) / scale
-            status = "grew" if rel > tolerance else "shrank" if rel < -tolerance else "same"
-            changes.append(Change(name, key, unit, bv, cv, rel, status))
-        for key in cur.keys() - base.keys():
-            changes.append(
-                Change(name, key, cur[key][1], float("nan"), cur[key][0], float("nan"), "new")
-            )
+            if tol is None:
+                status = "skipped"
+            else:
+                status = "grew" if rel > tol else "shrank" if rel < -tol else "same"
+            changes.append(Change(name, key, unit or cunit, bv, cv, rel, status, tol, rule))
+        for key in sorted(cur.keys() - base.keys()):
+            tol, rule = rules.lookup(key)
+            cv, unit = cur[key]
+            status = "skipped" if tol is None else "new"
+            changes.append(Change(name, key, unit, math.nan, cv, math.nan, status, tol, rule))
     if not found:
         raise ConfigError(
             [Issue(str(baseline), "", "no extremes.csv, peaks.csv or fatigue.csv to compare")]
@@ -84,17 +145,22 @@ def compare(baseline: Path, current: Path, tolerance: float) -> list[Change]:
     return changes
 
 
-def parse_tolerance(text: str) -> float:
-    """'5%' → 0.05, '0.05' → 0.05; a bare number ≥ 1 ('5') is refused as ambiguous."""
+def parse_tolerance(text: str, *, file: str = "--tolerance", field: str | None = None) -> float:
+    """'5%' → 0.05, '0.05' → 0.05; a bare number ≥ 1 ('5') is refused as ambiguous. Problems
+    name ``file`` and ``field`` (default: the --tolerance option and the text)."""
     t = text.strip()
+    where = t if field is None else field
+    said = "" if field is None else f"'{t}': "
     try:
         value = float(t[:-1]) / 100.0 if t.endswith("%") else float(t)
     except ValueError:
-        raise ConfigError([Issue("--tolerance", t, "expected a number or a percentage")]) from None
+        raise ConfigError(
+            [Issue(file, where, f"{said}expected a number or a percentage")]
+        ) from None
     if not math.isfinite(value) or value < 0:
-        raise ConfigError([Issue("--tolerance", t, "must be a finite number ≥ 0")])
+        raise ConfigError([Issue(file, where, f"{said}must be a finite number ≥ 0")])
     if not t.endswith("%") and value >= 1.0:  # '5' could mean 5 % or 500 %
         raise ConfigError(
-            [Issue("--tolerance", t, f"ambiguous: write {t}% for a percentage, or a fraction < 1")]
+            [Issue(file, where, f"{said}ambiguous: write {t}% for a percentage, or a fraction < 1")]
         )
     return value

@@ -13,7 +13,7 @@ closes: Σ F + m·(g − a_cm) = 0 and Σ p×F + Σ M + c×m·(g − a_cm) − I
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -48,6 +48,15 @@ class PartLoadCase:
     alpha: float  # [rad/s²]
     phase: str = ""  # dig phase of the row ("lever cycle" without soil)
     mechanism: str = ""  # what governs the row, e.g. "pump relief tilt + stop rollback"
+    governs: tuple[str, ...] = ()  # every "channel extreme" this instant governs
+
+    @property
+    def title(self) -> str:
+        """What governs the case, e.g. 'J12.resultant max, J12.fx_local max (filling: soil
+        loading)': the extremes, then the phase and mechanism where known."""
+        what = ", ".join(g.removeprefix("joint.") for g in self.governs) or self.label
+        why = ": ".join(x for x in (self.phase, self.mechanism) if x)
+        return f"{what} ({why})" if why else what
 
 
 def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
@@ -129,6 +138,43 @@ def _merge(loads: list[PointLoad]) -> list[PointLoad]:
             force = (q.force[0] + p.force[0], q.force[1] + p.force[1])
             merged[p.name] = PointLoad(p.name, q.point, force, q.moment + p.moment)
     return list(merged.values())
+
+
+def needed(kind: str, value: float) -> bool:
+    """Whether an extreme row is a design load: a maximum above zero or a minimum below it.
+    The minimum of a magnitude (a resultant, a pad force, a soil force that starts at zero)
+    and the maximum of a channel that never turns positive are its least loads: they bound
+    nothing in the part's envelope."""
+    return (kind == "max" and value > 0.0) or (kind == "min" and value < 0.0)
+
+
+def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
+    """The load cases of one part from a peak or extreme table (store_read.TableRows): the rows
+    that govern the part (:func:`governs_part`), without the ones no envelope needs
+    (:func:`needed`) unless ``every``; rows at the same instant of the same case are one load
+    case (identical concurrent values), which lists every extreme it governs. Cases in the
+    order of their first row. Raises KeyError for a part that is not a body of a row's machine
+    or a channel missing from the table."""
+    groups: dict[tuple[str, float], list[int]] = {}
+    for r in range(len(table.channel)):
+        machine = table.machines[table.case[r]]
+        if part not in machine.bodies:
+            raise KeyError(part)
+        if not governs_part(machine, part, table.channel[r]):
+            continue
+        if not every and not needed(table.kind[r], float(table.value[r])):
+            continue
+        groups.setdefault((table.case[r], float(table.time[r])), []).append(r)
+    cases = []
+    for (case, time), rows in groups.items():
+        r = rows[0]
+        governs = tuple(f"{table.channel[i]} {table.kind[i]}" for i in rows)
+        lc = part_load_case(
+            table.machines[case], part, table.names, table.concurrent[r], governs[0], case,
+            time, phase=table.phase[r], mechanism=table.mechanism[r],
+        )  # fmt: skip
+        cases.append(replace(lc, governs=governs))
+    return cases
 
 
 def governs_part(machine: Machine, part: str, channel: str) -> bool:

@@ -17,7 +17,7 @@ from rich.console import Console
 from loadcalc.config.loader import load_run
 from loadcalc.pipeline import run_case
 from loadcalc.results.fea_export import WRITERS
-from loadcalc.results.loadcases import governs_part, part_load_case
+from loadcalc.results.loadcases import part_cases
 from loadcalc.results.mechanism import NO_SOIL_PHASE
 from loadcalc.results.report import write_report
 from loadcalc.results.store import write_run
@@ -177,26 +177,23 @@ def test_the_report_groups_the_governing_rows_by_mechanism(written, tmp_path):
 
 
 def test_fea_load_cases_name_their_mechanism(written, tmp_path):
+    """Every exported case is titled by the extremes it governs, its phase and its mechanism,
+    in each format (Nastran's comments wrapped to 80 columns, read joined)."""
     out, _ = written
-    table = read_table(out)
-    machine = table.machines["run"]
-    cases = [
-        part_load_case(
-            machine, "bucket", table.names, table.concurrent[r], f"{table.channel[r]} "
-            f"{table.kind[r]}", table.case[r], float(table.time[r]), phase=table.phase[r],
-            mechanism=table.mechanism[r],
-        )
-        for r in range(len(table.channel))
-        if governs_part(machine, "bucket", table.channel[r])
-    ]  # fmt: skip
+    cases = part_cases(read_table(out), "bucket")
     assert cases and all(lc.mechanism for lc in cases)
-    for fmt in ("ansys", "abaqus", "nastran"):
+    for lc in cases:
+        assert f"({lc.phase}: {lc.mechanism})" in lc.title
+    for fmt in ("ansys", "abaqus", "nastran", "nastran-deck"):
         text = WRITERS[fmt]("bucket", cases)
+        if fmt.startswith("nastran"):
+            text = " ".join(line[2:] for line in text.splitlines() if line.startswith("$ "))
         for lc in cases:
-            assert f"governed by {lc.mechanism} ({lc.phase})" in text
+            assert lc.title in text, (fmt, lc.title)
     path = tmp_path / "bucket.csv"
     path.write_text(WRITERS["csv"]("bucket", cases))
     csv = pd.read_csv(path)
     for k, lc in enumerate(cases, 1):
         rows = csv[csv["load_case"] == k]
         assert set(rows["mechanism"]) == {lc.mechanism} and set(rows["phase"]) == {lc.phase}
+        assert set(rows["title"]) == {lc.title}

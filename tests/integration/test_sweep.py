@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -19,7 +18,6 @@ from typer.testing import CliRunner
 from loadcalc.cli import app
 from loadcalc.config.loader import load_sweep
 from loadcalc.results.compare import compare
-from loadcalc.results.loadcases import governs_part, part_load_case
 from loadcalc.results.store_read import read_table
 from loadcalc.sweep.runner import run_sweep
 from tests.conftest import DATA
@@ -29,11 +27,9 @@ TABLES = ("extremes.csv", "fatigue.csv", "envelope.csv")
 runner = CliRunner()
 
 
-@pytest.fixture(scope="module")
-def swept(tmp_path_factory):
-    out = tmp_path_factory.mktemp("sweep")
-    summary = run_sweep(load_sweep(SWEEP), SWEEP, out)
-    return out, summary
+@pytest.fixture
+def swept(small_sweep):
+    return small_sweep
 
 
 def _same_tables(a, b):
@@ -190,116 +186,6 @@ def test_compare_gates_on_growth(swept, tmp_path):
     assert [c.key for c in changes if c.status == "grew"] == ["joint.J12.resultant max"]
     shrank = runner.invoke(app, ["compare", str(planted), str(out), "--tolerance", "5%"])
     assert shrank.exit_code == 0 and "shrank" in shrank.output
-
-
-def _parse_csv(text):
-    cases = {}
-    for line in text.splitlines()[1:]:
-        c = line.split(",")
-        cases.setdefault(int(c[0]), {})[c[4]] = (float(c[5]), float(c[6]), float(c[7]),
-                                                 float(c[8]), float(c[9]))  # fmt: skip
-    return cases
-
-
-def _parse_apdl(text):
-    cases, cur = {}, None
-    for line in text.splitlines():
-        if m := re.match(r"! load case (\d+):", line):
-            cur = cases.setdefault(int(m.group(1)), {})
-        elif m := re.match(r"F,PIN_(\w+),(FX|FY|MZ),(\S+)", line):
-            cur.setdefault(m.group(1), {})[m.group(2)] = float(m.group(3))
-        elif line.startswith("ACEL,"):
-            cur["ACEL"] = tuple(float(x) for x in line.split(",")[1:3])
-    return cases
-
-
-def _parse_abaqus(text):
-    cases, cur = {}, None
-    dof = {"1": "FX", "2": "FY", "6": "MZ"}
-    for line in text.splitlines():
-        if m := re.match(r"\*STEP, NAME=LC(\d+)", line):
-            cur = cases.setdefault(int(m.group(1)), {})
-        elif m := re.match(r"PIN_(\w+), ([126]), (\S+)", line):
-            cur.setdefault(m.group(1), {})[dof[m.group(2)]] = float(m.group(3))
-        elif line.startswith("PART, GRAV,"):
-            mag, nx, ny = (float(x) for x in line.split(",")[2:5])
-            cur["BODY"] = (mag * nx, mag * ny)
-    return cases
-
-
-def _parse_nastran(text):
-    grids = {int(g): n for g, n in re.findall(r"\$ (\d+) = PIN_(\w+)", text)}
-    cases = {}
-    for line in text.splitlines():
-        c = line.split(",")
-        if c[0] in ("FORCE", "MOMENT"):
-            k = int(c[1]) // 100
-            pin = cases.setdefault(k, {}).setdefault(grids[int(c[2])], {})
-            if c[0] == "FORCE":
-                pin["FX"], pin["FY"] = float(c[5]), float(c[6])
-            else:
-                pin["MZ"] = float(c[7])
-        elif c[0] == "GRAV":
-            cases.setdefault(int(c[1]) // 100, {})["BODY"] = (
-                float(c[3]) * float(c[4]), float(c[3]) * float(c[5]),
-            )  # fmt: skip
-    return cases
-
-
-@pytest.mark.parametrize("part", ["boom", "bellcrank", "bucket"])
-def test_exported_parts_parse_back_and_their_free_bodies_close(swept, tmp_path, part):
-    """Every format reads back to the same pin loads (9 significant digits), and the load case
-    balances the part: Σ pin forces + m·(g − a_cm) = 0 and the moment about its origin."""
-    out, _ = swept
-    table = read_table(out)
-    expected = []
-    for r in range(len(table.channel)):
-        machine = table.machines[table.case[r]]
-        if governs_part(machine, part, table.channel[r]):
-            expected.append(
-                part_load_case(machine, part, table.names, table.concurrent[r], "", "", 0.0)
-            )
-    assert expected
-    texts = {}
-    for fmt in ("csv", "ansys", "abaqus", "nastran"):
-        path = tmp_path / f"{part}.{fmt}"
-        res = runner.invoke(
-            app, ["export", str(out), "--part", part, "--format", fmt, "-o", str(path)]
-        )
-        assert res.exit_code == 0, res.output
-        texts[fmt] = path.read_text()
-    csv_cases = _parse_csv(texts["csv"])
-    others = [_parse_apdl(texts["ansys"]), _parse_abaqus(texts["abaqus"]),
-              _parse_nastran(texts["nastran"])]  # fmt: skip
-    for k, lc in enumerate(expected, 1):
-        rows = csv_cases[k]
-        force = np.zeros(2)
-        moment = 0.0
-        for p in lc.loads:
-            x, y, fx, fy, mz = rows[p.name]
-            assert (fx, fy, mz) == pytest.approx((*p.force, p.moment), rel=1e-8, abs=1e-6)
-            for parsed in others:
-                pin = parsed[k].get(p.name, {})  # a zero load (stop clear) is not written
-                assert pin.get("FX", 0.0) == pytest.approx(fx, rel=1e-8, abs=1e-6)
-                assert pin.get("FY", 0.0) == pytest.approx(fy, rel=1e-8, abs=1e-6)
-                assert pin.get("MZ", 0.0) == pytest.approx(mz, rel=1e-8, abs=1e-6)
-            force += (fx, fy)
-            moment += x * fy - y * fx + mz
-        g = np.array(rows["GRAVITY"][2:4])
-        a_o = np.array(rows["ACCEL_ORIGIN"][2:4])
-        omega, alpha = rows["OMEGA_ALPHA"][2:4]
-        c = np.array(lc.mass_centre)
-        a_cm = a_o + alpha * np.array([-c[1], c[0]]) - omega**2 * c  # rigid-body kinematics
-        inertial = lc.mass * (g - a_cm)
-        scale = max(np.hypot(*p.force) for p in lc.loads)
-        assert np.hypot(*(force + inertial)) < 1e-7 * scale
-        moment += c[0] * inertial[1] - c[1] * inertial[0] - lc.inertia * alpha
-        assert abs(moment) < 1e-7 * scale * 5.0
-        np.testing.assert_allclose(
-            _parse_apdl(texts["ansys"])[k]["ACEL"], -(g - a_o), rtol=1e-8, atol=1e-7
-        )
-        for parsed in others[1:]:
-            np.testing.assert_allclose(parsed[k]["BODY"], g - a_o, rtol=1e-7, atol=1e-7)
 
 
 def test_report_shows_the_governing_cases(swept, tmp_path):
