@@ -1,5 +1,6 @@
 """Command-line interface (typer): the only place that prints or writes user files. This
-module holds validate, kinematics and run; :mod:`loadcalc.cli_workflow` the workflow commands.
+module holds validate, kinematics and run; :mod:`loadcalc.cli_workflow` the workflow commands,
+:mod:`loadcalc.cli_schema` and :mod:`loadcalc.cli_list` schema and list (docs/cli.md).
 
 Every user error (bad file, linkage that does not assemble) ends as one line per problem on
 stderr and exit code 2, never a traceback.
@@ -7,6 +8,7 @@ stderr and exit code 2, never a traceback.
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -16,7 +18,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from loadcalc.atomic import atomic_write
-from loadcalc.cli_common import app, err, fail, out, plausibility, status
+from loadcalc.cli_common import app, detail, err, fail, out, plausibility, status
 from loadcalc.errors import AssemblyError, ConfigError, Issue, LoadcalcError
 
 
@@ -45,6 +47,7 @@ def validate(
     try:
         data = loader.read_yaml(machine_file)
         kind = loader.file_kind(data)
+        detail(f"{machine_file}: a {kind} file")
         if kind == "soil":
             loader.load_soil(machine_file)
             plausibility(plausible.soil_warnings(data, str(machine_file)), strict)
@@ -107,10 +110,11 @@ def kinematics(
                 f"{ws.tilt_advantage[i, j]:.3f}",
                 f"{ws.condition[i, j]:.1f}",
             )
-    out.print(table)
+    out.print(table, level="result")
     out.print(
         "MA: vertical force at the hinge pin (lift) or cutting edge (tilt) per unit cylinder "
-        "force, the other cylinder held (virtual work)."
+        "force, the other cylinder held (virtual work).",
+        level="info",
     )
     if png is not None:
         from loadcalc.plotting import draw_poses
@@ -167,6 +171,9 @@ def run(
             fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
         plausibility(loaded.plausibility(), strict)
         out_dir = output if output is not None else loaded.output_dir
+        for key, file in loaded.files.items():
+            detail(f"{key} file: {file}")
+        detail(f"output directory: {Path(out_dir).resolve()}")
         with status("loading equations of motion (derived once per topology, then cached)"):
             model = NumericModel(loaded.run.machine)
         check_assembly(run_file, model)
@@ -182,7 +189,10 @@ def run(
             disable=not err.is_terminal,
         ) as bar:
             task = bar.add_task("run", total=duration)
+            start = time.perf_counter()
             result = run_case(loaded.run, model, progress=lambda t: bar.update(task, completed=t))
+        detail(f"simulated {duration:g} s in {time.perf_counter() - start:.2f} s")
+        start = time.perf_counter()
         config_yaml = yaml.safe_dump(loaded.resolved, sort_keys=False)
         write_run(
             out_dir,
@@ -194,6 +204,7 @@ def run(
             config_yaml,
         )
         complete(out_dir, "run", [RESULTS, PEAKS])
+        detail(f"wrote the results in {time.perf_counter() - start:.2f} s")
     except InitialStateError as exc:
         _failed_run(out_dir, f"{run_file}: {exc}")
     except SimulationError as exc:
@@ -360,7 +371,11 @@ def _save_figure(fig, path: Path) -> None:
         fail(f"{exc.filename or path}: cannot write: {exc.strerror or exc}")
 
 
-from loadcalc import cli_workflow  # noqa: E402, F401  (registers sweep, compare, export, report)
+from loadcalc import (  # noqa: E402  (the modules register their commands on the app)
+    cli_list,  # noqa: F401  list
+    cli_schema,  # noqa: F401  schema
+    cli_workflow,  # noqa: F401  sweep, compare, export, report
+)
 
 
 def main() -> None:  # pragma: no cover

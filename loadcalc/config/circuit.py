@@ -135,7 +135,10 @@ class Function(Strict):
     """One hydraulic function: a control valve feeding one cylinder (count in parallel)."""
 
     cylinder: str = Field(description="the cylinder this valve drives")
-    valve_throw: tuple[float, ...] = Field(description="lever throw magnitudes, increasing [-]")
+    valve_throw: tuple[float, ...] = Field(
+        description="lever throw magnitudes, increasing from 0 to 1 [-]",
+        json_schema_extra={"items": {"type": "number", "minimum": 0.0, "maximum": 1.0}},
+    )
     valve_area: tuple[NonNegativeFloat, ...] = Field(description="orifice area at each throw [m²]")
     c1_in: PositiveFloat = Field(default=0.7, description="discharge coeff., piston side in [-]")
     c1_out: PositiveFloat = Field(default=0.7, description="discharge coeff., piston side out [-]")
@@ -180,5 +183,5 @@ class Hydraulics(Strict):
     laminar_band: PositiveFloat = Field(
         default=2e5, description="orifice Δp below which flow is laminar (regularised) [Pa]"
     )
-    pump: Pump
-    functions: dict[str, Function]
+    pump: Pump = Field(description="the load-sensing pump")
+    functions: dict[str, Function] = Field(description="one control valve per function, by name")

@@ -103,10 +103,12 @@ class Cylinder(Strict):
     rod_diameter: PositiveFloat = Field(description="rod diameter [m]")
     length_min: PositiveFloat = Field(description="fully retracted pin-to-pin length [m]")
     length_max: PositiveFloat = Field(description="fully extended pin-to-pin length [m]")
-    barrel: CylinderPart
-    rod: CylinderPart
-    friction: Friction = Field(default_factory=Friction)
-    end_stop: EndStop = Field(default_factory=EndStop)
+    barrel: CylinderPart = Field(description="the barrel of one cylinder")
+    rod: CylinderPart = Field(description="the rod of one cylinder")
+    friction: Friction = Field(default_factory=Friction, description="seal friction, one cylinder")
+    end_stop: EndStop = Field(
+        default_factory=EndStop, description="cushion and stroke-end contact, one cylinder"
+    )
 
     @model_validator(mode="after")
     def _ranges(self) -> Cylinder:
@@ -240,14 +242,18 @@ class StopBlock(Strict):
 class Machine(Strict):
     """A planar linkage machine: the whole machine file."""
 
-    name: Name
-    description: str = ""
+    name: Name = Field(description="identifier of the machine")
+    description: str = Field(default="", description="free text")
     gravity: PositiveFloat = Field(default=9.81, description="gravity, along −y [m/s²]")
-    ground: Ground = Field(default_factory=Ground)
-    bodies: dict[Name, Body]
-    joints: dict[Name, Joint] = Field(default_factory=dict)
-    cylinders: dict[Name, Cylinder] = Field(default_factory=dict)
-    tool: Tool | None = None
-    hydraulics: Hydraulics | None = None
-    stops: dict[Name, StopBlock] = Field(default_factory=dict)
+    ground: Ground = Field(default_factory=Ground, description="fixed pivots of the machine frame")
+    bodies: dict[Name, Body] = Field(description="rigid bodies of the linkage, by name")
+    joints: dict[Name, Joint] = Field(default_factory=dict, description="revolute joints, by name")
+    cylinders: dict[Name, Cylinder] = Field(
+        default_factory=dict, description="hydraulic cylinders, by name"
+    )
+    tool: Tool | None = Field(default=None, description="the working tool (the bucket)")
+    hydraulics: Hydraulics | None = Field(
+        default=None, description="the hydraulic circuit (needed by `loadcalc run`)"
+    )
+    stops: dict[Name, StopBlock] = Field(default_factory=dict, description="stop blocks, by name")
     vehicle: Vehicle | None = Field(default=None, description="vehicle (soil runs)")

@@ -11,7 +11,10 @@ class Lever(Strict):
     """One lever: throw −1 (full retract) … 0 (closed) … +1 (full extend) at given times."""
 
     time: tuple[float, ...] = Field(description="breakpoint times, increasing [s]")
-    throw: tuple[float, ...] = Field(description="lever throw at each time [-], −1…1")
+    throw: tuple[float, ...] = Field(
+        description="lever throw at each time [-], −1…1",
+        json_schema_extra={"items": {"type": "number", "minimum": -1.0, "maximum": 1.0}},
+    )
 
     @model_validator(mode="after")
     def _table(self) -> Lever:
@@ -43,7 +46,12 @@ class DigCommands(Strict):
     filling: dict[str, Lever] = Field(
         min_length=1, description="Phase 2 template, time from its start [s] (one lever at least)"
     )
-    rollback: dict[str, float] = Field(description="Phase 3 throws held until full roll [-]")
+    rollback: dict[str, float] = Field(
+        description="Phase 3 throws held until full roll [-], −1…1",
+        json_schema_extra={
+            "additionalProperties": {"type": "number", "minimum": -1.0, "maximum": 1.0}
+        },
+    )
     speed_band: tuple[float, float] = Field(
         default=(0.25, 0.5), description="forward-speed band the operator keeps [m/s]"
     )
@@ -69,7 +77,9 @@ class DigCommands(Strict):
 class Operator(Strict):
     """Lever programmes, one per function (a function without a lever stays closed)."""
 
-    name: str
-    description: str = ""
-    levers: dict[str, Lever] = Field(default_factory=dict)
+    name: str = Field(description="identifier of the operator programme")
+    description: str = Field(default="", description="free text")
+    levers: dict[str, Lever] = Field(
+        default_factory=dict, description="lever programme per hydraulic function, by name"
+    )
     dig: DigCommands | None = Field(default=None, description="dig-cycle commands (soil runs)")

@@ -101,11 +101,11 @@ class Run(Strict):
     output_interval: PositiveFloat = Field(
         default=0.002, description="spacing of the written time histories [s]"
     )
-    solver: Solver = Field(default_factory=Solver)
+    solver: Solver = Field(default_factory=Solver, description="time integration")
     soil: Soil | None = Field(default=None, description="the pile's soil (a dig cycle)")
     dig: Dig | None = Field(default=None, description="pile and phase triggers (a dig cycle)")
     output_dir: str = Field(default="out", description="where results go (relative to run file)")
-    limits: Limits = Field(default_factory=Limits)
+    limits: Limits = Field(default_factory=Limits, description="resource bounds (docs/errors.md)")
 
     @model_validator(mode="after")
     def _within_limits(self) -> Run:

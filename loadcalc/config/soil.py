@@ -13,7 +13,7 @@ from loadcalc.config.strict import Strict
 class Soil(Strict):
     """One soil with its source."""
 
-    name: str
+    name: str = Field(description="identifier of the soil")
     source: str = Field(description="where the values come from, and which were chosen how")
     moisture_pct: NonNegativeFloat | None = Field(default=None, description="moisture [%]")
     density: PositiveFloat = Field(description="total (bulk) soil density γ [kg/m³]")

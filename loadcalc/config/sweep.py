@@ -25,9 +25,11 @@ from loadcalc.config.strict import Strict
 
 
 class LatinHypercube(Strict):
-    samples: PositiveInt = Field(description="number of samples")
-    seed: int = Field(description="random seed (the same seed gives the same samples)")
-    ranges: dict[str, tuple[float, float]] = Field(description="path → [low, high]")
+    samples: PositiveInt = Field(description="number of samples [-]")
+    seed: int = Field(description="random seed (the same seed gives the same samples) [-]")
+    ranges: dict[str, tuple[float, float]] = Field(
+        description="path → [low, high], in the unit of the field at that path"
+    )
 
     @model_validator(mode="after")
     def _ranges(self) -> LatinHypercube:
@@ -40,10 +42,18 @@ class LatinHypercube(Strict):
 class Block(Strict):
     """One parameter block: exactly one of grid, zip, latin_hypercube, cases."""
 
-    grid: dict[str, list[Any]] | None = None
-    zip: dict[str, list[Any]] | None = None
-    latin_hypercube: LatinHypercube | None = None
-    cases: list[dict[str, Any]] | None = None
+    grid: dict[str, list[Any]] | None = Field(
+        default=None, description="path → values: every combination"
+    )
+    zip: dict[str, list[Any]] | None = Field(
+        default=None, description="path → values: the i-th values together (equal lengths)"
+    )
+    latin_hypercube: LatinHypercube | None = Field(
+        default=None, description="Latin hypercube samples over ranges"
+    )
+    cases: list[dict[str, Any]] | None = Field(
+        default=None, description="explicit cases, each path → value"
+    )
 
     @model_validator(mode="after")
     def _one(self) -> Block:
@@ -60,29 +70,32 @@ class Fatigue(Strict):
     """Damage-equivalent loads: S-N slope(s) and cycle counts."""
 
     wohler_exponents: tuple[PositiveFloat, ...] = Field(
-        default=(4.0, 10.0), description="S-N (Wöhler) exponents m: 3–5 welds/steel, 8–12 cast"
+        default=(4.0, 10.0),
+        description="S-N (Wöhler) exponents m [-]: 3–5 welds/steel, 8–12 cast",
     )
     reference_cycles: PositiveFloat = Field(
         default=1.0e6, description="N_ref of the damage-equivalent load [cycles]"
     )
     design_cycles: PositiveFloat = Field(
         default=1.0,
-        description="work cycles the weighted case mix stands for (1: per work cycle)",
+        description="work cycles the weighted case mix stands for [cycles] (1: per work cycle)",
     )
 
 
 class Sweep(Strict):
     """A sweep file."""
 
-    name: str
-    description: str = ""
+    name: str = Field(description="identifier of the sweep")
+    description: str = Field(default="", description="free text")
     base: str = Field(description="the base run file (relative to the sweep file)")
-    parameters: list[Block] = Field(default_factory=list)
-    fatigue: Fatigue = Field(default_factory=Fatigue)
+    parameters: list[Block] = Field(
+        default_factory=list, description="parameter blocks, combined as their product"
+    )
+    fatigue: Fatigue = Field(default_factory=Fatigue, description="damage-equivalent loads")
     histories: bool = Field(default=False, description="write every case's full results.h5")
     max_cases: int = Field(
         default=100_000,
         gt=0,
-        description="most cases the sweep may expand to (checked before expanding; raise it "
-        "on purpose)",
+        description="most cases the sweep may expand to [-] (checked before expanding; raise "
+        "it on purpose)",
     )

@@ -86,7 +86,7 @@ def _read_rows(reader: csv.DictReader, path: Path) -> dict[str, tuple[float, str
             value, unit = _number(row["DEL (weighted)"], path, key, "DEL (weighted)"), row["unit"]
         else:
             key = f"{row['channel']} {row['kind']}"
-            unit = row.get("unit") or channel_unit(row["channel"])  # peaks.csv has none
+            unit = row.get("unit") or channel_unit(row["channel"])  # older peaks.csv: none
             value = _number(row["value"], path, key, "value")
         if key in out:
             raise ConfigError([Issue(str(path), f"line {line}", f"row {key} given twice")])

@@ -4,17 +4,17 @@
     DIR/sweep/...             that sweep's own store (results/sweep_store.py)
     DIR/sensitivity.csv       tidy: one row per governing peak, parameter and factor
     DIR/sensitivity.h5        /sensitivity (the same rows), /parameters, /verdicts; units as
-                              attributes
+                              attributes; root attributes of the sweep (sweep_store.sweep_attrs)
+                              and of the study (run_file, factors, threshold)
     DIR/tornado/<channel>.<kind>.png   one tornado chart per governing peak
 
 Units: ``unit`` is the peak's (N, Pa, N*m); factors and relative changes are [-]; parameter
-values are SI, as in the run file.
+values are SI, as in the run file. Strings are variable-length UTF-8.
 """
 
 from __future__ import annotations
 
 import csv
-import datetime as dt
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -22,8 +22,9 @@ import h5py
 import numpy as np
 import yaml
 
-from loadcalc import __version__
 from loadcalc.atomic import atomic_text, atomic_write
+from loadcalc.results.store import LIBVER, text_array, write_root_attrs
+from loadcalc.results.sweep_store import sweep_attrs
 
 if TYPE_CHECKING:  # the records come from the sweep stage above; only their types here
     from loadcalc.sweep.sensitivity import Parameter, SensitivityTable, Verdict
@@ -59,15 +60,11 @@ def write_figure(path: Path, fig) -> None:
     atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=120, format="png"))
 
 
-def _strings(values) -> np.ndarray:
-    encoded = [str(v).encode() for v in values]
-    return np.array(encoded, dtype=f"S{max([len(e) for e in encoded] + [1])}")
-
-
 def _records(columns: dict[str, object]) -> np.ndarray:
-    """A compound array: tuples of text become byte strings, the rest float64."""
+    """A compound array: tuples of text become variable-length UTF-8 strings, the rest
+    float64."""
     data = {
-        k: _strings(v) if isinstance(v, tuple) else np.asarray(v, dtype=float)
+        k: text_array(v) if isinstance(v, tuple) else np.asarray(v, dtype=float)
         for k, v in columns.items()
     }
     rec = np.zeros(len(next(iter(data.values()))), dtype=[(k, v.dtype) for k, v in data.items()])
@@ -86,11 +83,8 @@ def write_tables(
     """sensitivity.h5 and sensitivity.csv (the CSV last: when it exists, both are complete)."""
 
     def h5(path: Path) -> None:
-        with h5py.File(path, "w") as f:
-            f.attrs["loadcalc_version"] = __version__
-            f.attrs["created_utc"] = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-            for key, value in about.items():
-                f.attrs[key] = value
+        with h5py.File(path, "w", libver=LIBVER) as f:
+            write_root_attrs(f, **sweep_attrs(out_dir / SWEEP.parent), **about)
             rec = _records({c: getattr(table, c) for c in COLUMNS})
             d = f.create_dataset("sensitivity", data=rec)
             d.attrs["units"] = [UNITS.get(c, "") for c in COLUMNS]

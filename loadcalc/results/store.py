@@ -5,15 +5,19 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
     /time
     /bodies/<body>/position, velocity, acceleration (n×2, mass centre, ground frame),
                    angle, angular_velocity, angular_acceleration; attrs mass, inertia
-    /joints/<joint>/force, force_local (n×2); attrs on, by
+    /joints/<joint>/force, force_local (n×2); attrs on, by (nothing else under /joints)
+    /checks/newton_euler_residual, force_scale (n): the recovered reactions' check
     /cylinders/<cyl>/length, velocity, pressure_piston, pressure_rod, force,
                      guide_side_force, guide_moment
     /hydraulics/supply_pressure; /hydraulics/<function>/throw, flow_piston, flow_rod
     /loads/<channel> (external loads, with attrs body and point)
     /soil/phase (int, attr names), soil loads and states, transitions (dig cycles only)
-    /peaks (compound table: channel, kind, time, value, phase, mechanism (UTF-8), then every
-            concurrent channel)
-    root attrs: loadcalc_version, config (resolved run, YAML), config_sha256, created_utc
+    /peaks (compound table: channel, kind, time, value, unit, phase, mechanism, then every
+            concurrent channel; attr units: one entry per field)
+    root attrs (:func:`write_root_attrs`): loadcalc_version, created_utc, inputs_sha256,
+            machine, config (the resolved run, YAML)
+
+Every string, in attributes and in tables, is variable-length UTF-8 (:data:`TEXT`).
 
 Files are written to temporary names in the output directory and renamed at the end, so an
 interrupted or failed run leaves no ``results.h5`` behind.
@@ -24,6 +28,7 @@ from __future__ import annotations
 import csv
 import datetime as dt
 import hashlib
+import json
 import os
 import tempfile
 import time
@@ -31,11 +36,12 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+import yaml
 
 from loadcalc import __version__
 from loadcalc.numeric.model import NumericModel
 from loadcalc.reactions import body_mass_properties
-from loadcalc.results.channels import Channels
+from loadcalc.results.channels import Channels, channel_unit
 from loadcalc.results.peaks import PeakTable
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.histories import TimeHistories
@@ -43,6 +49,38 @@ from loadcalc.soil.cutting import OUT_MEANING, OUT_NAMES, OUT_UNITS
 
 RESULTS = "results.h5"
 PEAKS = "peaks.csv"
+TEXT = h5py.string_dtype("utf-8")  # every string field and dataset: variable-length UTF-8
+LIBVER = ("v108", "v108")  # HDF5 1.8 file format: attributes beyond 64 kB (long case lists)
+PER_ROW = "per row: unit"  # the units entry of a table's value field
+
+
+def run_inputs_sha256(config_yaml: str) -> str:
+    """``inputs_sha256`` of a run (and of a sweep case): sha256 of the resolved run as
+    canonical JSON (keys sorted, no whitespace), so that the same inputs give the same hash
+    whatever order or YAML writer produced the text."""
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    doc = yaml.load(config_yaml, Loader=loader)
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"), ensure_ascii=False, default=str)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def write_root_attrs(f: h5py.File, inputs_sha256: str, machine, **inputs) -> None:
+    """The root attributes of every HDF5 file loadcalc writes: ``loadcalc_version``,
+    ``created_utc`` (ISO 8601), ``inputs_sha256``, ``machine`` (a name, or the names of a
+    sweep's machines) and the inputs themselves (``config``, or ``sweep`` and ``cases``)."""
+    f.attrs["loadcalc_version"] = __version__
+    f.attrs["created_utc"] = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
+    f.attrs["inputs_sha256"] = inputs_sha256
+    for key, value in {"machine": machine, **inputs}.items():
+        if isinstance(value, list | tuple) and all(isinstance(v, str) for v in value):
+            f.attrs.create(key, list(value), shape=(len(value),), dtype=TEXT)  # empty too
+        else:
+            f.attrs[key] = value
+
+
+def text_array(values) -> np.ndarray:
+    """Strings as an array of the variable-length UTF-8 type (for a dataset or a field)."""
+    return np.array([str(v) for v in values], dtype=TEXT)
 
 
 def _ds(group: h5py.Group, name: str, data, units: str, **attrs) -> None:
@@ -53,15 +91,15 @@ def _ds(group: h5py.Group, name: str, data, units: str, **attrs) -> None:
 
 
 def _peak_records(peaks: PeakTable) -> np.ndarray:
-    text = h5py.string_dtype("utf-8")  # phase and mechanism: variable-length UTF-8
-    fields = [("channel", "S64"), ("kind", "S3"), ("time", "f8"), ("value", "f8")]
-    fields += [("phase", text), ("mechanism", text)] + [(name, "f8") for name in peaks.names]
+    fields = [("channel", TEXT), ("kind", TEXT), ("time", "f8"), ("value", "f8")]
+    fields += [("unit", TEXT), ("phase", TEXT), ("mechanism", TEXT)]
+    fields += [(name, "f8") for name in peaks.names]
     rec = np.zeros(len(peaks.channel), dtype=fields)
-    rec["channel"] = [c.encode() for c in peaks.channel]
-    rec["kind"] = [k.encode() for k in peaks.kind]
+    rec["channel"], rec["kind"] = text_array(peaks.channel), text_array(peaks.kind)
     rec["time"] = peaks.time
     rec["value"] = peaks.value
-    rec["phase"], rec["mechanism"] = peaks.phase, peaks.mechanism
+    rec["unit"] = text_array(channel_unit(c) for c in peaks.channel)
+    rec["phase"], rec["mechanism"] = text_array(peaks.phase), text_array(peaks.mechanism)
     for j, name in enumerate(peaks.names):
         rec[name] = peaks.concurrent[:, j]
     return rec
@@ -79,12 +117,8 @@ def write_hdf5(
     """Write the HDF5 result file at ``path`` (not atomically; see :func:`write_run`)."""
     topo = model.topology
     mass, inertia = body_mass_properties(model)
-    with h5py.File(path, "w") as f:
-        f.attrs["loadcalc_version"] = __version__
-        f.attrs["config"] = config_yaml
-        f.attrs["config_sha256"] = hashlib.sha256(config_yaml.encode()).hexdigest()
-        f.attrs["created_utc"] = dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
-        f.attrs["machine"] = model.machine.name
+    with h5py.File(path, "w", libver=LIBVER) as f:
+        write_root_attrs(f, run_inputs_sha256(config_yaml), model.machine.name, config=config_yaml)
         _ds(f, "time", th.t, "s")
         bodies = f.create_group("bodies")
         for i, b in enumerate(topo.bodies):
@@ -109,7 +143,14 @@ def write_hdf5(
             g.attrs["meaning"] = f"force on {j.on} exerted by {j.by}"
             _ds(g, "force", reac.force[:, k], "N", frame="ground")
             _ds(g, "force_local", reac.force_local[:, k], "N", frame=f"{j.on} body frame")
-        _ds(joints, "newton_euler_residual", reac.residual, "N")
+        checks = f.create_group("checks")
+        _ds(
+            checks, "newton_euler_residual", reac.residual, "N",
+            meaning="norm of the per-sample residual of the 3·n_body Newton–Euler equations the "
+            "reactions are recovered from (zero when the accelerations satisfy the equations of "
+            "motion); relative: divide by force_scale",
+        )  # fmt: skip
+        _ds(checks, "force_scale", reac.scale, "N", meaning="largest applied or inertial force")
         cyls = f.create_group("cylinders")
         for i, c in enumerate(topo.cylinders):
             g = cyls.create_group(c)
@@ -147,8 +188,9 @@ def write_hdf5(
         if th.soil is not None:
             _write_soil(f, th)
         table = f.create_dataset("peaks", data=_peak_records(peaks))
-        table.attrs["units"] = "time s; value and columns in the units of their channel"
-        table.attrs["channel_units"] = [ch.unit(n) for n in peaks.names]
+        units = [ch.unit(n) for n in peaks.names]
+        table.attrs["units"] = ["", "", "s", PER_ROW, "", "", ""] + units
+        table.attrs["channel_units"] = units
 
 
 def _write_stops(f: h5py.File, model, ch: Channels) -> None:
@@ -199,26 +241,26 @@ def _write_soil(f: h5py.File, th: TimeHistories) -> None:
     g.attrs["end_reason"] = soil.end_reason
     rec = np.zeros(
         len(soil.transitions),
-        dtype=[("time", "f8"), ("from_phase", "S16"), ("to_phase", "S16"), ("reason", "S32")],
+        dtype=[("time", "f8"), ("from_phase", TEXT), ("to_phase", TEXT), ("reason", TEXT)],
     )
     for i, tr in enumerate(soil.transitions):
         names = soil.phase_names
-        rec[i] = (tr.time, names[tr.from_phase].encode(), names[tr.to_phase].encode(), tr.reason)
+        rec[i] = (tr.time, names[tr.from_phase], names[tr.to_phase], tr.reason)
     tab = g.create_dataset("transitions", data=rec)
-    tab.attrs["units"] = "time s"
+    tab.attrs["units"] = ["s", "", "", ""]
 
 
 def write_peaks_csv(path: Path, peaks: PeakTable, ch: Channels) -> None:
-    """peaks.csv: one row per peak, its channel, kind, time, value, phase, mechanism and every
-    concurrent value."""
+    """peaks.csv: one row per peak, its channel, kind, time, value, the value's unit, phase,
+    mechanism and every concurrent value."""
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
-        head = ["channel", "kind", "time [s]", "value", "phase", "mechanism"]
+        head = ["channel", "kind", "time [s]", "value", "unit", "phase", "mechanism"]
         w.writerow(head + [f"{n} [{ch.unit(n)}]" for n in peaks.names])
         for r in range(len(peaks.channel)):
             w.writerow(
                 [peaks.channel[r], peaks.kind[r], f"{peaks.time[r]:.6g}", f"{peaks.value[r]:.9g}"]
-                + [peaks.phase[r], peaks.mechanism[r]]
+                + [channel_unit(peaks.channel[r]), peaks.phase[r], peaks.mechanism[r]]
                 + [f"{v:.9g}" for v in peaks.concurrent[r]]
             )
 

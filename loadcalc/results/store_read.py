@@ -16,7 +16,7 @@ from loadcalc.config.machine import Machine
 from loadcalc.errors import ConfigError, Issue
 from loadcalc.results.output_dir import check_complete
 
-_HEAD = ("channel", "kind", "case", "time", "value", "phase", "mechanism")
+_HEAD = ("channel", "kind", "case", "time", "value", "unit", "phase", "mechanism")
 
 
 @dataclass(frozen=True)
@@ -39,8 +39,9 @@ def _machine(config: str, where: str) -> Machine:
 
 
 def text_column(rec: np.ndarray, field: str) -> tuple[str, ...]:
-    """A string field of a compound table as str: h5py hands variable-length strings inside a
-    compound type over as UTF-8 bytes; a table without the field gives empty strings."""
+    """A string field of a compound table as str: h5py hands the strings inside a compound type
+    over as bytes (UTF-8; fixed-length ASCII fields in files of an older loadcalc); a table
+    without the field gives empty strings."""
     if field not in (rec.dtype.names or ()):
         return ("",) * len(rec)
     return tuple(v.decode("utf-8") if isinstance(v, bytes) else str(v) for v in rec[field])
@@ -54,7 +55,7 @@ def read_table(results: Path) -> TableRows:
     if sweep.exists():
         with h5py.File(sweep, "r") as f:
             rec = f["extremes"][()]
-        cases = tuple(c.decode() for c in rec["case"])
+        cases = text_column(rec, "case")
         configs = {}
         for case in sorted(set(cases)):
             with h5py.File(results / "cases" / f"{case}.h5", "r") as f:
@@ -73,8 +74,8 @@ def read_table(results: Path) -> TableRows:
     names = tuple(n for n in rec.dtype.names if n not in _HEAD)
     machines = {c: _machine(cfg, f"{results} ({c})") for c, cfg in configs.items()}
     return TableRows(
-        channel=tuple(c.decode() for c in rec["channel"]),
-        kind=tuple(k.decode() for k in rec["kind"]),
+        channel=text_column(rec, "channel"),
+        kind=text_column(rec, "kind"),
         case=cases,
         time=np.asarray(rec["time"], float),
         value=np.asarray(rec["value"], float),
@@ -99,7 +100,7 @@ def read_histories(results_h5: Path):
         pins = {
             j: np.hypot(*g["force"][()].T)
             for j, g in f["joints"].items()
-            if isinstance(g, h5py.Group)
+            if isinstance(g, h5py.Group)  # files of an older loadcalc: the residual was here
         }
         if "soil" not in f:
             return HistoryData(t, pressures, pins)

@@ -2,7 +2,7 @@
 
     DIR/manifest.json        sweep name, hash of the inputs, every case's status (atomic)
     DIR/cases/<case>.h5      a finished case: extreme rows, pin envelope, damage sums, its
-                             resolved run (attr config)
+                             resolved run (attr config; root attrs as a run's results.h5)
     DIR/cases/<case>/        its full results.h5 and peaks.csv (only with histories)
     DIR/extremes.csv, .h5    governing case per channel and kind, its phase and mechanism, all
                              concurrent channels
@@ -10,7 +10,10 @@
     DIR/fatigue.csv          damage-equivalent loads per channel and S-N exponent
     DIR/cases.csv            every case: name, weight, parameters, status, error, wall time
 
-Every file is written under a temporary name and renamed when complete.
+Every file is written under a temporary name and renamed when complete. The HDF5 files carry
+the root attributes of loadcalc.results.store.write_root_attrs (a case file those of its run;
+extremes.h5 those of the sweep, :func:`sweep_attrs`) and hold every string as variable-length
+UTF-8.
 """
 
 from __future__ import annotations
@@ -22,11 +25,20 @@ from pathlib import Path
 
 import h5py
 import numpy as np
+import yaml
 
 from loadcalc.atomic import atomic_write
 from loadcalc.results.extremes import N_SECTORS, SweepExtremes
 from loadcalc.results.outcome import Outcome
 from loadcalc.results.peaks import PeakTable
+from loadcalc.results.store import (
+    LIBVER,
+    PER_ROW,
+    TEXT,
+    run_inputs_sha256,
+    text_array,
+    write_root_attrs,
+)
 
 MANIFEST = "manifest.json"
 
@@ -43,32 +55,38 @@ def write_manifest(out_dir: Path, manifest: dict) -> None:
     atomic_write(out_dir / MANIFEST, lambda p: p.write_text(text, encoding="utf-8"))
 
 
-def _strings(values) -> np.ndarray:
-    return np.array([v.encode() for v in values], dtype="S96")
+def _machine_of(config: str) -> str:
+    """The machine name of a resolved run (YAML)."""
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return str(yaml.load(config, Loader=loader)["machine"]["name"])
 
 
-TEXT = h5py.string_dtype("utf-8")  # phase and mechanism: variable-length UTF-8
+def _envelope(f: h5py.File, envelope: np.ndarray, joints) -> None:
+    d = f.create_dataset("envelope", data=envelope)
+    d.attrs["joints"] = list(joints)
+    d.attrs["units"] = "N"
+    d.attrs["meaning"] = (
+        "row: joint (attr joints); column k: the largest force whose direction in the joint's "
+        f"on-body frame lies in k·{360 // N_SECTORS}°…(k+1)·{360 // N_SECTORS}°"
+    )
 
 
 def save_outcome(out_dir: Path, o: Outcome) -> None:
     """cases/<name>.h5 of a finished case."""
 
     def write(path: Path) -> None:
-        with h5py.File(path, "w") as f:
+        with h5py.File(path, "w", libver=LIBVER) as f:
+            write_root_attrs(f, run_inputs_sha256(o.config), _machine_of(o.config), config=o.config)
             f.attrs["case"] = o.name
             f.attrs["index"] = o.index
             f.attrs["wall_time"] = o.wall
-            f.attrs["config"] = o.config
             e = o.extremes
             g = f.create_group("extremes")
-            g["channel"], g["kind"] = _strings(e.channel), _strings(e.kind)
+            g["channel"], g["kind"] = text_array(e.channel), text_array(e.kind)
             g["time"], g["value"], g["sample"] = e.time, e.value, e.sample
-            g["names"], g["concurrent"] = _strings(e.names), e.concurrent
-            g.create_dataset("phase", data=list(e.phase), dtype=TEXT)
-            g.create_dataset("mechanism", data=list(e.mechanism), dtype=TEXT)
-            f["envelope"] = o.envelope
-            f["envelope"].attrs["joints"] = list(o.envelope_joints)
-            f["envelope"].attrs["units"] = "N"
+            g["names"], g["concurrent"] = text_array(e.names), e.concurrent
+            g["phase"], g["mechanism"] = text_array(e.phase), text_array(e.mechanism)
+            _envelope(f, o.envelope, o.envelope_joints)
             f["damage"] = o.damage
             f["damage"].attrs["channels"] = list(o.fatigue_channels)
 
@@ -79,12 +97,11 @@ def load_outcome(out_dir: Path, name: str) -> Outcome:
     with h5py.File(out_dir / "cases" / f"{name}.h5", "r") as f:
         g = f["extremes"]
 
-        def dec(key):
-            return tuple(x.decode() for x in g[key][()])
+        def dec(key):  # variable-length UTF-8 (fixed-length bytes in older case files)
+            return tuple(str(x) for x in g[key].asstr("utf-8")[()])
 
         def text(key):  # absent in case files of an older loadcalc: not classified
-            n = len(g["channel"])
-            return tuple(g[key].asstr()[()]) if key in g else ("",) * n
+            return dec(key) if key in g else ("",) * len(g["channel"])
 
         table = PeakTable(
             channel=dec("channel"), kind=dec("kind"), time=g["time"][()], value=g["value"][()],
@@ -96,6 +113,33 @@ def load_outcome(out_dir: Path, name: str) -> Outcome:
             tuple(f["envelope"].attrs["joints"]), f["envelope"][()],
             tuple(f["damage"].attrs["channels"]), f["damage"][()], str(f.attrs["config"]),
         )  # fmt: skip
+
+
+def sweep_attrs(sweep_dir: Path) -> dict[str, object]:
+    """The root attributes of a sweep's tables (extremes.h5; sensitivity.h5 of its sweep):
+    ``inputs_sha256``, the manifest's hash of the inputs (the sweep file, its base run and every
+    machine, operator and soil file they name: what ``--resume`` checks); ``sweep``, the sweep
+    file's text; ``cases``, every case in order; ``failed_cases``; ``machine``, the machines of
+    the finished cases (distinct names, in case order)."""
+    manifest = read_manifest(sweep_dir) or {}
+    entries = sorted(manifest.get("cases", {}).items(), key=lambda kv: kv[1]["index"])
+    machines: list[str] = []
+    for name, entry in entries:
+        if entry["status"] != "done":
+            continue
+        with h5py.File(sweep_dir / "cases" / f"{name}.h5", "r") as f:
+            machine = f.attrs.get("machine")  # absent in case files of an older loadcalc
+            machine = str(machine) if machine is not None else _machine_of(str(f.attrs["config"]))
+        if machine not in machines:
+            machines.append(machine)
+    sweep_file = Path(manifest.get("sweep_file", ""))
+    return {
+        "inputs_sha256": str(manifest.get("inputs", "")),
+        "machine": machines,
+        "sweep": sweep_file.read_text(encoding="utf-8") if sweep_file.is_file() else "",
+        "cases": [name for name, _ in entries],
+        "failed_cases": [name for name, e in entries if e["status"] == "failed"],
+    }
 
 
 def write_tables(
@@ -125,22 +169,27 @@ def write_tables(
                 )  # fmt: skip
 
     def extremes_h5(path: Path) -> None:
-        fields = [("channel", "S64"), ("kind", "S3"), ("case", "S32"), ("time", "f8")]
-        fields += [("value", "f8"), ("phase", TEXT), ("mechanism", TEXT)]
+        fields = [("channel", TEXT), ("kind", TEXT), ("case", TEXT), ("time", "f8")]
+        fields += [("value", "f8"), ("unit", TEXT), ("phase", TEXT), ("mechanism", TEXT)]
         fields += [(n, "f8") for n in extremes.names]
         rec = np.zeros(len(extremes.channel), dtype=fields)
-        rec["channel"] = _strings(extremes.channel)
-        rec["kind"] = _strings(extremes.kind)
-        rec["case"] = _strings(extremes.case)
+        rec["channel"] = text_array(extremes.channel)
+        rec["kind"] = text_array(extremes.kind)
+        rec["case"] = text_array(extremes.case)
         rec["time"], rec["value"] = extremes.time, extremes.value
-        rec["phase"], rec["mechanism"] = extremes.phase, extremes.mechanism
+        rec["unit"] = text_array(units(c) for c in extremes.channel)
+        rec["phase"] = text_array(extremes.phase)
+        rec["mechanism"] = text_array(extremes.mechanism)
         for j, n in enumerate(extremes.names):
             rec[n] = extremes.concurrent[:, j]
-        with h5py.File(path, "w") as f:
+        attrs = sweep_attrs(out_dir)
+        with h5py.File(path, "w", libver=LIBVER) as f:
+            write_root_attrs(f, **attrs)
             d = f.create_dataset("extremes", data=rec)
-            d.attrs["channel_units"] = [units(n) for n in extremes.names]
-            f.create_dataset("envelope", data=envelope).attrs["joints"] = list(joints)
-            f["envelope"].attrs["units"] = "N"
+            channel_units = [units(n) for n in extremes.names]
+            d.attrs["units"] = ["", "", "", "s", PER_ROW, "", "", ""] + channel_units
+            d.attrs["channel_units"] = channel_units
+            _envelope(f, envelope, joints)
 
     def envelope_csv(path: Path) -> None:
         with open(path, "w", newline="", encoding="utf-8") as fh:

@@ -116,7 +116,8 @@ def written(tmp_path_factory):
 def test_peaks_csv_and_hdf5_hold_phase_and_mechanism_as_text(written):
     out, res = written
     csv = pd.read_csv(out / "peaks.csv")
-    assert list(csv.columns[:6]) == ["channel", "kind", "time [s]", "value", "phase", "mechanism"]
+    head = ["channel", "kind", "time [s]", "value", "unit", "phase", "mechanism"]
+    assert list(csv.columns[:7]) == head
     assert csv["phase"].tolist() == list(res.peaks.phase)
     assert csv["mechanism"].tolist() == list(res.peaks.mechanism)
     with h5py.File(out / "results.h5", "r") as f:

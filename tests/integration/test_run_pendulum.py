@@ -105,7 +105,7 @@ def test_written_file_layout_and_momentum_balance(written):
     plus the weights equal the rate of change of momentum computed from the written body
     positions (second differences at 2 ms; 1 % of the weight)."""
     with h5py.File(written / "results.h5", "r") as f:
-        assert f.attrs["loadcalc_version"] and len(f.attrs["config_sha256"]) == 64
+        assert f.attrs["loadcalc_version"] and len(f.attrs["inputs_sha256"]) == 64
         t = f["time"][:]
         assert f["time"].attrs["units"] == "s"
         total_force = np.zeros((t.size, 2))

@@ -264,8 +264,8 @@ def test_resume_refuses_changed_inputs(tmp_path):
 
 
 def test_compare_of_run_peak_tables_scales_each_unit_alone(tmp_path):
-    """peaks.csv has no unit column: units come from the channel names, so a 10 % rise of a pin
-    force is 10 %, not diluted by the pressures' scale."""
+    """A peaks.csv without a unit column (written before it had one): units come from the
+    channel names, so a 10 % rise of a pin force is 10 %, not diluted by the pressures' scale."""
     from loadcalc.results.compare import compare as compare_tables
 
     base, cur = tmp_path / "base", tmp_path / "cur"
