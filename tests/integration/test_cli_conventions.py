@@ -57,3 +57,28 @@ def test_export_names_its_file_by_the_format(tmp_path, monkeypatch):
         result = runner.invoke(app, ["export", str(out), "--part", "arm", "--format", fmt])
         assert result.exit_code == 0, result.output
         assert (tmp_path / name).exists()
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["export", "x", "--part", "boom", "--format", "step"], "'step' is not one of 'csv'"),
+        (["export", "x"], "Missing option '--part'"),
+        (["frob"], "No such command 'frob'"),
+        (["run", "--frob", "1"], "No such option: --frob"),
+        (["schema", "frob"], "'frob' is not one of 'machine'"),
+        (["-q", "-v", "validate", "x"], "not both"),
+    ],
+)
+def test_usage_errors_are_one_line_naming_the_command_with_exit_2(args, words):
+    """A usage error is bad input like any other: one line on stderr that names the command
+    and the reason, exit code 2 (typer's own rendering is a box of many lines)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = Path(sys.executable).parent / "loadcalc"
+    done = subprocess.run([str(exe), *args], capture_output=True, text=True, check=False)
+    assert done.returncode == 2 and done.stdout == ""
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0] and lines[0].startswith("loadcalc"), lines
