@@ -249,8 +249,9 @@ def report(
 ):
     """Write a report of a run's or a sweep's results: tables and plots (Markdown or HTML).
 
-    For a sweep, the governing cases are re-run (deterministic) into RESULTS/governing/ when
-    their full results were not kept."""
+    For a sweep, the governing cases are re-run (deterministic) into RESULTS/governing/ from
+    each case's own resolved run, unless a history of the same inputs (hash) is there or was
+    kept by the sweep."""
     from loadcalc.results.report import governing_cases, write_report
 
     try:
@@ -267,35 +268,17 @@ def report(
 
 
 def _governing_histories(results: Path, cases: list[str]) -> dict[str, Path]:
-    """results.h5 of each governing case: kept by the sweep, or re-run now."""
-    import json
+    """results.h5 of each governing case made from the case's inputs (its hash): kept by the
+    sweep or re-run earlier, or re-run now from the case's resolved run."""
+    from loadcalc.results.report_data import current_history, rerun_case
 
-    from loadcalc.config.loader import load_sweep
-    from loadcalc.sweep.expand import expand
-    from loadcalc.sweep.worker import Task, run_task
-
-    manifest = json.loads((results / "manifest.json").read_text(encoding="utf-8"))
-    out = {}
-    todo = []
-    for case in cases:
-        kept = results / "cases" / case / "results.h5"
-        again = results / "governing" / case / "results.h5"
-        out[case] = kept if kept.exists() else again
-        if not out[case].exists():
-            todo.append(case)
+    found = {case: current_history(results, case) for case in cases}
+    todo = [case for case, path in found.items() if path is None]
     if todo:
-        sweep_file = Path(manifest.get("sweep_file", ""))
-        if not sweep_file.is_file():
-            fail(f"{results}: the sweep file {sweep_file} is gone: cannot re-run {todo[0]}")
-        spec = load_sweep(sweep_file)
-        base = str((sweep_file.parent / spec.base).resolve())
-        by_name = {c.name: c for c in expand(spec, sweep_file)}
         with status(f"re-running {len(todo)} governing case(s) for their time histories"):
             for case in todo:
-                o = run_task(Task(base, by_name[case], spec.fatigue, str(results / "governing")))
-                if not o.ok:
-                    fail(f"{results}: governing case {case} failed again: {o.error}")
-    return out
+                found[case] = rerun_case(results, case)
+    return {case: path for case, path in found.items() if path is not None}
 
 
 from loadcalc import cli_sensitivity  # noqa: E402, F401  (registers sensitivity)

@@ -5,6 +5,7 @@ table, the report and the FEA load cases carry them."""
 
 from __future__ import annotations
 
+import re
 import io
 
 import h5py
@@ -155,14 +156,17 @@ def test_the_report_groups_the_governing_rows_by_mechanism(written, tmp_path):
     out, res = written
     md = tmp_path / "report.md"
     write_report(out, md, {})
-    sections = md.read_text().split("### Governed by: ")[1:]
+    sections = [  # each section up to the next heading
+        s.split("\n#")[0] for s in md.read_text().split("### Governed by: ")[1:]
+    ]
     assert sections
     heads = [s.splitlines()[0] for s in sections]
     assert len(set(heads)) == len(heads)  # one section per mechanism
     for head, body in zip(heads, sections, strict=True):
         for line in body.splitlines():
             if line.startswith(("| joint.", "| cylinder.")):
-                channel, kind = (c.strip() for c in line.split("|")[1:3])
+                cells = line.split("|")[1:3]  # Markdown-escaped text: \_ is _
+                channel, kind = (re.sub(r"\\(.)", r"\1", c.strip()) for c in cells)
                 r = [(c, k) for c, k in zip(res.peaks.channel, res.peaks.kind, strict=True)]
                 assert res.peaks.mechanism[r.index((channel, kind))] == head
     pins = [k for k, c in enumerate(res.peaks.channel) if c.startswith("joint.")]
