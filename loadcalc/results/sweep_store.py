@@ -132,7 +132,7 @@ def sweep_attrs(sweep_dir: Path) -> dict[str, object]:
             machine = str(machine) if machine is not None else _machine_of(str(f.attrs["config"]))
         if machine not in machines:
             machines.append(machine)
-    sweep_file = Path(manifest.get("sweep_file", ""))
+    sweep_file = sweep_dir / manifest["sweep_file"] if manifest.get("sweep_file") else sweep_dir
     return {
         "inputs_sha256": str(manifest.get("inputs", "")),
         "machine": machines,

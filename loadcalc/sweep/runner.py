@@ -175,7 +175,8 @@ def run_sweep(
     claim(out_dir, "sweep", files, overwrite=owned, fresh=manifest is None, field="--output")
     if manifest is None:
         manifest = {"sweep": sweep.name, "inputs": key, "sessions": 0, "cases": {}}
-    manifest["sweep_file"] = str(sweep_file.resolve())
+    # relative to the results folder, so that a folder moved with its inputs still finds them
+    manifest["sweep_file"] = os.path.relpath(sweep_file.resolve(), out_dir.resolve())
     manifest["sessions"] += 1
     session = manifest["sessions"]
     entries = manifest["cases"]

@@ -5,8 +5,8 @@ table, the report and the FEA load cases carry them."""
 
 from __future__ import annotations
 
-import re
 import io
+import re
 
 import h5py
 import numpy as np
