@@ -158,8 +158,7 @@ def run(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from loadcalc.config.loader import load_run
-    from loadcalc.numeric.model import NumericModel
-    from loadcalc.pipeline import InitialStateError, run_case
+    from loadcalc.pipeline import InitialStateError, run_case, run_model
     from loadcalc.results.output_dir import claim, complete
     from loadcalc.results.store import PEAKS, RESULTS, write_run
     from loadcalc.simulation.integrate import SimulationError
@@ -175,7 +174,7 @@ def run(
             detail(f"{key} file: {file}")
         detail(f"output directory: {Path(out_dir).resolve()}")
         with status("loading equations of motion (derived once per topology, then cached)"):
-            model = NumericModel(loaded.run.machine)
+            model = run_model(loaded.run)
         check_assembly(run_file, model)
         claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
         duration = loaded.run.duration
@@ -232,12 +231,11 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     its initial state (raises LoadcalcError naming the run file); returns the plausibility
     warnings of its machine and soil."""
     from loadcalc.config.loader import load_run
-    from loadcalc.numeric.model import NumericModel
-    from loadcalc.pipeline import InitialStateError, initial_state
+    from loadcalc.pipeline import InitialStateError, initial_state, run_model
 
     loaded = load_run(run_file)
     run = loaded.run
-    model = NumericModel(run.machine)
+    model = run_model(run)
     try:
         initial_state(model, run)
     except AssemblyError as exc:
@@ -255,7 +253,7 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
     of them; returns the plausibility warnings (each once)."""
     from loadcalc.config.loader import load_run, load_sweep
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.pipeline import InitialStateError, initial_state
+    from loadcalc.pipeline import InitialStateError, initial_state, run_model
     from loadcalc.sweep.expand import expand
 
     spec = load_sweep(sweep_file)
@@ -274,8 +272,8 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
             for w in loaded.plausibility():
                 warnings.setdefault(f"{w.file}{w.field}{w.reason}", w)
             run = loaded.run
-            digest = run.machine.model_dump_json()
-            model = models.get(digest) or models.setdefault(digest, NumericModel(run.machine))
+            digest = run.machine.model_dump_json() + repr(run.load_points())
+            model = models.get(digest) or models.setdefault(digest, run_model(run))
             initial_state(model, run)
             check_assembly(Path(where), model, grid)
         except ConfigError as exc:

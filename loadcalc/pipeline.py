@@ -6,7 +6,7 @@ imports another stage above it."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -23,6 +23,7 @@ from loadcalc.simulation.dig_arrays import dig_arrays
 from loadcalc.simulation.histories import TimeHistories, time_histories
 from loadcalc.simulation.initial import holding_forces, static_pressures
 from loadcalc.simulation.integrate import Solution, simulate
+from loadcalc.simulation.load_arrays import prescribed_arrays
 
 
 @dataclass(frozen=True)
@@ -63,18 +64,38 @@ def initial_state(model: NumericModel, run: Run, q0: np.ndarray | None = None) -
                 f"initial_pose: stop '{name}' is at {np.degrees(rel):.1f}° there, {side} its "
                 f"contact angle {np.degrees(geo.contact):.1f}°"
             )
-    forces = holding_forces(model, q0)
+    forces = holding_forces(model, q0, initial_loads(model, run, q0))
     p_tank = run.machine.hydraulics.tank_pressure
     p_pis, p_rod = static_pressures(run.machine, forces, run.initial_rod_pressure, p_tank)
     return np.concatenate([lengths, np.zeros_like(lengths), p_pis, p_rod])
+
+
+def initial_loads(model: NumericModel, run: Run, q0: np.ndarray) -> np.ndarray | None:
+    """The external-load vector at t = 0 [N, N·m] of a run's prescribed loads (their value
+    at t = 0, turned with the body at q0 when in its frame), or None without loads."""
+    if not run.loads:
+        return None
+    ext = np.zeros(len(model.load_names) - 1 - model.n_ind)
+    return model.k.prescribed_loads(0.0, q0, prescribed_arrays(model, run.loads), ext)
+
+
+def run_model(run: Run) -> NumericModel:
+    """The numeric model a run needs: its machine, with its prescribed loads' points."""
+    return NumericModel(run.machine, loads=run.load_points())
+
+
+def run_arrays(model: NumericModel, run: Run) -> CircuitArrays:
+    """The circuit, lever and prescribed-load tables of a run."""
+    arrays = circuit_arrays(run.machine, run.operator)
+    return replace(arrays, loads=prescribed_arrays(model, run.loads)) if run.loads else arrays
 
 
 def run_case(
     run: Run, model: NumericModel | None = None, progress: Callable[[float], None] | None = None
 ) -> CaseResult:
     """Simulate ``run`` and reduce it to time histories, channels and the peak table."""
-    model = model or NumericModel(run.machine)
-    arrays = circuit_arrays(run.machine, run.operator)
+    model = model or run_model(run)
+    arrays = run_arrays(model, run)
     q0 = initial_pose(model, run)
     y0 = initial_state(model, run, q0)
     if run.soil is None:

@@ -67,6 +67,45 @@ class Dig(Strict):
     )
 
 
+class PrescribedLoad(Strict):
+    """A time-varying force and moment at a named point of a body ([H] cases 1–3: the digging
+    force on the bucket tip), interpolated linearly between the breakpoints like a lever and
+    held at the end values outside them. In the ground frame, or in the body's own frame (it
+    turns with the body). Included in the static equilibrium at t = 0."""
+
+    body: str = Field(description="the body the load acts on (a body of the machine)")
+    point: str = Field(description="where the force acts: a point of that body")
+    frame: Literal["ground", "body"] = Field(
+        default="ground", description="frame of fx, fy: ground (x forward, y up) or the body's"
+    )
+    time: tuple[float, ...] = Field(description="breakpoint times, increasing [s]")
+    fx: tuple[float, ...] | None = Field(default=None, description="force, x component [N]")
+    fy: tuple[float, ...] | None = Field(default=None, description="force, y component [N]")
+    mz: tuple[float, ...] | None = Field(
+        default=None, description="moment on the body, counter-clockwise [N·m]"
+    )
+
+    @model_validator(mode="after")
+    def _table(self) -> PrescribedLoad:
+        n = len(self.time)
+        if n < 1:
+            raise ValueError("time: needs one breakpoint at least")
+        if any(b <= a for a, b in zip(self.time, self.time[1:], strict=False)):
+            raise ValueError("time must increase")
+        if self.fx is None and self.fy is None and self.mz is None:
+            raise ValueError("give fx, fy or mz (a table of values at the breakpoints)")
+        for name in ("fx", "fy", "mz"):
+            values = getattr(self, name)
+            if values is not None and len(values) != n:
+                raise ValueError(f"{name}: {len(values)} values for {n} breakpoints of time")
+        return self
+
+    def table(self, name: str) -> tuple[float, ...]:
+        """The values of component ``name`` at the breakpoints (zeros if not given)."""
+        values = getattr(self, name)
+        return values if values is not None else (0.0,) * len(self.time)
+
+
 class Limits(Strict):
     """Resource bounds checked before anything is allocated or integrated (docs/errors.md);
     raise one here to run beyond it on purpose."""
@@ -104,6 +143,11 @@ class Run(Strict):
     solver: Solver = Field(default_factory=Solver, description="time integration")
     soil: Soil | None = Field(default=None, description="the pile's soil (a dig cycle)")
     dig: Dig | None = Field(default=None, description="pile and phase triggers (a dig cycle)")
+    loads: dict[str, PrescribedLoad] = Field(
+        default_factory=dict,
+        description="prescribed external loads by name (channels Fx_<name>, Fy_<name>, "
+        "Mz_<name>; docs/loads.md)",
+    )
     output_dir: str = Field(default="out", description="where results go (relative to run file)")
     limits: Limits = Field(default_factory=Limits, description="resource bounds (docs/errors.md)")
 
@@ -131,6 +175,24 @@ class Run(Strict):
                 f"solver.max_step: {self.solver.max_step:g} s is below limits.min_step "
                 f"({lim.min_step:g} s): the run would take hours"
             )
+        for name, load in self.loads.items():
+            body = self.machine.bodies.get(load.body)
+            if not name.isidentifier():
+                problems.append(f"loads.{name}: a load's name must be an identifier")
+            elif body is None:
+                problems.append(
+                    f"loads.{name}.body: '{load.body}' is not a body of the machine "
+                    f"({', '.join(self.machine.bodies)})"
+                )
+            elif load.point not in body.points:
+                problems.append(
+                    f"loads.{name}.point: '{load.point}' is not a point of {load.body} "
+                    f"({', '.join(body.points)})"
+                )
         if problems:
             raise ValueError("; ".join(problems))
         return self
+
+    def load_points(self) -> tuple[tuple[str, str, str], ...]:
+        """(name, body, point) of every prescribed load: what the model's topology needs."""
+        return tuple((n, ld.body, ld.point) for n, ld in self.loads.items())

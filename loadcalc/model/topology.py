@@ -131,8 +131,12 @@ def _cylinder_pins(machine: Machine) -> list[PinJoint]:
     return pins
 
 
-def build_topology(machine: Machine) -> Topology:
-    """Bodies, joints, spanning tree (breadth first from ground, file order) and cut joints."""
+def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = ()) -> Topology:
+    """Bodies, joints, spanning tree (breadth first from ground, file order) and cut joints.
+
+    ``loads``: (name, body, point) of a run's prescribed loads (config.run.PrescribedLoad),
+    each three channels Fx_<name>, Fy_<name> (ground frame, at the point) and Mz_<name>, after
+    the tool's and before the stop blocks' (which stay last)."""
     bodies = [BodyInfo(name, "rigid") for name in machine.bodies]
     for cname in machine.cylinders:
         bodies += [
@@ -192,6 +196,11 @@ def build_topology(machine: Machine) -> Topology:
             external.append(ExternalLoad(f"Fx_{label}", "fx", tb, pt))
             external.append(ExternalLoad(f"Fy_{label}", "fy", tb, pt))
         external.append(ExternalLoad("Mz_tool", "mz", tb, None))
+    for name, body, pt in loads:
+        points[body].add(pt)
+        external.append(ExternalLoad(f"Fx_{name}", "fx", body, pt))
+        external.append(ExternalLoad(f"Fy_{name}", "fy", body, pt))
+        external.append(ExternalLoad(f"Mz_{name}", "mz", body, None))
     for sname, stop in machine.stops.items():
         other = None if stop.relative_to == GROUND else stop.relative_to
         points[stop.body].add(stop.pad)

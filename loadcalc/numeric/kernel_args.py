@@ -55,6 +55,18 @@ class Dig(NamedTuple):
     digf: np.ndarray  # (N_DF,) floats (dig_layout DF_*)
 
 
+class Prescribed(NamedTuple):
+    """A run's prescribed loads (config.run.PrescribedLoad): tables per load, zero-padded."""
+
+    time: np.ndarray  # (m, k) [s]
+    fx: np.ndarray  # (m, k) [N], in the frame below
+    fy: np.ndarray  # (m, k) [N]
+    mz: np.ndarray  # (m, k) [N·m]
+    n: np.ndarray  # (m,) int: table lengths
+    angle_q: np.ndarray  # (m,) int: q index of the body's angle for a body-frame load, else -1
+    slot: np.ndarray  # (m,) int: index of Fx_<name> in the external-load vector (Fy, Mz next)
+
+
 class Case(NamedTuple):
     """Everything a right-hand side needs besides the time, the state and the warm start."""
 
@@ -63,6 +75,14 @@ class Case(NamedTuple):
     levers: Levers
     ext: np.ndarray  # external load channels held constant (zeros in dig cycles) [N, N·m]
     dig: Dig
+    loads: Prescribed  # added to ext at every time (loadcalc.numeric.kernels.loads)
+
+
+def no_loads() -> Prescribed:
+    """The Prescribed of a run without prescribed loads (empty arrays of the right types)."""
+    e = np.zeros((0, 1))
+    i = np.zeros(0, dtype=np.int64)
+    return Prescribed(e, e, e, e, i, i, i)
 
 
 def no_dig(n_cyl: int) -> Dig:

@@ -66,9 +66,13 @@ class BodyKinematics:
 class NumericModel:
     """Kane equations and kinematics of one machine, evaluated numerically."""
 
-    def __init__(self, machine: Machine, compiled: CompiledModel | None = None, jit=None):
+    def __init__(
+        self, machine: Machine, compiled: CompiledModel | None = None, jit=None,
+        loads: tuple[tuple[str, str, str], ...] = (),
+    ):  # fmt: skip
+        """``loads``: the (name, body, point) of a run's prescribed loads (Run.load_points())."""
         self.machine = machine
-        self.topology: Topology = build_topology(machine)
+        self.topology: Topology = build_topology(machine, loads)
         self.compiled = compiled or load_or_derive(self.topology, jit=jit)
         self.k = self.compiled.module
         self.prm = parameter_vector(self.compiled.param_keys, machine)

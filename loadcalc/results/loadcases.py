@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
+import yaml
 
 from loadcalc.config.machine import Machine
 from loadcalc.model.stop_geometry import pad_in_carrier, stop_geometry
@@ -76,9 +77,11 @@ def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
 def part_load_case(
     machine: Machine, part: str, names: tuple[str, ...], values: np.ndarray, label: str,
     case: str, time: float, *, phase: str = "", mechanism: str = "",
+    loads: tuple[tuple[str, str, str], ...] = (),
 ) -> PartLoadCase:  # fmt: skip
     """The part's free body at one instant, from the concurrent channel values of a row (and
-    the row's phase and mechanism, carried into the load case's label text)."""
+    the row's phase and mechanism, carried into the load case's label text); ``loads`` are the
+    (name, body, point) of the run's prescribed loads (Run.load_points())."""
     col = {n: i for i, n in enumerate(names)}
 
     def v(name: str) -> float:
@@ -88,24 +91,31 @@ def part_load_case(
     theta = v(f"body.{part}.angle")
     c, s = np.cos(theta), np.sin(theta)
     to_part = np.array([[c, s], [-s, c]])  # world → part frame
-    loads = []
+    out_loads: list[PointLoad] = []
     for joint, pt, sign in part_pins(machine, part):
         f = to_part @ (sign * np.array([v(f"joint.{joint}.fx"), v(f"joint.{joint}.fy")]))
-        loads.append(PointLoad(joint, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+        out_loads.append(PointLoad(joint, tuple(body.points[pt]), (f[0], f[1]), 0.0))
     tool = machine.tool
     if tool is not None and tool.body == part:
         for label_pt, pt in (("edge", tool.cutting_edge), ("payload", tool.payload_centre)):
             f = to_part @ np.array([v(f"load.Fx_{label_pt}"), v(f"load.Fy_{label_pt}")])
-            loads.append(PointLoad(pt, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+            out_loads.append(PointLoad(pt, tuple(body.points[pt]), (f[0], f[1]), 0.0))
         # the soil moment is about the cutting edge ([W] M_P3): a couple, applied there
         edge = tuple(body.points[tool.cutting_edge])
-        loads.append(PointLoad(tool.cutting_edge, edge, (0.0, 0.0), v("load.Mz_tool")))
+        out_loads.append(PointLoad(tool.cutting_edge, edge, (0.0, 0.0), v("load.Mz_tool")))
+    for name, body_name, pt in loads:  # prescribed loads (config.run): force and couple there
+        if body_name == part:
+            f = to_part @ np.array([v(f"load.Fx_{name}"), v(f"load.Fy_{name}")])
+            mz = v(f"load.Mz_{name}")
+            out_loads.append(PointLoad(name, tuple(body.points[pt]), (f[0], f[1]), mz))
     for name, stop in machine.stops.items():  # a stop block's pad force, at the pad
         geo = stop_geometry(machine, name)
         force = np.array([v(f"stop.{name}.fx"), v(f"stop.{name}.fy")])
         if stop.body == part:
             f = to_part @ force
-            loads.append(PointLoad(f"stop_{name}", tuple(body.points[stop.pad]), (f[0], f[1]), 0.0))
+            out_loads.append(
+                PointLoad(f"stop_{name}", tuple(body.points[stop.pad]), (f[0], f[1]), 0.0)
+            )
         elif stop.relative_to == part:
             # at the block face (the pad's place at first contact, fixed in the carrier), with
             # the couple of its small offset to where the pad presses now
@@ -113,8 +123,8 @@ def part_load_case(
             now = pad_in_carrier(geo, v(f"body.{stop.body}.angle"), theta)
             f = to_part @ -force
             couple = (now[0] - face[0]) * f[1] - (now[1] - face[1]) * f[0]
-            loads.append(PointLoad(f"stop_{name}", tuple(face), (f[0], f[1]), couple))
-    loads = _merge(loads)
+            out_loads.append(PointLoad(f"stop_{name}", tuple(face), (f[0], f[1]), couple))
+    merged = _merge(out_loads)
     g = to_part @ np.array([0.0, -machine.gravity])
     a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
     omega, alpha = v(f"body.{part}.omega"), v(f"body.{part}.alpha")
@@ -122,7 +132,7 @@ def part_load_case(
     a_o_w = a_cm_w - alpha * np.array([-r[1], r[0]]) + omega**2 * r
     a_o, a_cm = to_part @ a_o_w, to_part @ a_cm_w
     return PartLoadCase(
-        label, case, time, tuple(loads), body.mass, body.inertia, tuple(body.mass_centre),
+        label, case, time, tuple(merged), body.mass, body.inertia, tuple(body.mass_centre),
         (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha, phase, mechanism,
     )  # fmt: skip
 
@@ -146,6 +156,12 @@ def needed(kind: str, value: float) -> bool:
     and the maximum of a channel that never turns positive are its least loads: they bound
     nothing in the part's envelope."""
     return (kind == "max" and value > 0.0) or (kind == "min" and value < 0.0)
+
+
+def prescribed_points(config: str) -> tuple[tuple[str, str, str], ...]:
+    """(name, body, point) of the prescribed loads of a resolved run (its YAML text)."""
+    loads = (yaml.safe_load(config) or {}).get("loads") or {} if config else {}
+    return tuple((name, ld["body"], ld["point"]) for name, ld in loads.items())
 
 
 def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
@@ -172,6 +188,7 @@ def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
         lc = part_load_case(
             table.machines[case], part, table.names, table.concurrent[r], governs[0], case,
             time, phase=table.phase[r], mechanism=table.mechanism[r],
+            loads=prescribed_points(table.configs.get(case, "")),
         )  # fmt: skip
         cases.append(replace(lc, governs=governs))
     return cases

@@ -126,7 +126,6 @@ def rerun_case(results: Path, case: str) -> Path:
     with that run and its hash, and peaks.csv); returns the results.h5."""
     from loadcalc.config.loader import parse_model, parse_yaml
     from loadcalc.config.run import Run
-    from loadcalc.numeric.model import NumericModel
     from loadcalc.pipeline import run_case
     from loadcalc.results.store import write_run
 
@@ -134,15 +133,16 @@ def rerun_case(results: Path, case: str) -> Path:
     where = str(results / "cases" / f"{case}.h5")
     try:
         run = parse_model(Run, parse_yaml(config), f"{where} (config)")
-        model = NumericModel(run.machine)
-        result = run_case(run, model)
+        result = run_case(run)
     except LoadcalcError as exc:
         why = str(exc).replace("\n", "; ")
         raise ConfigError(
             [Issue(where, "", f"governing case {case} failed again: {why}")]
         ) from None
     out = results / GOVERNING / case
-    write_run(out, model, result.arrays, result.histories, result.channels, result.peaks, config)
+    write_run(
+        out, result.model, result.arrays, result.histories, result.channels, result.peaks, config
+    )
     return out / RESULTS
 
 

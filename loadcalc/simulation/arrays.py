@@ -4,7 +4,7 @@ cylinder without a function keeps its valve closed."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -57,7 +57,7 @@ from loadcalc.numeric.circuit_layout import (
     SP_REF,
     SP_SIGN,
 )
-from loadcalc.numeric.kernel_args import Circuit, Levers
+from loadcalc.numeric.kernel_args import Circuit, Levers, Prescribed, no_loads
 from loadcalc.stops import hunt_crossley_alpha
 
 
@@ -76,6 +76,7 @@ class CircuitArrays:
     functions: tuple[str | None, ...]  # function name driving each cylinder
     stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of the other (-1)
     stop_par: np.ndarray  # (n_stop, 7): see stop_arrays
+    loads: Prescribed = field(default_factory=no_loads)  # the run's (simulation/load_arrays)
 
     @property
     def circuit(self) -> Circuit:

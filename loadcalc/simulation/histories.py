@@ -42,6 +42,7 @@ class TimeHistories:
     omega: np.ndarray  # (n, n_body) [rad/s]
     alpha: np.ndarray  # (n, n_body) [rad/s²]
     tool_pos: np.ndarray  # (n, n_tool, 2) [m]
+    tool_vel: np.ndarray  # (n, n_tool, 2) [m/s]
     throw: np.ndarray  # (n, n_cyl) lever throw [-]
     supply_pressure: np.ndarray  # (n,) [Pa]
     valve_flow_piston: np.ndarray  # (n, n_cyl) valve flow into the piston chamber [m³/s]
@@ -72,13 +73,20 @@ def time_histories(
     k = model.k
     soil = None
     if dig is None:
-        case = Case(model.linkage, arrays.circuit, arrays.levers, np.zeros(n_ext), no_dig(n))
+        case = Case(
+            model.linkage, arrays.circuit, arrays.levers, np.zeros(n_ext), no_dig(n), arrays.loads
+        )  # fmt: skip
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
         payload = np.zeros(ns)
     else:
         case = Case(
-            model.linkage, arrays.circuit, dig.levers(0), np.zeros(n_ext), dig.phase(0, 0.0)
+            model.linkage,
+            arrays.circuit,
+            dig.levers(0),
+            np.zeros(n_ext),
+            dig.phase(0, 0.0),
+            arrays.loads,
         )
         out, throws, exts, payload, ok = k.dig_sample_inputs(
             sol.t, sol.y, qd0, case, dig.levers_by_phase(), sol.phase, sol.phase_start,
@@ -118,6 +126,7 @@ def time_histories(
         omega=om,
         alpha=al,
         tool_pos=tp,
+        tool_vel=tv,
         throw=throw,
         supply_pressure=ps,
         valve_flow_piston=qvp,

@@ -75,7 +75,8 @@ def simulate(
     q0 = model.assemble(y0[:n]) if q0 is None else q0
     qd = q0[n:].copy()
     ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
-    case = Case(model.linkage, arrays.circuit, arrays.levers, np.asarray(ext, float), no_dig(n))
+    ext = np.asarray(ext, float)
+    case = Case(model.linkage, arrays.circuit, arrays.levers, ext, no_dig(n), arrays.loads)
     count = [0]
     last = [0.0]
 

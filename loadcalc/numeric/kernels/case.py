@@ -1,6 +1,8 @@
 """Right-hand sides, event observables and output samples of a run.
 
-``case`` is a loadcalc.numeric.kernel_args.Case; ``case.dig.phase`` 0 is a run without
+``case`` is a loadcalc.numeric.kernel_args.Case; its prescribed loads (``case.loads``,
+loadcalc.numeric.kernels.loads) are added to the external loads at every time and sample.
+``case.dig.phase`` 0 is a run without
 soil (states [L, dL/dt, P_pis, P_rod]), 1–4 a dig phase (two more states, the vehicle's
 travel and the payload area; loadcalc.numeric.kernels.dig).
 """
@@ -45,6 +47,7 @@ from loadcalc.numeric.kernels.linkage import (
     positions_speeds,
     solve_positions,
 )  # fmt: skip
+from loadcalc.numeric.kernels.loads import prescribed_loads
 from loadcalc.soil.cutting import (
     DP_T_END,
     DP_WEDGE_END,
@@ -83,6 +86,8 @@ def case_rhs(t, y, qd_guess, case):
         throw = lever_throws(t, case.levers)
         prm_s = prm
         ext = case.ext
+    if case.loads.n.shape[0] > 0:
+        ext = prescribed_loads(t, q, case.loads, ext)
     lam, throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = load_channels(
         throw, y, q, u, case.circuit, ext
     )
@@ -180,8 +185,11 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         )
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
+        ext = exts[s]
+        if case.loads.n.shape[0] > 0:
+            ext = prescribed_loads(ts[s], q, case.loads, ext)
         lam, throw, ps, qvp, qvr, q_pis, q_rod, force = load_channels(
-            throws[s], y, q, u, case.circuit, exts[s]
+            throws[s], y, q, u, case.circuit, ext
         )
         du, u = accelerations(q, y[n : 2 * n], payload_parameters(prm, payload[s], digi, digf), lam)
         k = body_kinematics(q, u, du, prm)
