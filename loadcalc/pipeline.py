@@ -112,5 +112,5 @@ def run_case(
     ch = channels(model, th)
     throw = dict(zip(model.topology.cylinders, th.throw.T, strict=True))
     transfer = run.dig.wedge_transfer_time if run.dig is not None else 0.0
-    labels = classify(run.machine, ch, throw, th.soil, transfer)
+    labels = classify(run.machine, ch, throw, th.soil, transfer, tuple(run.loads))
     return CaseResult(model, arrays, sol, th, ch, peak_table(ch, labels=labels), labels)

@@ -36,6 +36,7 @@ ORDER = (
     "end stop",  # end stop <cylinder> retracted | extended
     "cushion",  # cushion <cylinder> retracted | extended
     "soil loading",
+    "prescribed load",  # prescribed load <name> (a run's loads: section, while not zero)
     "payload transfer",
     "valve reversal",  # valve reversal <function>
     "static hold",  # only when nothing above is active
@@ -190,8 +191,10 @@ def sample_mechanisms(
     throw: Mapping[str, np.ndarray],
     phase: np.ndarray,
     transfer: tuple[float, float] | None = None,
+    loads: tuple[str, ...] = (),
 ) -> np.ndarray:
-    """(n,) object array of str: the mechanism label of every sample.
+    """(n,) object array of str: the mechanism label of every sample; ``loads`` names the
+    run's prescribed loads (config.run.PrescribedLoad).
 
     ``throw`` maps cylinder → lever throw per sample (cylinder sense: + extends), ``phase``
     is :func:`sample_phases`, ``transfer`` the (start, end) times [s] over which the last
@@ -205,6 +208,11 @@ def sample_mechanisms(
         if key in ch.names:
             soil |= ch.column(key) != 0.0
     flags.append(("soil loading", soil & np.isin(phase, SOIL_PHASES)))
+    for name in loads:
+        on = np.zeros(n, dtype=bool)
+        for c in ("Fx", "Fy", "Mz"):
+            on |= ch.column(f"load.{c}_{name}") != 0.0
+        flags.append((f"prescribed load {name}", on))
     if transfer is not None:
         flags.append(("payload transfer", (ch.t >= transfer[0]) & (ch.t < transfer[1])))
     for c, fname in zip(lim.cylinders, lim.functions, strict=True):
@@ -237,11 +245,12 @@ def sample_phases(n: int, codes: np.ndarray | None = None, names=()) -> np.ndarr
 
 def classify(
     machine: Machine, ch: Channels, throw: Mapping[str, np.ndarray], soil=None,
-    wedge_transfer_time: float = 0.0,
+    wedge_transfer_time: float = 0.0, loads: tuple[str, ...] = (),
 ) -> SampleLabels:  # fmt: skip
     """Phase and mechanism of every sample of a run; ``soil`` is the run's
-    :class:`~loadcalc.simulation.histories.SoilHistories` (None without soil) and
-    ``wedge_transfer_time`` [s] the run's ``dig.wedge_transfer_time``."""
+    :class:`~loadcalc.simulation.histories.SoilHistories` (None without soil),
+    ``wedge_transfer_time`` [s] the run's ``dig.wedge_transfer_time`` and ``loads`` the names
+    of its prescribed loads."""
     n = ch.t.size
     if soil is None:
         phase, transfer = sample_phases(n), None
@@ -250,5 +259,5 @@ def classify(
         ends = [tr.time for tr in soil.transitions if soil.phase_names[tr.from_phase] == "filling"]
         transfer = (ends[0], ends[0] + wedge_transfer_time) if ends else None
     return SampleLabels(
-        phase, sample_mechanisms(ch, machine_limits(machine), throw, phase, transfer)
+        phase, sample_mechanisms(ch, machine_limits(machine), throw, phase, transfer, loads)
     )

@@ -66,6 +66,8 @@ def test_the_static_equilibrium_carries_the_preload_by_virtual_work(written):
     lengths = th_.q[before, 0]
     assert np.max(np.abs(lengths - lengths[0])) < 1e-9  # no start-up transient
     assert abs(loaded) > abs(bare) + 1000.0  # the preload matters
+    pins = [k for k, c in enumerate(res.peaks.channel) if c.startswith("joint.")]
+    assert all("prescribed load preload" in res.peaks.mechanism[k] for k in pins)
 
 
 def test_written_loads_are_the_tables_turned_with_the_body(written):
