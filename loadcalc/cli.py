@@ -158,6 +158,7 @@ def run(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from loadcalc.config.loader import load_run
+    from loadcalc.numeric.tool_motion import UnreachableError
     from loadcalc.pipeline import InitialStateError, run_case, run_model
     from loadcalc.results.output_dir import claim, complete
     from loadcalc.results.store import PEAKS, RESULTS, write_run
@@ -206,6 +207,8 @@ def run(
         detail(f"wrote the results in {time.perf_counter() - start:.2f} s")
     except InitialStateError as exc:
         _failed_run(out_dir, f"{run_file}: {exc}")
+    except UnreachableError as exc:  # the servo's tool path, before anything is integrated
+        _failed_run(out_dir, f"{loaded.files.get('operator', run_file)}: {exc}")
     except SimulationError as exc:
         _failed_run(out_dir, f"{run_file}: solver: {exc}")
     except AssemblyError as exc:

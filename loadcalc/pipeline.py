@@ -24,6 +24,7 @@ from loadcalc.simulation.histories import TimeHistories, time_histories
 from loadcalc.simulation.initial import holding_forces, static_pressures
 from loadcalc.simulation.integrate import Solution, simulate
 from loadcalc.simulation.load_arrays import prescribed_arrays
+from loadcalc.simulation.servo_arrays import PathReference, servo_arrays
 
 
 @dataclass(frozen=True)
@@ -35,6 +36,7 @@ class CaseResult:
     channels: Channels
     peaks: PeakTable
     labels: SampleLabels  # phase and mechanism of every sample
+    path: PathReference | None = None  # a servo operator's tool path
 
 
 class InitialStateError(LoadcalcError):
@@ -84,10 +86,19 @@ def run_model(run: Run) -> NumericModel:
     return NumericModel(run.machine, loads=run.load_points())
 
 
-def run_arrays(model: NumericModel, run: Run) -> CircuitArrays:
-    """The circuit, lever and prescribed-load tables of a run."""
+def run_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None):
+    """The circuit, lever, prescribed-load and servo tables of a run from pose q0 (default:
+    :func:`initial_pose`), and the servo's tool path (None without one)."""
     arrays = circuit_arrays(run.machine, run.operator)
-    return replace(arrays, loads=prescribed_arrays(model, run.loads)) if run.loads else arrays
+    if run.loads:
+        arrays = replace(arrays, loads=prescribed_arrays(model, run.loads))
+    servo = run.operator.servo
+    if servo is None:
+        return arrays, None
+    q0 = initial_pose(model, run) if q0 is None else q0
+    f0 = holding_forces(model, q0, initial_loads(model, run, q0))
+    packed, path = servo_arrays(model, servo, q0, f0, run.duration)
+    return replace(arrays, servo=packed), path
 
 
 def run_case(
@@ -95,8 +106,8 @@ def run_case(
 ) -> CaseResult:
     """Simulate ``run`` and reduce it to time histories, channels and the peak table."""
     model = model or run_model(run)
-    arrays = run_arrays(model, run)
     q0 = initial_pose(model, run)
+    arrays, path = run_arrays(model, run, q0)
     y0 = initial_state(model, run, q0)
     if run.soil is None:
         sol = simulate(
@@ -113,4 +124,4 @@ def run_case(
     throw = dict(zip(model.topology.cylinders, th.throw.T, strict=True))
     transfer = run.dig.wedge_transfer_time if run.dig is not None else 0.0
     labels = classify(run.machine, ch, throw, th.soil, transfer, tuple(run.loads))
-    return CaseResult(model, arrays, sol, th, ch, peak_table(ch, labels=labels), labels)
+    return CaseResult(model, arrays, sol, th, ch, peak_table(ch, labels=labels), labels, path)

@@ -263,7 +263,32 @@ def check_run(run, files: dict[str, str]) -> list[Issue]:
                     run_file, f"initial_pose.{cname}", f"unknown cylinder{_suggest(cname, names)}"
                 )
             )
+    issues += _check_servo(run, files)
     issues += _check_dig(run, files)
+    return issues
+
+
+def _check_servo(run, files: dict[str, str]) -> list[Issue]:
+    """A servo operator names every cylinder, a servo path needs the machine's tool, and a
+    servo run has no soil (the dig cycle drives valves)."""
+    servo = run.operator.servo
+    if servo is None:
+        return []
+    file, names = files["operator"], list(run.machine.cylinders)
+    issues = [
+        Issue(file, f"servo.cylinders.{c}", f"unknown cylinder{_suggest(c, names)}")
+        for c in servo.cylinders
+        if c not in run.machine.cylinders
+    ]
+    issues += [
+        Issue(file, "servo.cylinders", f"cylinder '{c}' has no servo (every cylinder needs one)")
+        for c in names
+        if c not in servo.cylinders
+    ]
+    if servo.path is not None and run.machine.tool is None:
+        issues.append(Issue(file, "servo.path", "a tool path needs the machine's tool section"))
+    if run.soil is not None:
+        issues.append(Issue(files["run"], "soil", "a servo operator does not run dig cycles"))
     return issues
 
 

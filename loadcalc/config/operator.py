@@ -74,6 +74,55 @@ class DigCommands(Strict):
         return self
 
 
+class ServoCylinder(Strict):
+    """A cylinder held by a position servo ([H] Table 1): F = F₀ + K·(L_ref − L) + c·(L̇_ref − L̇)."""
+
+    stiffness: float = Field(gt=0.0, description="K: force per length error [N/m]")
+    damping: float = Field(ge=0.0, description="c: force per rate error [N·s/m]")
+
+
+class ServoPath(Strict):
+    """The tool's cutting edge follows straight segments from where it is at t = 0 through
+    the way-points at a constant speed, the tool's angle turning linearly along the way."""
+
+    start: float = Field(default=0.0, ge=0.0, description="when the edge sets off [s]")
+    points: tuple[tuple[float, float], ...] = Field(
+        min_length=1, description="way-points of the cutting edge, ground frame [m]"
+    )
+    speed: float = Field(gt=0.0, description="speed along the path [m/s]")
+    tool_angle_deg: tuple[float, ...] | None = Field(
+        default=None,
+        description="the tool body's angle at each way-point, ground frame [deg] (default: "
+        "held at its angle at t = 0)",
+    )
+    relative: bool = Field(
+        default=False,
+        description="points and angles are offsets from the edge's position and the tool's "
+        "angle at t = 0 (else ground-frame positions and angles)",
+    )
+
+    @model_validator(mode="after")
+    def _angles(self) -> ServoPath:
+        if self.tool_angle_deg is not None and len(self.tool_angle_deg) != len(self.points):
+            raise ValueError(
+                f"tool_angle_deg: {len(self.tool_angle_deg)} angles for {len(self.points)} points"
+            )
+        return self
+
+
+class Servo(Strict):
+    """Every cylinder a position servo instead of valves and chambers ([H] §3, Table 1 read as
+    such a servo): its force is F₀ + K·(L_ref − L) + c·(L̇_ref − L̇), F₀ the force holding the
+    initial pose. L_ref holds the initial length, or follows a tool path through inverse
+    kinematics (docs/backhoe.md). Chamber pressures are not modelled (held at t = 0 values)."""
+
+    cylinders: dict[str, ServoCylinder] = Field(description="every cylinder of the machine")
+    path: ServoPath | None = Field(default=None, description="the tool path (default: hold)")
+    sample_interval: float = Field(
+        default=0.005, gt=0.0, description="spacing of the reference-length tables [s]"
+    )
+
+
 class Operator(Strict):
     """Lever programmes, one per function (a function without a lever stays closed)."""
 
@@ -83,3 +132,12 @@ class Operator(Strict):
         default_factory=dict, description="lever programme per hydraulic function, by name"
     )
     dig: DigCommands | None = Field(default=None, description="dig-cycle commands (soil runs)")
+    servo: Servo | None = Field(
+        default=None, description="position servo of every cylinder instead of the valves"
+    )
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Operator:
+        if self.servo is not None and (self.levers or self.dig is not None):
+            raise ValueError("servo: a servo operator has no levers and no dig commands")
+        return self

@@ -67,6 +67,19 @@ class Prescribed(NamedTuple):
     slot: np.ndarray  # (m,) int: index of Fx_<name> in the external-load vector (Fy, Mz next)
 
 
+class Servo(NamedTuple):
+    """Position-servo cylinders (config.operator.Servo); ``active`` 0: the valves drive them."""
+
+    active: int
+    k: np.ndarray  # (n_cyl,) stiffness [N/m]
+    c: np.ndarray  # (n_cyl,) damping [N·s/m]
+    f0: np.ndarray  # (n_cyl,) force holding the initial pose [N]
+    time: np.ndarray  # (n_cyl, m) [s]
+    length: np.ndarray  # (n_cyl, m) reference length [m]
+    rate: np.ndarray  # (n_cyl, m) reference rate [m/s]
+    n: np.ndarray  # (n_cyl,) int: table lengths
+
+
 class Case(NamedTuple):
     """Everything a right-hand side needs besides the time, the state and the warm start."""
 
@@ -76,6 +89,7 @@ class Case(NamedTuple):
     ext: np.ndarray  # external load channels held constant (zeros in dig cycles) [N, N·m]
     dig: Dig
     loads: Prescribed  # added to ext at every time (loadcalc.numeric.kernels.loads)
+    servo: Servo  # the cylinders' forces when active (loadcalc.numeric.kernels.servo)
 
 
 def no_loads() -> Prescribed:
@@ -83,6 +97,13 @@ def no_loads() -> Prescribed:
     e = np.zeros((0, 1))
     i = np.zeros(0, dtype=np.int64)
     return Prescribed(e, e, e, e, i, i, i)
+
+
+def no_servo(n_cyl: int) -> Servo:
+    """The Servo of a valve-driven run (inactive; arrays of the right types, never read)."""
+    z = np.zeros(n_cyl)
+    t = np.zeros((n_cyl, 1))
+    return Servo(0, z, z, z, t, t, t, np.ones(n_cyl, dtype=np.int64))
 
 
 def no_dig(n_cyl: int) -> Dig:

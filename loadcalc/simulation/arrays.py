@@ -57,7 +57,7 @@ from loadcalc.numeric.circuit_layout import (
     SP_REF,
     SP_SIGN,
 )
-from loadcalc.numeric.kernel_args import Circuit, Levers, Prescribed, no_loads
+from loadcalc.numeric.kernel_args import Circuit, Levers, Prescribed, Servo, no_loads, no_servo
 from loadcalc.stops import hunt_crossley_alpha
 
 
@@ -77,6 +77,12 @@ class CircuitArrays:
     stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of the other (-1)
     stop_par: np.ndarray  # (n_stop, 7): see stop_arrays
     loads: Prescribed = field(default_factory=no_loads)  # the run's (simulation/load_arrays)
+    servo: Servo | None = None  # a servo operator's (simulation/servo_arrays); None: valves
+
+    @property
+    def servo_args(self) -> Servo:
+        """The servo as the kernels take it (inactive without a servo operator)."""
+        return self.servo if self.servo is not None else no_servo(self.fpar.shape[0])
 
     @property
     def circuit(self) -> Circuit:

@@ -124,7 +124,7 @@ def simulate_dig(
     while True:
         case = Case(
             model.linkage, arrays.circuit, dig.levers(phase), ext,
-            dig.phase(phase, t0, wedge_end, t_filled), arrays.loads,
+            dig.phase(phase, t0, wedge_end, t_filled), arrays.loads, arrays.servo_args,
         )  # fmt: skip
 
         def fun(tt, yy, case=case):

@@ -74,7 +74,8 @@ def time_histories(
     soil = None
     if dig is None:
         case = Case(
-            model.linkage, arrays.circuit, arrays.levers, np.zeros(n_ext), no_dig(n), arrays.loads
+            model.linkage, arrays.circuit, arrays.levers, np.zeros(n_ext), no_dig(n), arrays.loads,
+            arrays.servo_args,
         )  # fmt: skip
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
@@ -87,6 +88,7 @@ def time_histories(
             np.zeros(n_ext),
             dig.phase(0, 0.0),
             arrays.loads,
+            arrays.servo_args,
         )
         out, throws, exts, payload, ok = k.dig_sample_inputs(
             sol.t, sol.y, qd0, case, dig.levers_by_phase(), sol.phase, sol.phase_start,

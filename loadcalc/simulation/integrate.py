@@ -76,7 +76,15 @@ def simulate(
     qd = q0[n:].copy()
     ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
     ext = np.asarray(ext, float)
-    case = Case(model.linkage, arrays.circuit, arrays.levers, ext, no_dig(n), arrays.loads)
+    case = Case(
+        model.linkage,
+        arrays.circuit,
+        arrays.levers,
+        ext,
+        no_dig(n),
+        arrays.loads,
+        arrays.servo_args,
+    )
     count = [0]
     last = [0.0]
 

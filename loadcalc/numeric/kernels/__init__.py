@@ -6,4 +6,4 @@ splices them after sympy's functions, in this order, so that numba compiles and 
 module per topology. ``SOURCES`` lists them; each may use the ones before it.
 """
 
-SOURCES = ("linkage", "circuit", "loads", "dig", "case", "bdf")
+SOURCES = ("linkage", "circuit", "loads", "servo", "dig", "case", "bdf")

@@ -1,7 +1,9 @@
 """Right-hand sides, event observables and output samples of a run.
 
 ``case`` is a loadcalc.numeric.kernel_args.Case; its prescribed loads (``case.loads``,
-loadcalc.numeric.kernels.loads) are added to the external loads at every time and sample.
+loadcalc.numeric.kernels.loads) are added to the external loads at every time and sample;
+with ``case.servo.active`` the cylinder forces are the servo's (loadcalc.numeric.kernels.servo)
+and the chamber pressures are held.
 ``case.dig.phase`` 0 is a run without
 soil (states [L, dL/dt, P_pis, P_rod]), 1–4 a dig phase (two more states, the vehicle's
 travel and the payload area; loadcalc.numeric.kernels.dig).
@@ -48,6 +50,7 @@ from loadcalc.numeric.kernels.linkage import (
     solve_positions,
 )  # fmt: skip
 from loadcalc.numeric.kernels.loads import prescribed_loads
+from loadcalc.numeric.kernels.servo import servo_forces
 from loadcalc.soil.cutting import (
     DP_T_END,
     DP_WEDGE_END,
@@ -91,12 +94,16 @@ def case_rhs(t, y, qd_guess, case):
     lam, throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = load_channels(
         throw, y, q, u, case.circuit, ext
     )
+    if case.servo.active:
+        lam[1 : 1 + n] = servo_forces(t, y, case.servo)
     mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
     du = solve(mm, forcing(f0, b, lam))
     if ok and np.max(np.abs(q[N_IND:] - qd_guess)) < 0.05:
         qd_guess[:] = q[N_IND:]
     dy = np.empty(y.shape[0])
     chamber_rates(y, du, q_pis, q_rod, case.circuit.fpar, case.circuit.gpar, dy)
+    if case.servo.active:  # no chambers: the pressures stay as they were at t = 0
+        dy[2 * n : 4 * n] = 0.0
     if phase > 0:
         dy[4 * n] = o[O_VEHICLE_SPEED]
         dy[4 * n + 1] = o[O_PAYLOAD_RATE]
@@ -191,6 +198,9 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         lam, throw, ps, qvp, qvr, q_pis, q_rod, force = load_channels(
             throws[s], y, q, u, case.circuit, ext
         )
+        if case.servo.active:
+            force = servo_forces(ts[s], y, case.servo)
+            lam[1 : 1 + n] = force
         du, u = accelerations(q, y[n : 2 * n], payload_parameters(prm, payload[s], digi, digf), lam)
         k = body_kinematics(q, u, du, prm)
         out_q[s], out_u[s], out_du[s], out_lam[s] = q, u, du, lam
