@@ -140,7 +140,7 @@ def compare(
                 write(path, *args)
             except OSError as exc:
                 fail(f"{path}: cannot write: {exc.strerror or exc}")
-    count = {s: sum(c.status == s for c in changes) for s in FAILING + ("shrank", "new")}
+    count = {s: sum(c.status == s for c in changes) for s in FAILING + ("shrank", "new", "moved")}
     moved = [c for c in changes if c.status in count]
     moved.sort(
         key=lambda c: (
@@ -167,6 +167,7 @@ def compare(
     out.print(
         f"{len(changes)} rows: {n_same} within tolerance, {count['grew']} grew, "
         f"{count['missing']} missing, {count['shrank']} shrank, {count['new']} new"
+        + (f", {count['moved']} moved (tool motion, not gated)" if count["moved"] else "")
         + (f", {n_skipped} skipped" if n_skipped else "")
         + f"; gate {'failed' if bad else 'passed'}",
         soft_wrap=True,

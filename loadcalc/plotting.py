@@ -17,6 +17,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from loadcalc.kinematics import all_point_positions  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
+from loadcalc.results.channels import tool_channels  # noqa: E402
 from loadcalc.results.history_data import HistoryData, history_data  # noqa: E402
 
 
@@ -71,13 +72,14 @@ def _shade_phases(axes, t: np.ndarray, phase: np.ndarray, names: tuple[str, ...]
         )  # fmt: skip
 
 
-def history_figure(data: HistoryData, title: str = "") -> Figure:
+def history_figure(data: HistoryData, title: str = "", into=None) -> Figure:
     """Chamber pressures [MPa] and pin-force resultants [kN] over time; for a dig cycle also
     the soil loads F_V, F_H [kN] and M [kN·m] at the cutting edge, the forward speed [m/s] and
-    the payload [t], phases shaded."""
+    the payload [t], phases shaded. ``into``: a (sub)figure to draw in, default a new one."""
     dig = data.soil is not None
     n = 4 if dig else 2
-    fig, axes = plt.subplots(n, 1, figsize=(9, 2.5 * n), sharex=True, layout="constrained")
+    fig = plt.figure(figsize=(9, 2.5 * n), layout="constrained") if into is None else into
+    axes = fig.subplots(n, 1, sharex=True)
     if title:
         fig.suptitle(title, fontsize=10)
     t = data.t
@@ -118,8 +120,63 @@ def history_figure(data: HistoryData, title: str = "") -> Figure:
 
 
 def dig_cycle_figure(model: NumericModel, th) -> Figure:
-    """The time-history figure of a run in memory (see :func:`history_figure`)."""
-    return history_figure(history_data(model, th))
+    """The figure of a run in memory: the time histories of :func:`history_figure`, then, for a
+    machine with a tool, the path and displacement of its cutting edge (:func:`tool_panels`)."""
+    data = history_data(model, th)
+    tip = tool_channels(model, th)
+    if not tip:
+        return history_figure(data)
+    n = 4 if data.soil is not None else 2
+    fig = plt.figure(figsize=(9, 2.5 * n + _TOOL_HEIGHT), layout="constrained")
+    top, bottom = fig.subfigures(2, 1, height_ratios=[2.5 * n, _TOOL_HEIGHT])
+    history_figure(data, into=top)
+    position = np.column_stack([tip["tool.x"], tip["tool.y"]])
+    displacement = np.column_stack([tip["tool.dx"], tip["tool.dy"]])
+    tool_panels(bottom, data.t, position, displacement, data.phase, data.phase_names)
+    return fig
+
+
+_TOOL_HEIGHT = 3.6  # [in], the tool panels' row
+
+
+def tool_panels(into, t, position, displacement, phase=None, phase_names=()) -> None:
+    """Into a (sub)figure: the path of the tool's cutting edge in the ground frame [m] (start
+    and end marked, the first sample of each dig phase ticked) and its displacement from the
+    first sample over time [m] (x, y and magnitude, dig phases shaded). ``position`` and
+    ``displacement`` are n×2 (``/tool/position``, ``/tool/displacement`` of results.h5)."""
+    ax, bx = into.subplots(1, 2, width_ratios=[1.0, 1.6])
+    ax.plot(position[:, 0], position[:, 1], color="k", lw=1.2)
+    ax.plot(*position[0], "o", color="tab:green", label="start")
+    ax.plot(*position[-1], "s", color="tab:red", label="end")
+    if phase is not None:
+        for k in np.flatnonzero(np.diff(phase)) + 1:
+            ax.plot(*position[k], "|", color="0.3", ms=10)
+            ax.annotate(phase_names[int(phase[k])], position[k], textcoords="offset points",
+                        xytext=(4, 4), fontsize=7)  # fmt: skip
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x forward [m]")
+    ax.set_ylabel("y up [m]")
+    ax.set_title("cutting-edge path", fontsize=9)
+    ax.legend(fontsize=7, loc="best")
+    if phase is not None:
+        _shade_phases([bx], t, phase, phase_names)
+    bx.plot(t, displacement[:, 0], label="dx")
+    bx.plot(t, displacement[:, 1], label="dy")
+    bx.plot(t, np.hypot(displacement[:, 0], displacement[:, 1]), "k:", label="|d|")
+    bx.set_xlabel("time [s]")
+    bx.set_ylabel("edge displacement from t₀ [m]")
+    bx.legend(ncol=3, fontsize=8, loc="upper left")
+    for a in (ax, bx):
+        a.grid(alpha=0.3)
+
+
+def tool_figure(t, position, displacement, phase=None, phase_names=(), title: str = "") -> Figure:
+    """The tool panels (:func:`tool_panels`) as a figure of their own."""
+    fig = plt.figure(figsize=(9, _TOOL_HEIGHT), layout="constrained")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    tool_panels(fig, t, position, displacement, phase, phase_names)
+    return fig
 
 
 def envelope_figure(joints: tuple[str, ...], envelope: np.ndarray) -> Figure:

@@ -10,9 +10,17 @@ from loadcalc.config.strict import Strict
 
 
 class Friction(Strict):
-    """Cylinder seal friction, [H] eq (16): F_f = F_c·tanh(v/v_s) + c_v·v, opposing motion."""
+    """Cylinder seal friction, [H] eq (16): F_f = (F_c + μ_s·|F_hyd|)·tanh(v/v_s) + c_v·v,
+    opposing motion; F_hyd = A_pis·P_pis − A_rod·P_rod, the hydraulic force ([W] 19), is the
+    seal's normal load F_N (loadcalc/hydraulics/cylinder.py)."""
 
     coulomb: NonNegativeFloat = Field(default=0.0, description="Coulomb friction force [N]")
+    load_coefficient: float = Field(
+        default=0.0,
+        ge=0.0,
+        lt=1.0,
+        description="μ_s of [H] eq (16): Coulomb friction per newton of hydraulic force [-]",
+    )
     viscous: NonNegativeFloat = Field(default=0.0, description="viscous coefficient [N·s/m]")
     velocity_scale: PositiveFloat = Field(
         default=1e-3, description="speed over which the Coulomb force builds up (tanh) [m/s]"

@@ -12,8 +12,22 @@ from loadcalc.jit import kernel
 
 
 @kernel
-def friction_force(velocity: float, coulomb: float, viscous: float, v_scale: float) -> float:
-    """Seal friction opposing the rod velocity [N]: F_c·tanh(v/v_s) + c_v·v ([H] eq 16 with the
-    Coulomb term's sign function smoothed over ``v_scale`` [m/s]); returned as the force that
-    resists extension (subtract it from the hydraulic force)."""
-    return coulomb * math.tanh(velocity / v_scale) + viscous * velocity
+def friction_force(
+    velocity: float,
+    hydraulic_force: float,
+    coulomb: float,
+    load_coefficient: float,
+    viscous: float,
+    v_scale: float,
+) -> float:
+    """Seal friction opposing the rod velocity [N], [H] eq (16) F_f = μ_s·F_N·sgn(ẏ) + w·ẏ with
+    a constant Coulomb part beside the load-dependent one:
+
+        F_f = (F_c + μ_s·|F_hyd|)·tanh(v/v_s) + c_v·v
+
+    F_N is read as the magnitude of the hydraulic force F_hyd = A_pis·P_pis − A_rod·P_rod
+    ([W] 19), the force the piston balances (docs/machine_file.md); the sign function is
+    smoothed over ``v_scale`` [m/s]. Returned as the force that resists extension (subtract it
+    from the hydraulic force). With μ_s = 0 it is F_c·tanh(v/v_s) + c_v·v to the last bit."""
+    dry = coulomb + load_coefficient * abs(hydraulic_force)  # the Coulomb amplitude [N]
+    return dry * math.tanh(velocity / v_scale) + viscous * velocity

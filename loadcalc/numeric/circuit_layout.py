@@ -27,7 +27,8 @@ FP_LCU = 20  # cushion length [m]
 FP_ECU = 21  # cushion entry (throttle closing) length [m]
 FP_GCP = 22  # 1/groove area of the cap-end cushion (piston side) [1/m²], 0: none
 FP_GCR = 23  # 1/groove area of the head-end cushion (rod side) [1/m²], 0: none
-N_FPAR = 24
+FP_MUS = 24  # seal friction: Coulomb force per newton of hydraulic force μ_s [-]
+N_FPAR = 25
 
 # global parameters gpar
 GP_RHO = 0  # oil density [kg/m³]

@@ -6,7 +6,9 @@ joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.
 ``vehicle.speed``; every rigid body's mass-centre acceleration, angle, angular velocity and
 acceleration ``body.<name>.ax|ay|angle|omega|alpha`` (ground frame: a part's inertial load);
 the external loads ``load.<channel>``; the stop blocks' pad forces ``stop.<name>.force`` …
-(:func:`stop_channels`). Units per channel in :data:`UNITS`.
+(:func:`stop_channels`); with a tool, the motion of its reference point, the cutting edge
+``tool.x|y|vx|vy|dx|dy|displacement`` (:func:`tool_channels`: a motion, not a load). Units per
+channel in :data:`UNITS` (:data:`TOOL_UNITS` for the tool).
 """
 
 from __future__ import annotations
@@ -49,6 +51,16 @@ UNITS = {
     "deflection": "m",
 }
 SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
+TOOL_UNITS = {
+    "x": "m",
+    "y": "m",
+    "vx": "m/s",
+    "vy": "m/s",
+    "dx": "m",
+    "dy": "m",
+    "displacement": "m",
+}
+TOOL = "tool."  # the prefix of the tool channels: the tip's motion, not a load
 
 
 @dataclass(frozen=True)
@@ -70,6 +82,8 @@ def channel_unit(name: str) -> str:
     """Unit of a named channel."""
     if name.startswith("load."):
         return "N*m" if name.split(".", 1)[1].startswith("Mz") else "N"
+    if name.startswith(TOOL):
+        return TOOL_UNITS.get(name[len(TOOL) :], "")
     return UNITS.get(name.rsplit(".", 1)[-1], "")
 
 
@@ -95,6 +109,37 @@ def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarra
         out[f"stop.{name}.fy_carrier"] = carrier[:, 1]
         out[f"stop.{name}.deflection"] = penetration(geo, a_body, a_carrier)
     return out
+
+
+def tool_point(model: NumericModel) -> tuple[str, str, int] | None:
+    """The tool's reference point, its cutting edge (P3): (body, point, index into the tool
+    points of :class:`~loadcalc.simulation.histories.TimeHistories`); None without a tool."""
+    tool = model.machine.tool
+    if tool is None:
+        return None
+    points = [(e.body, e.point) for e in model.topology.external_loads if e.kind == "fx"]
+    return tool.body, tool.cutting_edge, points.index((tool.body, tool.cutting_edge))
+
+
+def tool_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarray]:
+    """The motion of the tool's reference point (:func:`tool_point`) in the ground frame:
+    position ``tool.x``, ``tool.y`` [m], velocity ``tool.vx``, ``tool.vy`` [m/s], displacement
+    from the first sample ``tool.dx``, ``tool.dy`` [m] and its magnitude ``tool.displacement``
+    [m]; empty without a tool."""
+    ref = tool_point(model)
+    if ref is None:
+        return {}
+    pos, vel = th.tool_pos[:, ref[2], :], th.tool_vel[:, ref[2], :]
+    d = pos - pos[0]
+    return {
+        "tool.x": pos[:, 0],
+        "tool.y": pos[:, 1],
+        "tool.vx": vel[:, 0],
+        "tool.vy": vel[:, 1],
+        "tool.dx": d[:, 0],
+        "tool.dy": d[:, 1],
+        "tool.displacement": np.hypot(d[:, 0], d[:, 1]),
+    }
 
 
 def _to_frame(vec: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -146,7 +191,7 @@ def channels(model: NumericModel, th: TimeHistories) -> Channels:
     for k, ext in enumerate(model.topology.external_loads):
         names.append(f"load.{ext.name}")
         cols.append(th.loads[:, 1 + n_cyl + k])
-    for name, col in stop_channels(model, th).items():
+    for name, col in (stop_channels(model, th) | tool_channels(model, th)).items():
         names.append(name)
         cols.append(col)
     if th.soil is not None:

@@ -7,6 +7,13 @@ tol·max(|base|, floor), the floor being 1 % of the largest baseline magnitude o
 row's tolerance is the default or, with a tolerances file, the first pattern that matches its
 key (loadcalc.results.tolerances). The gate fails when a row grew or a baseline row is missing
 from the current results (:func:`failing`); a row only the current results have passes.
+
+The tool rows (``tool.*``: the position, velocity and displacement of the tool's reference
+point) are a motion, not a load: a reach that grew is no design-load failure. Their change is
+signed, (cur − base) / max(|base|, floor), since a position's magnitude depends on the origin;
+beyond the row's tolerance either way it is *moved*, which passes (:data:`MOTION`). They
+neither set nor take the noise floor of the load rows (a tip position in m would otherwise
+raise the floor of the stop deflections, also in m); missing, new and skipped as any row.
 """
 
 from __future__ import annotations
@@ -17,12 +24,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from loadcalc.errors import ConfigError, Issue
-from loadcalc.results.channels import channel_unit
+from loadcalc.results.channels import TOOL, channel_unit
 from loadcalc.results.output_dir import check_complete
 from loadcalc.results.tolerances import DEFAULT, Tolerances
 
 FILES = ("extremes.csv", "peaks.csv", "fatigue.csv")
 FAILING = ("grew", "missing")  # the statuses that fail the gate
+MOTION = "moved"  # the status of a tool row that changed beyond its tolerance: passes
 
 
 @dataclass(frozen=True)
@@ -32,8 +40,9 @@ class Change:
     unit: str
     baseline: float  # nan for a new row
     current: float  # nan for a missing row
-    relative: float  # (|cur| − |base|) / max(|base|, floor); nan for a missing or new row
-    status: str  # "grew", "shrank", "same", "missing", "new", "skipped"
+    relative: float  # (|cur| − |base|) / max(|base|, floor), a tool row's (cur − base) / …;
+    # nan for a missing or new row
+    status: str  # "grew", "shrank", "same", "missing", "new", "skipped"; a tool row's "moved"
     tolerance: float | None = None  # the tolerance applied; None when the row is not gated
     rule: str = DEFAULT  # the tolerances-file pattern that set it, or DEFAULT
 
@@ -41,6 +50,26 @@ class Change:
 def failing(changes: list[Change]) -> list[Change]:
     """The rows that fail the gate: grown beyond their tolerance, or missing."""
     return [c for c in changes if c.status in FAILING]
+
+
+def _relative(key: str, base: float, cur: float, scale: float) -> float:
+    """The relative change of a row: of a load's magnitude, of a tool row's value (signed)."""
+    if key.startswith(TOOL):
+        return (cur - base) / scale
+    return (abs(cur) - abs(base)) / scale
+
+
+def _status(key: str, rel: float, tol: float) -> str:
+    """A load grew, shrank or stayed the same; a tool row (a motion) moved or not, either way
+    passing."""
+    if key.startswith(TOOL):
+        return MOTION if abs(rel) > tol else "same"
+    return "grew" if rel > tol else "shrank" if rel < -tol else "same"
+
+
+def _floor_group(key: str, unit: str) -> tuple[str, bool]:
+    """The rows that share a noise floor: same unit, and both loads or both tool rows."""
+    return unit, key.startswith(TOOL)
 
 
 def _number(text: str | None, path: Path, key: str, column: str) -> float:
@@ -112,9 +141,10 @@ def compare(baseline: Path, current: Path, tolerance: float | Tolerances) -> lis
                 raise ConfigError([Issue(str(where), name, "missing (the other side has it)")])
         found = True
         base, cur = _rows(b), _rows(c)
-        floors: dict[str, float] = {}
-        for value, unit in base.values():
-            floors[unit] = max(floors.get(unit, 0.0), 0.01 * abs(value))
+        floors: dict[tuple[str, bool], float] = {}
+        for key, (value, unit) in base.items():
+            group = _floor_group(key, unit)
+            floors[group] = max(floors.get(group, 0.0), 0.01 * abs(value))
         for key, (bv, unit) in base.items():
             tol, rule = rules.lookup(key)
             if key not in cur:
@@ -126,12 +156,9 @@ def compare(baseline: Path, current: Path, tolerance: float | Tolerances) -> lis
                 raise ConfigError(
                     [Issue(str(c), f"row {key}", f"unit {cunit}, the baseline's is {unit}")]
                 )
-            scale = max(abs(bv), floors.get(unit, 0.0), 1e-30)
-            rel = (abs(cv) - abs(bv)) / scale
-            if tol is None:
-                status = "skipped"
-            else:
-                status = "grew" if rel > tol else "shrank" if rel < -tol else "same"
+            scale = max(abs(bv), floors.get(_floor_group(key, unit), 0.0), 1e-30)
+            rel = _relative(key, bv, cv, scale)
+            status = "skipped" if tol is None else _status(key, rel, tol)
             changes.append(Change(name, key, unit or cunit, bv, cv, rel, status, tol, rule))
         for key in sorted(cur.keys() - base.keys()):
             tol, rule = rules.lookup(key)

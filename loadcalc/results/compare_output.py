@@ -45,7 +45,8 @@ def _tolerance_text(c: Change) -> str:
     return f"tolerance {c.tolerance:.1%}{source}"
 
 
-WORDS = {"grew": "grew", "shrank": "shrank", "same": "within tolerance", "skipped": "skipped"}
+WORDS = {"grew": "grew", "shrank": "shrank", "same": "within tolerance", "skipped": "skipped",
+         "moved": "moved (a motion, not a load: passes)"}  # fmt: skip
 
 
 def _message(c: Change) -> str:
@@ -113,7 +114,7 @@ def json_text(
     changes: list[Change], baseline: Path, current: Path, default: float, tolerances: str = ""
 ) -> str:
     """The JSON document of a comparison: the verdict, counts and every row."""
-    statuses = ("grew", "missing", "shrank", "same", "new", "skipped")
+    statuses = ("grew", "missing", "shrank", "same", "new", "skipped", "moved")
     doc = {
         "schema": SCHEMA,
         "loadcalc": __version__,

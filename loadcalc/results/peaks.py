@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loadcalc.results.channels import Channels
+from loadcalc.results.channels import TOOL, Channels
 from loadcalc.results.mechanism import SampleLabels
 
 
@@ -44,12 +44,28 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     return out
 
 
+TOOL_EXTREMES = ("x", "y", "vx", "vy", "dx", "dy")  # max and min rows; the magnitude: max only
+
+
+def tool_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
+    """The rows of the tool's reference point (a motion, not a load: the run's peak table and
+    a sweep's extremes carry them, the load studies built on :func:`peak_requests` do not):
+    max and min of its position, velocity and displacement components, the max of its
+    displacement magnitude; none without a tool."""
+    if f"{TOOL}x" not in names:
+        return []
+    out = [(f"{TOOL}{c}", k) for c in TOOL_EXTREMES for k in ("max", "min")]
+    return out + [(f"{TOOL}displacement", "max")]
+
+
 def peak_table(
     ch: Channels, requests: list[tuple[str, str]] | None = None, labels: SampleLabels | None = None
 ) -> PeakTable:
-    """Extremes of the requested channels with all channels at the same instant, and the
+    """Extremes of the requested channels (default: the loads of :func:`peak_requests`, then
+    the tool rows of :func:`tool_requests`) with all channels at the same instant, and the
     phase and mechanism of that sample from ``labels`` (empty strings without)."""
-    requests = peak_requests(ch.names) if requests is None else requests
+    if requests is None:
+        requests = peak_requests(ch.names) + tool_requests(ch.names)
     rows = []
     for name, kind in requests:
         col = ch.column(name)

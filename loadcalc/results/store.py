@@ -11,6 +11,8 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
                      guide_side_force, guide_moment
     /hydraulics/supply_pressure; /hydraulics/<function>/throw, flow_piston, flow_rod
     /loads/<channel> (external loads, with attrs body and point)
+    /tool/position, velocity, displacement (n×2), displacement_magnitude: the tool's reference
+          point, its cutting edge; attrs body, point (a machine with a tool)
     /soil/phase (int, attr names), soil loads and states, transitions (dig cycles only)
     /peaks (compound table: channel, kind, time, value, unit, phase, mechanism, then every
             concurrent channel; attr units: one entry per field)
@@ -41,7 +43,7 @@ import yaml
 from loadcalc import __version__
 from loadcalc.numeric.model import NumericModel
 from loadcalc.reactions import body_mass_properties
-from loadcalc.results.channels import Channels, channel_unit
+from loadcalc.results.channels import Channels, channel_unit, tool_point
 from loadcalc.results.peaks import PeakTable
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.histories import TimeHistories
@@ -185,6 +187,7 @@ def write_hdf5(
                 frame="ground",
             )
         _write_stops(f, model, ch)
+        _write_tool(f, model, ch)
         if th.soil is not None:
             _write_soil(f, th)
         table = f.create_dataset("peaks", data=_peak_records(peaks))
@@ -215,6 +218,31 @@ def _write_stops(f: h5py.File, model, ch: Channels) -> None:
             frame=stop.relative_to,
         )  # fmt: skip
         _ds(s, "deflection", ch.column(f"stop.{name}.deflection"), "m", meaning="pad into block")
+
+
+def _write_tool(f: h5py.File, model, ch: Channels) -> None:
+    """/tool: the motion of the tool's reference point, its cutting edge (the tool.* channels
+    of results/channels.tool_channels); nothing without a tool."""
+    ref = tool_point(model)
+    if ref is None:
+        return
+    g = f.create_group("tool")
+    g.attrs["body"], g.attrs["point"] = ref[0], ref[1]
+    g.attrs["meaning"] = f"the tool's reference point: {ref[0]}.{ref[1]}, the cutting edge"
+
+    def pair(x: str, y: str) -> np.ndarray:
+        return np.column_stack([ch.column(f"tool.{x}"), ch.column(f"tool.{y}")])
+
+    _ds(g, "position", pair("x", "y"), "m", frame="ground")
+    _ds(g, "velocity", pair("vx", "vy"), "m/s", frame="ground")
+    _ds(
+        g, "displacement", pair("dx", "dy"), "m", frame="ground",
+        meaning="position minus the position at the first sample (/time[0])",
+    )  # fmt: skip
+    _ds(
+        g, "displacement_magnitude", ch.column("tool.displacement"), "m",
+        meaning="length of displacement",
+    )  # fmt: skip
 
 
 def _write_soil(f: h5py.File, th: TimeHistories) -> None:

@@ -32,6 +32,7 @@ from loadcalc.numeric.circuit_layout import (
     FP_LEAK,
     FP_LMAX,
     FP_LMIN,
+    FP_MUS,
     FP_NS,
     FP_PPORT,
     FP_VDP,
@@ -142,6 +143,7 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
             fr.viscous * cyl.count,
             fr.velocity_scale,
         )
+        row[FP_MUS] = fr.load_coefficient  # of the areas' force, which counts every cylinder
         alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)
         row[[FP_KS, FP_NS, FP_AS]] = stop.stiffness * cyl.count, 1.0, alpha
         grooves = [

@@ -35,6 +35,7 @@ from loadcalc.numeric.circuit_layout import (
     FP_LEAK,
     FP_LMAX,
     FP_LMIN,
+    FP_MUS,
     FP_NS,
     FP_PPORT,
     FP_VDP,
@@ -186,9 +187,12 @@ def circuit_state(throw, y, circuit):
             - makeup_flow(p_rod, p_tank, fpar[i, FP_KMU])
         )
         length, vel = y[i], y[n + i]
+        f_hyd = cylinder_force(p_pis, p_rod, fpar[i, FP_AP], fpar[i, FP_AR])
         force[i] = (
-            cylinder_force(p_pis, p_rod, fpar[i, FP_AP], fpar[i, FP_AR])
-            - friction_force(vel, fpar[i, FP_FC], fpar[i, FP_FV], fpar[i, FP_VS])
+            f_hyd
+            - friction_force(
+                vel, f_hyd, fpar[i, FP_FC], fpar[i, FP_MUS], fpar[i, FP_FV], fpar[i, FP_VS]
+            )
             + cylinder_stop_force(
                 length,
                 vel,
