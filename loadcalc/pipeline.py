@@ -120,7 +120,7 @@ def run_case(
         y0 = np.concatenate([y0, [0.0, 0.0]])
         sol = simulate_dig(model, arrays, dig, y0, run, progress, q0=q0)
         th = time_histories(model, arrays, sol, dig, q0=q0)
-    ch = channels(model, th)
+    ch = channels(model, th, path)
     throw = dict(zip(model.topology.cylinders, th.throw.T, strict=True))
     transfer = run.dig.wedge_transfer_time if run.dig is not None else 0.0
     labels = classify(run.machine, ch, throw, th.soil, transfer, tuple(run.loads))

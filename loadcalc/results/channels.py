@@ -59,6 +59,9 @@ TOOL_UNITS = {
     "dx": "m",
     "dy": "m",
     "displacement": "m",
+    "ex": "m",
+    "ey": "m",
+    "tracking_error": "m",
 }
 TOOL = "tool."  # the prefix of the tool channels: the tip's motion, not a load
 
@@ -148,8 +151,19 @@ def _to_frame(vec: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
 
 
-def channels(model: NumericModel, th: TimeHistories) -> Channels:
-    """Every pin force and cylinder quantity of a run as named columns."""
+def tracking_channels(th: TimeHistories, ref_index: int, path) -> dict[str, np.ndarray]:
+    """The tool edge's deviation from a servo operator's path (simulation.servo_arrays
+    PathReference, interpolated to the samples): ``tool.ex``, ``tool.ey`` [m] (edge minus
+    reference, ground frame) and its length ``tool.tracking_error`` [m]."""
+    pos = th.tool_pos[:, ref_index, :]
+    ref = np.column_stack([np.interp(th.t, path.time, path.edge[:, k]) for k in range(2)])
+    e = pos - ref
+    return {"tool.ex": e[:, 0], "tool.ey": e[:, 1], "tool.tracking_error": np.hypot(*e.T)}
+
+
+def channels(model: NumericModel, th: TimeHistories, path=None) -> Channels:
+    """Every pin force and cylinder quantity of a run as named columns; with a servo
+    operator's tool ``path`` also its tracking error (:func:`tracking_channels`)."""
     names, cols = [], []
     reac = th.reactions
     for k, jname in enumerate(reac.joint_names):
@@ -191,7 +205,10 @@ def channels(model: NumericModel, th: TimeHistories) -> Channels:
     for k, ext in enumerate(model.topology.external_loads):
         names.append(f"load.{ext.name}")
         cols.append(th.loads[:, 1 + n_cyl + k])
-    for name, col in (stop_channels(model, th) | tool_channels(model, th)).items():
+    tool = tool_channels(model, th)
+    if path is not None and tool:
+        tool |= tracking_channels(th, tool_point(model)[2], path)
+    for name, col in (stop_channels(model, th) | tool).items():
         names.append(name)
         cols.append(col)
     if th.soil is not None:

@@ -55,7 +55,11 @@ def tool_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     if f"{TOOL}x" not in names:
         return []
     out = [(f"{TOOL}{c}", k) for c in TOOL_EXTREMES for k in ("max", "min")]
-    return out + [(f"{TOOL}displacement", "max")]
+    out += [(f"{TOOL}displacement", "max")]
+    if f"{TOOL}tracking_error" in names:  # a servo operator's path
+        out += [(f"{TOOL}{c}", k) for c in ("ex", "ey") for k in ("max", "min")]
+        out += [(f"{TOOL}tracking_error", "max")]
+    return out
 
 
 def peak_table(

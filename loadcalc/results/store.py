@@ -243,6 +243,15 @@ def _write_tool(f: h5py.File, model, ch: Channels) -> None:
         g, "displacement_magnitude", ch.column("tool.displacement"), "m",
         meaning="length of displacement",
     )  # fmt: skip
+    if "tool.tracking_error" in ch.names:  # a servo operator's path
+        _ds(
+            g, "tracking_error", pair("ex", "ey"), "m", frame="ground",
+            meaning="position minus the servo path's reference position at the sample",
+        )  # fmt: skip
+        _ds(
+            g, "tracking_error_magnitude", ch.column("tool.tracking_error"), "m",
+            meaning="length of tracking_error",
+        )  # fmt: skip
 
 
 def _write_soil(f: h5py.File, th: TimeHistories) -> None:

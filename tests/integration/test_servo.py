@@ -96,6 +96,9 @@ def test_the_servo_leads_the_edge_along_a_straight_line():
     off_line = (ref - start) @ np.array([-u[1], u[0]])
     assert np.max(np.abs(off_line)) < 1e-12
     err = np.hypot(*(edge - ref).T)
+    np.testing.assert_allclose(res.channels.column("tool.tracking_error"), err, atol=1e-15)
+    row = res.peaks.channel.index("tool.tracking_error")
+    assert res.peaks.value[row] == pytest.approx(err.max(), rel=1e-12)
     assert err.max() < 5e-3
     stopped = th.t > 0.2 + np.hypot(0.3, 0.8) / 0.4 + 0.5
     assert err[stopped].max() < 2e-4
