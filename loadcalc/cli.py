@@ -77,57 +77,181 @@ def kinematics(
     machine_file: Path,
     grid: Annotated[int, typer.Option(help="grid points per stroke")] = 5,
     png: Annotated[
-        Path | None, typer.Option(help="save a PNG of the linkage at a few poses")
+        Path | None, typer.Option(help="save a PNG of the linkage at the machine's poses")
+    ] = None,
+    envelope: Annotated[
+        Path | None,
+        typer.Option(help="save a PNG of the tool tip's reach envelope, the linkage at its poses"),
+    ] = None,
+    stiffness: Annotated[
+        bool,
+        typer.Option(
+            "--stiffness",
+            help="print each cylinder's closed-valve stiffness and the clamped linkage's modes "
+            "at --pose",
+        ),
+    ] = False,
+    chain: Annotated[
+        bool,
+        typer.Option("--chain", help="print the boom–stick–bucket chain of [H] at --pose"),
+    ] = False,
+    pose: Annotated[
+        str | None,
+        typer.Option(
+            help="pose of --stiffness and --chain: a named pose, 'design', or cyl=L,cyl=L [m] "
+            "(default: 'digging' if the machine names it, else 'design')"
+        ),
     ] = None,
 ):
-    """Workspace table: hinge height, bucket angle, mechanical advantages over the strokes."""
-    from loadcalc.kinematics import assemble_path, workspace
+    """Workspace table over the stroke grid (every cylinder's length, hinge and tip position,
+    tool angle, mechanical advantages, conditioning); optionally the reach envelope, the
+    closed-valve stiffness and modes, and the [H] chain."""
+    from loadcalc import kinematics as kin
 
     try:
         model = _model(machine_file)
-        ws = workspace(model, n=grid)
+        ws = kin.workspace_table(model, n=grid)
+        name, lengths = kin.resolve_pose(model, pose)
+        q_pose = kin.assemble_pose(model, lengths) if (stiffness or chain) else None
     except (LoadcalcError, ValueError) as exc:
         fail(f"{machine_file}: {exc}" if not isinstance(exc, ConfigError) else str(exc))
-    table = Table(title=f"{model.machine.name}: workspace over the stroke grid")
-    for col in (
-        "lift L [m]",
-        "tilt L [m]",
-        "hinge height [m]",
-        "bucket angle [deg]",
-        "lift MA [-]",
-        "tilt MA [-]",
-        "cond [-]",
-    ):
-        table.add_column(escape(col), justify="right")
-    for i, ll in enumerate(ws.lift_length):
-        for j, lt in enumerate(ws.tilt_length):
-            table.add_row(
-                f"{ll:.3f}",
-                f"{lt:.3f}",
-                f"{ws.hinge_height[i, j]:.3f}",
-                f"{ws.bucket_angle_deg[i, j]:.1f}",
-                f"{ws.lift_advantage[i, j]:.3f}",
-                f"{ws.tilt_advantage[i, j]:.3f}",
-                f"{ws.condition[i, j]:.1f}",
-            )
-    out.print(table, level="result")
-    out.print(
-        "MA: vertical force at the hinge pin (lift) or cutting edge (tilt) per unit cylinder "
-        "force, the other cylinder held (virtual work).",
-        level="info",
-    )
+    _print_workspace(model, ws)
+    if chain:
+        _print_chain(machine_file, model, name, q_pose)
+    if stiffness:
+        _print_stiffness(machine_file, model, name, q_pose)
+    poses = kin.named_poses(model.machine)
+    if png is not None or envelope is not None:
+        try:
+            qs = [kin.assemble_pose(model, x) for x in poses.values()]
+        except AssemblyError as exc:
+            fail(f"{machine_file}: poses: {exc}")
     if png is not None:
         from loadcalc.plotting import draw_poses
 
-        cyl = list(model.machine.cylinders.values())
-        lo = np.array([c.length_min for c in cyl])
-        hi = np.array([c.length_max for c in cyl])
-        targets = [lo, 0.5 * (lo + hi), hi]
-        poses = assemble_path(model, np.array(targets))
-        labels = ["all retracted", "mid stroke", "all extended"]
-        fig = draw_poses(model, list(poses), labels)
-        _save_figure(fig, png)
+        _save_figure(draw_poses(model, qs, list(poses)), png)
         out.print(f"wrote {png}")
+    if envelope is not None:
+        from loadcalc.plotting import reach_envelope_figure
+
+        try:
+            env = kin.reach_envelope(model)
+        except AssemblyError as exc:
+            fail(f"{machine_file}: {exc}")
+        _save_figure(reach_envelope_figure(model, env, ws.tip, qs, list(poses)), envelope)
+        out.print(f"wrote {envelope}")
+
+
+def _print_workspace(model, ws) -> None:
+    table = Table(title=f"{model.machine.name}: workspace over the stroke grid")
+    columns = [f"{c} L [m]" for c in ws.cylinders]
+    columns += ["hinge x [m]", "hinge height [m]", "tip x [m]", "tip y [m]", "bucket angle [deg]"]
+    columns += [f"{label} [-]" for label in ws.advantages] + ["cond [-]"]
+    for col in columns:
+        table.add_column(escape(col), justify="right")
+    for r in range(len(ws.index)):
+        table.add_row(
+            *(f"{x:.3f}" for x in ws.lengths[r]),
+            f"{ws.hinge[r, 0]:.3f}",
+            f"{ws.hinge[r, 1]:.3f}",
+            f"{ws.tip[r, 0]:.3f}",
+            f"{ws.tip[r, 1]:.3f}",
+            f"{ws.tool_angle_deg[r]:.1f}",
+            *(f"{v[r]:.3f}" for v in ws.advantages.values()),
+            f"{ws.condition[r]:.1f}",
+        )
+    out.print(table, level="result")
+    out.print(
+        f"{len(ws.index)} rows: every combination of {' × '.join(str(len(a)) for a in ws.axes)} "
+        "stroke points. MA (virtual work, the other cylinders held): lift: vertical force at "
+        "the hinge pin, tilt: vertical force at the cutting edge, tip: force at the cutting "
+        "edge along its path, per unit cylinder force.",
+        level="info",
+    )
+
+
+def _print_chain(machine_file: Path, model, pose_name: str, q) -> None:
+    from loadcalc import chain as ch
+
+    try:
+        c = ch.build_chain(model.machine)
+        theta = ch.engine_joint_angles(c, model, q)
+        tip, phi = ch.forward(c, theta)
+        jac = ch.jacobian(c, theta)
+        rates = ch.length_rates(c, theta)
+        lengths = ch.cylinder_lengths(c, theta)
+    except ch.ChainError as exc:
+        fail(f"{machine_file}: --chain: {exc}")
+    table = Table(title=escape(f"{model.machine.name}: [H] chain at pose '{pose_name}'"))
+    cols = ("joint", "link", "a [m]", "offset [deg]", "θ [deg]", "cylinder", "L [m]",
+            "dL/dθ [m/rad]", "∂x/∂θ [m/rad]", "∂y/∂θ [m/rad]")  # fmt: skip
+    for col in cols:
+        table.add_column(escape(col), justify="left" if col in ("joint", "link", "cylinder") else
+                         "right")  # fmt: skip
+    for i, joint in enumerate(c.joints):
+        table.add_row(
+            joint, c.bodies[i], f"{c.a[i]:.4f}", f"{np.degrees(c.offset[i]):.3f}",
+            f"{np.degrees(theta[i]):.3f}", c.cylinders[i] or "", f"{lengths[i]:.4f}",
+            f"{rates[i]:.4f}", f"{jac[0, i]:.4f}", f"{jac[1, i]:.4f}",
+        )  # fmt: skip
+    out.print(table)
+    out.print(
+        f"tip ({tip[0]:.4f}, {tip[1]:.4f}) m, orientation φ = θ1 + θ2 + θ3 = "
+        f"{np.degrees(phi):.3f}°; inverse kinematics on the elbow branch "
+        f"{'θ2 < 0' if c.elbow < 0 else 'θ2 > 0'} ([H] eqs 1–10, docs/backhoe.md).",
+        level="info",
+    )
+
+
+def _print_stiffness(machine_file: Path, model, pose_name: str, q) -> None:
+    from loadcalc import kinematics as kin
+
+    try:
+        springs = kin.hydraulic_stiffness(model, q[: model.n_ind])
+        modes = kin.clamped_modes(model, q, [s.k for s in springs])
+        bare = kin.clamped_modes(model, q, [s.k for s in springs], gravity=False)
+    except ValueError as exc:
+        fail(f"{machine_file}: --stiffness: {exc}")
+    beta = model.machine.hydraulics.bulk_modulus
+    table = Table(
+        title=escape(
+            f"{model.machine.name}: closed-valve stiffness at pose '{pose_name}' "
+            f"(β = {beta / 1e9:g} GPa)"
+        )
+    )
+    cols = ("cylinder", "L [m]", "A_p [m²]", "A_r [m²]", "V_p [m³]", "V_r [m³]",
+            "β·A_p²/V_p [N/m]", "β·A_r²/V_r [N/m]", "K [N/m]")  # fmt: skip
+    for col in cols:
+        table.add_column(escape(col), justify="left" if col == "cylinder" else "right")
+    for s, length in zip(springs, q[: model.n_ind], strict=True):
+        table.add_row(
+            s.cylinder, f"{length:.3f}", f"{s.area_piston:.4g}", f"{s.area_rod:.4g}",
+            f"{s.volume_piston:.4g}", f"{s.volume_rod:.4g}", f"{s.k_piston:.3g}",
+            f"{s.k_rod:.3g}", f"{s.k:.3g}",
+        )  # fmt: skip
+    out.print(table)
+    names = [s.cylinder for s in springs]
+    table = Table(title=escape(f"{model.machine.name}: modes of the clamped linkage"))
+    cols = ["mode", "f [Hz]", "f, oil only [Hz]"]
+    cols += [f"{c} [-]" for c in names] + ["tip dx [m/m]", "tip dy [m/m]"]
+    for col in cols:
+        table.add_column(escape(col), justify="right")
+    for k in range(len(names)):
+        table.add_row(
+            str(k + 1),
+            f"{modes.frequency_hz[k]:.4f}",
+            f"{bare.frequency_hz[k]:.4f}",
+            *(f"{x:+.3f}" for x in modes.shapes[:, k]),
+            f"{modes.tip[0, k]:+.3f}",
+            f"{modes.tip[1, k]:+.3f}",
+        )
+    out.print(table)
+    out.print(
+        "Mode shapes: cylinder-length ratios, the largest 1; tip: its motion per unit of that "
+        "shape. M: the mass matrix in the cylinder lengths; K: the oil columns' diagonal plus "
+        "gravity's ∂²V/∂L² ('oil only': without it, [H]'s springs alone).",
+        level="info",
+    )
 
 
 @app.command()

@@ -257,3 +257,24 @@ def tornado_figure(
     ax.legend(fontsize=8, loc="best", title="factor", title_fontsize=8)
     ax.grid(axis="x", alpha=0.3)
     return fig
+
+
+def reach_envelope_figure(
+    model: NumericModel, envelope, grid_tips: np.ndarray, poses: list[np.ndarray], labels
+) -> Figure:
+    """The tool tip's reach: the linkage at ``poses`` (:func:`draw_poses`), the tip at every
+    point of the stroke grid (``grid_tips``, n×2 [m]), its positions on the faces of the stroke
+    box (``envelope.faces``, grey) and their outer boundary (``envelope.outline``)."""
+    fig = draw_poses(model, poses, list(labels))
+    ax = fig.axes[0]
+    for face in envelope.faces:
+        pts = face.reshape(-1, 2)
+        ax.plot(pts[:, 0], pts[:, 1], ".", color="0.8", ms=1.5, zorder=0)
+    ax.plot(grid_tips[:, 0], grid_tips[:, 1], "+", color="tab:blue", ms=4, lw=0.6,
+            label="tip on the stroke grid", zorder=1)  # fmt: skip
+    line = envelope.outline
+    ax.plot(line[:, 0], line[:, 1], "-", color="tab:red", lw=1.6, label="reach envelope", zorder=2)
+    ax.set_title(f"{model.machine.name}: tool-tip reach over the strokes, linkage at "
+                 f"{len(poses)} poses", fontsize=10)  # fmt: skip
+    ax.legend(fontsize=7, loc="best")
+    return fig

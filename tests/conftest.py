@@ -14,6 +14,7 @@ MACHINES = {
     "pendulum": DATA / "pendulum_cylinder.yaml",
     "powerllel": ROOT / "configs" / "machines" / "powerllel_loader.yaml",
     "zbar": ROOT / "configs" / "machines" / "zbar_loader.yaml",
+    "backhoe": ROOT / "configs" / "machines" / "backhoe_dredge.yaml",
 }
 LOADERS = ["powerllel", "zbar"]
 

@@ -257,3 +257,28 @@ class Machine(Strict):
     )
     stops: dict[Name, StopBlock] = Field(default_factory=dict, description="stop blocks, by name")
     vehicle: Vehicle | None = Field(default=None, description="vehicle (soil runs)")
+    poses: dict[Name, dict[Name, PositiveFloat]] = Field(
+        default_factory=dict,
+        description="named poses, each the pin-to-pin length of every cylinder [m] "
+        "(`loadcalc kinematics --pose`, the figures); none: derived from the strokes",
+    )
+
+    @model_validator(mode="after")
+    def _poses(self) -> Machine:
+        problems = []
+        for pname, lengths in self.poses.items():
+            missing = [c for c in self.cylinders if c not in lengths]
+            if missing:
+                problems.append(f"poses.{pname}: no length for cylinder(s) {', '.join(missing)}")
+            for cname, length in lengths.items():
+                cyl = self.cylinders.get(cname)
+                if cyl is None:
+                    problems.append(f"poses.{pname}.{cname}: unknown cylinder")
+                elif not cyl.length_min <= length <= cyl.length_max:
+                    problems.append(
+                        f"poses.{pname}.{cname}: {length} m is outside the stroke "
+                        f"{cyl.length_min}…{cyl.length_max} m"
+                    )
+        if problems:
+            raise ValueError("; ".join(problems))
+        return self

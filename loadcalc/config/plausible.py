@@ -1,7 +1,8 @@
 """Plausible ranges of the physical fields, by class: a value outside is not an error (a
 valid model may be unusual) but is said, naming the file, the field, the value and the range;
 ``--strict`` makes it an error. The ranges are those of wheel-loader and backhoe linkages of
-2–60 t operating mass and their hydraulics, and of the terrain values Wong tabulates
+2–60 t operating mass and their hydraulics, widened where a backhoe dredge
+(a 12 m boom, long hoses) legitimately exceeds them, and of the terrain values Wong tabulates
 (J.Y. Wong, Theory of Ground Vehicles, table of Bekker values: n 0.11–1.6, k_c 0.06–102
 kN/m^(n+1), k_φ 43–5880 kN/m^(n+2), c 0.6–69 kPa, φ 6–38°); docs/errors.md lists them.
 """
@@ -27,7 +28,8 @@ class Range:
 MACHINE = (
     Range("gravity", 9.7, 9.9, "m/s²", "Earth's gravity"),
     Range("bodies.*.mass", 5.0, 5.0e4, "kg", "a linkage body"),
-    Range("bodies.*.inertia", 0.05, 1.0e5, "kg·m²", "a linkage body about its mass centre"),
+    # up to a dredge's 12 m boom (≈ 30 t: m·L²/12 ≈ 3.6e5 kg·m²) and beyond, to 2e6
+    Range("bodies.*.inertia", 0.05, 2.0e6, "kg·m²", "a linkage body about its mass centre"),
     Range("cylinders.*.bore", 0.04, 0.40, "m", "a hydraulic cylinder's bore"),
     Range("cylinders.*.rod_diameter", 0.025, 0.30, "m", "a cylinder rod"),
     Range("cylinders.*.barrel.mass", 2.0, 3000.0, "kg", "a cylinder barrel"),
@@ -43,8 +45,10 @@ MACHINE = (
     Range("hydraulics.pump.margin", 5.0e5, 5.0e6, "Pa", "a load-sensing margin"),
     Range("hydraulics.pump.max_flow", 1.0e-4, 0.02, "m³/s", "a pump (6–1200 L/min)"),
     Range("hydraulics.functions.*.port_relief_pressure", 5.0e6, 6.0e7, "Pa", "a port relief"),
-    Range("hydraulics.functions.*.dead_volume_piston", 1.0e-5, 0.05, "m³", "dead and hose volume"),
-    Range("hydraulics.functions.*.dead_volume_rod", 1.0e-5, 0.05, "m³", "dead and hose volume"),
+    # a backhoe dredge's lines run tens of metres from the valve block in the hull to the
+    # cylinders (two DN80 pipes of 40 m hold 0.4 m³), so up to 1 m³
+    Range("hydraulics.functions.*.dead_volume_piston", 1.0e-5, 1.0, "m³", "dead and hose volume"),
+    Range("hydraulics.functions.*.dead_volume_rod", 1.0e-5, 1.0, "m³", "dead and hose volume"),
     Range("hydraulics.functions.*.valve_area.*", 0.0, 1.0e-3, "m²", "a spool's metering area"),
 )
 SOIL = (

@@ -362,7 +362,10 @@ def test_dig_right_hand_side_without_numba_matches(dig):
         out = []
         for m in (jit, py):
             qd = m.assemble(y[:n])[n:].copy()
-            case = Case(m.linkage, arrays.circuit, dig_a.levers(phase), ext, cur)
+            case = Case(
+                m.linkage, arrays.circuit, dig_a.levers(phase), ext, cur, arrays.loads,
+                arrays.servo_args,
+            )  # fmt: skip
             out.append(m.k.case_rhs(sol.t[i], y, qd, case))
         scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))
         assert np.all(np.abs(out[0] - out[1]) <= 1e-9 * scale), phase

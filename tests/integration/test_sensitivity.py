@@ -18,6 +18,7 @@ from loadcalc.config.loader import load_run
 from loadcalc.errors import ConfigError
 from loadcalc.pipeline import run_case
 from loadcalc.results.extremes import extreme_requests
+from loadcalc.results.peaks import tool_requests
 from loadcalc.sweep import sensitivity as sens
 from tests.conftest import DATA, ROOT
 
@@ -41,12 +42,12 @@ def _args(out, *extra):
 @pytest.fixture(scope="module")
 def done(tmp_path_factory):
     out = tmp_path_factory.mktemp("sensitivity")
-    width = cli_common.out.width
+    width = cli_common.out._width  # None: the console follows $COLUMNS / the terminal
     cli_common.out.width = 400  # one table row per console line
     try:
         res = runner.invoke(app, _args(out, "--workers", "2"))
     finally:
-        cli_common.out.width = width
+        cli_common.out._width = width
     assert res.exit_code == 0, res.output
     csv = pd.read_csv(out / "sensitivity.csv", keep_default_na=False, na_values=["nan"])
     with h5py.File(out / "sensitivity.h5", "r") as f:
@@ -78,9 +79,11 @@ def _value(path: str) -> float:
 
 
 def _peaks(*overrides: str) -> dict[tuple[str, str], float]:
-    """An ordinary run's peak table: the rows a sweep case carries (its extreme rows)."""
+    """An ordinary run's peak table: the load rows a sweep case carries (its extreme rows; the
+    tool's motion rows are not loads, and no sensitivity is judged on them)."""
     result = run_case(load_run(RUN, SET + overrides).run)
-    carried = set(extreme_requests(result.channels.names))
+    tool = set(tool_requests(result.channels.names))
+    carried = set(extreme_requests(result.channels.names)) - tool
     p = result.peaks
     rows = zip(p.channel, p.kind, map(float, p.value), strict=True)
     return {(c, k): v for c, k, v in rows if (c, k) in carried}
