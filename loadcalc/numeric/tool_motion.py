@@ -67,6 +67,8 @@ def inverse_lengths(
     for _ in range(max_iter):
         e, a = tool_pose(model, q)
         r = np.array([*e, a])[:n] - want
+        if n == 3:  # an angle, not a number: the engine's angle may be 2π away from the target
+            r[2] = (r[2] + np.pi) % (2.0 * np.pi) - np.pi
         if np.max(np.abs(r)) < tol:
             if np.any(q[:n] < lo - 1e-12) or np.any(q[:n] > hi + 1e-12):
                 raise UnreachableError(

@@ -174,3 +174,26 @@ def test_a_loader_has_a_chain_without_the_backhoe_drives():
         ch.cylinder_lengths(c, c.theta_design)
     with pytest.raises(ch.ChainError, match="3-link"):
         ch.inverse(c, tip, 0.0)
+
+
+def test_hs_closed_form_inverse_agrees_with_the_engines_newton(backhoe, chain):
+    """Two formulations of [H] eq 9: the closed-form inverse of the reduced chain (this
+    module, through the cosine rule to lengths) and the servo path's Newton on the assembled
+    linkage (loadcalc.numeric.tool_motion.inverse_lengths, tool angle = the bucket body's
+    angle). From a guess 5 cm off on every cylinder (towards mid-stroke) both give the same
+    lengths (1e-9 m)."""
+    from loadcalc.numeric.tool_motion import inverse_lengths, tool_pose
+    from tests.conftest import random_poses
+
+    order = _order(backhoe, chain)
+    for q in random_poses(backhoe, 10, seed=5):  # inside the strokes (10 % margins)
+        tip, phi = ch.forward(chain, ch.engine_joint_angles(chain, backhoe, q))
+        closed = ch.cylinder_lengths(chain, ch.inverse(chain, tip, phi))
+        edge, angle = tool_pose(backhoe, q)
+        cyl = [backhoe.machine.cylinders[c] for c in backhoe.topology.cylinders]
+        mid = np.array([0.5 * (c.length_min + c.length_max) for c in cyl])
+        lengths = q[: backhoe.n_ind]
+        start = backhoe.assemble(lengths + 0.05 * np.sign(mid - lengths))
+        newton = inverse_lengths(backhoe, edge, angle, start)[: backhoe.n_ind]
+        assert np.max(np.abs(newton[order] - closed)) < 1e-9
+        assert np.max(np.abs(edge - tip)) < 1e-12
