@@ -2,7 +2,7 @@
 
     Q = C · A · sqrt(2·|Δp| / ρ) · sign(Δp)                        (|Δp| ≥ p_lam)
 
-The square root has infinite slope at Δp = 0, which stalls stiff integrators (MODEL.md §3).
+The square root has infinite slope at Δp = 0, which stalls stiff integrators.
 Inside the band |Δp| < p_lam it is replaced by the odd cubic
 
     sqrt(|Δp|)·sign(Δp)  →  sqrt(p_lam) · x·(5 − x²)/4,      x = Δp / p_lam,

@@ -1,4 +1,4 @@
-"""Pump, control-valve switching and line valves ([W] §2.2, eqs 15–16; MODEL.md §3).
+"""Pump, control-valve switching and line valves ([W] §2.2, eqs 15–16).
 
 Scalar functions (compiled by numba when present). Pressures in Pa, flows in m³/s.
 """
