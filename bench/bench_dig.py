@@ -37,8 +37,11 @@ def _rhs_cost(model, run, calls: int = 20000) -> tuple[float, float]:
     y = np.concatenate([initial_state(model, run), [0.9, 0.0]])  # 0.9 m travelled: in the pile
     qd = model.assemble(y[:n])[n:].copy()
     ext = np.zeros(len(model.load_names) - 1 - n)
-    filling = Case(model.linkage, arrays.circuit, digs.levers(2), ext, digs.phase(2, 0.0, 0.05))
-    plain = Case(model.linkage, arrays.circuit, digs.levers(2), ext, no_dig(n))
+    more = (arrays.loads, arrays.servo_args)
+    filling = Case(
+        model.linkage, arrays.circuit, digs.levers(2), ext, digs.phase(2, 0.0, 0.05), *more
+    )
+    plain = Case(model.linkage, arrays.circuit, digs.levers(2), ext, no_dig(n), *more)
     out = []
     for case, state in ((filling, y), (plain, y[: 4 * n].copy())):
         model.k.case_rhs(0.5, state, qd, case)
