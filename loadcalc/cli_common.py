@@ -87,7 +87,7 @@ class _OneLineErrors(TyperGroup):
         except _cx.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except (_cx.Abort, typer.Abort):
+        except typer.Abort:  # typer >= 0.20: its own Abort (its click copy has none)
             sys.stderr.write("aborted\n")
             sys.exit(1)
         sys.exit(code if isinstance(code, int) else 0)

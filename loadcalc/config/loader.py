@@ -217,7 +217,7 @@ def file_kind(data: Any) -> str:
             return "sweep"
         if "machine" in data:
             return "run"
-        if "levers" in data or "dig" in data:
+        if "levers" in data or "dig" in data or "servo" in data:
             return "operator"
     return "unknown"
 

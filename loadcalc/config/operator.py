@@ -114,7 +114,8 @@ class Servo(Strict):
     """Every cylinder a position servo instead of valves and chambers ([H] §3, Table 1 read as
     such a servo): its force is F₀ + K·(L_ref − L) + c·(L̇_ref − L̇), F₀ the force holding the
     initial pose. L_ref holds the initial length, or follows a tool path through inverse
-    kinematics (docs/backhoe.md). Chamber pressures are not modelled (held at t = 0 values)."""
+    kinematics (docs/servo.md). Chamber pressures are not modelled (held at t = 0 values); the
+    stroke-end contacts act as in a valve-driven run."""
 
     cylinders: dict[str, ServoCylinder] = Field(description="every cylinder of the machine")
     path: ServoPath | None = Field(default=None, description="the tool path (default: hold)")

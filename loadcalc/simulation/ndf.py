@@ -92,11 +92,18 @@ def integrate_segment(
     ev_obs = np.array([e[0] for e in events], dtype=np.int64)
     ev_thr = np.array([e[1] for e in events], dtype=float)
     ev_dir = np.array([e[2] for e in events], dtype=np.int64)
-    out, k, status, hit, t_stop, y_stop, count = model.k.integrate_case(
-        float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end),
-        np.ascontiguousarray(t_eval, dtype=float), float(rtol), np.asarray(atol, float),
-        float(max_step), int(max_order), qd, case, ev_obs, ev_thr, ev_dir, float(t_event),
-    )  # fmt: skip
+    try:
+        out, k, status, hit, t_stop, y_stop, count = model.k.integrate_case(
+            float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end),
+            np.ascontiguousarray(t_eval, dtype=float), float(rtol), np.asarray(atol, float),
+            float(max_step), int(max_order), qd, case, ev_obs, ev_thr, ev_dir, float(t_event),
+        )  # fmt: skip
+    except (ZeroDivisionError, np.linalg.LinAlgError, ValueError) as exc:  # raised in numba
+        raise IntegrationFailure(
+            f"diverged after t = {t0:.4f} s: the right-hand side failed ({type(exc).__name__}: "
+            f"{exc}); a state left its physical range",
+            np.asarray(y0, float),
+        ) from None
     counters = Counters(*(int(c) for c in count))
     if status < 0:
         where = out_of_range(model, case.circuit.fpar, case.circuit.gpar, np.asarray(y_stop))

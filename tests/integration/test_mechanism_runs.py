@@ -58,6 +58,8 @@ def _known(part: str, machine) -> bool:
         return len(w) == 3 and w[1] in cyl and w[2] in ("retracted", "extended")
     if w[:2] == ["valve", "reversal"]:
         return len(w) == 3 and w[2] in funcs
+    if w[:2] == ["prescribed", "load"]:  # a load of the run's loads: section
+        return len(w) == 3 and w[2].isidentifier()
     return False
 
 

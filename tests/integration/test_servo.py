@@ -118,3 +118,21 @@ def test_an_unreachable_path_is_a_one_line_error(tmp_path):
     lines = [x for x in res.output.strip().splitlines() if x]
     assert len(lines) == 1 and "op.yaml: servo.path: at t = " in lines[0], lines
     assert not (tmp_path / "out" / "results.h5").exists()
+
+
+def test_a_servo_driven_past_its_stroke_meets_the_end_stop():
+    """[H] case 1 started from the digging pose drives the soft bucket servo past its
+    retracted end: the stroke-end contact (as in a valve-driven run) holds it there, within
+    a few mm of penetration, instead of the run failing."""
+    from loadcalc.config.loader import load_run as load
+
+    pose = ("initial_pose.boom_cyl=6.88", "initial_pose.stick_cyl=7.1103",
+            "initial_pose.bucket_cyl=2.9384")  # fmt: skip
+    run = load(DATA.parent.parent / "configs" / "runs" / "backhoe_case1_dig.yaml", pose).run
+    res = run_case(run)
+    i = res.model.topology.cylinders.index("bucket_cyl")
+    lmin = run.machine.cylinders["bucket_cyl"].length_min
+    lengths = res.histories.q[:, i]
+    assert lengths.min() < lmin  # it reached the end ...
+    assert lengths.min() > lmin - 5e-3  # ... and the end stop held it
+    assert any("end stop bucket_cyl retracted" in m for m in res.peaks.mechanism)

@@ -95,15 +95,18 @@ def case_rhs(t, y, qd_guess, case):
         throw, y, q, u, case.circuit, ext
     )
     if case.servo.active:
-        lam[1 : 1 + n] = servo_forces(t, y, case.servo)
+        lam[1 : 1 + n] = servo_forces(t, y, case.servo, case.circuit.fpar)
     mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
     du = solve(mm, forcing(f0, b, lam))
     if ok and np.max(np.abs(q[N_IND:] - qd_guess)) < 0.05:
         qd_guess[:] = q[N_IND:]
     dy = np.empty(y.shape[0])
-    chamber_rates(y, du, q_pis, q_rod, case.circuit.fpar, case.circuit.gpar, dy)
     if case.servo.active:  # no chambers: the pressures stay as they were at t = 0
+        dy[:n] = y[n : 2 * n]
+        dy[n : 2 * n] = du[:n]
         dy[2 * n : 4 * n] = 0.0
+    else:
+        chamber_rates(y, du, q_pis, q_rod, case.circuit.fpar, case.circuit.gpar, dy)
     if phase > 0:
         dy[4 * n] = o[O_VEHICLE_SPEED]
         dy[4 * n + 1] = o[O_PAYLOAD_RATE]
@@ -199,7 +202,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
             throws[s], y, q, u, case.circuit, ext
         )
         if case.servo.active:
-            force = servo_forces(ts[s], y, case.servo)
+            force = servo_forces(ts[s], y, case.servo, case.circuit.fpar)
             lam[1 : 1 + n] = force
         du, u = accelerations(q, y[n : 2 * n], payload_parameters(prm, payload[s], digi, digf), lam)
         k = body_kinematics(q, u, du, prm)

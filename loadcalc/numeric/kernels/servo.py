@@ -1,23 +1,38 @@
 """Position-servo cylinders ([H] §3 and Table 1 read as a servo of given stiffness and
 damping): each cylinder's axial force is F₀ + K·(L_ref(t) − L) + c·(L̇_ref(t) − L̇), with the
 reference lengths and rates from piecewise-linear tables (loadcalc.numeric.kernel_args.Servo,
-packed by loadcalc.simulation.servo_arrays). It replaces the valves, chambers, friction and
-stroke-end contacts of the circuit when ``servo.active`` is 1."""
+packed by loadcalc.simulation.servo_arrays), plus the stroke-end contact of the cylinder
+(loadcalc.stops, as in a valve-driven run). It replaces the valves, chambers and friction of
+the circuit when ``servo.active`` is 1."""
 
 import numpy as np
 
+from loadcalc.numeric.circuit_layout import FP_AS, FP_KS, FP_LMAX, FP_LMIN, FP_NS
 from loadcalc.numeric.kernels.generated import N_IND, njit
+from loadcalc.stops import cylinder_stop_force
 
 
 @njit(cache=True)
-def servo_forces(t, y, servo):
+def servo_forces(t, y, servo, fpar):
     """Axial force of every cylinder [N] (+ pushes the pins apart) at time t [s] and state y
-    (lengths y[:n] [m], rates y[n:2n] [m/s])."""
+    (lengths y[:n] [m], rates y[n:2n] [m/s]); ``fpar`` the circuit's cylinder table (its
+    stroke ends and their contact law)."""
     n = N_IND
     force = np.empty(n)
     for i in range(n):
         k = servo.n[i]
         length = np.interp(t, servo.time[i, :k], servo.length[i, :k])
         rate = np.interp(t, servo.time[i, :k], servo.rate[i, :k])
-        force[i] = servo.f0[i] + servo.k[i] * (length - y[i]) + servo.c[i] * (rate - y[n + i])
+        ends = cylinder_stop_force(
+            y[i],
+            y[n + i],
+            fpar[i, FP_LMIN],
+            fpar[i, FP_LMAX],
+            fpar[i, FP_KS],
+            fpar[i, FP_NS],
+            fpar[i, FP_AS],
+        )  # the stroke-end contact, as in a valve-driven run
+        force[i] = (
+            servo.f0[i] + servo.k[i] * (length - y[i]) + servo.c[i] * (rate - y[n + i]) + ends
+        )
     return force
