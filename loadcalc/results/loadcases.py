@@ -124,7 +124,7 @@ def part_load_case(
             f = to_part @ -force
             couple = (now[0] - face[0]) * f[1] - (now[1] - face[1]) * f[0]
             out_loads.append(PointLoad(f"stop_{name}", tuple(face), (f[0], f[1]), couple))
-    merged = _merge(out_loads)
+    merged = _merge(out_loads, {j for j, _, _ in part_pins(machine, part)})
     g = to_part @ np.array([0.0, -machine.gravity])
     a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
     omega, alpha = v(f"body.{part}.omega"), v(f"body.{part}.alpha")
@@ -137,16 +137,19 @@ def part_load_case(
     )  # fmt: skip
 
 
-def _merge(loads: list[PointLoad]) -> list[PointLoad]:
-    """One load per named point: forces and moments at the same point summed."""
-    merged: dict[str, PointLoad] = {}
+def _merge(loads: list[PointLoad], pins: set[str]) -> list[PointLoad]:
+    """One load per pin, and one per location among the applied loads (the tool's edge load
+    and a prescribed load at the same point are one node in the FE model): forces and moments
+    there summed, under the first one's name."""
+    merged: dict[object, PointLoad] = {}
     for p in loads:
-        q = merged.get(p.name)
+        key = p.name if p.name in pins else ("at", round(p.point[0], 9), round(p.point[1], 9))
+        q = merged.get(key)
         if q is None:
-            merged[p.name] = p
+            merged[key] = p
         else:
             force = (q.force[0] + p.force[0], q.force[1] + p.force[1])
-            merged[p.name] = PointLoad(p.name, q.point, force, q.moment + p.moment)
+            merged[key] = PointLoad(q.name, q.point, force, q.moment + p.moment)
     return list(merged.values())
 
 

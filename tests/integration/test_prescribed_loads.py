@@ -94,14 +94,15 @@ def test_written_loads_are_the_tables_turned_with_the_body(written):
 def test_reactions_and_exported_free_bodies_include_the_loads(written):
     """The Newton–Euler check of the pin reactions (which takes every applied load) stays at
     round-off, and every load case of the arm exported from the peak table closes its free
-    body with the three loads at their points (without them it would miss up to 10 kN)."""
+    body with the three loads at their points (without them it would miss up to 10 kN); the
+    two loads at the tip are one node there."""
     _, res, out = written
     assert np.max(res.histories.reactions.residual) < 1e-6 * np.max(res.histories.reactions.scale)
     cases = part_cases(read_table(out), "arm", every=True)
     assert cases
     for lc in cases:
         names = {p.name for p in lc.loads}
-        assert {"preload", "ramp", "turning"} <= names
+        assert {"preload", "turning"} <= names and "ramp" not in names  # ramp: the tip's node
         force, moment = residual(lc)
         scale = max(np.hypot(*p.force) for p in lc.loads)
         assert np.hypot(*force) < 1e-6 * scale and abs(moment) < 1e-6 * scale
