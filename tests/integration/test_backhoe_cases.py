@@ -41,7 +41,6 @@ from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.tool_motion import tool_pose
 from loadcalc.pipeline import run_case
-from loadcalc.simulation.initial import holding_forces
 from loadcalc.simulation.load_arrays import prescribed_arrays
 from tests.conftest import ROOT
 
@@ -118,27 +117,17 @@ def test_case1_steady_deviation_is_j_kinv_jt_df():
 
 
 def _static_servo_pose(model, k, l_ref, f0, ext, q_guess):
-    """The pose where the servos F₀ + K·(L_ref − L) hold the linkage at rest against gravity
-    and the external loads ``ext``: Newton on the lengths (central-difference Jacobian)."""
+    """The servos' static equilibrium of tools/backhoe_cases.py (the numbers of the docs), by
+    Newton on the lengths over assembled poses (independent of the integrator)."""
+    import importlib.util
+    import sys
 
-    def residual(lengths, q_start):
-        q = kin.assemble_path(model, lengths[None, :], q_start=q_start)[0]
-        return f0 + k * (l_ref - lengths) - holding_forces(model, q, ext), q
-
-    lengths, q = np.array(l_ref, float), q_guess
-    for _ in range(60):
-        r, q = residual(lengths, q)
-        jac = np.empty((lengths.size, lengths.size))
-        for j in range(lengths.size):
-            h = np.zeros(lengths.size)
-            h[j] = 1e-6
-            jac[:, j] = (residual(lengths + h, q)[0] - residual(lengths - h, q)[0]) / 2e-6
-        step = np.linalg.solve(jac, -r)
-        step *= min(1.0, 0.05 / max(np.max(np.abs(step)), 1e-300))  # at most 5 cm a step
-        lengths = lengths + step
-        if np.max(np.abs(step)) < 1e-10:
-            break
-    return kin.assemble_path(model, lengths[None, :], q_start=q)[0]
+    spec = importlib.util.spec_from_file_location("backhoe_cases", ROOT / "tools" /
+                                                  "backhoe_cases.py")  # fmt: skip
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault(spec.name, module)  # its dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module.static_servo_pose(model, k, l_ref, f0, ext, q_guess)
 
 
 def test_case1_at_40_t_is_the_nonlinear_static_equilibrium_of_the_servos():

@@ -205,17 +205,10 @@ def test_hydraulic_stiffness_is_beta_area_squared_over_volume(backhoe):
 def test_reduced_mass_matrix_is_the_kinetic_energy(backhoe):
     """½·L'ᵀ·M·L' equals Σ ½·m·v² + ½·I·ω² over every body (masses from the file, cylinder
     parts × count) at random poses and rates (1e-10 relative)."""
+    from loadcalc.reactions import body_mass_properties
+
     m = backhoe.machine
-    masses, inertias = [], []
-    for b in backhoe.topology.bodies:
-        if b.kind == "rigid":
-            masses.append(m.bodies[b.name].mass)
-            inertias.append(m.bodies[b.name].inertia)
-        else:
-            cyl = m.cylinders[b.cylinder]
-            part = cyl.barrel if b.kind == "barrel" else cyl.rod
-            masses.append(part.mass * cyl.count)
-            inertias.append(part.inertia * cyl.count)
+    masses, inertias = body_mass_properties(backhoe)  # from the file, cylinder parts × count
     rng = np.random.default_rng(5)
     cyl = list(m.cylinders.values())
     lo = np.array([c.length_min for c in cyl])
