@@ -17,6 +17,9 @@ from tests.conftest import ROOT
 BASELINE = ROOT / "configs" / "baselines" / "ci_small"
 SHIPPED_TOLERANCES = ROOT / "configs" / "baselines" / "tolerances.yaml"
 FILES = ("extremes.csv", "fatigue.csv")
+N_EXT = len((BASELINE / "extremes.csv").read_text().splitlines()) - 1  # rows of each table
+N_FAT = len((BASELINE / "fatigue.csv").read_text().splitlines()) - 1
+NEXT_LINE = f"line {N_EXT + 2}"  # the first line after the table
 runner = CliRunner()
 
 
@@ -93,7 +96,8 @@ def test_a_planted_growth_is_one_junit_failure_and_its_json_row(tmp_path):
     res, junit, js = _gate(BASELINE, cur, tmp_path, "--tolerance", "5%")
     assert res.exit_code == 1, res.output
     cases = _results(JUnitXml.fromfile(str(junit)))
-    assert [s for s, _ in dict.fromkeys(cases)] == ["extremes.csv"] * 98 + ["fatigue.csv"] * 84
+    suites = [s for s, _ in dict.fromkeys(cases)]
+    assert suites == ["extremes.csv"] * N_EXT + ["fatigue.csv"] * N_FAT
     assert sorted(cases) == sorted((n, k) for n in FILES for k in _keys(n))
     failed = {k: c for k, c in cases.items() if not c.is_passed}
     assert list(failed) == [("extremes.csv", "joint.J12.resultant max")]
@@ -105,7 +109,7 @@ def test_a_planted_growth_is_one_junit_failure_and_its_json_row(tmp_path):
 
     doc = _no_nan(js.read_text())
     assert doc["passed"] is False and doc["counts"]["grew"] == 1
-    assert len(doc["rows"]) == 98 + 84
+    assert len(doc["rows"]) == N_EXT + N_FAT
     (row,) = [r for r in doc["rows"] if r["key"] == "joint.J12.resultant max"]
     assert row["file"] == "extremes.csv" and row["unit"] == "N" and row["status"] == "grew"
     assert row["baseline"] == base_value and row["current"] == pytest.approx(cur_value)
@@ -119,7 +123,7 @@ def test_an_unchanged_result_passes_with_every_row_a_passed_testcase(tmp_path):
     res, junit, js = _gate(BASELINE, BASELINE, tmp_path)
     assert res.exit_code == 0, res.output
     cases = _results(JUnitXml.fromfile(str(junit)))
-    assert len(cases) == 98 + 84 and all(c.is_passed for c in cases.values())
+    assert len(cases) == N_EXT + N_FAT and all(c.is_passed for c in cases.values())
     assert _no_nan(js.read_text())["passed"] is True
 
 
@@ -241,8 +245,11 @@ def _set_value(text, value):
         (lambda t: _set_value(t, "nan"), "row joint.J12.resultant max: value: 'nan' is not finite"),
         (lambda t: _set_value(t, ""), "row joint.J12.resultant max: value: '' is not a number"),
         (lambda t: t.replace(",time [s],value,", ",time [s],peak,", 1), "no column value"),
-        (lambda t: t + "joint.J1.fx_local,max\n", "line 100: fewer cells than the header"),
-        (lambda t: t + t.splitlines()[1] + "\n", "line 100: row joint.J1.fx_local max given twice"),
+        (lambda t: t + "joint.J1.fx_local,max\n", f"{NEXT_LINE}: fewer cells than the header"),
+        (
+            lambda t: t + t.splitlines()[1] + "\n",
+            f"{NEXT_LINE}: row joint.J1.fx_local max given twice",
+        ),
     ],
 )
 def test_unreadable_results_are_bad_input(tmp_path, edit, words):
