@@ -1,6 +1,7 @@
 """Command-line interface (typer): the only place that prints or writes user files. This
 module holds validate, kinematics and run; :mod:`loadcalc.cli_workflow` the workflow commands,
-:mod:`loadcalc.cli_schema` and :mod:`loadcalc.cli_list` schema and list (docs/cli.md).
+:mod:`loadcalc.cli_schema` and :mod:`loadcalc.cli_list` schema and list,
+:mod:`loadcalc.cli_statics` breakout (docs/cli.md).
 
 Every user error (bad file, linkage that does not assemble) ends as one line per problem on
 stderr and exit code 2, never a traceback.
@@ -499,6 +500,7 @@ def _save_figure(fig, path: Path) -> None:
 from loadcalc import (  # noqa: E402  (the modules register their commands on the app)
     cli_list,  # noqa: F401  list
     cli_schema,  # noqa: F401  schema
+    cli_statics,  # noqa: F401  breakout
     cli_workflow,  # noqa: F401  sweep, compare, export, report
 )
 

@@ -1,0 +1,136 @@
+"""Static analysis through the same model as the runs: a pose held at rest.
+
+At rest (u = 0, u' = 0) Kane's equations reduce to the balance of the generalised active
+forces on the independent coordinates (the cylinder lengths), Σ_k B_k·λ_k = 0: by virtual work
+the cylinder forces that hold a pose against gravity and the external loads
+(:func:`~loadcalc.simulation.initial.holding_forces`). With them the chamber pressures follow
+(:func:`~loadcalc.simulation.initial.static_pressures`, the unloaded chamber at a given
+pressure) and every pin force from the per-body Newton–Euler balance with zero accelerations
+(:func:`~loadcalc.reactions.reactions`). This is exactly the state a run starts from
+(``pipeline.initial_state``), so a static solve and the first sample of a run at rest agree.
+
+Stops: a stop block in contact adds its pad force as one more unknown to the n balance
+equations of the n cylinder forces, so the pose is statically indeterminate (the split between
+the block and the cylinder depends on their stiffnesses). Statics here assume every stop clear
+and raise :class:`StaticsError` at a pose that presses a stop block; the pad channels
+``Fn_<stop>`` are zero.
+
+Units: m, rad, N, N·m, Pa. Pure: no I/O.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.errors import LoadcalcError
+from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
+from loadcalc.numeric.model import NumericModel
+from loadcalc.reactions import Reactions, reactions
+from loadcalc.simulation.initial import holding_forces, static_pressures
+
+
+class StaticsError(LoadcalcError):
+    """A static solve that cannot be made (a stop pressed, an unknown load channel)."""
+
+
+@dataclass(frozen=True)
+class StaticState:
+    """A pose held at rest: cylinder forces, chamber pressures, pin forces."""
+
+    q: np.ndarray  # the pose [m, rad]
+    lam: np.ndarray  # load-channel vector (model.load_names): gravity, F_<cyl>, external
+    cylinders: tuple[str, ...]
+    force: np.ndarray  # (n_cyl,) cylinder forces, + pushes (extends) [N]
+    pressure_piston: np.ndarray | None  # (n_cyl,) [Pa]; None without hydraulics
+    pressure_rod: np.ndarray | None  # (n_cyl,) [Pa]
+    reactions: Reactions  # one sample: pin forces (on 'on' by 'by'), cylinder guides
+
+    def pin_forces(self) -> dict[str, np.ndarray]:
+        """Every joint's force on its ``on`` body by its ``by`` body, ground frame [N]."""
+        r = self.reactions
+        return {name: r.force[0, k].copy() for k, name in enumerate(r.joint_names)}
+
+
+def external_vector(model: NumericModel, loads=None) -> np.ndarray:
+    """The external part of the load-channel vector (channels after gravity and the cylinder
+    forces, in model.load_names order) from a {channel: value} mapping [N, N·m] or a vector.
+
+    Raises StaticsError on an unknown channel, a cylinder or gravity channel, or a stop pad
+    channel (statics assume the stops clear)."""
+    names = model.load_names[1 + model.n_ind :]
+    if loads is None:
+        return np.zeros(len(names))
+    if not isinstance(loads, dict):
+        ext = np.asarray(loads, float)
+        if ext.shape != (len(names),):
+            raise StaticsError(f"external loads: {len(names)} values expected, not {ext.size}")
+        return ext
+    ext = np.zeros(len(names))
+    for name, value in loads.items():
+        if name not in names:
+            raise StaticsError(
+                f"load channel '{name}' is not an external load of the model ({', '.join(names)})"
+            )
+        ext[names.index(name)] = value
+    for k, name in enumerate(names):
+        if name.startswith("Fn_") and ext[k] != 0.0:
+            raise StaticsError(f"load channel '{name}': statics assume the stops clear")
+    return ext
+
+
+def pressed_stops(model: NumericModel, q: np.ndarray) -> list[str]:
+    """The stop blocks pose q presses (relative rotation beyond the contact angle)."""
+    angle = dict(zip(model.topology.q_dep, np.asarray(q, float)[model.n_ind :], strict=True))
+    out = []
+    for name in model.machine.stops:
+        geo = stop_geometry(model.machine, name)
+        rel = relative_rotation(geo, angle[f"th_{geo.body}"], angle.get(f"th_{geo.carrier}", 0.0))
+        if geo.sign * (rel - geo.contact) > 0.0:
+            out.append(name)
+    return out
+
+
+def point_load(model: NumericModel, q: np.ndarray, point, fx: float, fy: float) -> dict:
+    """A force (fx, fy) [N] on the tool body at ``point`` (ground frame [m]) as the model's
+    tool channels: the same force at the cutting edge plus the couple of its offset,
+    Mz = (p − p_edge) × F. Statically exact (the bucket is rigid)."""
+    kin = model.body_kinematics(q, np.zeros(q.size), np.zeros(q.size))
+    d = np.asarray(point, float) - kin.tool_pos[0]
+    return {"Fx_edge": fx, "Fy_edge": fy, "Mz_tool": d[0] * fy - d[1] * fx}
+
+
+def static_state(
+    model: NumericModel, q, loads=None, *, p_other: float | None = None
+) -> StaticState:
+    """The pose q held at rest under gravity and ``loads`` (a {channel: value} mapping of the
+    model's external channels, e.g. ``Fy_edge`` [N], ``Mz_tool`` [N·m], or the external
+    vector): cylinder forces (virtual work), pressures with the unloaded chamber at ``p_other``
+    [Pa] (default the tank pressure), and every pin force (Newton–Euler, zero accelerations).
+
+    Raises StaticsError when q presses a stop block (statically indeterminate)."""
+    q = np.asarray(q, float)
+    pressed = pressed_stops(model, q)
+    if pressed:
+        raise StaticsError(
+            f"the pose presses stop block(s) {', '.join(pressed)}: statics assume the stops "
+            "clear (a stop in contact makes the pose statically indeterminate)"
+        )
+    ext = external_vector(model, loads)
+    force = holding_forces(model, q, ext)
+    lam = model.loads()
+    lam[1 : 1 + model.n_ind] = force
+    lam[1 + model.n_ind :] = ext
+    hyd = model.machine.hydraulics
+    p_pis = p_rod = None
+    if hyd is not None:
+        p_other = hyd.tank_pressure if p_other is None else p_other
+        p_pis, p_rod = static_pressures(model.machine, force, p_other, hyd.tank_pressure)
+    zero = np.zeros(q.size)
+    kin = model.body_kinematics(q, zero, zero)
+    reac = reactions(
+        model, kin.cm_pos[None], np.zeros_like(kin.cm_pos)[None], np.zeros_like(kin.angle)[None],
+        kin.angle[None], kin.joint_pos[None], kin.tool_pos[None], lam[None],
+    )  # fmt: skip
+    return StaticState(q, lam, model.topology.cylinders, force, p_pis, p_rod, reac)

@@ -1,0 +1,156 @@
+"""Statics through the run's own model (loadcalc.statics) and the breakout force
+(loadcalc.breakout): the static solve is the dynamic model at rest — zero accelerations, the pin
+forces of a run's first sample — for every shipped machine, and each breakout force matches an
+independent virtual-work balance on finite differences of assembled poses."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from loadcalc.breakout import breakout, floor_angle, load_point
+from loadcalc.config.loader import load_run
+from loadcalc.numeric.tool_motion import tool_pose
+from loadcalc.pipeline import initial_loads, initial_pose, run_case
+from loadcalc.reactions import body_mass_properties
+from loadcalc.statics import StaticsError, static_state
+from tests.conftest import LOADERS, ROOT, numeric_model
+
+RUNS = ROOT / "configs" / "runs"
+AT_REST = {  # a 0.01 s run started at rest at its initial pose
+    "powerllel_loader": (RUNS / "boom_cycle.yaml", {}),
+    "zbar_loader": (
+        RUNS / "boom_cycle.yaml",
+        {"machine": "../machines/zbar_loader.yaml"},
+    ),
+    "backhoe_dredge": (RUNS / "backhoe_case3_hydraulic.yaml", {}),
+}
+ZBAR_POSE = ("initial_pose.lift=1.68", "initial_pose.tilt=1.88")
+
+
+@pytest.fixture(scope="module", params=list(AT_REST))
+def at_rest(request):
+    path, refs = AT_REST[request.param]
+    sets = ("duration=0.01",) + (ZBAR_POSE if request.param == "zbar_loader" else ())
+    run = load_run(path, sets, references=refs).run
+    return run, run_case(run)
+
+
+def test_the_static_solve_is_the_model_at_rest(at_rest):
+    """At the static cylinder forces Kane's equations give zero accelerations (relative to
+    those of gravity alone, unheld), and the pin forces, cylinder forces and pressures equal
+    the run's first sample (a run starts in static equilibrium)."""
+    run, res = at_rest
+    model = res.model
+    q0 = initial_pose(model, run)
+    st = static_state(model, q0, initial_loads(model, run, q0), p_other=run.initial_rod_pressure)
+    zero = np.zeros(model.n_ind)
+    du, _ = model.accelerations(q0, zero, st.lam)
+    du_gravity, _ = model.accelerations(q0, zero, model.loads())
+    assert np.max(np.abs(du)) <= 1e-9 * np.max(np.abs(du_gravity))
+    th = res.histories
+    first = th.reactions.force[0]
+    assert np.max(np.abs(st.reactions.force[0] - first)) <= 1e-9 * np.max(np.abs(first))
+    assert st.reactions.residual[0] <= 1e-9 * st.reactions.scale[0]
+    f_run = th.loads[0, 1 : 1 + model.n_ind]
+    assert np.allclose(st.force, f_run, rtol=1e-9, atol=1e-9 * np.max(np.abs(f_run)))
+    names = st.reactions.joint_names
+    assert set(st.pin_forces()) == set(names)
+
+
+def test_a_pose_pressing_a_stop_is_refused():
+    """Statics assume the stops clear: a pose beyond a stop's contact angle is an error."""
+    model = numeric_model("powerllel")
+    cyl = model.machine.cylinders
+    for tilt in np.linspace(cyl["tilt"].length_min, cyl["tilt"].length_max, 41):
+        q = model.assemble([1.75, tilt])
+        try:
+            static_state(model, q)
+        except StaticsError as exc:
+            assert "stop" in str(exc)
+            return
+    pytest.fail("no tilt length presses a stop")  # pragma: no cover
+
+
+def _pose_derivatives(model, q, k: int, h: float = 1e-4):
+    """∂(y of every mass centre, y of the breakout point)/∂L_k, the other lengths locked, by
+    a fourth-order central difference of assembled poses (positions only)."""
+    point = load_point(model, q)
+    edge = tool_pose(model, q)[0]
+    i_b = [b.name for b in model.topology.bodies].index(model.machine.tool.body)
+    zero = np.zeros(q.size)
+    th0 = model.body_kinematics(q, zero, zero).angle[i_b]
+    rows = []
+    for step in (-2 * h, -h, h, 2 * h):
+        lengths = q[: model.n_ind].copy()
+        lengths[k] += step
+        qs = model.assemble(lengths, q[model.n_ind :])
+        kin = model.body_kinematics(qs, zero, zero)
+        # the breakout point moves with the bucket: turn its offset from the edge with it
+        dth = kin.angle[i_b] - th0
+        c, s = np.cos(dth), np.sin(dth)
+        d = point - edge
+        p = kin.tool_pos[0] + np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+        rows.append(np.concatenate([kin.cm_pos[:, 1], [p[1]]]))
+    a, b, c2, d2 = rows
+    return (a - 8 * b + 8 * c2 - d2) / (12 * h)
+
+
+@pytest.mark.parametrize("circuit", ["tilt", "lift"])
+@pytest.mark.parametrize("name", LOADERS)
+def test_breakout_matches_a_virtual_work_balance(name, circuit):
+    """With the other cylinder locked, virtual work along the circuit's cylinder gives
+    F_relief = Σ m·g·∂y_cm/∂L + F·∂y_P/∂L (the load −F·ŷ at P), so
+    F = (F_relief − Σ m·g·∂y_cm/∂L)/∂y_P/∂L, from finite differences of assembled poses alone.
+    The pose has the floor level and the edge at ground level (or the boom lowered), and the
+    working chamber is at the relief pressure."""
+    model = numeric_model(name)
+    b = breakout(model, None, circuit)
+    q = b.state.q
+    assert abs(floor_angle(model, q)) < 1e-10
+    assert b.boom_lowered or abs(b.edge[1]) < 1e-10
+    assert np.allclose(b.point, b.edge - [0.1, 0.0], atol=1e-12)
+    k = model.topology.cylinders.index(b.cylinder)
+    deriv = _pose_derivatives(model, q, k)
+    mass, _ = body_mass_properties(model)
+    gravity_term = model.machine.gravity * float(mass @ deriv[:-1])
+    f_hand = (b.relief_force - gravity_term) / deriv[-1]
+    assert f_hand == pytest.approx(b.force, rel=1e-6)
+    assert b.gravity_force == pytest.approx(gravity_term, rel=1e-6)
+    p = b.state.pressure_piston if b.chamber == "piston" else b.state.pressure_rod
+    assert p[k] == pytest.approx(b.pressure, rel=1e-9)
+    assert b.state.force[k] == pytest.approx(b.relief_force, rel=1e-9)
+
+
+def test_a_given_lift_length_levels_the_floor():
+    """breakout(model, lift_length) keeps that lift length and levels the floor."""
+    model = numeric_model("zbar")
+    b = breakout(model, 1.5, "tilt")
+    assert b.lengths["lift"] == pytest.approx(1.5, abs=1e-12)
+    assert abs(floor_angle(model, b.state.q)) < 1e-10
+    assert b.force > 0.0
+
+
+def test_the_breakout_command_prints_both_circuits_and_refuses_a_backhoe():
+    """`loadcalc breakout` reports the forces breakout() solves (to the printed 0.1 kN), units
+    in its table titles; a machine without lift and tilt cylinders is a one-line error."""
+    import subprocess
+    import sys
+
+    exe = str(Path(sys.executable).parent / "loadcalc")
+    path = ROOT / "configs" / "machines" / "powerllel_loader.yaml"
+    done = subprocess.run([exe, "breakout", str(path)], capture_output=True, text=True,
+                          env={**os.environ, "COLUMNS": "200"}, check=False)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    model = numeric_model("powerllel")
+    for circuit in ("tilt", "lift"):
+        force = breakout(model, None, circuit).force / 1e3
+        assert f"breakout by the {circuit} circuit: {force:.1f} kN" in done.stdout
+    assert "[kN]" in done.stdout and "[MPa]" in done.stdout
+    bad = subprocess.run([exe, "breakout", str(ROOT / "configs/machines/backhoe_dredge.yaml")],
+                         capture_output=True, text=True, check=False)  # fmt: skip
+    lines = bad.stderr.strip().splitlines()
+    assert bad.returncode == 2 and len(lines) == 1 and "lift_cylinder" in lines[0]
