@@ -25,8 +25,8 @@ def readme_commands() -> list[str]:
 
 def _written(args: list[str]) -> list[str]:
     """The paths a command says it writes."""
-    return [args[i + 1] for i, a in enumerate(args[:-1]) if a in ("-o", "--output", "--png",
-                                                                  "--plot")]  # fmt: skip
+    flags = ("-o", "--output", "--png", "--envelope", "--plot")
+    return [args[i + 1] for i, a in enumerate(args[:-1]) if a in flags]
 
 
 def test_every_readme_command_runs_as_written(tmp_path):
