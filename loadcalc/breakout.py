@@ -12,8 +12,8 @@ holding force under gravity alone, ∂F_cyl/∂F its change per newton of breako
 pose: the floor at the lip level (inclination α = θ_bucket + ``tool.bucket.edge_angle_deg`` =
 0, the angle the dig kernels use) and the cutting edge at ground level (y = 0), or with the
 boom lowered as far as it goes when the edge cannot reach ground level; or at a given lift
-length, the floor level. The machine's tipping limit is not included (the machine file carries
-no axle or vehicle mass-centre data).
+length, the floor level. The hydraulic limit only: the machine's tipping load
+(loadcalc.tipping) does not cap it here.
 
 Units: m, rad, N, Pa. Pure: no I/O.
 """

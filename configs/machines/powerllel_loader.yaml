@@ -177,10 +177,17 @@ stops:                            # bucket stop blocks on the boom: a pad on the
     plate_radius: 0.30            # [m]
     restitution: 0.5              # [-]
     reference_speed: 0.2          # [m/s]
-vehicle:                          # rimpull relation [W] (33)–(34)
+vehicle:                          # rimpull relation [W] (33)–(34); tipping load
   operating_mass: 17000.0         # [kg]
   tyre_friction: 0.6              # μ_d, tyres on a loose pile floor [-]
   first_gear_speed: 2.0           # V_gear1 [m/s], [W] Table 1
+  # chassis for the tipping load (illustrative, not a maker's figures): the vehicle without the
+  # linkage; operating_mass = mass + the linkage's 5244 kg (6 bodies 4745 kg, 2 lift cylinders
+  # 354 kg, the tilt cylinder 145 kg)
+  front_axle: [1.00, 0.0]         # front wheels' ground contact, 1.00 m ahead of the boom pivot [m]
+  rear_axle: [-2.45, 0.0]         # rear wheels' ground contact: 3.45 m wheelbase [m]
+  mass_centre: [-2.05, 1.20]      # frame, engine, cab, counterweight: 0.40 m ahead of the rear axle [m]
+  mass: 11756.0                   # 17000 − 5244 [kg]
 hydraulics:                       # [W] §2.2 and Table 1
   oil_density: 900.0              # [kg/m³]
   bulk_modulus: 2.0e9             # effective, hoses included [Pa]

@@ -143,10 +143,17 @@ stops:                            # bucket stop blocks on the boom (pads on the 
     plate_radius: 0.30            # [m]
     restitution: 0.5              # [-]
     reference_speed: 0.2          # [m/s]
-vehicle:                          # rimpull relation [W] (33)–(34)
+vehicle:                          # rimpull relation [W] (33)–(34); tipping load
   operating_mass: 17000.0         # [kg]
   tyre_friction: 0.6              # μ_d, tyres on a loose pile floor [-]
   first_gear_speed: 2.0           # V_gear1 [m/s], [W] Table 1
+  # chassis for the tipping load (illustrative, not a maker's figures): the vehicle without the
+  # linkage; operating_mass = mass + the linkage's 4720 kg (4 bodies 4090 kg, 2 lift cylinders
+  # 400 kg, the tilt cylinder 230 kg)
+  front_axle: [0.0, 0.0]          # front wheels' ground contact: the frame origin [m]
+  rear_axle: [-3.35, 0.0]         # rear wheels' ground contact: 3.35 m wheelbase [m]
+  mass_centre: [-2.75, 1.20]      # frame, engine, cab, counterweight: 0.60 m ahead of the rear axle [m]
+  mass: 12280.0                   # 17000 − 4720 [kg]
 hydraulics:                       # same circuit data as the Powerllel example
   oil_density: 900.0              # [kg/m³]
   bulk_modulus: 2.0e9             # [Pa]

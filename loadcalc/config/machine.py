@@ -159,6 +159,46 @@ class Vehicle(Strict):
         gt=0.0, le=1.5, description="dynamic tyre–ground friction coefficient μ_d [-]"
     )
     first_gear_speed: PositiveFloat = Field(description="first-gear speed V_gear1 [m/s]")
+    # the chassis for the tipping load (loadcalc/tipping.py): all four or none
+    front_axle: Vec2 | None = Field(
+        default=None,
+        description="front wheels' ground contact (the front axle projected to the ground "
+        "line), ground frame (x, y) [m]; the tipping line of a straight machine",
+    )
+    rear_axle: Vec2 | None = Field(
+        default=None,
+        description="rear wheels' ground contact (the rear axle projected to the ground line), "
+        "ground frame (x, y) [m]; behind (−x of) front_axle",
+    )
+    mass_centre: Vec2 | None = Field(
+        default=None,
+        description="mass centre of the vehicle without the linkage (frame, engine, "
+        "counterweight, cab), ground frame (x, y) [m]",
+    )
+    mass: PositiveFloat | None = Field(
+        default=None,
+        description="mass of the vehicle without the linkage [kg]; operating_mass = this + "
+        "the linkage's bodies and cylinders",
+    )
+
+    @model_validator(mode="after")
+    def _chassis(self) -> Vehicle:
+        names = ("front_axle", "rear_axle", "mass_centre", "mass")
+        given = [n for n in names if getattr(self, n) is not None]
+        if given and len(given) < len(names):
+            missing = ", ".join(n for n in names if n not in given)
+            raise ValueError(f"{', '.join(given)} given without {missing} (all four or none)")
+        if given and not self.front_axle[0] > self.rear_axle[0]:
+            raise ValueError(
+                f"front_axle x = {self.front_axle[0]:g} m is not ahead (+x) of rear_axle "
+                f"x = {self.rear_axle[0]:g} m"
+            )
+        if given and not self.mass < self.operating_mass:
+            raise ValueError(
+                f"mass {self.mass:g} kg (without the linkage) is not below operating_mass "
+                f"{self.operating_mass:g} kg"
+            )
+        return self
 
 
 class Tool(Strict):

@@ -50,6 +50,8 @@ MACHINE = (
     Range("hydraulics.functions.*.dead_volume_piston", 1.0e-5, 1.0, "m³", "dead and hose volume"),
     Range("hydraulics.functions.*.dead_volume_rod", 1.0e-5, 1.0, "m³", "dead and hose volume"),
     Range("hydraulics.functions.*.valve_area.*", 0.0, 1.0e-3, "m²", "a spool's metering area"),
+    # a 2–60 t loader less its linkage (the chassis: about 70 % of the operating mass)
+    Range("vehicle.mass", 1000.0, 5.0e4, "kg", "a vehicle without its linkage"),
 )
 SOIL = (
     Range("density", 1000.0, 2300.0, "kg/m³", "a soil in bulk"),
