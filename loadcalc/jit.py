@@ -35,7 +35,7 @@ def cache_dir() -> Path:
 NEVER_COMPILED = ("results", "sweep", "cli.py", "cli_common.py", "cli_workflow.py",
                   "cli_sensitivity.py", "cli_schema.py", "plotting.py", "pipeline.py",
                   "__main__.py", "cli_list.py", "cli_statics.py", "statics.py",
-                  "breakout.py")  # fmt: skip
+                  "breakout.py", "tipping.py")  # fmt: skip
 """Top-level names (packages or modules) of loadcalc outside the compiled code's reach."""
 
 
