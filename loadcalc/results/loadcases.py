@@ -184,6 +184,7 @@ def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
         if not every and not needed(table.kind[r], float(table.value[r])):
             continue
         groups.setdefault((table.case[r], float(table.time[r])), []).append(r)
+    points = {case: prescribed_points(table.configs.get(case, "")) for case, _ in groups}
     cases = []
     for (case, time), rows in groups.items():
         r = rows[0]
@@ -191,7 +192,7 @@ def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
         lc = part_load_case(
             table.machines[case], part, table.names, table.concurrent[r], governs[0], case,
             time, phase=table.phase[r], mechanism=table.mechanism[r],
-            loads=prescribed_points(table.configs.get(case, "")),
+            loads=points[case],
         )  # fmt: skip
         cases.append(replace(lc, governs=governs))
     return cases

@@ -116,18 +116,25 @@ def test_case1_steady_deviation_is_j_kinv_jt_df():
     assert 0.03 < np.linalg.norm(due - bare) / np.linalg.norm(bare) < 0.10
 
 
-def _static_servo_pose(model, k, l_ref, f0, ext, q_guess):
-    """The servos' static equilibrium of tools/backhoe_cases.py (the numbers of the docs), by
-    Newton on the lengths over assembled poses (independent of the integrator)."""
+def _cases_tool():
+    """tools/backhoe_cases.py, which makes the numbers of docs/backhoe.md: its servo statics
+    (Newton on the lengths over assembled poses) and its damped linearised modes, both
+    independent of the integrator."""
     import importlib.util
     import sys
 
-    spec = importlib.util.spec_from_file_location("backhoe_cases", ROOT / "tools" /
-                                                  "backhoe_cases.py")  # fmt: skip
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault(spec.name, module)  # its dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module.static_servo_pose(model, k, l_ref, f0, ext, q_guess)
+    if "backhoe_cases" not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            "backhoe_cases", ROOT / "tools" / "backhoe_cases.py"
+        )
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["backhoe_cases"] = module  # its dataclasses look their module up there
+        spec.loader.exec_module(module)
+    return sys.modules["backhoe_cases"]
+
+
+def _static_servo_pose(model, k, l_ref, f0, ext, q_guess):
+    return _cases_tool().static_servo_pose(model, k, l_ref, f0, ext, q_guess)
 
 
 def test_case1_at_40_t_is_the_nonlinear_static_equilibrium_of_the_servos():
@@ -151,19 +158,9 @@ def test_case1_at_40_t_is_the_nonlinear_static_equilibrium_of_the_servos():
 
 def _damped_modes(mass, stiffness, damping):
     """Eigenvalues (upper half plane, by frequency) and left eigenvectors of the state matrix
-    of M·x'' + C·x' + K·x = 0."""
-    n = mass.shape[0]
-    a = np.block(
-        [
-            [np.zeros((n, n)), np.eye(n)],
-            [-np.linalg.solve(mass, stiffness), -np.linalg.solve(mass, damping)],
-        ]
-    )
-    lam, right = np.linalg.eig(a)
-    left = np.linalg.inv(right)
-    keep = np.flatnonzero(lam.imag > 0)
-    keep = keep[np.argsort(lam[keep].imag)]
-    return lam[keep], left[keep]
+    of M·x'' + C·x' + K·x = 0 (tools/backhoe_cases.damped_modes)."""
+    lam, _, left = _cases_tool().damped_modes(mass, stiffness, damping)
+    return lam, left
 
 
 def test_case3_servo_rings_at_the_damped_linearised_modes():
