@@ -12,8 +12,12 @@ holding force under gravity alone, ∂F_cyl/∂F its change per newton of breako
 pose: the floor at the lip level (inclination α = θ_bucket + ``tool.bucket.edge_angle_deg`` =
 0, the angle the dig kernels use) and the cutting edge at ground level (y = 0), or with the
 boom lowered as far as it goes when the edge cannot reach ground level; or at a given lift
-length, the floor level. The hydraulic limit only: the machine's tipping load
-(loadcalc.tipping) does not cap it here.
+length, the floor level.
+
+Tipping caps it: the downward load ahead of the front wheels lifts the rear axle at
+F_tip = Σ m_i·g·(x_f − x_i) / (x_P − x_f) (loadcalc.support, with the machine's chassis and
+axles; the moment balance of the whole machine about the front wheels' ground contact). The
+breakout force is min(F, F_tip), and the state is solved at it.
 
 Units: m, rad, N, Pa. Pure: no I/O.
 """
@@ -29,6 +33,7 @@ from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.tool_motion import tool_jacobian, tool_pose
 from loadcalc.statics import StaticsError, StaticState, point_load, static_state
+from loadcalc.support import axle_reactions, has_chassis
 
 OFFSET = 0.1  # load point behind the tip of the cutting edge, along the floor [m]
 CIRCUITS = ("tilt", "lift")
@@ -40,7 +45,10 @@ class Breakout:
 
     circuit: str  # "tilt" (bucket breakout) or "lift" (lift breakout)
     cylinder: str  # that circuit's cylinder
-    force: float  # F, vertical upward force on the load [N]
+    force: float  # the breakout force: min(hydraulic, tipping) [N]
+    hydraulic: float  # F at the circuit's relief, vertical upward force on the load [N]
+    tipping: float | None  # F at which the rear axle lifts [N]; None: no chassis given
+    limit: str  # "relief" or "tipping": what sets ``force``
     point: np.ndarray  # load point, ground frame [m]
     edge: np.ndarray  # cutting-edge tip, ground frame [m]
     lengths: dict[str, float]  # the pose: every cylinder's pin-to-pin length [m]
@@ -140,25 +148,44 @@ def breakout(
         chamber, f_rel = "piston", p_rel * a_p - p_tank * a_r
     else:
         chamber, f_rel = "rod", p_tank * a_p - p_rel * a_r
-    force = (f_rel - f0[i]) / slope[i]
-    if not force > 0.0:
+    hydraulic = (f_rel - f0[i]) / slope[i]
+    if not hydraulic > 0.0:
         raise StaticsError(
             f"breakout by {circuit}: the {cname} cylinder at relief does not even hold the "
             f"pose under gravity ({f0[i]:.4g} N needed, {f_rel:.4g} N at relief)"
         )
+    tipping = tipping_force(model, q, point)
+    force, limit = (tipping, "tipping") if tipping is not None and tipping < hydraulic \
+        else (hydraulic, "relief")  # fmt: skip
     state = static_state(model, q, point_load(model, q, point, 0.0, -force))
     others = [k for k in range(model.n_ind) if k != i]
     held = all(_within_relief(model, state, k) for k in others)
     limits = [_port_limit(model, k, f0[k], slope[k]) for k in others]
     limits = [x for x in limits if x is not None]
     return Breakout(
-        circuit=circuit, cylinder=cname, force=float(force), point=point,
+        circuit=circuit, cylinder=cname, force=float(force), hydraulic=float(hydraulic),
+        tipping=tipping, limit=limit, point=point,
         edge=tool_pose(model, q)[0], lengths=dict(zip(model.topology.cylinders,
         map(float, q[: model.n_ind]), strict=True)), boom_lowered=lowered, pressure=p_rel,
         chamber=chamber, relief_force=float(f_rel), gravity_force=float(f0[i]),
         influence=float(slope[i]), state=state, other_within_relief=held,
         held_limit=min(limits) if limits else None,
     )  # fmt: skip
+
+
+def tipping_force(model: NumericModel, q: np.ndarray, point) -> float | None:
+    """The vertical downward load [N] at ``point`` at which the rear axle lifts at pose q
+    (the rear reaction is affine in it, loadcalc.support); None without the chassis given, or
+    when the load does not unload the rear axle (the point behind the front wheels)."""
+    if not has_chassis(model):
+        return None
+    zero = np.zeros(q.size)
+    cm = model.body_kinematics(q, zero, zero).cm_pos
+    r0 = float(axle_reactions(model, cm, point, 0.0, 0.0).rear)
+    r1 = float(axle_reactions(model, cm, point, 0.0, -1.0).rear) - r0
+    if not r1 < 0.0:
+        return None
+    return -r0 / r1
 
 
 def _within_relief(model: NumericModel, state: StaticState, k: int) -> bool:

@@ -38,13 +38,16 @@ def breakout(
         results = [solve(model, lift, c, offset=offset) for c in CIRCUITS]
     except LoadcalcError as exc:
         fail(f"{machine_file}: {exc}" if str(machine_file) not in str(exc) else str(exc))
-    table = Table(title=f"{machine.name}: breakout (hydraulic limit; tipping not included)")
-    for col in ("circuit", "force [kN]", "relief [MPa]", "chamber", "held within relief",
+    table = Table(title=f"{machine.name}: breakout, the smaller of the relief and tipping limits")
+    for col in ("circuit", "force [kN]", "set by", "at relief [kN]", "tipping [kN]",
+                "relief [MPa]", "chamber", "held within relief",
                 *(f"{c} [m]" for c in model.topology.cylinders)):  # fmt: skip
         table.add_column(escape(col), justify="left" if col == "circuit" else "right")
     for b in results:
         table.add_row(
-            b.circuit, f"{b.force / 1e3:.1f}", f"{b.pressure / 1e6:.2f}", b.chamber,
+            b.circuit, f"{b.force / 1e3:.1f}", b.limit, f"{b.hydraulic / 1e3:.1f}",
+            "–" if b.tipping is None else f"{b.tipping / 1e3:.1f}",
+            f"{b.pressure / 1e6:.2f}", b.chamber,
             "yes" if b.other_within_relief else f"no (at {b.held_limit / 1e3:.1f} kN)",
             *(f"{b.lengths[c]:.4f}" for c in model.topology.cylinders),
         )  # fmt: skip

@@ -35,17 +35,20 @@ def cache_dir() -> Path:
 NEVER_COMPILED = ("results", "sweep", "cli.py", "cli_common.py", "cli_workflow.py",
                   "cli_sensitivity.py", "cli_schema.py", "plotting.py", "pipeline.py",
                   "__main__.py", "cli_list.py", "cli_statics.py", "statics.py",
-                  "breakout.py", "tipping.py")  # fmt: skip
-"""Top-level names (packages or modules) of loadcalc outside the compiled code's reach."""
+                  "breakout.py", "tipping.py", "stall.py", "support.py", "static_cases.py",
+                  "config/catalogue.py")  # fmt: skip
+"""Paths (packages or modules, relative to the package) of loadcalc outside the compiled code's
+reach."""
 
 
 def compiled_sources() -> list[Path]:
     """Every source file of loadcalc that compiled code can reach (all but NEVER_COMPILED)."""
     root = Path(__file__).resolve().parent
-    return [
-        p for p in sorted(root.rglob("*.py"))
-        if p.relative_to(root).parts[0] not in NEVER_COMPILED
-    ]  # fmt: skip
+
+    def excluded(rel: Path) -> bool:
+        return any(rel.parts[: len(Path(n).parts)] == Path(n).parts for n in NEVER_COMPILED)
+
+    return [p for p in sorted(root.rglob("*.py")) if not excluded(p.relative_to(root))]
 
 
 def source_digest() -> str:

@@ -28,6 +28,7 @@ from loadcalc.errors import LoadcalcError
 from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
 from loadcalc.numeric.model import NumericModel
 from loadcalc.reactions import Reactions, reactions
+from loadcalc.simulation.histories import TimeHistories
 from loadcalc.simulation.initial import holding_forces, static_pressures
 
 
@@ -134,3 +135,49 @@ def static_state(
         kin.angle[None], kin.joint_pos[None], kin.tool_pos[None], lam[None],
     )  # fmt: skip
     return StaticState(q, lam, model.topology.cylinders, force, p_pis, p_rod, reac)
+
+
+def static_histories(
+    model: NumericModel, poses: np.ndarray, pose: np.ndarray, lam: np.ndarray,
+    factor: float = 1.0,
+) -> TimeHistories:  # fmt: skip
+    """Static states as the samples of a run (``t`` = the state's index, 0, 1, …), for the
+    same channels, tables and exports: the distinct ``poses`` (m, n_q), the pose index of every
+    state ``pose`` (n,) and its load-channel vector ``lam`` (n, n_load) with gravity first.
+
+    ``factor`` is the case's design factor f: every load is multiplied by f, the self-weight
+    as a vertical load factor (every body accelerates at (f − 1)·g upwards, so that gravity and
+    inertia together load it with f·m·g and every free body closes); the cylinder forces, the
+    pressures and the pin forces are f times those of the state. Pressures: each cylinder's
+    force carried by the chamber it loads, the other at tank pressure; the supply at tank (the
+    spools closed). Without hydraulics the pressures are zero."""
+    poses, pose, lam = np.asarray(poses, float), np.asarray(pose, int), np.array(lam, float)
+    n, nq, n_cyl = pose.size, poses.shape[1], model.n_ind
+    zero = np.zeros(nq)
+    kins = [model.body_kinematics(q, zero, zero) for q in poses]
+    cm = np.array([k.cm_pos for k in kins])[pose]
+    angle = np.array([k.angle for k in kins])[pose]
+    jpos = np.array([k.joint_pos for k in kins])[pose]
+    tool = np.array([k.tool_pos for k in kins])[pose]
+    g = model.machine.gravity
+    lam[:, 1:] *= factor
+    acc = np.zeros_like(cm)
+    acc[:, :, 1] = (factor - 1.0) * g
+    force = lam[:, 1 : 1 + n_cyl]
+    hyd = model.machine.hydraulics
+    p_tank = hyd.tank_pressure if hyd is not None else 0.0
+    if hyd is not None:
+        pp = [static_pressures(model.machine, f, p_tank, p_tank) for f in force]
+        p_pis, p_rod = np.array([p[0] for p in pp]), np.array([p[1] for p in pp])
+    else:
+        p_pis = p_rod = np.zeros((n, n_cyl))
+    alpha = np.zeros_like(angle)
+    reac = reactions(model, cm, acc, alpha, angle, jpos, tool, lam)
+    zeros_q, zeros_c = np.zeros((n, nq)), np.zeros((n, n_cyl))
+    return TimeHistories(
+        t=np.arange(n, dtype=float), q=poses[pose], u=zeros_q, du=zeros_q, cm_pos=cm,
+        cm_vel=np.zeros_like(cm), cm_acc=acc, angle=angle, omega=alpha, alpha=alpha,
+        tool_pos=tool, tool_vel=np.zeros_like(tool), throw=zeros_c,
+        supply_pressure=np.full(n, p_tank), valve_flow_piston=zeros_c, valve_flow_rod=zeros_c,
+        pressure_piston=p_pis, pressure_rod=p_rod, force=force, loads=lam, reactions=reac,
+    )  # fmt: skip

@@ -16,7 +16,7 @@ from loadcalc.config.loader import load_run
 from loadcalc.numeric.tool_motion import tool_pose
 from loadcalc.pipeline import initial_loads, initial_pose, run_case
 from loadcalc.reactions import body_mass_properties
-from loadcalc.statics import StaticsError, static_state
+from loadcalc.statics import StaticsError, point_load, static_state
 from tests.conftest import LOADERS, ROOT, numeric_model
 
 RUNS = ROOT / "configs" / "runs"
@@ -118,11 +118,32 @@ def test_breakout_matches_a_virtual_work_balance(name, circuit):
     mass, _ = body_mass_properties(model)
     gravity_term = model.machine.gravity * float(mass @ deriv[:-1])
     f_hand = (b.relief_force - gravity_term) / deriv[-1]
-    assert f_hand == pytest.approx(b.force, rel=1e-6)
+    assert f_hand == pytest.approx(b.hydraulic, rel=1e-6)
     assert b.gravity_force == pytest.approx(gravity_term, rel=1e-6)
-    p = b.state.pressure_piston if b.chamber == "piston" else b.state.pressure_rod
+    at_relief = static_state(model, q, point_load(model, q, b.point, 0.0, -b.hydraulic))
+    p = at_relief.pressure_piston if b.chamber == "piston" else at_relief.pressure_rod
     assert p[k] == pytest.approx(b.pressure, rel=1e-9)
-    assert b.state.force[k] == pytest.approx(b.relief_force, rel=1e-9)
+    assert at_relief.force[k] == pytest.approx(b.relief_force, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", LOADERS)
+def test_breakout_is_capped_where_the_rear_axle_lifts(name):
+    """The tipping cap equals the hand moment balance of the whole machine about the front
+    wheels' ground contact, F_tip·(x_P − x_f) = Σ m_i·g·(x_f − x_i) (chassis and every body at
+    the pose), and the breakout force is the smaller of it and the relief limit."""
+    model = numeric_model(name)
+    v = model.machine.vehicle
+    for circuit in ("tilt", "lift"):
+        b = breakout(model, None, circuit)
+        zero = np.zeros(b.state.q.size)
+        cm = model.body_kinematics(b.state.q, zero, zero).cm_pos
+        mass, _ = body_mass_properties(model)
+        g = model.machine.gravity
+        x_f = v.front_axle[0]
+        moment = g * (float(mass @ (x_f - cm[:, 0])) + v.mass * (x_f - v.mass_centre[0]))
+        assert b.tipping == pytest.approx(moment / (b.point[0] - x_f), rel=1e-6)
+        assert b.force == pytest.approx(min(b.hydraulic, b.tipping), rel=1e-12)
+        assert b.limit == ("tipping" if b.tipping < b.hydraulic else "relief")
 
 
 def test_a_given_lift_length_levels_the_floor():

@@ -65,7 +65,7 @@ def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
     hashed = set(compiled_sources())
     every = set(root.rglob("*.py"))
     assert hashed < every and root / "jit.py" in hashed and root / "cli.py" not in hashed
-    excluded = {n.removesuffix(".py") for n in NEVER_COMPILED}
+    excluded = [n.removesuffix(".py").replace("/", ".") for n in NEVER_COMPILED]
     for path in every - hashed:
         text = path.read_text()
         assert "@kernel" not in text and "njit" not in text and "kernel(" not in text, path
@@ -78,7 +78,7 @@ def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
             else:
                 continue
             for mod in mods:
-                parts = mod.split(".")
-                assert not (parts[0] == "loadcalc" and len(parts) > 1 and parts[1] in excluded), (
-                    f"{path} imports {mod}"
-                )
+                inside = mod.removeprefix("loadcalc.") if mod.startswith("loadcalc.") else None
+                assert inside is None or not any(
+                    inside == e or inside.startswith(e + ".") for e in excluded
+                ), f"{path} imports {mod}"
