@@ -67,3 +67,84 @@ def breakout(
     out.print(pins)
     for b in results:
         out.print(f"breakout by the {b.circuit} circuit: {b.force / 1e3:.1f} kN", level="result")
+
+
+@app.command()
+def tipping(machine_file: Path):
+    """Static tipping load, rated operating capacity and hydraulic lift capacity of a straight
+    loader (ISO 14397-1 / ISO 8313 as read in docs/loadcases.md), from the machine's chassis,
+    axles and linkage."""
+    from loadcalc.config.loader import load_machine
+    from loadcalc.numeric.model import NumericModel
+    from loadcalc.tipping import lift_capacity, tipping_load, tipping_pose
+
+    try:
+        machine = load_machine(machine_file)
+        with status("loading equations of motion (derived once per topology, then cached)"):
+            model = NumericModel(machine)
+        tip = tipping_load(model, tipping_pose(model))
+        cap = lift_capacity(model)
+    except LoadcalcError as exc:
+        fail(f"{machine_file}: {exc}" if str(machine_file) not in str(exc) else str(exc))
+    table = Table(title=f"{machine.name}: tipping and lift capacity (straight machine)")
+    for col in ("quantity", "value", "unit", "at"):
+        table.add_column(col, justify="left" if col in ("quantity", "at") else "right")
+    pose = ", ".join(f"{c} {v:.4f} m" for c, v in tip.lengths.items())
+    table.add_row("static tipping load", f"{tip.load:.0f}", "kg", f"tipping pose: {pose}")
+    table.add_row("rated operating capacity (50 %)", f"{tip.rated_operating_capacity:.0f}",
+                  "kg", "upper bound of the full-turn value")  # fmt: skip
+    table.add_row("hydraulic lift capacity", f"{cap.load:.0f}", "kg",
+                  f"lift {cap.at.lift_length:.4f} m, set by the {cap.at.limit} relief")  # fmt: skip
+    out.print(table)
+    out.print(f"static tipping load: {tip.load:.0f} kg", level="result")
+
+
+@app.command()
+def loadcases(
+    catalogue_file: Path,
+    output: Annotated[Path, typer.Option("-o", "--output", help="output directory")],
+    overwrite: Annotated[
+        bool,
+        typer.Option(
+            "--overwrite", help="write into a non-empty directory that loadcalc did not create"
+        ),
+    ] = False,
+):
+    """Run a load-case catalogue (configs/loadcases/*.yaml: breakout, tipping, rated load,
+    lift capacity, relief stall, static poses, each with its standard and design factor) and
+    write the tables, HDF5, case files and loadcases.csv a sweep writes: compare, report and
+    export read them as a sweep's."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from loadcalc.cli_common import err
+    from loadcalc.sweep.catalogue import run_catalogue
+
+    try:
+        with Progress(
+            TextColumn("load cases"), BarColumn(), MofNCompleteColumn(),
+            TextColumn("{task.fields[last]}"), TimeElapsedColumn(), console=err,
+            transient=True, disable=not err.is_terminal,
+        ) as bar:  # fmt: skip
+            task = bar.add_task("loadcases", total=None, last="")
+
+            def on_case(name, ok, done, total):
+                bar.update(task, completed=done, total=total, last=name + ("" if ok else " FAILED"))
+
+            summary = run_catalogue(catalogue_file, output, overwrite=overwrite, on_case=on_case)
+    except LoadcalcError as exc:
+        fail(str(exc))
+    except OSError as exc:
+        fail(f"{exc.filename or output}: cannot write results: {exc.strerror or exc}")
+    table = Table(title=escape(f"{catalogue_file.name}: load cases (results before the factor)"))
+    for col in ("case", "result", "unit", "what sets it"):
+        table.add_column(col, justify="right" if col == "result" else "left")
+    for name, value, unit, note in summary.results:
+        table.add_row(name, "–" if value != value else f"{value:.6g}", unit, escape(note))
+    out.print(table)
+    for name, error in summary.failed:
+        err.print(f"{catalogue_file}: case {name} failed: {error}", markup=False, highlight=False)
+    out.print(f"{summary.cases} load cases, {len(summary.failed)} failed; tables in {output}")
+    if summary.extremes is None:
+        raise typer.Exit(2)
+    if summary.failed:
+        raise typer.Exit(3)

@@ -247,20 +247,32 @@ def report(
         "report.md"
     ),
     governing: Annotated[int, typer.Option(help="governing cases plotted over time")] = 3,
-):
-    """Write a report of a run's or a sweep's results: tables and plots (Markdown or HTML).
+    stall: Annotated[
+        Path | None,
+        typer.Option(help="results of `loadcalc loadcases`: the sweep's pins against its "
+                     "relief-stall envelope"),
+    ] = None,
+):  # fmt: skip
+    """Write a report of a run's, a sweep's or a load-case catalogue's results: tables and
+    plots (Markdown or HTML).
 
     For a sweep, the governing cases are re-run (deterministic) into RESULTS/governing/ from
     each case's own resolved run, unless a history of the same inputs (hash) is there or was
-    kept by the sweep."""
+    kept by the sweep. With --stall, the report states per pin whether the sweep's envelope
+    lies inside the catalogue's relief-stall envelope, and by what margin."""
     from loadcalc.results.report import governing_cases, write_report
+    from loadcalc.results.sweep_store import read_manifest
 
     try:
         histories: dict[str, Path] = {}
-        if (results / "extremes.h5").exists():
+        sweep = (results / "extremes.h5").exists()
+        if stall is not None and not sweep:
+            fail(f"{results}: --stall: needs a sweep's results (extremes.h5), not a run's")
+        static = sweep and (read_manifest(results) or {}).get("kind") == "loadcases"
+        if sweep and not static:  # static load cases have no histories
             histories = _governing_histories(results, governing_cases(results, governing))
         output.parent.mkdir(parents=True, exist_ok=True)
-        write_report(results, output, histories)
+        write_report(results, output, histories, stall=stall)
     except LoadcalcError as exc:
         fail(str(exc))
     except OSError as exc:

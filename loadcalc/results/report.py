@@ -88,15 +88,19 @@ def render_html(blocks: list[Block], base: Path) -> str:
     return _render(False, blocks, base)
 
 
-def write_report(results: Path, output: Path, histories: dict[str, Path], top: int = 15) -> None:
+def write_report(
+    results: Path, output: Path, histories: dict[str, Path], top: int = 15,
+    stall: Path | None = None,
+) -> None:  # fmt: skip
     """Write the report (Markdown, or HTML if ``output`` ends in .html) and its figures.
 
     ``histories``: results.h5 of the governing cases of a sweep (loadcalc report finds or re-runs
-    them); one whose inputs hash is not its case's is not plotted."""
+    them); one whose inputs hash is not its case's is not plotted. ``stall``: a load-case
+    catalogue's results, to set a sweep's pin envelopes against its relief stall."""
     results, output = Path(results), Path(output)
     figures = output.parent / f"{output.stem}_files"
     if (results / "extremes.h5").exists():
-        blocks = sweep_blocks(results, figures, histories, top)
+        blocks = sweep_blocks(results, figures, histories, top, stall)
     elif (results / "results.h5").exists():
         blocks = run_blocks(results, figures, top)
     else:

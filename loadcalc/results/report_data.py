@@ -268,10 +268,15 @@ def _machine_title(machines: dict[str, str]) -> str:
 # --- a sweep --------------------------------------------------------------------------------
 
 
-def sweep_blocks(results: Path, figures: Path, histories: dict[str, Path], top: int) -> list[Block]:
-    """Report blocks of a sweep directory."""
+def sweep_blocks(
+    results: Path, figures: Path, histories: dict[str, Path], top: int, stall: Path | None = None
+) -> list[Block]:
+    """Report blocks of a sweep directory (or of a load-case catalogue's results, which have
+    no histories and no fatigue); with ``stall``, a catalogue's results, the pins against its
+    relief-stall envelope (:func:`stall_blocks`)."""
     table = read_table(results)
     manifest = read_manifest(results) or {}
+    catalogue = manifest.get("kind") == "loadcases"
     cases = _csv(results / "cases.csv")
     failed = [c for c in cases if c["status"] == "failed"]
     inputs = {c["case"]: case_inputs(results, c["case"]) for c in cases if c["status"] == "done"}
@@ -296,8 +301,9 @@ def sweep_blocks(results: Path, figures: Path, histories: dict[str, Path], top: 
         ("Report written (UTC)", _now()),
         ("Results folder", results.resolve().name),
     ])  # fmt: skip
+    what = "load cases" if catalogue else "sweep"
     blocks: list[Block] = [
-        ("h1", f"loadcalc report: sweep {name}, {_machine_title(machines)}"),
+        ("h1", f"loadcalc report: {what} {name}, {_machine_title(machines)}"),
         ("facts", facts),
         ("h2", "Governing load cases (largest extremes) by mechanism"),
         ("p", "Each row is a balanced load case: extremes.csv holds every channel at that "
@@ -305,6 +311,8 @@ def sweep_blocks(results: Path, figures: Path, histories: dict[str, Path], top: 
               "phase and mechanism governing it (docs/results.md)."),
         *_by_mechanism(table, top),
     ]  # fmt: skip
+    if catalogue:
+        blocks += _catalogue_blocks(results)
     if failed:
         rows = [(c["case"], c["parameters"], c["error"]) for c in failed]
         header = ("case", "parameters", "error")
@@ -317,6 +325,11 @@ def sweep_blocks(results: Path, figures: Path, histories: dict[str, Path], top: 
            "are in envelope.csv.")  # fmt: skip
     blocks += [("h2", "Pin-force envelopes (body frames, all cases)"),
                ("img", Figure(figures / "envelopes.png", alt))]  # fmt: skip
+    if stall is not None:
+        blocks += stall_blocks(joints, env, stall)
+    if catalogue:
+        blocks += [("h2", "Every extreme row"), ("table", _every_row(table, "extremes.csv"))]
+        return blocks
     fat = _csv(results / "fatigue.csv")
     fat.sort(key=lambda r: -float(r["DEL (weighted)"]))
     rows = []
@@ -339,6 +352,58 @@ def sweep_blocks(results: Path, figures: Path, histories: dict[str, Path], top: 
     )  # fmt: skip
     blocks += [("h2", "Cases"), ("table", params)]
     return blocks
+
+
+def _catalogue_blocks(results: Path) -> list[Block]:
+    """The catalogue's cases: kind, standard, design factor, headline result."""
+    rows = []
+    for r in _csv(results / "loadcases.csv"):
+        value = float(r["result"])
+        shown = "–" if value != value else (
+            _scaled(value, r["unit"])[0] + " " + _scaled(value, r["unit"])[1])  # fmt: skip
+        rows.append((r["case"], r["kind"], r["standard"], r["design factor"], shown, r["note"]))
+    header = ("case", "kind", "standard", "design factor", "result", "what sets it")
+    caption = (
+        "Every load case of the catalogue; results before the design factor, which "
+        "multiplies every load of its case (self-weight included) in the tables"
+    )
+    return [("h2", "Load cases"), ("table", Table(header, rows, caption))]
+
+
+def stall_blocks(joints: tuple[str, ...], env: np.ndarray, stall: Path) -> list[Block]:
+    """Per pin: whether this envelope lies inside the relief-stall envelope of the catalogue
+    results ``stall`` (loadcalc.results.stall_margin), and by what margin."""
+    from loadcalc.results.stall_margin import sector_label, stall_margins
+    from loadcalc.results.store_read import stall_envelope
+
+    stall_joints, stall_env, cases = stall_envelope(stall)
+    try:
+        margins = stall_margins(joints, env, stall_joints, stall_env)
+    except ValueError as exc:
+        raise ConfigError([Issue(str(stall), "--stall", str(exc))]) from None
+    rows = [
+        (m.joint, f"{m.sweep_max / 1e3:.1f}", f"{m.stall_max / 1e3:.1f}", f"{100 * m.margin:.1f}",
+         "–" if m.sector < 0 else f"{100 * m.sector_margin:.1f}" if np.isfinite(m.sector_margin)
+         else "no stall state", sector_label(m.sector), "yes" if m.inside else "no")
+        for m in margins
+    ]  # fmt: skip
+    outside = [m.joint for m in margins if not m.inside]
+    verdict = (
+        "Every pin's dig-cycle envelope lies inside the relief-stall envelope."
+        if not outside
+        else f"Outside the relief-stall envelope in some direction: {', '.join(outside)}."
+    )
+    header = ("pin", "largest here [kN]", "largest in stall [kN]", "margin [%]",
+              "tightest sector margin [%]", "tightest sector", "inside")  # fmt: skip
+    caption = (
+        "Per pin: margin = 1 − largest here / largest in stall; tightest sector: the "
+        "10° direction sector (joint's body frame) where this envelope comes closest to "
+        f"the stall's; stall cases {', '.join(cases)} of {stall.resolve().name}"
+    )
+    text = (f"The pin-force envelopes here against the relief-stall envelope of "
+            f"{stall.resolve().name} ({', '.join(cases)}). {verdict}")  # fmt: skip
+    return [("h2", "Against the relief-stall envelope"), ("p", text),
+            ("table", Table(header, rows, caption))]  # fmt: skip
 
 
 # --- a run ----------------------------------------------------------------------------------

@@ -110,3 +110,33 @@ def read_histories(results_h5: Path):
         return HistoryData(
             t, pressures, pins, soil, s["phase"][()].astype(int), names, s["payload_mass"][()]
         )
+
+
+def stall_envelope(catalogue_dir: Path) -> tuple[tuple[str, ...], np.ndarray, list[str]]:
+    """(joints, envelope (n_joint, N_SECTORS) [N], cases): the sector-wise largest pin force
+    over the relief-stall cases of a load-case catalogue's results (``loadcases.csv`` names
+    each case's kind, ``cases/<case>.h5`` holds its envelope). ConfigError when the directory
+    is not a finished catalogue's or holds no relief-stall case."""
+    import csv
+
+    catalogue_dir = Path(catalogue_dir)
+    check_complete(catalogue_dir, "--stall")
+    table = catalogue_dir / "loadcases.csv"
+    if not table.is_file():
+        why = "no loadcases.csv: not the results of `loadcalc loadcases`"
+        raise ConfigError([Issue(str(catalogue_dir), "--stall", why)])
+    with open(table, newline="", encoding="utf-8") as fh:
+        cases = [r["case"] for r in csv.DictReader(fh) if r["kind"] == "relief_stall"]
+    cases = [c for c in cases if (catalogue_dir / "cases" / f"{c}.h5").is_file()]
+    if not cases:
+        raise ConfigError([Issue(str(catalogue_dir), "--stall", "holds no relief_stall case")])
+    joints, envelope = None, None
+    for case in cases:
+        with h5py.File(catalogue_dir / "cases" / f"{case}.h5", "r") as f:
+            names = tuple(str(j) for j in f["envelope"].attrs["joints"])
+            env = f["envelope"][()]
+        if joints is None:
+            joints, envelope = names, env
+        else:
+            envelope = np.maximum(envelope, env[[names.index(j) for j in joints]])
+    return joints, envelope, cases

@@ -9,6 +9,8 @@
     DIR/envelope.csv         per pin and 10° sector, the largest force over all cases [N]
     DIR/fatigue.csv          damage-equivalent loads per channel and S-N exponent
     DIR/cases.csv            every case: name, weight, parameters, status, error, wall time
+    DIR/loadcases.csv        a load-case catalogue's cases (loadcalc.sweep.catalogue): kind,
+                             standard, design factor, headline result and what sets it
 
 Every file is written under a temporary name and renamed when complete. The HDF5 files carry
 the root attributes of loadcalc.results.store.write_root_attrs (a case file those of its run;
@@ -219,3 +221,20 @@ def write_tables(
     atomic_write(out_dir / "fatigue.csv", fatigue_csv)
     atomic_write(out_dir / "cases.csv", cases_csv)
     atomic_write(out_dir / "extremes.csv", extremes_csv)  # last: the sweep's tables are complete
+
+
+def write_case_table(out_dir: Path, name: str, catalogue, results) -> None:
+    """``loadcases.csv`` of a load-case catalogue: per case its kind, standard, design factor
+    and headline result (before the design factor) with its unit and what sets it."""
+    by_name = {r[0]: r for r in results}
+
+    def write(path: Path) -> None:
+        with open(path, "w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh)
+            w.writerow(["case", "kind", "standard", "design factor", "result", "unit", "note"])
+            for c in catalogue.cases:
+                _, value, unit, note = by_name[c.name]
+                w.writerow([c.name, c.kind, c.standard, f"{c.design_factor:g}",
+                            f"{value:.9g}", unit, note])  # fmt: skip
+
+    atomic_write(out_dir / name, write)
