@@ -326,7 +326,7 @@ def sweep_blocks(
     blocks += [("h2", "Pin-force envelopes (body frames, all cases)"),
                ("img", Figure(figures / "envelopes.png", alt))]  # fmt: skip
     if stall is not None:
-        blocks += stall_blocks(joints, env, stall)
+        blocks += stall_blocks(table, stall)
     if catalogue:
         blocks += [("h2", "Every extreme row"), ("table", _every_row(table, "extremes.csv"))]
         return blocks
@@ -370,38 +370,55 @@ def _catalogue_blocks(results: Path) -> list[Block]:
     return [("h2", "Load cases"), ("table", Table(header, rows, caption))]
 
 
-def stall_blocks(joints: tuple[str, ...], env: np.ndarray, stall: Path) -> list[Block]:
-    """Per pin: whether this envelope lies inside the relief-stall envelope of the catalogue
-    results ``stall`` (loadcalc.results.stall_margin), and by what margin."""
-    from loadcalc.results.stall_margin import sector_label, stall_margins
-    from loadcalc.results.store_read import stall_envelope
+def stall_blocks(table: TableRows, stall: Path) -> list[Block]:
+    """Per pin: whether the extreme rows' pin forces lie inside the relief-stall set of the
+    catalogue results ``stall`` (loadcalc.results.stall_margin), and by what margin."""
+    from loadcalc.results.stall_margin import stall_margins
+    from loadcalc.results.store_read import stall_hulls
 
-    stall_joints, stall_env, cases = stall_envelope(stall)
+    stall_joints, hulls, cases = stall_hulls(stall)
+    col = {n: i for i, n in enumerate(table.names)}
+    joints = tuple(
+        n.split(".")[1] for n in table.names if n.startswith("joint.") and n.endswith(".fx_local")
+    )
+    pick = [[col[f"joint.{j}.fx_local"], col[f"joint.{j}.fy_local"]] for j in joints]
+    forces = np.stack([table.concurrent[:, p] for p in pick], axis=1)
+    where = zip(table.channel, table.kind, table.case, strict=True)
+    rows = tuple(f"{c} {k} ({case})" for c, k, case in where)
     try:
-        margins = stall_margins(joints, env, stall_joints, stall_env)
+        margins = stall_margins(joints, forces, rows, stall_joints, hulls)
     except ValueError as exc:
         raise ConfigError([Issue(str(stall), "--stall", str(exc))]) from None
+
+    def pct(x: float) -> str:
+        return f"{100 * x:.1f}" if np.isfinite(x) else "a direction no stall state loads"
+
     rows = [
-        (m.joint, f"{m.sweep_max / 1e3:.1f}", f"{m.stall_max / 1e3:.1f}", f"{100 * m.margin:.1f}",
-         "–" if m.sector < 0 else f"{100 * m.sector_margin:.1f}" if np.isfinite(m.sector_margin)
-         else "no stall state", sector_label(m.sector), "yes" if m.inside else "no")
+        (m.joint, f"{m.sweep_max / 1e3:.1f}", f"{m.stall_max / 1e3:.1f}",
+         f"{m.ratio:.3f}" if np.isfinite(m.ratio) else "∞", pct(m.margin),
+         m.row, pct(m.resultant_margin), "yes" if m.inside else "no")
         for m in margins
     ]  # fmt: skip
     outside = [m.joint for m in margins if not m.inside]
     verdict = (
-        "Every pin's dig-cycle envelope lies inside the relief-stall envelope."
+        "Every pin's forces here lie inside its relief-stall set: the stall cases cover them."
         if not outside
-        else f"Outside the relief-stall envelope in some direction: {', '.join(outside)}."
+        else f"Outside the relief-stall set: {', '.join(outside)}; those pins need the load "
+        "cases here beside the stall cases."
     )
-    header = ("pin", "largest here [kN]", "largest in stall [kN]", "margin [%]",
-              "tightest sector margin [%]", "tightest sector", "inside")  # fmt: skip
+    header = ("pin", "largest here [kN]", "largest in stall [kN]", "load ratio",
+              "margin [%]", "set by the row", "resultant margin [%]", "inside")  # fmt: skip
     caption = (
-        "Per pin: margin = 1 − largest here / largest in stall; tightest sector: the "
-        "10° direction sector (joint's body frame) where this envelope comes closest to "
-        f"the stall's; stall cases {', '.join(cases)} of {stall.resolve().name}"
+        "Per pin: load ratio r = the smallest scale of the stall set (the convex hull of the "
+        "pin's relief-stall forces and zero, joint's body frame) that holds the pin's force of "
+        "every extreme row here; margin 1 − r; resultant margin 1 − largest here / largest in "
+        "stall; "
+        f"stall cases {', '.join(cases)} of {stall.resolve().name}"
     )
-    text = (f"The pin-force envelopes here against the relief-stall envelope of "
-            f"{stall.resolve().name} ({', '.join(cases)}). {verdict}")  # fmt: skip
+    text = (
+        f"The pin forces here against the relief-stall set of {stall.resolve().name} "
+        f"({', '.join(cases)}). {verdict}"
+    )
     return [("h2", "Against the relief-stall envelope"), ("p", text),
             ("table", Table(header, rows, caption))]  # fmt: skip
 

@@ -1,15 +1,22 @@
-"""Dig cycles against the relief-stall envelope: per pin, whether a sweep's pin-force envelope
-lies inside the envelope of a load-case catalogue's relief-stall cases, and by what margin.
+"""Dig cycles against the relief-stall envelope: per pin, whether a sweep's pin forces lie
+inside the set of a load-case catalogue's relief-stall pin forces, and by what margin.
 
-Both envelopes are the polar ones of loadcalc.results.extremes.pin_envelope: per pin and 10°
-sector of the force's direction in the joint's ``on`` body frame, the largest force [N]. Per
-pin:
+The stall set of a pin is the convex hull H of its force vectors over every relief-stall
+state, in the joint's ``on`` body frame, with the zero force (:func:`force_hull`). A pin force
+inside H is a combination Σ w_i·F_i (w_i ≥ 0, Σ w_i ≤ 1) of stall forces, so in a linear FE
+model of the part it stresses no point more than the worst of the stall cases at that pin:
+inside H the stall cases cover it. The load ratio of a force F is the gauge
+g(F) = min{s > 0 : F ∈ s·H} (∞ in a direction no stall state loads).
 
-* resultant margin m = 1 − max(sweep) / max(stall): the share of the stall's largest force the
-  dig cycles leave unused (negative: a dig cycle exceeds every stall state);
-* sector margin m_s = min over the sectors the sweep loads of 1 − sweep_k / stall_k: the
-  tightest direction (−inf where the sweep loads a sector no stall state does);
-* inside: m_s ≥ 0, every sector's dig-cycle force within the stall's in that direction.
+The dig cycles' pin forces checked are those of a sweep's extreme rows: every governing
+instant's concurrent body-frame force of every pin (``joint.<j>.fx_local``, ``fy_local``), the
+load cases that go to FEA. Per pin:
+
+* load ratio r = the largest gauge over those forces, of the stall set widened by 1 % of the
+  pin's largest stall force (``SLACK``: the pin of a two-force link is loaded along one line,
+  and the small lateral force of the link's own weight and inertia would make every dig-cycle
+  force a new direction of a zero-width set); inside: r ≤ 1; margin 1 − r;
+* the resultant margin 1 − max|F_sweep| / max|F_stall| besides it, for scale.
 
 Pure: arrays in, rows out.
 """
@@ -20,7 +27,74 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loadcalc.results.extremes import N_SECTORS
+SLACK = 0.01  # forces within 1 % of the pin's largest stall force of its stall set count inside
+
+
+def force_hull(points: np.ndarray) -> np.ndarray:
+    """The convex hull of the force vectors ``points`` (n, 2) [N] and the zero force, as its
+    vertices counter-clockwise (m, 2) [N] (Andrew's monotone chain; collinear points dropped).
+    A set that spans no area gives its segment's ends (2 vertices) or the origin alone."""
+    pts = np.unique(np.vstack([np.asarray(points, float).reshape(-1, 2), [[0.0, 0.0]]]), axis=0)
+    if len(pts) <= 2:
+        return pts
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0.0:
+            lower.pop()
+        lower.append(p)
+    upper: list = []
+    for p in pts[::-1]:
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0.0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def distance(hull: np.ndarray, point: np.ndarray) -> float:
+    """Distance [N] from ``point`` (2,) to the convex polygon ``hull`` (counter-clockwise
+    vertices; 1 or 2 of them: a point or a segment); 0 inside."""
+    p = np.asarray(point, float)
+    h = np.asarray(hull, float)
+    if len(h) >= 3:
+        edges = np.roll(h, -1, axis=0) - h
+        if np.all(edges[:, 0] * (p[1] - h[:, 1]) - edges[:, 1] * (p[0] - h[:, 0]) >= 0.0):
+            return 0.0
+    if len(h) == 1:
+        return float(np.hypot(*(p - h[0])))
+    best = np.inf
+    for a, b in zip(h, np.roll(h, -1, axis=0), strict=True):
+        d = b - a
+        t = 0.0 if not np.any(d) else float(np.clip(np.dot(p - a, d) / np.dot(d, d), 0.0, 1.0))
+        best = min(best, float(np.hypot(*(p - a - t * d))))
+    return best
+
+
+def gauge(hull: np.ndarray, force: np.ndarray, slack: float = 0.0) -> float:
+    """The load ratio g(F) = min{s > 0 : dist(F/s, H) ≤ slack} of force (2,) [N] against the
+    hull H widened by ``slack`` [N] (module doc) [-]: ≤ 1 inside; inf when no scale holds it
+    (a direction the stall set does not reach). Bisection on s to 1e-10 relative."""
+    f = np.asarray(force, float)
+    if not np.any(f) or distance(hull, f) <= slack:
+        if not np.any(f):
+            return 0.0
+        lo, hi = 0.0, 1.0  # inside: the ratio is below 1
+    else:
+        lo, hi = 1.0, 2.0
+        while distance(hull, f / hi) > slack:  # grow until held, or give up: a new direction
+            lo, hi = hi, 2.0 * hi
+            if hi > 1e12:
+                return np.inf
+    while hi - lo > 1e-10 * hi:
+        mid = 0.5 * (lo + hi)
+        if mid > 0.0 and distance(hull, f / mid) <= slack:
+            hi = mid
+        else:
+            lo = mid
+    return hi
 
 
 @dataclass(frozen=True)
@@ -28,17 +102,27 @@ class PinMargin:
     joint: str
     sweep_max: float  # [N]
     stall_max: float  # [N]
-    margin: float  # resultant margin [-]
-    sector_margin: float  # tightest sector's margin [-] (−inf: a sector no stall state loads)
-    sector: int  # that sector k (k·10°…(k+1)·10°); −1 when the sweep loads no sector
-    inside: bool
+    ratio: float  # load ratio r (module doc) [-]; inf: a direction no stall state loads
+    row: str  # the extreme row whose force sets r
+    resultant_margin: float  # 1 − sweep_max / stall_max [-]
+
+    @property
+    def inside(self) -> bool:
+        return self.ratio <= 1.0
+
+    @property
+    def margin(self) -> float:
+        """1 − r [-]: the share of the stall set the dig cycles leave unused (< 0 outside)."""
+        return 1.0 - self.ratio
 
 
 def stall_margins(
-    joints: tuple[str, ...], sweep: np.ndarray, stall_joints: tuple[str, ...], stall: np.ndarray
-) -> list[PinMargin]:
-    """Per pin of the sweep, its margins against the stall envelope (module doc). Raises
-    ValueError when the two name different pins (different machines)."""
+    joints: tuple[str, ...], forces: np.ndarray, rows: tuple[str, ...],
+    stall_joints: tuple[str, ...], hulls: list,
+) -> list[PinMargin]:  # fmt: skip
+    """Per pin, its load ratio and margins (module doc) for the forces ``forces`` (n_row,
+    n_joint, 2) [N] of the extreme rows named ``rows``, against the stall hulls (one per
+    ``stall_joints``). Raises ValueError when the two name different pins (other machines)."""
     if set(joints) != set(stall_joints):
         raise ValueError(
             f"the sweep's pins ({', '.join(joints)}) are not the catalogue's "
@@ -46,25 +130,11 @@ def stall_margins(
         )
     out = []
     for j, name in enumerate(joints):
-        s = np.asarray(sweep[j], float)
-        e = np.asarray(stall[stall_joints.index(name)], float)
-        loaded = s > 0.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = np.where(e > 0.0, s / np.where(e > 0.0, e, 1.0), np.inf)
-        if loaded.any():
-            k = int(np.argmax(np.where(loaded, ratio, -np.inf)))
-            sector_margin = float(1.0 - ratio[k])
-        else:
-            k, sector_margin = -1, 1.0
-        margin = 1.0 - float(s.max()) / float(e.max()) if e.max() > 0.0 else -np.inf
-        out.append(PinMargin(name, float(s.max()), float(e.max()), margin, sector_margin, k,
-                             bool(sector_margin >= 0.0)))  # fmt: skip
+        hull = np.asarray(hulls[stall_joints.index(name)], float)
+        stall_max = float(np.hypot(hull[:, 0], hull[:, 1]).max()) if len(hull) else 0.0
+        ratios = [gauge(hull, f, SLACK * stall_max) for f in forces[:, j, :]]
+        k = int(np.argmax(ratios))
+        here = float(np.hypot(forces[:, j, 0], forces[:, j, 1]).max())
+        resultant = 1.0 - here / stall_max if stall_max > 0.0 else -np.inf
+        out.append(PinMargin(name, here, stall_max, float(ratios[k]), rows[k], resultant))
     return out
-
-
-def sector_label(k: int) -> str:
-    """'k·10°–(k+1)·10°' for sector k, '–' for none."""
-    if k < 0:
-        return "–"
-    width = 360 // N_SECTORS
-    return f"{k * width}–{(k + 1) * width}°"

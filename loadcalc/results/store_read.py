@@ -112,12 +112,14 @@ def read_histories(results_h5: Path):
         )
 
 
-def stall_envelope(catalogue_dir: Path) -> tuple[tuple[str, ...], np.ndarray, list[str]]:
-    """(joints, envelope (n_joint, N_SECTORS) [N], cases): the sector-wise largest pin force
-    over the relief-stall cases of a load-case catalogue's results (``loadcases.csv`` names
-    each case's kind, ``cases/<case>.h5`` holds its envelope). ConfigError when the directory
-    is not a finished catalogue's or holds no relief-stall case."""
+def stall_hulls(catalogue_dir: Path) -> tuple[tuple[str, ...], list[np.ndarray], list[str]]:
+    """(joints, hulls, cases): per joint the convex hull of its force vectors (body frame [N])
+    over every relief-stall case of a load-case catalogue's results (``loadcases.csv`` names
+    each case's kind, ``cases/<case>.h5`` holds its hulls). ConfigError when the directory is
+    not a finished catalogue's or holds no relief-stall case."""
     import csv
+
+    from loadcalc.results.stall_margin import force_hull
 
     catalogue_dir = Path(catalogue_dir)
     check_complete(catalogue_dir, "--stall")
@@ -130,13 +132,13 @@ def stall_envelope(catalogue_dir: Path) -> tuple[tuple[str, ...], np.ndarray, li
     cases = [c for c in cases if (catalogue_dir / "cases" / f"{c}.h5").is_file()]
     if not cases:
         raise ConfigError([Issue(str(catalogue_dir), "--stall", "holds no relief_stall case")])
-    joints, envelope = None, None
+    points: dict[str, list[np.ndarray]] = {}
     for case in cases:
         with h5py.File(catalogue_dir / "cases" / f"{case}.h5", "r") as f:
-            names = tuple(str(j) for j in f["envelope"].attrs["joints"])
-            env = f["envelope"][()]
-        if joints is None:
-            joints, envelope = names, env
-        else:
-            envelope = np.maximum(envelope, env[[names.index(j) for j in joints]])
-    return joints, envelope, cases
+            if "force_hull" not in f:
+                why = f"cases/{case}.h5 has no force_hull: run the catalogue again"
+                raise ConfigError([Issue(str(catalogue_dir), "--stall", why)])
+            for joint, d in f["force_hull"].items():
+                points.setdefault(joint, []).append(d[()])
+    joints = tuple(points)
+    return joints, [force_hull(np.vstack(points[j])) for j in joints], cases

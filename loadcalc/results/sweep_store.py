@@ -2,7 +2,8 @@
 
     DIR/manifest.json        sweep name, hash of the inputs, every case's status (atomic)
     DIR/cases/<case>.h5      a finished case: extreme rows, pin envelope, damage sums, its
-                             resolved run (attr config; root attrs as a run's results.h5)
+                             resolved run (attr config; root attrs as a run's results.h5);
+                             a catalogue case also its pin forces' convex hulls
     DIR/cases/<case>/        its full results.h5 and peaks.csv (only with histories)
     DIR/extremes.csv, .h5    governing case per channel and kind, its phase and mechanism, all
                              concurrent channels
@@ -73,8 +74,10 @@ def _envelope(f: h5py.File, envelope: np.ndarray, joints) -> None:
     )
 
 
-def save_outcome(out_dir: Path, o: Outcome) -> None:
-    """cases/<name>.h5 of a finished case."""
+def save_outcome(out_dir: Path, o: Outcome, hulls: dict[str, np.ndarray] | None = None) -> None:
+    """cases/<name>.h5 of a finished case; ``hulls``: per joint the convex hull of its force
+    vectors over the case's states (loadcalc.results.stall_margin.force_hull), for a static
+    catalogue case, in /force_hull/<joint>."""
 
     def write(path: Path) -> None:
         with h5py.File(path, "w", libver=LIBVER) as f:
@@ -91,6 +94,16 @@ def save_outcome(out_dir: Path, o: Outcome) -> None:
             _envelope(f, o.envelope, o.envelope_joints)
             f["damage"] = o.damage
             f["damage"].attrs["channels"] = list(o.fatigue_channels)
+            if hulls is not None:
+                h = f.create_group("force_hull")
+                h.attrs["meaning"] = (
+                    "per joint: the vertices (counter-clockwise) of the convex hull of the "
+                    "joint's force on its 'on' body, in that body's frame, over every state of "
+                    "the case, with the zero force"
+                )
+                h.attrs["units"] = "N"
+                for joint, vertices in hulls.items():
+                    h[joint] = vertices
 
     atomic_write(out_dir / "cases" / f"{o.name}.h5", write)
 

@@ -35,6 +35,7 @@ from loadcalc.results.extremes import (
 from loadcalc.results.mechanism import SampleLabels
 from loadcalc.results.outcome import Outcome
 from loadcalc.results.output_dir import claim, complete, release
+from loadcalc.results.stall_margin import force_hull
 
 KIND = "loadcases"
 CASE_TABLE = "loadcases.csv"
@@ -102,7 +103,10 @@ def run_catalogue(
                     case.name, index, True, "", time.perf_counter() - start,
                     case_extremes(ch, labels), joints, env, (), np.zeros((0, 0)), config,
                 )  # fmt: skip
-                store.save_outcome(out_dir, o)
+                force = th.reactions.force_local
+                names_j = th.reactions.joint_names
+                hulls = {j: force_hull(force[:, k, :]) for k, j in enumerate(names_j)}
+                store.save_outcome(out_dir, o, hulls)
                 outcomes.append(o)
                 results.append((case.name, cs.result, cs.unit, cs.note))
                 entry |= {"status": "done", "error": ""}
