@@ -28,7 +28,8 @@ run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
 	$(BIN)/loadcalc run configs/runs/dig_table1.yaml
 
-## test: lint, the whole test suite, then the CI gate: a small sweep compared with its baseline
+## test: lint, the whole test suite, then the CI gate: a small sweep and each shipped load-case
+## catalogue compared with their baselines
 test: $(STAMP) $(DECKS_STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
@@ -39,6 +40,12 @@ test: $(STAMP) $(DECKS_STAMP)
 	$(BIN)/loadcalc sweep configs/sweeps/ci_small.yaml -o out/ci_small --workers 2
 	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5% \
 	    --tolerances configs/baselines/tolerances.yaml --junit out/gate.xml --json out/gate.json
+	for m in powerllel zbar; do \
+	    $(BIN)/loadcalc loadcases configs/loadcases/$${m}_loader.yaml -o out/loadcases_$$m \
+	        --overwrite > /dev/null || exit 1; \
+	    $(BIN)/loadcalc compare configs/baselines/loadcases_$$m out/loadcases_$$m --tolerance 5% \
+	        --tolerances configs/baselines/tolerances.yaml --junit out/gate_loadcases_$$m.xml \
+	        --json out/gate_loadcases_$$m.json || exit 1; done
 
 ## bench: speed and memory figures, printed
 bench: $(STAMP)

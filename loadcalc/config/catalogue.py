@@ -125,18 +125,18 @@ def load_catalogue(path: str | Path) -> tuple[Catalogue, Machine, dict]:
         if isinstance(case.pose, str) and case.pose not in machine.poses:
             known = ", ".join(machine.poses) or "none"
             why = f"no pose '{case.pose}' (the machine has: {known})"
-            issues.append(Issue(str(path), f"cases.{k}.pose", why))
+            issues.append(Issue(str(path), f"cases[{k}].pose", why))
         elif isinstance(case.pose, dict):
             for c in machine.cylinders:
                 if c not in case.pose:
-                    issues.append(Issue(str(path), f"cases.{k}.pose", f"no length for {c}"))
+                    issues.append(Issue(str(path), f"cases[{k}].pose", f"no length for {c}"))
             for c in case.pose:
                 if c not in machine.cylinders:
-                    issues.append(Issue(str(path), f"cases.{k}.pose.{c}", "unknown cylinder"))
+                    issues.append(Issue(str(path), f"cases[{k}].pose.{c}", "unknown cylinder"))
         tool = machine.tool
         for j, load in enumerate(case.loads):
             if tool is None or load.point not in machine.bodies[tool.body].points:
-                issues.append(Issue(str(path), f"cases.{k}.loads.{j}.point",
+                issues.append(Issue(str(path), f"cases[{k}].loads[{j}].point",
                                     f"'{load.point}' is not a point of the tool body"))  # fmt: skip
     if issues:
         raise ConfigError(issues)

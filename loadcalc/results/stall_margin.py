@@ -58,19 +58,17 @@ def distance(hull: np.ndarray, point: np.ndarray) -> float:
     """Distance [N] from ``point`` (2,) to the convex polygon ``hull`` (counter-clockwise
     vertices; 1 or 2 of them: a point or a segment); 0 inside."""
     p = np.asarray(point, float)
-    h = np.asarray(hull, float)
-    if len(h) >= 3:
-        edges = np.roll(h, -1, axis=0) - h
-        if np.all(edges[:, 0] * (p[1] - h[:, 1]) - edges[:, 1] * (p[0] - h[:, 0]) >= 0.0):
-            return 0.0
-    if len(h) == 1:
-        return float(np.hypot(*(p - h[0])))
-    best = np.inf
-    for a, b in zip(h, np.roll(h, -1, axis=0), strict=True):
-        d = b - a
-        t = 0.0 if not np.any(d) else float(np.clip(np.dot(p - a, d) / np.dot(d, d), 0.0, 1.0))
-        best = min(best, float(np.hypot(*(p - a - t * d))))
-    return best
+    a = np.asarray(hull, float)
+    if len(a) == 1:
+        return float(np.hypot(*(p - a[0])))
+    d = np.roll(a, -1, axis=0) - a
+    rel = p - a
+    if len(a) >= 3 and np.all(d[:, 0] * rel[:, 1] - d[:, 1] * rel[:, 0] >= 0.0):
+        return 0.0
+    dd = np.einsum("ij,ij->i", d, d)
+    t = np.clip(np.einsum("ij,ij->i", rel, d) / np.where(dd > 0.0, dd, 1.0), 0.0, 1.0)
+    gap = rel - t[:, None] * d
+    return float(np.sqrt(np.min(np.einsum("ij,ij->i", gap, gap))))
 
 
 def gauge(hull: np.ndarray, force: np.ndarray, slack: float = 0.0) -> float:
