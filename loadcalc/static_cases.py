@@ -14,6 +14,7 @@ import numpy as np
 from loadcalc.breakout import breakout
 from loadcalc.config.catalogue import CatalogueCase
 from loadcalc.numeric.model import NumericModel
+from loadcalc.numeric.tool_motion import inverse_lengths
 from loadcalc.stall import StaticSet, stall_states
 from loadcalc.statics import StaticState, point_load, static_state
 from loadcalc.tipping import lift_capacity, tipping_load, tipping_pose
@@ -80,8 +81,13 @@ def case_states(model: NumericModel, case: CatalogueCase) -> CaseStates:
         states = stall_states(model, case.against, case.grid, case.refine)
         what = f"relief stall against the {'pinned edge' if case.against == 'edge' else 'stops'}"
         return CaseStates(states, float(len(states)), "states", what)
-    lengths = case.pose if isinstance(case.pose, dict) else model.machine.poses[case.pose]
-    q = model.assemble([lengths[c] for c in model.topology.cylinders])
+    if case.edge is not None:  # the lengths that put the edge there (numeric/tool_motion)
+        q = inverse_lengths(model, case.edge, 0.0, model.design_pose())
+        where = f"edge at ({case.edge[0]:g}, {case.edge[1]:g}) m"
+    else:
+        lengths = case.pose if isinstance(case.pose, dict) else model.machine.poses[case.pose]
+        q = model.assemble([lengths[c] for c in model.topology.cylinders])
+        where = f"pose {case.pose}" if isinstance(case.pose, str) else "the given lengths"
     state = static_state(model, q, _combined(model, q, case.loads))
-    what = f"static pose {case.pose if isinstance(case.pose, str) else 'given'} with bucket loads"
+    what = f"static, {where}, with bucket loads"
     return CaseStates(_one(state, what), float("nan"), "", what)

@@ -22,7 +22,7 @@ from typing import Literal
 
 from pydantic import Field, PositiveFloat, model_validator
 
-from loadcalc.config.machine import Machine, Name
+from loadcalc.config.machine import Machine, Name, Vec2
 from loadcalc.config.strict import Strict
 from loadcalc.errors import ConfigError, Issue
 
@@ -79,14 +79,21 @@ class CatalogueCase(Strict):
         default=None,
         description="static: a named pose of the machine file, or every cylinder's length [m]",
     )
+    edge: Vec2 | None = Field(
+        default=None,
+        description="static: the cutting edge's position, ground frame, instead of a pose: "
+        "the cylinder lengths by inverse kinematics [m]",
+    )
     loads: list[BucketLoad] = Field(default_factory=list, description="static: bucket loads")
 
     @model_validator(mode="after")
     def _fields(self) -> CatalogueCase:
-        need = {"breakout": ("circuit",), "relief_stall": ("against",), "static": ("pose",)}
+        need = {"breakout": ("circuit",), "relief_stall": ("against",)}
         missing = [f for f in need.get(self.kind, ()) if getattr(self, f) is None]
         if missing:
             raise ValueError(f"a {self.kind} case needs {', '.join(missing)}")
+        if self.kind == "static" and (self.pose is None) == (self.edge is None):
+            raise ValueError("a static case needs a pose or an edge position, one of them")
         return self
 
 

@@ -325,3 +325,25 @@ def test_the_report_states_each_pin_against_the_relief_stall(small_sweep, catalo
         if np.isfinite(ratio):
             assert all(distance(hull, f / (ratio * 1.01)) <= slack for f in forces)
             assert any(distance(hull, f / (0.99 * ratio)) > slack for f in forces)
+
+
+def test_a_static_case_at_an_edge_position_is_the_pose_that_puts_it_there():
+    """A static case given by its edge position solves the lengths by inverse kinematics: the
+    same state (pin and cylinder forces, 1e-9) as the case given the breakout pose's lengths,
+    with a 100 kN push on the edge; the edge is where asked (1e-9 m)."""
+    from loadcalc.config.catalogue import CatalogueCase
+    from loadcalc.numeric.tool_motion import tool_pose
+    from loadcalc.static_cases import case_states
+
+    model = numeric_model("powerllel")
+    b = breakout(model, None, "tilt")
+    push = [{"point": model.machine.tool.cutting_edge, "fx": -1e5}]
+    by_pose = CatalogueCase(name="a", kind="static", standard="x", pose=b.lengths, loads=push)
+    by_edge = CatalogueCase(name="b", kind="static", standard="x", edge=tuple(b.edge), loads=push)
+    one, two = case_states(model, by_pose).states, case_states(model, by_edge).states
+    assert np.allclose(tool_pose(model, two.poses[0])[0], b.edge, atol=1e-9)
+    h1 = static_histories(model, one.poses, one.pose, one.lam)
+    h2 = static_histories(model, two.poses, two.pose, two.lam)
+    scale = np.abs(h1.reactions.force).max()
+    assert np.allclose(h1.reactions.force, h2.reactions.force, rtol=0.0, atol=1e-9 * scale)
+    assert np.allclose(h1.force, h2.force, rtol=1e-9)

@@ -1,0 +1,77 @@
+"""Compile every model topology the shipped and test run files use, two at a time.
+
+The first run of a topology derives its equations and compiles its kernels (40–70 s each, one
+core). ``make test`` calls this before the suite so that the topologies compile in parallel on
+the machine's cores instead of one after another inside the tests. Each topology is warmed by
+one of its run files, simulated for a few milliseconds (the kernels a longer run calls are the
+same: numba compiles per signature, not per duration).
+
+    python tools/warm_cache.py [--workers N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RUN_DIRS = (ROOT / "configs" / "runs", ROOT / "tests" / "data")
+
+
+def _candidates() -> list[tuple[str, str]]:
+    """(digest + kind, run file): one run file per topology and kind (plain, dig, servo)."""
+    from loadcalc.config.loader import file_kind, load_run, read_yaml
+    from loadcalc.errors import LoadcalcError
+    from loadcalc.model.topology import build_topology
+
+    seen: dict[str, str] = {}
+    for folder in RUN_DIRS:
+        for path in sorted(folder.glob("*.yaml")):
+            try:
+                if file_kind(read_yaml(path)) != "run":
+                    continue
+                run = load_run(path).run
+            except LoadcalcError:
+                continue
+            kind = "dig" if run.soil is not None else "servo" if run.operator.servo else "plain"
+            key = build_topology(run.machine, run.load_points()).digest() + kind
+            seen.setdefault(key, str(path))
+    return sorted(seen.items(), key=lambda kv: kv[1])
+
+
+def _warm(path: str) -> tuple[str, float, str]:
+    from loadcalc.config.loader import load_run
+    from loadcalc.errors import LoadcalcError
+    from loadcalc.pipeline import run_case
+
+    start = time.perf_counter()
+    try:
+        run = load_run(path).run
+        if run.soil is None:  # a dig cycle ends by its phases; any other run is cut short
+            run = load_run(path, assignments={"duration": 0.02}).run
+        run_case(run)
+        note = ""
+    except LoadcalcError as exc:  # a run that stops early still compiled what it reached
+        note = str(exc).splitlines()[0]
+    return path, time.perf_counter() - start, note
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    start = time.perf_counter()
+    runs = [path for _, path in _candidates()]
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for path, wall, note in pool.map(_warm, runs):
+            rel = Path(path).relative_to(ROOT)
+            print(f"warm {rel}: {wall:.1f} s" + (f" ({note})" if note else ""), flush=True)
+    print(f"{len(runs)} topologies warmed in {time.perf_counter() - start:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
