@@ -28,21 +28,23 @@ run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
 	$(BIN)/loadcalc run configs/runs/dig_table1.yaml
 
-## test: lint, the whole test suite, then the CI gate: a small sweep and each shipped load-case
+## test: lint, the model topologies compiled two at a time (tools/warm_cache.py), the whole
+## test suite on two workers, then the CI gate: a small sweep and each shipped load-case
 ## catalogue compared with their baselines
 test: $(STAMP) $(DECKS_STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
-	LOADCALC_BDF_PYTHON=$(CURDIR)/$(DECKS)/bin/python $(BIN)/pytest -q
-	for f in configs/machines/*.yaml configs/soils/*.yaml configs/operators/*.yaml \
-	         configs/runs/*.yaml configs/sweeps/*.yaml; do \
-	    $(BIN)/loadcalc validate --strict $$f > /dev/null || exit 1; done
+	$(BIN)/python tools/warm_cache.py --workers 2
+	LOADCALC_BDF_PYTHON=$(CURDIR)/$(DECKS)/bin/python $(BIN)/pytest -q -n 2
+	printf '%s\n' configs/machines/*.yaml configs/soils/*.yaml configs/operators/*.yaml \
+	    configs/runs/*.yaml configs/sweeps/*.yaml | \
+	    xargs -P 2 -I{} sh -c '$(BIN)/loadcalc validate --strict {} > /dev/null'
 	$(BIN)/loadcalc sweep configs/sweeps/ci_small.yaml -o out/ci_small --workers 2
 	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5% \
 	    --tolerances configs/baselines/tolerances.yaml --junit out/gate.xml --json out/gate.json
 	for m in powerllel zbar; do \
 	    $(BIN)/loadcalc loadcases configs/loadcases/$${m}_loader.yaml -o out/loadcases_$$m \
-	        --overwrite > /dev/null || exit 1; \
+	        > /dev/null || exit 1; \
 	    $(BIN)/loadcalc compare configs/baselines/loadcases_$$m out/loadcases_$$m --tolerance 5% \
 	        --tolerances configs/baselines/tolerances.yaml --junit out/gate_loadcases_$$m.xml \
 	        --json out/gate_loadcases_$$m.json || exit 1; done

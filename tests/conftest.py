@@ -20,6 +20,9 @@ LOADERS = ["powerllel", "zbar"]
 
 # keep generated models out of the user's cache, but reuse them between local test runs
 os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache"))
+# the console's width is read when loadcalc's consoles are made (at import): one wide table row
+# per line in every process, with a terminal or without (pytest-xdist's workers have none)
+os.environ.setdefault("COLUMNS", "400")
 
 _models: dict[str, object] = {}
 

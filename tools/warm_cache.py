@@ -21,8 +21,8 @@ ROOT = Path(__file__).resolve().parents[1]
 RUN_DIRS = (ROOT / "configs" / "runs", ROOT / "tests" / "data")
 
 
-def _candidates() -> list[tuple[str, str]]:
-    """(digest + kind, run file): one run file per topology and kind (plain, dig, servo)."""
+def _candidates() -> list[list[str]]:
+    """Per topology, one run file of each kind it is run with (plain, dig, servo)."""
     from loadcalc.config.loader import file_kind, load_run, read_yaml
     from loadcalc.errors import LoadcalcError
     from loadcalc.model.topology import build_topology
@@ -37,26 +37,29 @@ def _candidates() -> list[tuple[str, str]]:
             except LoadcalcError:
                 continue
             kind = "dig" if run.soil is not None else "servo" if run.operator.servo else "plain"
-            key = build_topology(run.machine, run.load_points()).digest() + kind
-            seen.setdefault(key, str(path))
-    return sorted(seen.items(), key=lambda kv: kv[1])
+            digest = build_topology(run.machine, run.load_points()).digest()
+            seen.setdefault(digest, {}).setdefault(kind, str(path))
+    return [sorted(kinds.values()) for _, kinds in sorted(seen.items())]
 
 
-def _warm(path: str) -> tuple[str, float, str]:
+def _warm(paths: list[str]) -> tuple[str, float, str]:
+    """Run each of one topology's run files briefly, in one process (one compile)."""
     from loadcalc.config.loader import load_run
     from loadcalc.errors import LoadcalcError
     from loadcalc.pipeline import run_case
 
     start = time.perf_counter()
-    try:
-        run = load_run(path).run
-        if run.soil is None:  # a dig cycle ends by its phases; any other run is cut short
-            run = load_run(path, assignments={"duration": 0.02}).run
-        run_case(run)
-        note = ""
-    except LoadcalcError as exc:  # a run that stops early still compiled what it reached
-        note = str(exc).splitlines()[0]
-    return path, time.perf_counter() - start, note
+    notes = []
+    for path in paths:
+        try:
+            run = load_run(path).run
+            if run.soil is None:  # a dig cycle ends by its phases; any other run is cut short
+                run = load_run(path, assignments={"duration": 0.02}).run
+            run_case(run)
+        except LoadcalcError as exc:  # a run that stops early still compiled what it reached
+            notes.append(str(exc).splitlines()[0])
+    names = ", ".join(str(Path(p).relative_to(ROOT)) for p in paths)
+    return names, time.perf_counter() - start, "; ".join(notes)
 
 
 def main() -> int:
@@ -64,12 +67,12 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     start = time.perf_counter()
-    runs = [path for _, path in _candidates()]
+    groups = _candidates()
+    groups.sort(key=len, reverse=True)  # the topologies run in more ways first
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for path, wall, note in pool.map(_warm, runs):
-            rel = Path(path).relative_to(ROOT)
-            print(f"warm {rel}: {wall:.1f} s" + (f" ({note})" if note else ""), flush=True)
-    print(f"{len(runs)} topologies warmed in {time.perf_counter() - start:.1f} s")
+        for names, wall, note in pool.map(_warm, groups):
+            print(f"warm {names}: {wall:.1f} s" + (f" ({note})" if note else ""), flush=True)
+    print(f"{len(groups)} topologies warmed in {time.perf_counter() - start:.1f} s")
     return 0
 
 
