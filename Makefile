@@ -37,7 +37,7 @@ test: $(STAMP) $(DECKS_STAMP)
 	$(BIN)/python tools/warm_cache.py --workers 2
 	LOADCALC_BDF_PYTHON=$(CURDIR)/$(DECKS)/bin/python $(BIN)/pytest -q -n 2
 	printf '%s\n' configs/machines/*.yaml configs/soils/*.yaml configs/operators/*.yaml \
-	    configs/runs/*.yaml configs/sweeps/*.yaml | \
+	    configs/runs/*.yaml configs/sweeps/*.yaml configs/loadcases/*.yaml | \
 	    xargs -P 2 -I{} sh -c '$(BIN)/loadcalc validate --strict {} > /dev/null'
 	$(BIN)/loadcalc sweep configs/sweeps/ci_small.yaml -o out/ci_small --workers 2
 	$(BIN)/loadcalc compare configs/baselines/ci_small out/ci_small --tolerance 5% \

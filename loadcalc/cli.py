@@ -41,7 +41,8 @@ def validate(
     ] = False,
 ):
     """Check an input file. Machine: schema, names, mobility, assembly and conditioning over the
-    strokes; soil, operator, run and sweep files: their schema and cross-references."""
+    strokes; soil, operator, run, sweep and load-case catalogue files: their schema and
+    cross-references."""
     from loadcalc.config import loader, plausible
     from loadcalc.kinematics import check_workspace
 
@@ -58,7 +59,11 @@ def validate(
             plausibility(_check_run_file(machine_file, grid), strict)
         elif kind == "sweep":
             plausibility(_check_sweep_file(machine_file, grid), strict)
-        if kind in ("soil", "operator", "run", "sweep"):
+        elif kind == "catalogue":  # schema, its machine, poses and bucket points
+            from loadcalc.config.catalogue import load_catalogue
+
+            load_catalogue(machine_file)
+        if kind in ("soil", "operator", "run", "sweep", "catalogue"):
             out.print("ok")
             return
         model = _model(machine_file)

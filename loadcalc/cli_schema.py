@@ -32,6 +32,7 @@ class FileKind(StrEnum):
     operator = "operator"
     soil = "soil"
     sweep = "sweep"
+    catalogue = "catalogue"
 
 
 class RunFile(Run):
@@ -47,12 +48,14 @@ class RunFile(Run):
 
 
 def _models() -> dict[FileKind, type[BaseModel]]:
+    from loadcalc.config.catalogue import Catalogue
     from loadcalc.config.machine import Machine
     from loadcalc.config.operator import Operator
     from loadcalc.config.soil import Soil
     from loadcalc.config.sweep import Sweep
 
     return {
+        FileKind.catalogue: Catalogue,
         FileKind.machine: Machine,
         FileKind.run: RunFile,
         FileKind.operator: Operator,

@@ -207,10 +207,13 @@ def load_soil(path: str | Path) -> Soil:
 
 
 def file_kind(data: Any) -> str:
-    """Which input file this is: machine, soil, operator or run (by its keys)."""
+    """Which input file this is: machine, soil, operator, run, sweep or load-case catalogue (by
+    its keys)."""
     if isinstance(data, dict):
         if "bodies" in data:
             return "machine"
+        if "cases" in data and "machine" in data:
+            return "catalogue"
         if "bekker_n" in data or "phi_deg" in data:
             return "soil"
         if "base" in data and "parameters" in data:

@@ -35,6 +35,7 @@ SHIPPED = {
     "operator": "operators",
     "soil": "soils",
     "sweep": "sweeps",
+    "catalogue": "loadcases",
 }
 HEAD = ("channel", "kind", "case", "time", "value", "unit", "phase", "mechanism")  # not channels
 
@@ -192,7 +193,7 @@ def test_a_wrong_kind_is_a_usage_error_naming_the_choices():
         result = runner.invoke(app, args, env=WIDE)
         assert result.exit_code == 2
     result = runner.invoke(app, ["schema", "machin"], env=WIDE)
-    assert "'machine', 'run', 'operator', 'soil', 'sweep'" in result.output
+    assert "'machine', 'run', 'operator', 'soil', 'sweep', 'catalogue'" in result.output
     assert "'soils', 'channels'" in runner.invoke(app, ["list", "x"], env=WIDE).output
 
 
@@ -366,7 +367,8 @@ def test_shell_completion_script_and_choices():
     )  # fmt: skip
     assert "complete -o default -F _loadcalc_completion loadcalc" in shown.stdout
     assert "_LOADCALC_COMPLETE=complete_bash" in shown.stdout
-    assert _complete("loadcalc schema ", 2) == ["machine", "run", "operator", "soil", "sweep"]
+    kinds = ["machine", "run", "operator", "soil", "sweep", "catalogue"]
+    assert _complete("loadcalc schema ", 2) == kinds
     assert _complete("loadcalc list ", 2) == ["soils", "channels"]
     assert "schema" in _complete("loadcalc sch", 1)
 
