@@ -96,8 +96,11 @@ def _force_range(model: NumericModel, cylinder: str) -> tuple[float, float]:
     return relief_force(model, cylinder, "rod"), relief_force(model, cylinder, "piston")
 
 
-def edge_states(model: NumericModel, grid: int = 41, refine: int = 2) -> StaticSet:
-    """The stall states against the pinned cutting edge (module doc): over the ``grid`` ×
+def edge_states(
+    model: NumericModel, grid: int = 41, refine: int = 2, friction: float | None = None
+) -> StaticSet:
+    """The stall states against the pinned cutting edge (module doc; ``friction``: the tyres'
+    μ_d in place of ``vehicle.tyre_friction``, e.g. for a hard floor): over the ``grid`` ×
     ``grid`` pose grid, then ``refine`` times around the pose of every pin's largest force
     and body-frame component extremes (a 9 × 9 grid over ± one spacing, a quarter of it apart),
     since the extremes lie where the limiting condition changes (a kink, not a smooth peak)."""
@@ -110,12 +113,12 @@ def edge_states(model: NumericModel, grid: int = 41, refine: int = 2) -> StaticS
     hi = np.array([model.machine.cylinders[c].length_max for c in cyl])
     step = (hi - lo) / (grid - 1)
     axes = [np.linspace(lo[k], hi[k], grid) for k in range(len(cyl))]
-    sets = [_edge_states_at(model, axes[il], axes[it], model.design_pose())]
+    sets = [_edge_states_at(model, axes[il], axes[it], model.design_pose(), friction)]
     for _ in range(refine):
         step = step / 4.0
         for q in _governing_poses(model, concat(sets)):
             sub = [np.clip(q[k] + step[k] * np.arange(-4, 5), lo[k], hi[k]) for k in (il, it)]
-            sets.append(_edge_states_at(model, np.unique(sub[0]), np.unique(sub[1]), q))
+            sets.append(_edge_states_at(model, np.unique(sub[0]), np.unique(sub[1]), q, friction))
     out = concat(sets)
     if not len(out):
         raise StaticsError(
@@ -174,7 +177,7 @@ def grid_poses(model: NumericModel, lift_axis, tilt_axis, start: np.ndarray) -> 
     return [found[key] for key in sorted(found)]
 
 
-def _edge_states_at(model: NumericModel, lift_axis, tilt_axis, start) -> StaticSet:
+def _edge_states_at(model: NumericModel, lift_axis, tilt_axis, start, friction=None) -> StaticSet:
     """Edge states (the polygon's vertices) at every pose of the grid lift_axis × tilt_axis
     on the branch of pose ``start``."""
     cyl = model.topology.cylinders
@@ -184,7 +187,7 @@ def _edge_states_at(model: NumericModel, lift_axis, tilt_axis, start) -> StaticS
     for q in grid_poses(model, lift_axis, tilt_axis, start):
         if pressed_stops(model, q):
             continue
-        vertices = edge_vertices(model, q)
+        vertices = edge_vertices(model, q, friction=friction)
         if not vertices:
             continue
         k = len(poses)
@@ -203,10 +206,13 @@ def _edge_states_at(model: NumericModel, lift_axis, tilt_axis, start) -> StaticS
     return StaticSet(np.array(poses), np.array(pose, int), np.array(lam), tuple(mech))
 
 
-def edge_vertices(model: NumericModel, q: np.ndarray, tol: float = 1e-9):
+def edge_vertices(
+    model: NumericModel, q: np.ndarray, tol: float = 1e-9, friction: float | None = None
+):
     """The vertices of the pinned-edge stall polygon at pose q (module doc): a list of
     (cylinder forces in topology order [N], edge force on the bucket (F_x, F_y) [N], label);
-    empty when the edge cannot be held there or no state lets the machine stand.
+    empty when the edge cannot be held there or no state lets the machine stand; ``friction``:
+    the tyres' μ_d in place of ``vehicle.tyre_friction``.
 
     Conditions, each linear in the cylinder forces f: the relief bounds lo_k ≤ f_k ≤ hi_k, and
     with the machine's chassis and axles given, the support's N_r ≥ 0, N_f ≥ 0 and
@@ -235,7 +241,7 @@ def edge_vertices(model: NumericModel, q: np.ndarray, tol: float = 1e-9):
         def cond(e):
             sup = axle_reactions(model, kin.cm_pos, kin.tool_pos[0], e[0], e[1])
             n = sup.front + sup.rear
-            mu = sup.friction
+            mu = sup.friction if friction is None else friction
             return np.array([sup.rear, sup.front, mu * n - sup.traction, mu * n + sup.traction])
 
         c0 = cond(e0)
@@ -425,14 +431,15 @@ def _interval(lo: float, hi: float, conds, name: str) -> list[tuple[float, str]]
 
 
 def stall_states(
-    model: NumericModel, against: str = "edge", grid: int = 41, refine: int = 2
-) -> StaticSet:
+    model: NumericModel, against: str = "edge", grid: int = 41, refine: int = 2,
+    friction: float | None = None,
+) -> StaticSet:  # fmt: skip
     """The relief-stall states ``against`` the pinned edge or the stop blocks, over ``grid``
     lengths of each cylinder's stroke (the lift's only, against the stops)."""
     if model.machine.hydraulics is None:
         raise StaticsError("relief stall: the machine has no hydraulics section")
     if against == "edge":
-        return edge_states(model, grid, refine)
+        return edge_states(model, grid, refine, friction)
     if against == "stops":
         return stop_states(model, grid, refine)
     raise StaticsError(f"relief stall against '{against}': expected one of {', '.join(AGAINST)}")

@@ -78,7 +78,7 @@ def case_states(model: NumericModel, case: CatalogueCase) -> CaseStates:
                 f"set by the {cap.at.limit} relief")  # fmt: skip
         return CaseStates(_one(cap.state, what), cap.load, "kg", what)
     if case.kind == "relief_stall":
-        states = stall_states(model, case.against, case.grid, case.refine)
+        states = stall_states(model, case.against, case.grid, case.refine, case.tyre_friction)
         what = f"relief stall against the {'pinned edge' if case.against == 'edge' else 'stops'}"
         return CaseStates(states, float(len(states)), "states", what)
     if case.edge is not None:  # the lengths that put the edge there (numeric/tool_motion)

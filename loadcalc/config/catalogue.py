@@ -75,6 +75,11 @@ class CatalogueCase(Strict):
         default=2, ge=0, le=5,
         description="relief_stall: refinements around the governing poses [-]",
     )  # fmt: skip
+    tyre_friction: float | None = Field(
+        default=None, gt=0.0, le=1.5,
+        description="relief_stall: the tyres' friction coefficient μ_d on this case's floor, "
+        "in place of the machine file's vehicle.tyre_friction [-]",
+    )  # fmt: skip
     pose: Name | dict[Name, PositiveFloat] | None = Field(
         default=None,
         description="static: a named pose of the machine file, or every cylinder's length [m]",

@@ -347,3 +347,27 @@ def test_a_static_case_at_an_edge_position_is_the_pose_that_puts_it_there():
     scale = np.abs(h1.reactions.force).max()
     assert np.allclose(h1.reactions.force, h2.reactions.force, rtol=0.0, atol=1e-9 * scale)
     assert np.allclose(h1.force, h2.force, rtol=1e-9)
+
+
+def test_a_stall_cases_tyre_friction_is_the_machines_with_that_friction():
+    """relief_stall's tyre_friction replaces vehicle.tyre_friction: the states equal those of
+    the machine file with that μ_d (exactly), and the sliding vertices have |T| = μ_d·N (1e-6:
+    the vertex lies on its condition line to the precision of the lines' construction)."""
+    from loadcalc.numeric.model import NumericModel
+
+    model = numeric_model("powerllel")
+    m = model.machine
+    rough = m.model_copy(update={"vehicle": m.vehicle.model_copy(update={"tyre_friction": 0.8})})
+    other = NumericModel(rough)
+    a = stall_states(model, "edge", grid=9, refine=0, friction=0.8)
+    b = stall_states(other, "edge", grid=9, refine=0)
+    assert a.mechanism == b.mechanism and np.array_equal(a.lam, b.lam)
+    names = list(model.load_names)
+    slid = [i for i, w in enumerate(a.mechanism) if "slide" in w]
+    assert slid
+    for i in slid:
+        q = a.poses[a.pose[i]]
+        kin = model.body_kinematics(q, np.zeros(q.size), np.zeros(q.size))
+        fx, fy = a.lam[i, names.index("Fx_edge")], a.lam[i, names.index("Fy_edge")]
+        s = axle_reactions(model, kin.cm_pos, kin.tool_pos[0], fx, fy)
+        assert abs(float(s.traction)) == pytest.approx(0.8 * float(s.front + s.rear), rel=1e-6)
