@@ -4,8 +4,9 @@
 Static tipping load: the vertical load W at the payload centre (``tool.payload_centre``, the
 load's centre of gravity in the bucket) that brings the rear axle's reaction to zero. With the
 front wheels' ground contact x_f the tipping line, the moment balance of the whole machine about
-it — gravity on the chassis (``vehicle.mass`` at ``vehicle.mass_centre``) and on every linkage
-body (the engine's mass centres at the pose), the load — gives, at R_rear = 0,
+it (loadcalc.support) — gravity on the chassis (``vehicle.mass`` at ``vehicle.mass_centre``)
+and on every linkage body (the engine's mass centres at the pose), the load — gives, at
+R_rear = 0,
 
     W·(x_W − x_f) = Σ_i m_i·g·(x_f − x_i).
 
@@ -38,6 +39,7 @@ from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
 from loadcalc.reactions import body_mass_properties
 from loadcalc.statics import StaticsError, StaticState, point_load, pressed_stops, static_state
+from loadcalc.support import axle_reactions
 
 ROC_FRACTION = 0.5  # ISO 14397-1, wheel loaders with a bucket: 50 % of the tipping load
 
@@ -109,10 +111,10 @@ def tipping_load(model: NumericModel, q) -> Tipping:
     mass, _ = body_mass_properties(model)
     g = model.machine.gravity
     x_f, x_r = v.front_axle[0], v.rear_axle[0]
-    masses = np.concatenate([mass, [v.mass]])
-    xs = np.concatenate([cm[:, 0], [v.mass_centre[0]]])
-    restoring = g * float(masses @ (x_f - xs))
     point = _payload(model, q)
+    unloaded = axle_reactions(model, cm, point, 0.0, 0.0)  # loadcalc.support: the one balance
+    rear, front = float(unloaded.rear), float(unloaded.front)
+    restoring = rear * (x_f - x_r)  # Σ m_i·g·(x_f − x_i)
     arm = point[0] - x_f
     if not arm > 0.0:
         raise StaticsError(
@@ -122,12 +124,11 @@ def tipping_load(model: NumericModel, q) -> Tipping:
     if not restoring > 0.0:
         raise StaticsError("tipping load: the unloaded machine already tips about the front axle")
     force = restoring / arm
-    rear = restoring / (x_f - x_r)
     return Tipping(
         load=force / g, force=force, rated_operating_capacity=ROC_FRACTION * force / g,
         lengths=_lengths(model, q), payload=point, front_axle=np.asarray(v.front_axle, float),
         restoring=restoring, linkage_mass=float(mass.sum()), rear_reaction=rear,
-        front_reaction=g * float(masses.sum()) - rear,
+        front_reaction=front,
     )  # fmt: skip
 
 
