@@ -56,6 +56,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_dig.py
 	$(BIN)/python bench/bench_sweep.py
 	$(BIN)/python bench/bench_contacts.py
+	$(BIN)/python bench/bench_loadcases.py
 
 ## bench-peer: loadcalc beside the Exudyn peer on the boom cycle (installs the optional "bench" extra)
 bench-peer: $(STAMP)
