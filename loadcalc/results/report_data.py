@@ -158,10 +158,25 @@ def governing_cases(results: Path, limit: int = 3) -> list[str]:
     return [c for c, _ in counts.most_common(limit)]
 
 
-def _by_mechanism(t: TableRows, top: int) -> list[Block]:
+def _instant(t: TableRows, i: int, static: bool) -> tuple[str, ...]:
+    """Row i's instant: its time [s], or for a static case the state's index and its pose (every
+    cylinder's length)."""
+    if not static:
+        return (f"{t.time[i]:.3f}",)
+    col = {n: k for k, n in enumerate(t.names)}
+    lengths = [(n.split(".")[1], t.concurrent[i, k]) for n, k in col.items()
+               if n.startswith("cylinder.") and n.endswith(".length")]  # fmt: skip
+    return (f"{int(t.time[i])}", ", ".join(f"{c} {v:.4f}" for c, v in lengths))
+
+
+def _instant_header(static: bool) -> tuple[str, ...]:
+    return ("state", "pose: cylinder lengths [m]") if static else ("time [s]",)
+
+
+def _by_mechanism(t: TableRows, top: int, static: bool = False) -> list[Block]:
     """The largest ``top`` pin and cylinder rows (each as a share of the largest row of its
     unit), one table per mechanism (the group of the largest row first), after a summary of
-    every row's mechanism."""
+    every row's mechanism; ``static``: rows of static load cases (their state and pose)."""
     units = [channel_unit(c) for c in t.channel]
     largest: dict[str, float] = {}
     for v, u in zip(t.value, units, strict=True):
@@ -174,14 +189,14 @@ def _by_mechanism(t: TableRows, top: int) -> list[Block]:
     groups: dict[str, list[int]] = {}
     for i in order[:top]:
         groups.setdefault(t.mechanism[i] or UNCLASSIFIED, []).append(i)
-    header = ("channel", "kind", "value", "unit", "case", "time [s]", "phase")
+    header = ("channel", "kind", "value", "unit", "case", *_instant_header(static), "phase")
     blocks: list[Block] = [("table", _mechanism_summary(t))]
     for mechanism, rows in groups.items():
         cells = []
         for i in rows:
             value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-            cells.append((t.channel[i], t.kind[i], value, unit, t.case[i], f"{t.time[i]:.3f}",
-                          t.phase[i]))  # fmt: skip
+            cells.append((t.channel[i], t.kind[i], value, unit, t.case[i],
+                          *_instant(t, i, static), t.phase[i]))  # fmt: skip
         caption = f"The largest pin and cylinder rows governed by {mechanism}"
         blocks += [("h3", f"Governed by: {mechanism}"), ("table", Table(header, cells, caption))]
     return blocks
@@ -211,13 +226,14 @@ def _mechanism_summary(t: TableRows) -> Table:
     return Table(header, cells, "Every row's governing mechanism, largest pin force first")
 
 
-def _every_row(t: TableRows, source: str) -> Table:
+def _every_row(t: TableRows, source: str, static: bool = False) -> Table:
     """One line per row of the extreme (or peak) table, in its order."""
-    header = ("channel", "kind", "value", "unit", "case", "time [s]", "phase", "mechanism")
+    header = ("channel", "kind", "value", "unit", "case", *_instant_header(static), "phase",
+              "mechanism")  # fmt: skip
     cells = []
     for i in range(len(t.channel)):
         value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-        cells.append((t.channel[i], t.kind[i], value, unit, t.case[i], f"{t.time[i]:.3f}",
+        cells.append((t.channel[i], t.kind[i], value, unit, t.case[i], *_instant(t, i, static),
                       t.phase[i], t.mechanism[i] or UNCLASSIFIED))  # fmt: skip
     return Table(header, cells, f"Every row of {source} ({len(cells)} rows), in its order")
 
@@ -290,26 +306,27 @@ def sweep_blocks(
         env = f["envelope"][()]
     version = attrs.get("loadcalc_version") or (read_marker(results) or {}).get("version", "")
     written = attrs.get("created_utc") or _utc((results / "extremes.h5").stat().st_mtime)
+    source = "catalogue" if catalogue else "sweep"
     facts = Facts([
         ("Machine" if len(set(machines.values())) == 1 else "Machines", _machines(machines)),
-        ("Sweep file", sweep_file or "not recorded"),
-        ("Inputs hash (SHA-256 of the sweep file and every file it names)",
+        (f"{source.capitalize()} file", sweep_file or "not recorded"),
+        (f"Inputs hash (SHA-256 of the {source} file and every file it names)",
          attrs.get("inputs_sha256") or manifest.get("inputs") or "not recorded"),
         ("Cases", f"{len(cases)} ({len(cases) - len(failed)} done, {len(failed)} failed)"),
-        ("loadcalc", f"{__version__} (this report); {version or 'unknown'} (the sweep)"),
+        ("loadcalc", f"{__version__} (this report); {version or 'unknown'} (the {source})"),
         ("Results written (UTC)", written),
         ("Report written (UTC)", _now()),
         ("Results folder", results.resolve().name),
     ])  # fmt: skip
-    what = "load cases" if catalogue else "sweep"
     blocks: list[Block] = [
-        ("h1", f"loadcalc report: {what} {name}, {_machine_title(machines)}"),
+        ("h1", f"loadcalc report: {'load cases' if catalogue else 'sweep'} {name}, "
+               f"{_machine_title(machines)}"),
         ("facts", facts),
         ("h2", "Governing load cases (largest extremes) by mechanism"),
         ("p", "Each row is a balanced load case: extremes.csv holds every channel at that "
               "instant (all pin forces, the body accelerations and the applied loads), and the "
               "phase and mechanism governing it (docs/results.md)."),
-        *_by_mechanism(table, top),
+        *_by_mechanism(table, top, catalogue),
     ]  # fmt: skip
     if catalogue:
         blocks += _catalogue_blocks(results)
@@ -328,7 +345,8 @@ def sweep_blocks(
     if stall is not None:
         blocks += stall_blocks(table, stall)
     if catalogue:
-        blocks += [("h2", "Every extreme row"), ("table", _every_row(table, "extremes.csv"))]
+        every = _every_row(table, "extremes.csv", static=True)
+        blocks += [("h2", "Every extreme row"), ("table", every)]
         return blocks
     fat = _csv(results / "fatigue.csv")
     fat.sort(key=lambda r: -float(r["DEL (weighted)"]))
