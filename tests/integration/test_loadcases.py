@@ -179,10 +179,12 @@ def test_refining_the_stall_grid_moves_no_pins_envelope_by_1_percent(name, again
 def test_a_design_factor_scales_every_load_and_the_free_bodies_close(catalogue_runs):
     """static_histories with factor f: pin forces, cylinder forces and pressures of the
     factored state are f times (pressures: the loaded chamber's) those at f = 1 (1e-12), and
-    the shipped carry case (f = 2) gives bucket, boom and link free bodies that close from
-    the exported load cases (1e-7 of the largest pin force)."""
-    from loadcalc.results.loadcases import part_cases, residual
+    every exported load case and every row of the shipped carry case (f = 2: each body
+    accelerates at g upwards) gives free bodies of every part that close (1e-7 of the largest
+    pin force)."""
+    from loadcalc.results.loadcases import part_cases, part_load_case, residual
     from loadcalc.results.store_read import read_table
+    from loadcalc.results.sweep_store import load_outcome
 
     model = numeric_model("powerllel")
     q = tipping_pose(model)
@@ -198,13 +200,22 @@ def test_a_design_factor_scales_every_load_and_the_free_bodies_close(catalogue_r
     out, _ = catalogue_runs["powerllel"]
     table = read_table(out)
     for part in ("bucket", "boom"):
-        cases = [c for c in part_cases(table, part) if c.case == "carry_rated_load"]
         for lc in part_cases(table, part):
             force, moment = residual(lc)
             big = max(np.hypot(*p.force) for p in lc.loads)
             assert np.hypot(*force) <= 1e-7 * big and abs(moment) <= 1e-7 * big * 5.0, lc.title
-        for lc in cases:
-            assert lc.accel_cm != (0.0, 0.0)  # the factor's self-weight share, as inertia
+    # the carry case's own rows (it need not govern the catalogue's): every part's free body
+    carry = load_outcome(out, "carry_rated_load").extremes
+    machine = table.machines[next(iter(table.machines))]
+    for part in machine.bodies:
+        for r in range(len(carry.channel)):
+            lc = part_load_case(machine, part, carry.names, carry.concurrent[r], "row", "carry",
+                                float(carry.time[r]))  # fmt: skip
+            force, moment = residual(lc)
+            big = max(np.hypot(*p.force) for p in lc.loads)
+            assert np.hypot(*force) <= 1e-7 * big and abs(moment) <= 1e-7 * big * 5.0
+            assert lc.accel_cm[1] != 0.0 or lc.accel_cm[0] != 0.0  # the factor's inertia share
+            assert np.hypot(*lc.accel_cm) == pytest.approx(model.machine.gravity, rel=1e-9)
 
 
 @pytest.mark.parametrize("name", LOADERS)
@@ -371,3 +382,45 @@ def test_a_stall_cases_tyre_friction_is_the_machines_with_that_friction():
         fx, fy = a.lam[i, names.index("Fx_edge")], a.lam[i, names.index("Fy_edge")]
         s = axle_reactions(model, kin.cm_pos, kin.tool_pos[0], fx, fy)
         assert abs(float(s.traction)) == pytest.approx(0.8 * float(s.front + s.rear), rel=1e-6)
+
+
+@pytest.mark.parametrize("part", ["boom", "bucket"])
+def test_the_catalogues_nastran_deck_closes_every_subcase_in_pynastran(
+    part, catalogue_runs, tmp_path
+):
+    """The catalogue's SOL 101 deck as pyNastran reads it: one subcase per governing state,
+    and each subcase's FORCE/MOMENT + GRAV closes the part's free body (1e-7 of its largest
+    force)."""
+    from loadcalc.results.loadcases import part_cases
+    from loadcalc.results.store_read import read_table
+    from tests.integration.test_fea_decks import _closes, _pynastran
+
+    out, _ = catalogue_runs["powerllel"]
+    cases = part_cases(read_table(out), part)
+    path = tmp_path / f"{part}.dat"
+    args = ["export", str(out), "--part", part, "--format", "nastran-deck", "-o", str(path)]
+    done = subprocess.run([EXE, *args], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    deck = _pynastran(path)
+    (conm2,) = deck["masses"].values()
+    cm = np.array(deck["grids"][str(conm2["nid"])][:2])
+    assert sorted(map(int, deck["subcases"])) == list(range(1, len(cases) + 1))
+    for k, lc in enumerate(cases, 1):
+        combo = deck["combinations"][str(deck["subcases"][str(k)]["load"])]
+        pts, fs, ms, body = [], [], [], np.zeros(2)
+        for scale, sid in combo["parts"]:
+            s = scale * combo["scale"]
+            loads = deck["loads"][str(sid)]
+            for grid, _cid, vec in loads["force"]:
+                pts.append(deck["grids"][str(grid)][:2])
+                fs.append(np.array(vec[:2]) * s)
+                ms.append(0.0)
+            for grid, _cid, vec in loads["moment"]:
+                pts.append(deck["grids"][str(grid)][:2])
+                fs.append(np.zeros(2))
+                ms.append(vec[2] * s)
+            for _cid, vec in loads["grav"]:
+                body += np.array(vec[:2]) * s
+        f_res, m_res, scale = _closes(pts, fs, ms, body, 0.0, 0.0, conm2["mass"],
+                                      conm2["I"][-1], cm)  # fmt: skip
+        assert f_res < 1e-7 * scale and m_res < 1e-7 * scale, (k, lc.title)
