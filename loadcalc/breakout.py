@@ -29,10 +29,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.errors import AssemblyError
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.tool_motion import tool_jacobian, tool_pose
-from loadcalc.statics import StaticsError, StaticState, point_load, static_state
+from loadcalc.statics import StaticsError, StaticState, chamber_force, point_load, static_state
 from loadcalc.support import axle_reactions, has_chassis
 
 OFFSET = 0.1  # load point behind the tip of the cutting edge, along the floor [m]
@@ -139,15 +138,9 @@ def breakout(
     f0 = static_state(model, q).force
     unit = static_state(model, q, point_load(model, q, point, 0.0, -1.0)).force
     slope = unit - f0
-    cyl = model.machine.cylinders[cname]
-    p_tank = model.machine.hydraulics.tank_pressure if model.machine.hydraulics else 0.0
     p_rel = relief_pressure(model, cname) if pressure is None else pressure
-    a_p = piston_area(cyl.bore) * cyl.count
-    a_r = rod_side_area(cyl.bore, cyl.rod_diameter) * cyl.count
-    if slope[i] > 0.0:
-        chamber, f_rel = "piston", p_rel * a_p - p_tank * a_r
-    else:
-        chamber, f_rel = "rod", p_tank * a_p - p_rel * a_r
+    chamber = "piston" if slope[i] > 0.0 else "rod"
+    f_rel = chamber_force(model, cname, chamber, p_rel)
     hydraulic = (f_rel - f0[i]) / slope[i]
     if not hydraulic > 0.0:
         raise StaticsError(
@@ -206,11 +199,7 @@ def _port_limit(model: NumericModel, k: int, f0: float, slope: float) -> float |
     ports = [f.port_relief_pressure for f in hyd.functions.values() if f.cylinder == cname]
     if not ports or slope == 0.0:
         return None
-    cyl = model.machine.cylinders[cname]
-    a_p = piston_area(cyl.bore) * cyl.count
-    a_r = rod_side_area(cyl.bore, cyl.rod_diameter) * cyl.count
-    p, p_tank = min(ports), hyd.tank_pressure
-    f_lim = p * a_p - p_tank * a_r if slope > 0.0 else p_tank * a_p - p * a_r
+    f_lim = chamber_force(model, cname, "piston" if slope > 0.0 else "rod", min(ports))
     force = (f_lim - f0) / slope
     return float(force) if force > 0.0 else None
 

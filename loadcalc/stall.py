@@ -36,10 +36,9 @@ import numpy as np
 
 from loadcalc.breakout import _tool
 from loadcalc.errors import AssemblyError
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
 from loadcalc.numeric.model import NumericModel
-from loadcalc.statics import StaticsError, pressed_stops
+from loadcalc.statics import StaticsError, chamber_force, pressed_stops
 from loadcalc.support import axle_reactions, has_chassis
 
 AGAINST = ("edge", "stops")
@@ -84,11 +83,7 @@ def port_relief(model: NumericModel, cylinder: str) -> float:
 
 def relief_force(model: NumericModel, cylinder: str, sense: str) -> float:
     """Cylinder force [N] with the ``sense`` chamber at port relief, the other at tank."""
-    cyl = model.machine.cylinders[cylinder]
-    a_p = piston_area(cyl.bore) * cyl.count
-    a_r = rod_side_area(cyl.bore, cyl.rod_diameter) * cyl.count
-    p, p_t = port_relief(model, cylinder), model.machine.hydraulics.tank_pressure
-    return p * a_p - p_t * a_r if sense == "piston" else p_t * a_p - p * a_r
+    return chamber_force(model, cylinder, sense, port_relief(model, cylinder))
 
 
 def _force_range(model: NumericModel, cylinder: str) -> tuple[float, float]:

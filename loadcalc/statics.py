@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.errors import LoadcalcError
+from loadcalc.hydraulics.chamber import cylinder_force, piston_area, rod_side_area
 from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
 from loadcalc.numeric.model import NumericModel
 from loadcalc.reactions import Reactions, reactions
@@ -52,6 +53,20 @@ class StaticState:
         """Every joint's force on its ``on`` body by its ``by`` body, ground frame [N]."""
         r = self.reactions
         return {name: r.force[0, k].copy() for k, name in enumerate(r.joint_names)}
+
+
+def chamber_force(model: NumericModel, cylinder: str, chamber: str, pressure: float) -> float:
+    """The axial force [N] of ``cylinder`` (all of its ``count``) with its ``chamber``
+    ("piston" or "rod") at ``pressure`` [Pa] and the other at tank pressure ([W] eq (19),
+    hydraulics.chamber.cylinder_force)."""
+    cyl = model.machine.cylinders[cylinder]
+    a_p = piston_area(cyl.bore) * cyl.count
+    a_r = rod_side_area(cyl.bore, cyl.rod_diameter) * cyl.count
+    hyd = model.machine.hydraulics
+    p_tank = hyd.tank_pressure if hyd is not None else 0.0
+    if chamber == "piston":
+        return float(cylinder_force(pressure, p_tank, a_p, a_r))
+    return float(cylinder_force(p_tank, pressure, a_p, a_r))
 
 
 def external_vector(model: NumericModel, loads=None) -> np.ndarray:

@@ -35,10 +35,16 @@ import numpy as np
 
 from loadcalc.breakout import _port_limit, _tool, relief_pressure
 from loadcalc.errors import AssemblyError
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
 from loadcalc.reactions import body_mass_properties
-from loadcalc.statics import StaticsError, StaticState, point_load, pressed_stops, static_state
+from loadcalc.statics import (
+    StaticsError,
+    StaticState,
+    chamber_force,
+    point_load,
+    pressed_stops,
+    static_state,
+)
 from loadcalc.support import axle_reactions
 
 ROC_FRACTION = 0.5  # ISO 14397-1, wheel loaders with a bucket: 50 % of the tipping load
@@ -220,12 +226,10 @@ def lift_point(model: NumericModel, q) -> tuple[LiftPoint, np.ndarray, np.ndarra
     point = _payload(model, q)
     f0 = static_state(model, q).force
     slope = static_state(model, q, point_load(model, q, point, 0.0, -1.0)).force - f0
-    c = model.machine.cylinders[tool.lift_cylinder]
-    p_rel = relief_pressure(model, tool.lift_cylinder)
-    p_tank = model.machine.hydraulics.tank_pressure
-    a_p = piston_area(c.bore) * c.count
-    a_r = rod_side_area(c.bore, c.rod_diameter) * c.count
-    f_rel = p_rel * a_p - p_tank * a_r if slope[i_lift] > 0.0 else p_tank * a_p - p_rel * a_r
+    chamber = "piston" if slope[i_lift] > 0.0 else "rod"
+    f_rel = chamber_force(
+        model, tool.lift_cylinder, chamber, relief_pressure(model, tool.lift_cylinder)
+    )
     w_lift = float((f_rel - f0[i_lift]) / slope[i_lift])
     if not w_lift > 0.0:
         raise StaticsError(
