@@ -38,7 +38,7 @@ from loadcalc.breakout import _tool
 from loadcalc.errors import AssemblyError
 from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
 from loadcalc.numeric.model import NumericModel
-from loadcalc.statics import StaticsError, chamber_force, pressed_stops
+from loadcalc.statics import StaticsError, chamber_force, pressed_stops, stop_loads
 from loadcalc.support import axle_reactions, has_chassis
 
 AGAINST = ("edge", "stops")
@@ -372,18 +372,19 @@ def _stop_states_at(model: NumericModel, stop: str, lift_lengths) -> StaticSet:
     """Stop states at each of ``lift_lengths`` [m] where the tilt stroke reaches the block."""
     tool = model.machine.tool
     names = list(model.load_names)
-    g = model.machine.gravity
+    i_lift, i_n = names.index(f"F_{tool.lift_cylinder}"), names.index(f"Fn_{stop}")
+    tilt = tool.tilt_cylinder
     lo_l, hi_l = _force_range(model, tool.lift_cylinder)
-    lo_t, hi_t = _force_range(model, tool.tilt_cylinder)
+    lo_t, hi_t = _force_range(model, tilt)
     poses, pose, lam, mech = [], [], [], []
     for a in lift_lengths:
         q = stop_pose(model, stop, float(a))
         if q is None:
             continue
-        gen = model.generalised_forces(q)
-        m2 = np.column_stack([gen[f"F_{tool.lift_cylinder}"], gen[f"Fn_{stop}"]])
-        x0 = np.linalg.solve(m2, -gen["gravity"] * g)  # (F_lift, F_n) at F_tilt = 0
-        dx = -np.linalg.solve(m2, gen[f"F_{tool.tilt_cylinder}"])  # per newton of F_tilt
+        # (F_lift, F_n) are affine in F_tilt (statics.stop_loads): value at 0 and slope
+        at0, at1 = (stop_loads(model, q, stop, {tilt: f}) for f in (0.0, 1.0))
+        x0 = at0[[i_lift, i_n]]
+        dx = at1[[i_lift, i_n]] - x0
         conds = [  # conditions on F_tilt: c0 + c1·F_tilt ≥ 0
             (x0[1], dx[1], f"the pad leaves stop {stop}"),
             (x0[0] - lo_l, dx[0], f"{tool.lift_cylinder} port relief (rod)"),
@@ -395,11 +396,8 @@ def _stop_states_at(model: NumericModel, stop: str, lift_lengths) -> StaticSet:
         k = len(poses)
         poses.append(q)
         for f_t, why in ends:
-            row = np.zeros(len(names))
-            row[0] = g
-            row[names.index(f"F_{tool.tilt_cylinder}")] = f_t
-            row[names.index(f"F_{tool.lift_cylinder}")] = x0[0] + dx[0] * f_t
-            row[names.index(f"Fn_{stop}")] = max(x0[1] + dx[1] * f_t, 0.0)
+            row = stop_loads(model, q, stop, {tilt: f_t})
+            row[i_n] = max(row[i_n], 0.0)  # where the pad just unloads: round-off
             pose.append(k)
             lam.append(row)
             mech.append(f"relief stall against stop {stop}: {why}")

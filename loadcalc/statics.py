@@ -11,9 +11,11 @@ pressure) and every pin force from the per-body Newton–Euler balance with zero
 
 Stops: a stop block in contact adds its pad force as one more unknown to the n balance
 equations of the n cylinder forces, so the pose is statically indeterminate (the split between
-the block and the cylinder depends on their stiffnesses). Statics here assume every stop clear
-and raise :class:`StaticsError` at a pose that presses a stop block; the pad channels
-``Fn_<stop>`` are zero.
+the block and the cylinder depends on their stiffnesses). :func:`static_state` assumes every
+stop clear and raises :class:`StaticsError` at a pose that presses a stop block (the pad
+channels ``Fn_<stop>`` are zero); :func:`stop_state` takes the block as a rigid support and one
+cylinder's force less as unknown: the force of every cylinder but one given (a circuit at a
+pressure), the other and the pad force solved.
 
 Units: m, rad, N, N·m, Pa. Pure: no I/O.
 """
@@ -130,14 +132,79 @@ def static_state(
     pressed = pressed_stops(model, q)
     if pressed:
         raise StaticsError(
-            f"the pose presses stop block(s) {', '.join(pressed)}: statics assume the stops "
-            "clear (a stop in contact makes the pose statically indeterminate)"
+            f"the pose presses stop block(s) {', '.join(pressed)}: with a stop in contact the "
+            "pose is statically indeterminate; give a cylinder's force (stop_state)"
         )
     ext = external_vector(model, loads)
     force = holding_forces(model, q, ext)
     lam = model.loads()
     lam[1 : 1 + model.n_ind] = force
     lam[1 + model.n_ind :] = ext
+    return _state(model, q, lam, p_other)
+
+
+def stop_state(
+    model: NumericModel, q, stop: str, given: dict[str, float], loads=None, *,
+    p_other: float | None = None,
+) -> StaticState:  # fmt: skip
+    """The pose q held at rest with the stop block ``stop`` in contact (a rigid support at the
+    pose: its pad force F_n is a reaction ≥ 0) and the forces [N] of all cylinders but one
+    ``given`` ({cylinder: force}): the remaining cylinder's force and F_n solve the n
+    independent rows of Kane's equations at rest (n unknowns), Σ_k B_k·λ_k = 0; pressures and
+    pin forces as :func:`static_state` (the pad force in channel ``Fn_<stop>``).
+
+    Raises StaticsError for an unknown stop, a wrong set of given cylinders, a pose where the
+    stop's pad cannot hold (singular), or a pad that would have to pull (F_n < 0)."""
+    q = np.asarray(q, float)
+    lam = stop_loads(model, q, stop, given, loads)
+    f_n = lam[list(model.load_names).index(f"Fn_{stop}")]
+    if f_n < 0.0:
+        raise StaticsError(
+            f"stop {stop}: the pad would have to pull ({f_n:.4g} N): not in contact under these "
+            "loads"
+        )
+    return _state(model, q, lam, p_other)
+
+
+def stop_loads(
+    model: NumericModel, q: np.ndarray, stop: str, given: dict[str, float], loads=None
+) -> np.ndarray:
+    """The load-channel vector of :func:`stop_state` (gravity, the given and the solved
+    cylinder forces, the external loads, the pad force F_n of either sign: it is affine in the
+    given forces and loads, and loadcalc.stall takes its slope)."""
+    if stop not in model.machine.stops:
+        raise StaticsError(f"stop '{stop}': the machine has {', '.join(model.machine.stops)}")
+    cyl = list(model.topology.cylinders)
+    free = [c for c in cyl if c not in given]
+    if len(free) != 1 or any(c not in cyl for c in given):
+        raise StaticsError(
+            f"stop {stop}: give the force of every cylinder but one ({', '.join(cyl)}), not "
+            f"{', '.join(given) or 'none'}"
+        )
+    ext = external_vector(model, loads)
+    names = list(model.load_names)
+    gen = model.generalised_forces(q)
+    rhs = -gen["gravity"] * model.machine.gravity
+    for name, value in zip(names[1 + model.n_ind :], ext, strict=True):
+        rhs = rhs - gen[name] * value
+    for c, f in given.items():
+        rhs = rhs - gen[f"F_{c}"] * f
+    m = np.column_stack([gen[f"F_{free[0]}"], gen[f"Fn_{stop}"]])
+    if np.linalg.cond(m) > 1e10:
+        raise StaticsError(f"stop {stop}: at this pose the pad cannot hold the {free[0]} cylinder")
+    f_free, f_n = np.linalg.solve(m, rhs)
+    lam = model.loads()
+    lam[1 + model.n_ind :] = ext
+    for c, f in given.items():
+        lam[names.index(f"F_{c}")] = f
+    lam[names.index(f"F_{free[0]}")] = f_free
+    lam[names.index(f"Fn_{stop}")] = f_n
+    return lam
+
+
+def _state(model: NumericModel, q: np.ndarray, lam: np.ndarray, p_other) -> StaticState:
+    """The StaticState of pose q under the load vector lam: pressures and pin forces."""
+    force = lam[1 : 1 + model.n_ind].copy()
     hyd = model.machine.hydraulics
     p_pis = p_rod = None
     if hyd is not None:

@@ -175,3 +175,59 @@ def test_the_breakout_command_prints_both_circuits_and_refuses_a_backhoe():
                          capture_output=True, text=True, check=False)  # fmt: skip
     lines = bad.stderr.strip().splitlines()
     assert bad.returncode == 2 and len(lines) == 1 and "lift_cylinder" in lines[0]
+
+
+@pytest.mark.parametrize("name", LOADERS)
+def test_a_pose_on_its_stop_balances_by_virtual_work_along_the_block(name):
+    """stop_state on the roll-back block, the lift force given (its holding force clear of the
+    block ± 30 kN, the sign that presses the block):
+    along the one motion that keeps the bucket on the block (the bucket–boom angle fixed, the
+    pad does no work), the cylinders' virtual work equals the potential energy's change,
+    F_lift·δL_lift + F_tilt·δL_tilt = Σ m_i·g·δy_i, from fourth-order differences of assembled
+    poses alone (1e-6); the pad presses (F_n > 0); a pad that would pull is refused."""
+    from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
+    from loadcalc.stall import stop_pose
+    from loadcalc.statics import stop_loads, stop_state
+
+    model = numeric_model(name)
+    lift = model.machine.cylinders["lift"]
+    reach = (
+        stop_pose(model, "rollback", x) for x in np.linspace(lift.length_min, lift.length_max, 21)
+    )
+    q = next(p for p in reach if p is not None)  # the first lift length that reaches it
+    geo = stop_geometry(model.machine, "rollback")
+    names = list(model.topology.q_dep)
+    zero = np.zeros(q.size)
+    mass, _ = body_mass_properties(model)
+    g = model.machine.gravity
+
+    def at(lengths):
+        qs = model.assemble(lengths, q[model.n_ind :])
+        ang = dict(zip(names, qs[model.n_ind :], strict=True))
+        rel = relative_rotation(geo, ang[f"th_{geo.body}"], ang.get(f"th_{geo.carrier}", 0.0))
+        return rel, g * float(mass @ model.body_kinematics(qs, zero, zero).cm_pos[:, 1])
+
+    def d4(f, direction, h=1e-4):
+        vals = [np.array(f(q[: model.n_ind] + s * direction)) for s in (-2 * h, -h, h, 2 * h)]
+        return (vals[0] - 8 * vals[1] + 8 * vals[2] - vals[3]) / (12 * h)
+
+    grad = np.array([d4(at, e)[0] for e in np.eye(model.n_ind)])
+    d = np.array([-grad[1], grad[0]])  # δ(angle) = 0 along d
+    dv = d4(at, d)[1]
+    i_l = model.topology.cylinders.index("lift")
+    k_n = list(model.load_names).index("Fn_rollback")
+    f_hold = static_state(model, q).force[i_l]  # the pose held clear of the block
+    # ±30 kN of lift force beyond holding: the sign that presses the bucket onto its block
+    f_lift = max((f_hold + 30e3, f_hold - 30e3),
+                 key=lambda f: stop_loads(model, q, "rollback", {"lift": f})[k_n])  # fmt: skip
+    st = stop_state(model, q, "rollback", {"lift": f_lift})
+    f = st.lam[1 : 1 + model.n_ind]
+    assert f @ d == pytest.approx(dv, rel=1e-6)
+    assert st.lam[k_n] > 0.0
+    refused = []
+    for tilt in (-5e5, 5e5):
+        try:
+            stop_state(model, q, "rollback", {"tilt": tilt})
+        except StaticsError as exc:
+            refused.append("pull" in str(exc))
+    assert refused == [True]
