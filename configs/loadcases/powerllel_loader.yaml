@@ -43,6 +43,14 @@ cases:
     refine: 2
     standard: "relief stall: each circuit and both at port relief, edge pinned, machine standing"
     design_factor: 1.0            # port relief bounds the pressure
+  - name: stall_edge_hard_floor
+    kind: relief_stall
+    against: edge
+    grid: 41
+    refine: 2
+    tyre_friction: 0.75           # dry asphalt or concrete, sliding (Wong, Theory of Ground Vehicles)
+    standard: "relief stall as stall_edge, on a hard floor: the tyres slide later, the pins take more"
+    design_factor: 1.0
   - name: stall_stops
     kind: relief_stall
     against: stops
