@@ -198,6 +198,40 @@ def envelope_figure(joints: tuple[str, ...], envelope: np.ndarray) -> Figure:
     return fig
 
 
+def stall_set_figure(
+    joints: tuple[str, ...], hulls: list[np.ndarray], forces: np.ndarray, ratios: list[float],
+    setting: list[int],
+) -> Figure:  # fmt: skip
+    """Per pin, in its body frame [kN]: the relief-stall set (the convex hull of its stall
+    forces and zero, filled), the force of every extreme row of a sweep (dots), and the row
+    ``setting[j]`` that sets the load ratio r (ringed; r in the title, ≤ 1 inside)."""
+    n = len(joints)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig = plt.figure(figsize=(3.2 * cols, 3.2 * rows), layout="constrained")
+    for j, name in enumerate(joints):
+        ax = fig.add_subplot(rows, cols, j + 1)
+        h = np.vstack([hulls[j], hulls[j][:1]]) / 1e3
+        ax.fill(h[:, 0], h[:, 1], alpha=0.25, color="tab:blue", label="relief stall")
+        ax.plot(h[:, 0], h[:, 1], lw=1.0, color="tab:blue")
+        f = forces[:, j, :] / 1e3
+        ax.scatter(f[:, 0], f[:, 1], s=6, color="tab:red", label="dig cycles", zorder=3)
+        r = ratios[j]
+        if setting[j] >= 0:
+            ax.scatter(*f[setting[j]], s=45, facecolors="none", edgecolors="k", zorder=4,
+                       label="sets r")  # fmt: skip
+        ax.axhline(0.0, color="0.6", lw=0.5)
+        ax.axvline(0.0, color="0.6", lw=0.5)
+        ax.set_aspect("equal", adjustable="datalim")
+        verdict = "inside" if r <= 1.0 else "outside"
+        ax.set_title(f"{name}: r = {r:.3f} ({verdict})", fontsize=9)
+        ax.set_xlabel("x, body frame [kN]", fontsize=7)
+        ax.set_ylabel("y [kN]", fontsize=7)
+        ax.tick_params(labelsize=7)
+    fig.axes[0].legend(fontsize=7, loc="best")
+    return fig
+
+
 def trigger_figure(rows: list[dict], critical_speed: float, floor_length: float) -> Figure:
     """[W] Fig. 12 for a set of soils. Left: depth and forward speed when crowding ended, by
     trigger. Right: the lift piston pressure around that instant (t = 0), soil by soil.

@@ -343,7 +343,7 @@ def sweep_blocks(
     blocks += [("h2", "Pin-force envelopes (body frames, all cases)"),
                ("img", Figure(figures / "envelopes.png", alt))]  # fmt: skip
     if stall is not None:
-        blocks += stall_blocks(table, stall)
+        blocks += stall_blocks(table, stall, figures)
     if catalogue:
         every = _every_row(table, "extremes.csv", static=True)
         blocks += [("h2", "Every extreme row"), ("table", every)]
@@ -388,7 +388,7 @@ def _catalogue_blocks(results: Path) -> list[Block]:
     return [("h2", "Load cases"), ("table", Table(header, rows, caption))]
 
 
-def stall_blocks(table: TableRows, stall: Path) -> list[Block]:
+def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:
     """Per pin: whether the extreme rows' pin forces lie inside the relief-stall set of the
     catalogue results ``stall`` (loadcalc.results.stall_margin), and by what margin."""
     from loadcalc.results.stall_margin import stall_margins
@@ -437,8 +437,20 @@ def stall_blocks(table: TableRows, stall: Path) -> list[Block]:
         f"The pin forces here against the relief-stall set of {stall.resolve().name} "
         f"({', '.join(cases)}). {verdict}"
     )
+    from loadcalc.plotting import stall_set_figure
+
+    png = figures / "stall_sets.png"
+    order = [stall_joints.index(j) for j in joints]
+    ratios, setting = [m.ratio for m in margins], [m.index for m in margins]
+    _save(stall_set_figure(joints, [hulls[k] for k in order], forces, ratios, setting), png)
+    worst = max(margins, key=lambda m: m.ratio)
+    alt = (f"Per pin ({', '.join(joints)}), in its body frame in kN: the relief-stall set as a "
+           f"filled polygon and the force of each of the {len(table.channel)} extreme rows here as "
+           "dots, "
+           f"the row that sets the load ratio ringed. The largest ratio is {worst.ratio:.3f} at "
+           f"{worst.joint}; the numbers are in the table above.")  # fmt: skip
     return [("h2", "Against the relief-stall envelope"), ("p", text),
-            ("table", Table(header, rows, caption))]  # fmt: skip
+            ("table", Table(header, rows, caption)), ("img", Figure(png, alt))]  # fmt: skip
 
 
 # --- a run ----------------------------------------------------------------------------------

@@ -103,6 +103,7 @@ class PinMargin:
     ratio: float  # load ratio r (module doc) [-]; inf: a direction no stall state loads
     row: str  # the extreme row whose force sets r
     resultant_margin: float  # 1 − sweep_max / stall_max [-]
+    index: int = -1  # that row's index in the rows given
 
     @property
     def inside(self) -> bool:
@@ -134,5 +135,5 @@ def stall_margins(
         k = int(np.argmax(ratios))
         here = float(np.hypot(forces[:, j, 0], forces[:, j, 1]).max())
         resultant = 1.0 - here / stall_max if stall_max > 0.0 else -np.inf
-        out.append(PinMargin(name, here, stall_max, float(ratios[k]), rows[k], resultant))
+        out.append(PinMargin(name, here, stall_max, float(ratios[k]), rows[k], resultant, k))
     return out

@@ -320,6 +320,8 @@ def test_the_report_states_each_pin_against_the_relief_stall(small_sweep, catalo
                           check=False)  # fmt: skip
     assert done.returncode == 0, done.stderr
     doc = html5lib.parse(html.read_text(), namespaceHTMLElements=False)
+    img = next(i for i in doc.iter("img") if "relief-stall set" in i.get("alt", ""))
+    assert (html.parent / img.get("src")).is_file()
     table = next(t for t in doc.iter("table") if "load ratio" in "".join(t.itertext()))
     body = [[("".join(td.itertext())).strip() for td in tr.iter("td")] for tr in table.iter("tr")]
     body = [r for r in body if r]
