@@ -232,6 +232,33 @@ def stall_set_figure(
     return fig
 
 
+def workspace_peaks_figure(
+    cylinders: tuple[str, ...], lengths: np.ndarray, joints: tuple[str, ...], peaks: np.ndarray,
+    title: str = "",
+) -> Figure:  # fmt: skip
+    """Per pin, over the workspace (the first two cylinders' lengths [m]): its largest force
+    [kN] at each pose of a case, as coloured dots, the pose of its largest ringed."""
+    n = len(joints)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig = plt.figure(figsize=(3.4 * cols, 3.0 * rows), layout="constrained")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    x, y = lengths[:, 0], lengths[:, 1]
+    for j, name in enumerate(joints):
+        ax = fig.add_subplot(rows, cols, j + 1)
+        dots = ax.scatter(x, y, c=peaks[:, j] / 1e3, s=4, cmap="viridis")
+        k = int(np.argmax(peaks[:, j]))
+        ax.scatter(x[k], y[k], s=50, facecolors="none", edgecolors="r")
+        fig.colorbar(dots, ax=ax, shrink=0.8).ax.tick_params(labelsize=6)
+        ax.set_title(f"{name}: {peaks[k, j] / 1e3:.0f} kN at ({x[k]:.3f}, {y[k]:.3f}) m",
+                     fontsize=8)  # fmt: skip
+        ax.set_xlabel(f"{cylinders[0]} length [m]", fontsize=7)
+        ax.set_ylabel(f"{cylinders[1]} length [m]", fontsize=7)
+        ax.tick_params(labelsize=7)
+    return fig
+
+
 def trigger_figure(rows: list[dict], critical_speed: float, floor_length: float) -> Figure:
     """[W] Fig. 12 for a set of soils. Left: depth and forward speed when crowding ended, by
     trigger. Right: the lift piston pressure around that instant (t = 0), soil by soil.

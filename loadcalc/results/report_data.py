@@ -329,7 +329,7 @@ def sweep_blocks(
         *_by_mechanism(table, top, catalogue),
     ]  # fmt: skip
     if catalogue:
-        blocks += _catalogue_blocks(results)
+        blocks += _catalogue_blocks(results, figures)
     if failed:
         rows = [(c["case"], c["parameters"], c["error"]) for c in failed]
         header = ("case", "parameters", "error")
@@ -372,8 +372,9 @@ def sweep_blocks(
     return blocks
 
 
-def _catalogue_blocks(results: Path) -> list[Block]:
-    """The catalogue's cases: kind, standard, design factor, headline result."""
+def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
+    """The catalogue's cases: kind, standard, design factor, headline result; for each case
+    over many poses, where in the workspace each pin is loaded most (a figure)."""
     rows = []
     for r in _csv(results / "loadcases.csv"):
         value = float(r["result"])
@@ -385,7 +386,25 @@ def _catalogue_blocks(results: Path) -> list[Block]:
         "Every load case of the catalogue; results before the design factor, which "
         "multiplies every load of its case (self-weight included) in the tables"
     )
-    return [("h2", "Load cases"), ("table", Table(header, rows, caption))]
+    blocks: list[Block] = [("h2", "Load cases"), ("table", Table(header, rows, caption))]
+    from loadcalc.plotting import workspace_peaks_figure
+    from loadcalc.results.store_read import pose_peaks
+
+    for r in _csv(results / "loadcases.csv"):
+        done = (results / "cases" / f"{r['case']}.h5").is_file()
+        found = pose_peaks(results, r["case"]) if done else None
+        if found is None:
+            continue
+        cylinders, lengths, joints, peaks = found
+        png = figures / f"workspace_{r['case']}.png"
+        _save(workspace_peaks_figure(cylinders, lengths, joints, peaks, r["case"]), png)
+        k = int(np.argmax(peaks.max(axis=0)))
+        alt = (f"Case {r['case']}: for each of {len(joints)} pins, its largest force in kN at "
+               f"each of {len(lengths)} poses, coloured over the {cylinders[0]} and "
+               f"{cylinders[1]} lengths, the pose of its largest ringed; the largest of all is "
+               f"{peaks[:, k].max() / 1e3:.0f} kN at {joints[k]}.")  # fmt: skip
+        blocks += [("h3", f"Where in the workspace: {r['case']}"), ("img", Figure(png, alt))]
+    return blocks
 
 
 def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:

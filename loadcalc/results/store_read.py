@@ -142,3 +142,15 @@ def stall_hulls(catalogue_dir: Path) -> tuple[tuple[str, ...], list[np.ndarray],
                 points.setdefault(joint, []).append(d[()])
     joints = tuple(points)
     return joints, [force_hull(np.vstack(points[j])) for j in joints], cases
+
+
+def pose_peaks(results: Path, case: str):
+    """(cylinders, lengths (n_pose, n_cyl) [m], joints, peaks (n_pose, n_joint) [N]) of a
+    catalogue case over many poses (``cases/<case>.h5`` /pose_peaks), or None."""
+    with h5py.File(Path(results) / "cases" / f"{case}.h5", "r") as f:
+        if "pose_peaks" not in f:
+            return None
+        g = f["pose_peaks"]
+        cylinders = tuple(str(c) for c in g["lengths"].attrs["cylinders"])
+        joints = tuple(str(j) for j in g["peaks"].attrs["joints"])
+        return cylinders, g["lengths"][()], joints, g["peaks"][()]

@@ -3,7 +3,8 @@
     DIR/manifest.json        sweep name, hash of the inputs, every case's status (atomic)
     DIR/cases/<case>.h5      a finished case: extreme rows, pin envelope, damage sums, its
                              resolved run (attr config; root attrs as a run's results.h5);
-                             a catalogue case also its pin forces' convex hulls
+                             a catalogue case also its pin forces' convex hulls and, over
+                             many poses, every pin's largest force per pose
     DIR/cases/<case>/        its full results.h5 and peaks.csv (only with histories)
     DIR/extremes.csv, .h5    governing case per channel and kind, its phase and mechanism, all
                              concurrent channels
@@ -74,10 +75,14 @@ def _envelope(f: h5py.File, envelope: np.ndarray, joints) -> None:
     )
 
 
-def save_outcome(out_dir: Path, o: Outcome, hulls: dict[str, np.ndarray] | None = None) -> None:
+def save_outcome(
+    out_dir: Path, o: Outcome, hulls: dict[str, np.ndarray] | None = None, pose_peaks=None
+) -> None:
     """cases/<name>.h5 of a finished case; ``hulls``: per joint the convex hull of its force
     vectors over the case's states (loadcalc.results.stall_margin.force_hull), for a static
-    catalogue case, in /force_hull/<joint>."""
+    catalogue case, in /force_hull/<joint>; ``pose_peaks``: (cylinders, lengths (n_pose,
+    n_cyl) [m], joints, peaks (n_pose, n_joint) [N]), every pin's largest force at each pose of
+    a case over many poses, in /pose_peaks."""
 
     def write(path: Path) -> None:
         with h5py.File(path, "w", libver=LIBVER) as f:
@@ -104,6 +109,19 @@ def save_outcome(out_dir: Path, o: Outcome, hulls: dict[str, np.ndarray] | None 
                 h.attrs["units"] = "N"
                 for joint, vertices in hulls.items():
                     h[joint] = vertices
+            if pose_peaks is not None:
+                cylinders, lengths, joints, peaks = pose_peaks
+                p = f.create_group("pose_peaks")
+                p.attrs["meaning"] = (
+                    "per pose of the case: every cylinder's length and every joint's largest "
+                    "force magnitude over the case's states at that pose"
+                )
+                p["lengths"] = lengths
+                p["lengths"].attrs["cylinders"] = list(cylinders)
+                p["lengths"].attrs["units"] = "m"
+                p["peaks"] = peaks
+                p["peaks"].attrs["joints"] = list(joints)
+                p["peaks"].attrs["units"] = "N"
 
     atomic_write(out_dir / "cases" / f"{o.name}.h5", write)
 

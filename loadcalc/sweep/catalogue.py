@@ -106,7 +106,14 @@ def run_catalogue(
                 force = th.reactions.force_local
                 names_j = th.reactions.joint_names
                 hulls = {j: force_hull(force[:, k, :]) for k, j in enumerate(names_j)}
-                store.save_outcome(out_dir, o, hulls)
+                peaks = None
+                if len(s.poses) > 1:  # where in the workspace each pin is loaded most
+                    mag = np.hypot(force[..., 0], force[..., 1])
+                    per_pose = np.zeros((len(s.poses), len(names_j)))
+                    np.maximum.at(per_pose, s.pose, mag)
+                    lengths = s.poses[:, : model.n_ind]
+                    peaks = (model.topology.cylinders, lengths, names_j, per_pose)
+                store.save_outcome(out_dir, o, hulls, peaks)
                 outcomes.append(o)
                 results.append((case.name, cs.result, cs.unit, cs.note))
                 entry |= {"status": "done", "error": ""}

@@ -221,8 +221,8 @@ def test_a_design_factor_scales_every_load_and_the_free_bodies_close(catalogue_r
 @pytest.mark.parametrize("name", LOADERS)
 def test_the_catalogue_tables_hold_the_library_results(name, catalogue_runs):
     """loadcases.csv (pandas) holds breakout(), tipping_load() and the rated capacity as they
-    are solved directly; every case file's extreme rows come from its own states; the pin
-    envelope in extremes.h5 (h5py) is the sector maximum over the case files'."""
+    are solved directly; the pin envelope in extremes.h5 (h5py) is the sector maximum over the
+    case files'; each pin's per-pose peaks top at its case's largest force."""
     out, summary = catalogue_runs[name]
     model = numeric_model(name)
     assert not summary.failed
@@ -243,6 +243,16 @@ def test_the_catalogue_tables_hold_the_library_results(name, catalogue_runs):
     with h5py.File(out / "extremes.h5", "r") as f:
         assert np.array_equal(f["envelope"][()], np.max(envs, axis=0))
         assert f.attrs["inputs_sha256"]
+    # where in the workspace: each pin's largest per-pose force tops at its case maximum
+    with h5py.File(out / "cases" / "stall_edge.h5", "r") as f:
+        peaks = f["pose_peaks/peaks"][()]
+        joints = [str(j) for j in f["pose_peaks/peaks"].attrs["joints"]]
+        g = f["extremes"]
+        keys = zip(g["channel"].asstr()[()], g["kind"].asstr()[()], strict=True)
+        rows = dict(zip(keys, g["value"][()], strict=True))
+        assert f["pose_peaks/lengths"].shape == (len(peaks), model.n_ind)
+    for k, j in enumerate(joints):
+        assert peaks[:, k].max() == pytest.approx(rows[(f"joint.{j}.resultant", "max")], rel=1e-12)
 
 
 def test_loadcases_command_gates_exports_and_reports(tmp_path, catalogue_runs):
