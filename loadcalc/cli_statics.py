@@ -96,6 +96,15 @@ def tipping(machine_file: Path):
     table.add_row("hydraulic lift capacity", f"{cap.load:.0f}", "kg",
                   f"lift {cap.at.lift_length:.4f} m, set by the {cap.at.limit} relief")  # fmt: skip
     out.print(table)
+    over = Table(title=escape("hydraulic lift capacity over the lift stroke, bucket rolled back"))
+    for col in ("lift [m]", "tilt [m]", "capacity [kg]", "set by", "lift relief load [kN]",
+                "tilt port-relief load [kN]"):  # fmt: skip
+        over.add_column(escape(col), justify="right")
+    for p in cap.points[::5] + ((cap.points[-1],) if (len(cap.points) - 1) % 5 else ()):
+        tilt_limit = "–" if p.tilt_limit is None else f"{p.tilt_limit / 1e3:.1f}"
+        over.add_row(f"{p.lift_length:.4f}", f"{p.tilt_length:.4f}", f"{p.load:.0f}", p.limit,
+                     f"{p.lift_limit / 1e3:.1f}", tilt_limit)  # fmt: skip
+    out.print(over)
     out.print(f"static tipping load: {tip.load:.0f} kg", level="result")
 
 

@@ -175,3 +175,28 @@ def test_a_front_axle_behind_the_rear_axle_is_a_one_line_error(tmp_path):
     assert result.exit_code == 2 and len(lines) == 1, result.output
     assert "vehicle" in lines[0] and "front_axle" in lines[0] and "rear_axle" in lines[0]
     assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("name", LOADERS)
+def test_the_tipping_command_prints_what_the_library_solves(name):
+    """`loadcalc tipping` prints the tipping load, the ROC and the lift capacity that
+    tipping_load and lift_capacity solve (to the printed kilogram), and the capacity over the
+    stroke row by row (every fifth grid point and the last)."""
+    model = numeric_model(name)
+    tip = tipping_load(model, tipping_pose(model))
+    cap = lift_capacity(model)
+    result = CliRunner().invoke(app, ["tipping", str(MACHINES[name])])
+    assert result.exit_code == 0, result.output
+    assert f"static tipping load: {tip.load:.0f} kg" in result.output
+    cells = [[c.strip() for c in line.split("│")[1:-1]] for line in result.output.splitlines()
+             if line.startswith("│")]  # fmt: skip
+    assert [
+        "rated operating capacity (50 %)",
+        f"{tip.rated_operating_capacity:.0f}",
+        "kg",
+    ] == cells[1][:3] or any(f"{tip.rated_operating_capacity:.0f}" in c for r in cells for c in r)
+    over = [r for r in cells if len(r) == 6]
+    shown = cap.points[::5] + ((cap.points[-1],) if (len(cap.points) - 1) % 5 else ())
+    assert [float(r[0]) for r in over] == [round(p.lift_length, 4) for p in shown]
+    assert [int(r[2]) for r in over] == [round(p.load) for p in shown]
+    assert min(int(r[2]) for r in over) == round(cap.load)
