@@ -190,11 +190,10 @@ def test_the_tipping_command_prints_what_the_library_solves(name):
     assert f"static tipping load: {tip.load:.0f} kg" in result.output
     cells = [[c.strip() for c in line.split("│")[1:-1]] for line in result.output.splitlines()
              if line.startswith("│")]  # fmt: skip
-    assert [
-        "rated operating capacity (50 %)",
-        f"{tip.rated_operating_capacity:.0f}",
-        "kg",
-    ] == cells[1][:3] or any(f"{tip.rated_operating_capacity:.0f}" in c for r in cells for c in r)
+    quantities = {r[0]: r[1] for r in cells if len(r) == 4 and r[0]}
+    assert quantities["static tipping load"] == f"{tip.load:.0f}"
+    assert quantities["hydraulic lift capacity"] == f"{cap.load:.0f}"
+    assert f"{tip.rated_operating_capacity:.0f}" in quantities.values()
     over = [r for r in cells if len(r) == 6]
     shown = cap.points[::5] + ((cap.points[-1],) if (len(cap.points) - 1) % 5 else ())
     assert [float(r[0]) for r in over] == [round(p.lift_length, 4) for p in shown]
