@@ -115,7 +115,15 @@ def run_catalogue(
                     peaks = (model.topology.cylinders, lengths, names_j, per_pose)
                 store.save_outcome(out_dir, o, hulls, peaks)
                 outcomes.append(o)
-                results.append((case.name, cs.result, cs.unit, cs.note))
+                result, unit, note = cs.result, cs.unit, cs.note
+                if case.kind in ("relief_stall", "static"):  # headline: the largest pin force
+                    mag = np.hypot(force[..., 0], force[..., 1])
+                    i, j = np.unravel_index(int(np.argmax(mag)), mag.shape)
+                    result, unit = float(mag[i, j]) / case.design_factor, "N"
+                    note = f"{note}: the largest pin force, at {names_j[j]}"
+                    if len(s) > 1:
+                        note += f" ({s.mechanism[i]}; {len(s)} states)"
+                results.append((case.name, result, unit, note))
                 entry |= {"status": "done", "error": ""}
             except LoadcalcError as exc:
                 message = str(exc).replace("\n", "; ")

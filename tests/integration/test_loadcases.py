@@ -253,6 +253,10 @@ def test_the_catalogue_tables_hold_the_library_results(name, catalogue_runs):
         assert f["pose_peaks/lengths"].shape == (len(peaks), model.n_ind)
     for k, j in enumerate(joints):
         assert peaks[:, k].max() == pytest.approx(rows[(f"joint.{j}.resultant", "max")], rel=1e-12)
+    # a stall case's headline: its largest pin force, at the pin named
+    largest = max(rows[(f"joint.{j}.resultant", "max")] for j in joints)
+    assert cases.loc["stall_edge", "unit"] == "N"
+    assert cases.loc["stall_edge", "result"] == pytest.approx(largest, rel=1e-8)
 
 
 def test_loadcases_command_gates_exports_and_reports(tmp_path, catalogue_runs):
