@@ -38,11 +38,16 @@ from loadcalc.breakout import _tool
 from loadcalc.errors import AssemblyError
 from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
 from loadcalc.numeric.model import NumericModel
-from loadcalc.statics import StaticsError, chamber_force, pressed_stops, stop_loads
+from loadcalc.statics import (
+    StaticsError,
+    chamber_force,
+    pressed_stops,
+    static_histories,
+    stop_loads,
+)
 from loadcalc.support import axle_reactions, has_chassis
 
 AGAINST = ("edge", "stops")
-SENSES = ("piston", "rod")
 SUPPORT_LIMITS = ("the rear axle lifts (tipping forwards)", "the front axle lifts",
                   "the tyres slide (pushed back)", "the tyres slide (pulled forward)")  # fmt: skip
 
@@ -126,8 +131,6 @@ def edge_states(
 def _governing_poses(model: NumericModel, states: StaticSet) -> list[np.ndarray]:
     """The distinct poses of the states that hold each pin's largest force and its body-frame
     components' extremes."""
-    from loadcalc.statics import static_histories
-
     if not len(states):
         return []
     reac = static_histories(model, states.poses, states.pose, states.lam).reactions

@@ -27,11 +27,23 @@ import yaml
 from loadcalc import __version__
 from loadcalc.atomic import atomic_write
 from loadcalc.errors import ConfigError, Issue, LoadcalcError
-from loadcalc.plotting import envelope_figure, history_figure
+from loadcalc.plotting import (
+    envelope_figure,
+    history_figure,
+    stall_set_figure,
+    workspace_peaks_figure,
+)
 from loadcalc.results.channels import channel_unit
 from loadcalc.results.output_dir import read_marker
+from loadcalc.results.stall_margin import stall_margins
 from loadcalc.results.store import RESULTS, run_inputs_sha256
-from loadcalc.results.store_read import TableRows, read_histories, read_table
+from loadcalc.results.store_read import (
+    TableRows,
+    pose_peaks,
+    read_histories,
+    read_table,
+    stall_hulls,
+)
 from loadcalc.results.sweep_store import read_manifest
 
 GOVERNING = "governing"  # RESULTS/governing/<case>/results.h5: re-run governing cases
@@ -387,8 +399,6 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
         "multiplies every load of its case (self-weight included) in the tables"
     )
     blocks: list[Block] = [("h2", "Load cases"), ("table", Table(header, rows, caption))]
-    from loadcalc.plotting import workspace_peaks_figure
-    from loadcalc.results.store_read import pose_peaks
 
     for r in _csv(results / "loadcases.csv"):
         done = (results / "cases" / f"{r['case']}.h5").is_file()
@@ -410,8 +420,6 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
 def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:
     """Per pin: whether the extreme rows' pin forces lie inside the relief-stall set of the
     catalogue results ``stall`` (loadcalc.results.stall_margin), and by what margin."""
-    from loadcalc.results.stall_margin import stall_margins
-    from loadcalc.results.store_read import stall_hulls
 
     stall_joints, hulls, cases = stall_hulls(stall)
     col = {n: i for i, n in enumerate(table.names)}
@@ -456,7 +464,6 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:
         f"The pin forces here against the relief-stall set of {stall.resolve().name} "
         f"({', '.join(cases)}). {verdict}"
     )
-    from loadcalc.plotting import stall_set_figure
 
     png = figures / "stall_sets.png"
     order = [stall_joints.index(j) for j in joints]

@@ -57,6 +57,32 @@ def _export(out, part, fmt, path, *extra):
     return path
 
 
+def _subcase_loads(deck: dict, k: int):
+    """(points, forces, moments, body force per unit mass, ω, α) of subcase k of a parsed deck:
+    its LOAD combination's FORCE, MOMENT, GRAV and RFORCE cards, each scaled."""
+    combo = deck["combinations"][str(deck["subcases"][str(k)]["load"])]
+    pts, fs, ms, body, omega, alpha = [], [], [], np.zeros(2), 0.0, 0.0
+    for scale, sid in combo["parts"]:
+        s = scale * combo["scale"]
+        loads = deck["loads"][str(sid)]
+        for grid, cid, vec in loads["force"]:
+            assert cid == 0
+            pts.append(deck["grids"][str(grid)][:2])
+            fs.append(np.array(vec[:2]) * s)
+            ms.append(0.0)
+        for grid, _cid, vec in loads["moment"]:
+            pts.append(deck["grids"][str(grid)][:2])
+            fs.append(np.zeros(2))
+            ms.append(vec[2] * s)
+        for _cid, vec in loads["grav"]:
+            body += np.array(vec[:2]) * s
+        for rf in loads["rforce"]:
+            assert rf["nid"] == 0 and rf["r"] == [0.0, 0.0, 1.0] and rf["method"] == 1
+            omega += 2 * math.pi * rf["a"] * s
+            alpha += 2 * math.pi * rf["racc"] * s
+    return pts, fs, ms, body, omega, alpha
+
+
 def _closes(points, forces, moments, body, omega, alpha, mass, inertia, c):
     """Residual of the free body (force [N], moment about the origin [N·m]) for point forces
     and couples and the body-force field b(p) = body + ω²p − α ẑ×p per unit mass."""
@@ -92,26 +118,7 @@ def test_nastran_deck_read_by_pynastran_balances_every_subcase(small_sweep, tmp_
     assert sorted(map(int, deck["subcases"])) == list(range(1, len(cases) + 1))
     for k, lc in enumerate(cases, 1):
         sub = deck["subcases"][str(k)]
-        combo = deck["combinations"][str(sub["load"])]
-        pts, fs, ms, body, omega, alpha = [], [], [], np.zeros(2), 0.0, 0.0
-        for scale, sid in combo["parts"]:
-            s = scale * combo["scale"]
-            loads = deck["loads"][str(sid)]
-            for grid, cid, vec in loads["force"]:
-                assert cid == 0
-                pts.append(deck["grids"][str(grid)][:2])
-                fs.append(np.array(vec[:2]) * s)
-                ms.append(0.0)
-            for grid, _cid, vec in loads["moment"]:
-                pts.append(deck["grids"][str(grid)][:2])
-                fs.append(np.zeros(2))
-                ms.append(vec[2] * s)
-            for _cid, vec in loads["grav"]:
-                body += np.array(vec[:2]) * s
-            for rf in loads["rforce"]:
-                assert rf["nid"] == 0 and rf["r"] == [0.0, 0.0, 1.0] and rf["method"] == 1
-                omega += 2 * math.pi * rf["a"] * s
-                alpha += 2 * math.pi * rf["racc"] * s
+        pts, fs, ms, body, omega, alpha = _subcase_loads(deck, k)
         assert alpha == pytest.approx(lc.alpha, rel=1e-8, abs=1e-9)
         assert omega == pytest.approx(lc.omega, rel=1e-8, abs=1e-9)
         f_res, m_res, scale = _closes(

@@ -409,7 +409,7 @@ def test_the_catalogues_nastran_deck_closes_every_subcase_in_pynastran(
     force)."""
     from loadcalc.results.loadcases import part_cases
     from loadcalc.results.store_read import read_table
-    from tests.integration.test_fea_decks import _closes, _pynastran
+    from tests.integration.test_fea_decks import _closes, _pynastran, _subcase_loads
 
     out, _ = catalogue_runs["powerllel"]
     cases = part_cases(read_table(out), part)
@@ -422,21 +422,8 @@ def test_the_catalogues_nastran_deck_closes_every_subcase_in_pynastran(
     cm = np.array(deck["grids"][str(conm2["nid"])][:2])
     assert sorted(map(int, deck["subcases"])) == list(range(1, len(cases) + 1))
     for k, lc in enumerate(cases, 1):
-        combo = deck["combinations"][str(deck["subcases"][str(k)]["load"])]
-        pts, fs, ms, body = [], [], [], np.zeros(2)
-        for scale, sid in combo["parts"]:
-            s = scale * combo["scale"]
-            loads = deck["loads"][str(sid)]
-            for grid, _cid, vec in loads["force"]:
-                pts.append(deck["grids"][str(grid)][:2])
-                fs.append(np.array(vec[:2]) * s)
-                ms.append(0.0)
-            for grid, _cid, vec in loads["moment"]:
-                pts.append(deck["grids"][str(grid)][:2])
-                fs.append(np.zeros(2))
-                ms.append(vec[2] * s)
-            for _cid, vec in loads["grav"]:
-                body += np.array(vec[:2]) * s
+        pts, fs, ms, body, omega, alpha = _subcase_loads(deck, k)
+        assert omega == 0.0 and alpha == 0.0  # static states: no rotation
         f_res, m_res, scale = _closes(pts, fs, ms, body, 0.0, 0.0, conm2["mass"],
                                       conm2["I"][-1], cm)  # fmt: skip
         assert f_res < 1e-7 * scale and m_res < 1e-7 * scale, (k, lc.title)
