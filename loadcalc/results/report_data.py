@@ -305,6 +305,7 @@ def sweep_blocks(
     table = read_table(results)
     manifest = read_manifest(results) or {}
     catalogue = manifest.get("kind") == "loadcases"
+    checked = stall_rows(table, stall) if stall is not None else None  # before any figure
     cases = _csv(results / "cases.csv")
     failed = [c for c in cases if c["status"] == "failed"]
     inputs = {c["case"]: case_inputs(results, c["case"]) for c in cases if c["status"] == "done"}
@@ -355,7 +356,7 @@ def sweep_blocks(
     blocks += [("h2", "Pin-force envelopes (body frames, all cases)"),
                ("img", Figure(figures / "envelopes.png", alt))]  # fmt: skip
     if stall is not None:
-        blocks += stall_blocks(table, stall, figures)
+        blocks += stall_blocks(table, stall, figures, checked)
     if catalogue:
         every = _every_row(table, "extremes.csv", static=True)
         blocks += [("h2", "Every extreme row"), ("table", every)]
@@ -417,10 +418,10 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
     return blocks
 
 
-def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:
-    """Per pin: whether the extreme rows' pin forces lie inside the relief-stall set of the
-    catalogue results ``stall`` (loadcalc.results.stall_margin), and by what margin."""
-
+def stall_rows(table: TableRows, stall: Path):
+    """(joints, forces (n_row, n_joint, 2) [N], hulls, stall cases, margins) of the extreme
+    rows' pin forces against the relief-stall sets of the catalogue results ``stall``
+    (loadcalc.results.stall_margin); ConfigError naming ``--stall`` when they do not fit."""
     stall_joints, hulls, cases = stall_hulls(stall)
     col = {n: i for i, n in enumerate(table.names)}
     joints = tuple(
@@ -434,6 +435,15 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:
         margins = stall_margins(joints, forces, rows, stall_joints, hulls)
     except ValueError as exc:
         raise ConfigError([Issue(str(stall), "--stall", str(exc))]) from None
+    ordered = [hulls[stall_joints.index(j)] for j in joints]
+    return joints, forces, ordered, cases, margins
+
+
+def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> list[Block]:
+    """Per pin: whether the extreme rows' pin forces lie inside the relief-stall set of the
+    catalogue results ``stall`` (``found``: :func:`stall_rows`, computed if not given), and by
+    what margin; a figure of each pin's set and forces."""
+    joints, forces, hulls, cases, margins = found or stall_rows(table, stall)
 
     def pct(x: float) -> str:
         return f"{100 * x:.1f}" if np.isfinite(x) else "a direction no stall state loads"
@@ -466,9 +476,8 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path) -> list[Block]:
     )
 
     png = figures / "stall_sets.png"
-    order = [stall_joints.index(j) for j in joints]
     ratios, setting = [m.ratio for m in margins], [m.index for m in margins]
-    _save(stall_set_figure(joints, [hulls[k] for k in order], forces, ratios, setting), png)
+    _save(stall_set_figure(joints, hulls, forces, ratios, setting), png)
     worst = max(margins, key=lambda m: m.ratio)
     alt = (f"Per pin ({', '.join(joints)}), in its body frame in kN: the relief-stall set as a "
            f"filled polygon and the force of each of the {len(table.channel)} extreme rows here as "

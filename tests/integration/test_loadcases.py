@@ -427,3 +427,18 @@ def test_the_catalogues_nastran_deck_closes_every_subcase_in_pynastran(
         f_res, m_res, scale = _closes(pts, fs, ms, body, 0.0, 0.0, conm2["mass"],
                                       conm2["I"][-1], cm)  # fmt: skip
         assert f_res < 1e-7 * scale and m_res < 1e-7 * scale, (k, lc.title)
+
+
+def test_a_stall_of_another_machine_is_one_line_and_writes_no_report(small_sweep, catalogue_runs):
+    """report --stall with the Z-bar's catalogue under the Powerllel's sweep: one line naming
+    the catalogue results and --stall, exit 2, and neither the report nor its figures."""
+    sweep_dir, _ = small_sweep
+    stall_dir, _ = catalogue_runs["zbar"]
+    html = sweep_dir.parent / f"{sweep_dir.name}_wrong_stall.html"
+    done = subprocess.run([EXE, "report", str(sweep_dir), "-o", str(html), "--governing", "0",
+                           "--stall", str(stall_dir)], capture_output=True, text=True,
+                          check=False)  # fmt: skip
+    lines = done.stderr.strip().splitlines()
+    assert done.returncode == 2 and len(lines) == 1, done.stderr
+    assert str(stall_dir) in lines[0] and "--stall" in lines[0] and "different machine" in lines[0]
+    assert not html.exists() and not (html.parent / f"{html.stem}_files").exists()
