@@ -28,12 +28,13 @@ run: $(STAMP)
 	$(BIN)/loadcalc validate configs/machines/powerllel_loader.yaml
 	$(BIN)/loadcalc run configs/runs/dig_table1.yaml
 
-## test: lint, the model topologies compiled two at a time (tools/warm_cache.py), the whole
+## test: lint (ruff, and the layers contract by import-linter), the model topologies compiled two at a time (tools/warm_cache.py), the whole
 ## test suite on two workers, then the CI gate: a small sweep and each shipped load-case
 ## catalogue compared with their baselines
 test: $(STAMP) $(DECKS_STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
+	$(BIN)/lint-imports --no-cache
 	$(BIN)/python tools/warm_cache.py --workers 2
 	LOADCALC_BDF_PYTHON=$(CURDIR)/$(DECKS)/bin/python $(BIN)/pytest -q -n 2
 	printf '%s\n' configs/machines/*.yaml configs/soils/*.yaml configs/operators/*.yaml \
@@ -66,6 +67,7 @@ bench-peer: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
 	$(BIN)/ruff format --check loadcalc tests bench tools
+	$(BIN)/lint-imports --no-cache
 
 clean:
 	rm -rf $(VENV) $(DECKS) out .pytest_cache

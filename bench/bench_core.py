@@ -23,7 +23,7 @@ _CHILD = r"""
 import json, sys, time
 t0 = time.perf_counter()
 from loadcalc.config.loader import load_machine
-from loadcalc.model.topology import build_topology
+from loadcalc.mechanics.topology import build_topology
 from loadcalc.numeric.model import NumericModel
 import numpy as np
 machine = load_machine(sys.argv[1])
@@ -53,8 +53,8 @@ def _child(cache: str, jit: str = "1") -> dict:
 def _derivation_split() -> dict:
     """Kane derivation and code generation alone, in this process (no compile)."""
     from loadcalc.config.loader import load_machine
-    from loadcalc.model.symbolic import derive
-    from loadcalc.model.topology import build_topology
+    from loadcalc.mechanics.kane import derive
+    from loadcalc.mechanics.topology import build_topology
     from loadcalc.numeric.cache import CODEGEN_VERSION
     from loadcalc.numeric.codegen import module_source
 
@@ -122,9 +122,9 @@ def main() -> None:
         print(f"cached, pure-Python fallback:       {py_total:7.2f} s")
 
     os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache"))
+    from loadcalc.analysis.reactions import solve_reactions
     from loadcalc.config.loader import load_machine
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.reactions import solve_reactions
 
     machine = load_machine(MACHINE)
     for jit in (True, False):

@@ -20,7 +20,7 @@ os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache
 from loadcalc.config.loader import load_run  # noqa: E402
 from loadcalc.numeric.kernel_args import Case, no_dig  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
-from loadcalc.pipeline import initial_state, run_case  # noqa: E402
+from loadcalc.pipeline.case import initial_state, run_case  # noqa: E402
 from loadcalc.simulation.arrays import circuit_arrays  # noqa: E402
 from loadcalc.simulation.dig_arrays import dig_arrays  # noqa: E402
 

@@ -1,6 +1,6 @@
 """Benchmark of the load-case catalogues: per shipped catalogue, the wall time of each case's
-states (loadcalc.static_cases) and of their reduction to tables (static_histories, channels,
-extreme rows), the states per second of the relief stall, and the whole `run_catalogue`.
+states (loadcalc.statics.catalogue_cases) and of their reduction to tables (static_histories,
+channels, extreme rows), the states per second of the relief stall, and the whole `run_catalogue`.
 
 Run with ``make bench``; prints figures, asserts nothing. The models are compiled first.
 """
@@ -16,11 +16,11 @@ ROOT = Path(__file__).resolve().parents[1]
 os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache"))
 
 from loadcalc.config.catalogue import load_catalogue  # noqa: E402
+from loadcalc.loads.channels import channels  # noqa: E402
+from loadcalc.loads.extremes import case_extremes  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
-from loadcalc.results.channels import channels  # noqa: E402
-from loadcalc.results.extremes import case_extremes  # noqa: E402
-from loadcalc.static_cases import case_states  # noqa: E402
-from loadcalc.statics import static_histories  # noqa: E402
+from loadcalc.statics.catalogue_cases import case_states  # noqa: E402
+from loadcalc.statics.equilibrium import static_histories  # noqa: E402
 from loadcalc.sweep.catalogue import run_catalogue  # noqa: E402
 
 

@@ -101,7 +101,7 @@ def loadcalc_solve() -> dict[str, float]:
     """loadcalc's in-process figures: best of REPEAT ``run_case`` after a warm-up."""
     from loadcalc.config.loader import load_run
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.pipeline import run_case
+    from loadcalc.pipeline.case import run_case
 
     run = load_run(RUN_FILE).run
     model = NumericModel(run.machine)
@@ -131,7 +131,7 @@ def dig_and_accuracy() -> tuple[float, list[str]]:
 
     from loadcalc.config.loader import load_run
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.pipeline import run_case
+    from loadcalc.pipeline.case import run_case
 
     dig_solve, lines, models = float("inf"), [], {}
     for path in (RUN_FILE, DIG_FILE):

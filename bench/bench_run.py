@@ -18,8 +18,8 @@ os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache
 
 from loadcalc.config.loader import load_run  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
-from loadcalc.pipeline import run_case  # noqa: E402
-from loadcalc.results.store import write_run  # noqa: E402
+from loadcalc.pipeline.case import run_case  # noqa: E402
+from loadcalc.store.run_store import write_run  # noqa: E402
 
 RUNS = ["boom_cycle", "bucket_cycle"]
 
@@ -49,9 +49,7 @@ def main() -> None:
         )
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            timing = write_run(
-                Path(tmp), model, res.arrays, res.histories, res.channels, res.peaks, "{}"
-            )
+            timing = write_run(Path(tmp), res, "{}")
             t_all = time.perf_counter() - t0
         print(
             f"  HDF5 write {timing['hdf5']:.3f} s, all files {t_all:.3f} s "

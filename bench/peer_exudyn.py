@@ -95,10 +95,10 @@ import exudyn.itemInterface as ei  # noqa: E402
 from exudyn.utilities import CreateSymbolicUserFunction  # noqa: E402
 
 from loadcalc.config.loader import load_run  # noqa: E402
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
-from loadcalc.pipeline import initial_state  # noqa: E402
-from loadcalc.stops import hunt_crossley_alpha  # noqa: E402
+from loadcalc.physics.contact import hunt_crossley_alpha  # noqa: E402
+from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area  # noqa: E402
+from loadcalc.pipeline.case import initial_state  # noqa: E402
 
 GROUND = "ground"
 # Largest step [s] whose peak pin forces agree within PIN_TOLERANCE with h/4 (--convergence).
@@ -303,9 +303,9 @@ class PeerSetup:
 
 
 def _stop_and_friction(spec: CylinderSpec):
-    """Axial force [N] of the stroke-end stops (loadcalc/stops.py, exponent 1) and the Coulomb
-    seal friction, tension positive (the spring-damper's sign), as a symbolic function of the
-    pin distance L [m] (reference length 0) and its rate [m/s]."""
+    """Axial force [N] of the stroke-end stops (loadcalc/physics/contact.py, exponent 1) and the
+    Coulomb seal friction, tension positive (the spring-damper's sign), as a symbolic function of
+    the pin distance L [m] (reference length 0) and its rate [m/s]."""
     k, alpha = spec.stop_stiffness, spec.stop_alpha
     l_min, l_max = spec.length_min, spec.length_max
     fc, vs = spec.coulomb, spec.velocity_scale

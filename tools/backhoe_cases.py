@@ -4,9 +4,9 @@ print the table of docs/backhoe.md ("The cases of [H]") and draw its figures
 
     .venv/bin/python tools/backhoe_cases.py [--no-figures]
 
-Read-only post-processing: the runs are simulated in memory (loadcalc.pipeline.run_case), the
+Read-only post-processing: the runs are simulated in memory (loadcalc.pipeline.case.run_case), the
 figures are the only files written. Every number of the section is printed here; the hand
-checks use loadcalc.chain's Jacobian ([H] eq 10 with the chain rule) and the servos' K.
+checks use loadcalc.analysis.chain's Jacobian ([H] eq 10 with the chain rule) and the servos' K.
 SI units throughout; the table prints cm, kN, MPa and Hz.
 """
 
@@ -18,13 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-from loadcalc import chain as hchain
-from loadcalc import kinematics as kin
+from loadcalc.analysis import chain as hchain
+from loadcalc.analysis import kinematics as kin
+from loadcalc.analysis.tool_motion import tool_pose
 from loadcalc.config.loader import load_run
 from loadcalc.config.run import Run
 from loadcalc.numeric.model import NumericModel
-from loadcalc.numeric.tool_motion import tool_pose
-from loadcalc.pipeline import CaseResult, run_case
+from loadcalc.pipeline.case import CaseResult, run_case
 from loadcalc.simulation.initial import holding_forces
 from loadcalc.simulation.load_arrays import prescribed_arrays
 
@@ -93,7 +93,8 @@ def tip_force(run: Run, t: float) -> np.ndarray:
 
 
 def chain_jacobian(model: NumericModel, q: np.ndarray) -> np.ndarray:
-    """∂(tip x, y)/∂L (2×n) of [H] eq 10 with the chain rule θ' = L'/(dL/dθ), loadcalc.chain."""
+    """∂(tip x, y)/∂L (2×n) of [H] eq 10 with the chain rule θ' = L'/(dL/dθ),
+    loadcalc.analysis.chain."""
     chain = hchain.build_chain(model.machine)
     theta = hchain.engine_joint_angles(chain, model, q)
     return hchain.tip_jacobian_lengths(chain, theta)[:2]
@@ -424,7 +425,7 @@ def figure_release(servo: ReleaseCase, hyd: ReleaseCase, name: str) -> None:
 
 
 def _save(fig, name: str) -> None:
-    from loadcalc.atomic import atomic_write
+    from loadcalc.core.atomic import atomic_write
 
     atomic_write(FIGURES / name, lambda tmp: fig.savefig(tmp, dpi=90, format="png"))
     print(f"wrote docs/figures/{name}")

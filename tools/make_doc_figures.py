@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from loadcalc.atomic import atomic_write
 from loadcalc.config.loader import load_run
+from loadcalc.core.atomic import atomic_write
 from loadcalc.numeric.model import NumericModel
-from loadcalc.pipeline import run_case
-from loadcalc.plotting import dig_cycle_figure, trigger_figure
+from loadcalc.pipeline.case import run_case
+from loadcalc.report.plotting import dig_cycle_figure, trigger_figure
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = ROOT / "docs" / "figures"

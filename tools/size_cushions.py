@@ -15,7 +15,7 @@ import math
 import sys
 
 from loadcalc.config.loader import load_machine
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
+from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area
 
 
 def main(path: str, terminal_speed: float = 0.02) -> None:

@@ -370,9 +370,9 @@ _compiled = []
 
 def cost(p):
     """penalty + cond(∂Φ/∂q_dep) above COND_TARGET anywhere on loadcalc's 9 × 9 stroke grid."""
+    from loadcalc.analysis.kinematics import workspace
     from loadcalc.config.loader import machine_from_data
-    from loadcalc.errors import LoadcalcError
-    from loadcalc.kinematics import workspace
+    from loadcalc.core.errors import LoadcalcError
     from loadcalc.numeric.model import NumericModel
 
     f = penalty(p)
@@ -457,8 +457,8 @@ def check(data):
     """Print the criteria, each from loadcalc's own kinematics; return the workspace problems."""
     from scipy.optimize import brentq
 
+    from loadcalc.analysis.kinematics import assemble_path, check_workspace, workspace
     from loadcalc.config.loader import machine_from_data
-    from loadcalc.kinematics import assemble_path, check_workspace, workspace
     from loadcalc.numeric.model import NumericModel
 
     model = NumericModel(machine_from_data(data, str(MACHINE)))
@@ -497,7 +497,7 @@ def check(data):
     e_tilt[it] = 1.0
     u = model.speeds(q_dig, e_tilt)
     v_lip = model.body_kinematics(q_dig, u, 0 * u).tool_vel[0]
-    ma = 1.0 / abs(v_lip[1])  # as loadcalc.kinematics.workspace: virtual work
+    ma = 1.0 / abs(v_lip[1])  # as loadcalc.analysis.kinematics.workspace: virtual work
     stop_r = m.stops["rollback"].contact_angle_deg
     stop_d = m.stops["dump"].contact_angle_deg
     l_stop = tilt_where(LIFT_DIG, relative, stop_r)

@@ -24,8 +24,8 @@ RUN_DIRS = (ROOT / "configs" / "runs", ROOT / "tests" / "data")
 def _candidates() -> list[list[str]]:
     """Per topology, one run file of each kind it is run with (plain, dig, servo)."""
     from loadcalc.config.loader import file_kind, load_run, read_yaml
-    from loadcalc.errors import LoadcalcError
-    from loadcalc.model.topology import build_topology
+    from loadcalc.core.errors import LoadcalcError
+    from loadcalc.mechanics.topology import build_topology
 
     seen: dict[str, str] = {}
     for folder in RUN_DIRS:
@@ -45,8 +45,8 @@ def _candidates() -> list[list[str]]:
 def _warm(paths: list[str]) -> tuple[str, float, str]:
     """Run each of one topology's run files briefly, in one process (one compile)."""
     from loadcalc.config.loader import load_run
-    from loadcalc.errors import LoadcalcError
-    from loadcalc.pipeline import run_case
+    from loadcalc.core.errors import LoadcalcError
+    from loadcalc.pipeline.case import run_case
 
     start = time.perf_counter()
     notes = []

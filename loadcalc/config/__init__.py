@@ -1,1 +1,7 @@
-"""Input files: schemas (pydantic), the YAML loader and cross-reference checks."""
+"""Input files: schemas (pydantic, SI units per field), the YAML loader and cross-reference
+checks.
+
+Role: reading and checking what the user wrote (below the CLI, the one stage that reads input
+files).
+May import: core.
+"""

@@ -7,12 +7,12 @@ machine, each case with the standard it follows and a design factor (docs/loadca
       - {name: breakout_tilt, kind: breakout, circuit: tilt, standard: "ISO 14397-2"}
       - {name: stall_edge, kind: relief_stall, against: edge, standard: "...", design_factor: 1}
 
-Kinds: ``breakout`` (loadcalc.breakout, capped by tipping), ``tipping`` (the static tipping
-load at the tipping pose, loadcalc.tipping), ``rated_load`` (``fraction`` of it, the rated
+Kinds: ``breakout`` (loadcalc.statics.breakout, capped by tipping), ``tipping`` (the static tipping
+load at the tipping pose, loadcalc.statics.tipping), ``rated_load`` (``fraction`` of it, the rated
 operating capacity), ``lift_capacity`` (the hydraulic lift capacity's governing pose),
-``relief_stall`` (loadcalc.stall, against the pinned ``edge`` or the ``stops``), ``static``
+``relief_stall`` (loadcalc.statics.stall, against the pinned ``edge`` or the ``stops``), ``static``
 (a ``pose`` and ``loads`` on the bucket). Every case's loads are multiplied by its
-``design_factor`` (loadcalc.statics.static_histories).
+``design_factor`` (loadcalc.statics.equilibrium.static_histories).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from pydantic import Field, PositiveFloat, model_validator
 
 from loadcalc.config.machine import Machine, Name, Vec2
 from loadcalc.config.strict import Strict
-from loadcalc.errors import ConfigError, Issue
+from loadcalc.core.errors import ConfigError, Issue
 
 KINDS = ("breakout", "tipping", "rated_load", "lift_capacity", "relief_stall", "static")
 

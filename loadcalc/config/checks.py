@@ -10,7 +10,7 @@ import re
 from difflib import get_close_matches
 from typing import Any
 
-from loadcalc.errors import Issue
+from loadcalc.core.errors import Issue
 
 GROUND = "ground"
 _REF = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\.[A-Za-z_][A-Za-z0-9_]*$")

@@ -30,7 +30,7 @@ class Friction(Strict):
 class EndStop(Strict):
     """End of stroke, values for one cylinder: the cushion, then the piston meeting the head
     (beyond length_max) or the cap (beyond length_min) as a Hunt–Crossley contact
-    (``loadcalc/stops.py``).
+    (``loadcalc/physics/contact.py``).
 
     Cushion ([W] names none; the physical device of mobile cylinders): over the last
     ``cushion_length`` of stroke a spear or collar closes the main exhaust port and the oil of

@@ -1,7 +1,7 @@
 """Read YAML input files into validated config objects; the only module that opens config files.
 
-Every problem is gathered and raised at once as :class:`loadcalc.errors.ConfigError`, each as one
-line naming the file, the dotted field and the reason.
+Every problem is gathered and raised at once as :class:`loadcalc.core.errors.ConfigError`, each as
+one line naming the file, the dotted field and the reason.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.config.run import Run
 from loadcalc.config.soil import Soil
-from loadcalc.errors import ConfigError, Issue
+from loadcalc.core.errors import ConfigError, Issue
 
 M = TypeVar("M", bound=BaseModel)
 MAX_NODES = 1_000_000  # values in one parsed document, aliases counted each time they are used

@@ -159,7 +159,7 @@ class Vehicle(Strict):
         gt=0.0, le=1.5, description="dynamic tyre–ground friction coefficient μ_d [-]"
     )
     first_gear_speed: PositiveFloat = Field(description="first-gear speed V_gear1 [m/s]")
-    # the chassis for the tipping load (loadcalc/tipping.py): all four or none
+    # the chassis for the tipping load (loadcalc/statics/tipping.py): all four or none
     front_axle: Vec2 | None = Field(
         default=None,
         description="front wheels' ground contact (the front axle projected to the ground "
@@ -219,7 +219,7 @@ class Tool(Strict):
 class StopBlock(Strict):
     """A stop block: a pad point of ``body`` meets a block face on ``relative_to`` (the two
     share a revolute joint, e.g. the bucket and the boom at the hinge pin), as a unilateral
-    Hunt–Crossley contact (``loadcalc/stops.py``).
+    Hunt–Crossley contact (``loadcalc/physics/contact.py``).
 
     The pad swings about the shared hinge. Contact begins when the rotation of ``body``
     relative to ``relative_to``, from the design pose, passes ``contact_angle_deg`` in the

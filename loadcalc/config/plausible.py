@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from loadcalc.errors import Issue
+from loadcalc.core.errors import Issue
 
 
 @dataclass(frozen=True)

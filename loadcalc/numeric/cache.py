@@ -18,9 +18,9 @@ from pathlib import Path
 from types import ModuleType
 
 from loadcalc import __version__
-from loadcalc.atomic import atomic_text
-from loadcalc.jit import JIT, cache_dir
-from loadcalc.model.topology import Topology
+from loadcalc.core.atomic import atomic_text
+from loadcalc.core.jit import JIT, cache_dir, package_sources
+from loadcalc.mechanics.topology import Topology
 
 CODEGEN_VERSION = "2"  # bump when generated code changes meaning
 
@@ -41,15 +41,15 @@ class CompiledModel:
     derived: bool  # True when this call derived it (cache miss)
 
 
+MODEL_PACKAGES = ("core", "physics", "mechanics", "numeric")
+"""The packages the generated module's text is made from: the symbolic model (mechanics), the
+code generator and the spliced kernels (numeric) and what they call (physics, core)."""
+
+
 def _kernel_sources() -> str:
-    """Text of the kernel modules and of the scalar physics kernels the generated code calls: numba
+    """Text of the packages the generated module is made from (:data:`MODEL_PACKAGES`): numba
     does not notice when a called module changes, so they are part of the key."""
-    root = Path(__file__).resolve().parents[1]
-    names = ["numeric/codegen.py", "stops.py", "dense.py", "numeric/dig_layout.py"]
-    names += ["numeric/circuit_layout.py"]
-    names += [f"{pkg}/{p.name}" for pkg in ("hydraulics", "soil", "numeric/kernels") for p in
-              sorted((root / pkg).glob("*.py"))]  # fmt: skip
-    return "".join((root / n).read_text(encoding="utf-8") for n in names)
+    return "".join(p.read_text(encoding="utf-8") for p in package_sources(MODEL_PACKAGES))
 
 
 def cache_key(topo: Topology) -> str:
@@ -73,7 +73,7 @@ def _import(path: Path, key: str, jit: bool) -> ModuleType:
 
 def jit_default() -> bool:
     """Compile with numba unless LOADCALC_JIT=0 or numba is not installed (the one switch,
-    :data:`loadcalc.jit.JIT`)."""
+    :data:`loadcalc.core.jit.JIT`)."""
     return JIT
 
 
@@ -85,7 +85,7 @@ def load_or_derive(topo: Topology, jit: bool | None = None) -> CompiledModel:
     source, meta = folder / f"kane_{key}.py", folder / "meta.json"
     derived = False
     if not (source.exists() and meta.exists()):
-        from loadcalc.model.symbolic import derive  # sympy only on a cache miss
+        from loadcalc.mechanics.kane import derive  # sympy only on a cache miss
         from loadcalc.numeric.codegen import module_source
 
         model = derive(topo)

@@ -42,7 +42,7 @@ GP_G = 7  # gravity [m/s²]
 GP_QMAX = 8  # pump flow limit [m³/s] (inf: unlimited)
 N_GPAR = 9
 
-# stop-block table spar (loadcalc/model/stop_geometry.py)
+# stop-block table spar (loadcalc/mechanics/stop_geometry.py)
 SP_REF = 0  # design relative angle θ_body − θ_carrier [rad]
 SP_LIM = 1  # relative rotation at contact [rad]
 SP_SIGN = 2  # +1 closes on increasing rotation, −1 decreasing

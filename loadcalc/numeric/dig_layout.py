@@ -29,7 +29,7 @@ DF_BAND_HI = 9
 DF_T0 = 10  # start time of the current phase [s]
 N_DF = 11
 
-# phase codes (loadcalc.soil.phases: Crowding 1, Filling 2, Rollback 3); 4: settling after
+# phase codes (loadcalc.physics.soil.phases: Crowding 1, Filling 2, Rollback 3); 4: settling after
 # full roll, levers closed, no cutting
 SETTLE = 4
 

@@ -4,7 +4,7 @@ numba reads a NamedTuple's fields by name, so a kernel asks for ``case.circuit.f
 the fourteenth positional array. The packers fill them: :mod:`loadcalc.simulation.arrays`
 (circuit, levers), :mod:`loadcalc.simulation.dig_arrays` (dig); the column layouts of the
 packed tables are :mod:`loadcalc.numeric.circuit_layout`,
-:mod:`loadcalc.numeric.dig_layout` and :mod:`loadcalc.soil.cutting` (SP_*, DP_*). SI units.
+:mod:`loadcalc.numeric.dig_layout` and :mod:`loadcalc.physics.soil.cutting` (SP_*, DP_*). SI units.
 """
 
 from typing import NamedTuple
@@ -12,7 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from loadcalc.numeric import dig_layout as L
-from loadcalc.soil import cutting as C
+from loadcalc.physics.soil import cutting as C
 
 
 class Linkage(NamedTuple):

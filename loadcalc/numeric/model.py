@@ -1,7 +1,7 @@
 """The numeric model: generated kernels bound to one machine's numbers.
 
 Units: lengths m, angles rad, speeds m/s and rad/s, forces N, moments N·m. Coordinates follow
-:class:`~loadcalc.model.topology.Topology`: ``q = [q_ind, q_dep]``, ``u = q'``.
+:class:`~loadcalc.mechanics.topology.Topology`: ``q = [q_ind, q_dep]``, ``u = q'``.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
-from loadcalc.errors import AssemblyError
-from loadcalc.model.stop_geometry import stop_geometry
-from loadcalc.model.topology import Topology, build_topology
+from loadcalc.core.errors import AssemblyError
+from loadcalc.mechanics.stop_geometry import stop_geometry
+from loadcalc.mechanics.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
 from loadcalc.numeric.kernel_args import Linkage
 

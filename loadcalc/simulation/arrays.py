@@ -10,8 +10,7 @@ import numpy as np
 
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
-from loadcalc.model.stop_geometry import stop_geometry
+from loadcalc.mechanics.stop_geometry import stop_geometry
 from loadcalc.numeric.circuit_layout import (
     FP_AP,
     FP_AR,
@@ -59,7 +58,8 @@ from loadcalc.numeric.circuit_layout import (
     SP_SIGN,
 )
 from loadcalc.numeric.kernel_args import Circuit, Levers, Prescribed, Servo, no_loads, no_servo
-from loadcalc.stops import hunt_crossley_alpha
+from loadcalc.physics.contact import hunt_crossley_alpha
+from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area
 
 
 @dataclass(frozen=True)

@@ -1,12 +1,12 @@
 """Integrate a dig cycle phase by phase ([W] §2.3, Fig. 7): crowding, filling, rollback, then
 a short settling time with the levers released. Each phase is one integration whose terminal
-events are the phase's exits (``loadcalc.soil.phases``), detected on the accepted steps and
+events are the phase's exits (``loadcalc.physics.soil.phases``), detected on the accepted steps and
 located on the step's interpolant (:mod:`loadcalc.simulation.stepping`); the state at the
 event is where the next phase starts, so a transition is located to the integrator's accuracy,
 not to an output sample. The compiled NDF integrator does both inside one call per phase.
 
 States y = [L, dL/dt, P_pis, P_rod (n each), s, P]: cylinder lengths [m], rates [m/s], chamber
-pressures [Pa], vehicle travel [m] and payload area [m²] (loadcalc.soil.accumulation).
+pressures [Pa], vehicle travel [m] and payload area [m²] (loadcalc.physics.soil.accumulation).
 """
 
 from __future__ import annotations
@@ -21,13 +21,13 @@ from loadcalc.config.run import Run
 from loadcalc.numeric.dig_layout import OBS_NAMES, SETTLE
 from loadcalc.numeric.kernel_args import Case
 from loadcalc.numeric.model import NumericModel
+from loadcalc.physics.soil.cutting import RAKE_MIN
+from loadcalc.physics.soil.phases import Crowding, Filling, Rollback
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.dig_arrays import DigArrays
 from loadcalc.simulation.integrate import SimulationError, Solution, failure_message, tolerances
 from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
 from loadcalc.simulation.stepping import integrate_to_event
-from loadcalc.soil.cutting import RAKE_MIN
-from loadcalc.soil.phases import Crowding, Filling, Rollback
 
 PHASE_NAMES = ("approach", Crowding.name, Filling.name, Rollback.name, "settle")
 _OBS = {name: i for i, name in enumerate(OBS_NAMES)}
@@ -64,7 +64,8 @@ def rake_limit(run: Run) -> float:
 
 
 def _exit(phase, name: str, observable: str, threshold: float, direction: int):
-    """One terminal event of ``phase`` (a class of loadcalc.soil.phases), by its exit name."""
+    """One terminal event of ``phase`` (a class of loadcalc.physics.soil.phases), by its exit
+    name."""
     if name not in phase.exits:  # pragma: no cover - a programming error
         raise KeyError(f"{phase.name} has no exit {name!r}")
     return name, observable, threshold, direction

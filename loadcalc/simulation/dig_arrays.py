@@ -12,9 +12,9 @@ from loadcalc.config.run import Run
 from loadcalc.numeric import dig_layout as L
 from loadcalc.numeric.kernel_args import Dig, Levers
 from loadcalc.numeric.model import NumericModel
+from loadcalc.physics.soil import cutting as C
+from loadcalc.physics.soil.vehicle import rimpull_max
 from loadcalc.simulation.arrays import pad_rows
-from loadcalc.soil import cutting as C
-from loadcalc.soil.vehicle import rimpull_max
 
 END_TOLERANCE = 0.005  # tilt stroke left when the bucket counts as fully rolled [m]
 

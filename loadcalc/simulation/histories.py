@@ -7,16 +7,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from loadcalc.analysis.reactions import Reactions, reactions
 from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.model import NumericModel
-from loadcalc.reactions import Reactions, reactions
 from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.integrate import SimulationError, Solution
 
 
 @dataclass(frozen=True)
 class SoilHistories:
-    """Dig-cycle quantities per sample (names and units: loadcalc.soil.cutting.OUT_NAMES)."""
+    """Dig-cycle quantities per sample (names and units:
+    loadcalc.physics.soil.cutting.OUT_NAMES)."""
 
     values: dict[str, np.ndarray]
     payload_mass: np.ndarray  # (n,) [kg]
@@ -103,8 +104,8 @@ def time_histories(
         raise SimulationError("the linkage left its assembly between output samples")
     if dig is not None:
         _apply_payload(model, lam, payload, cm_p, cm_a, om, al, tp)
+        from loadcalc.physics.soil.cutting import DP_RIMPULL, OUT_NAMES
         from loadcalc.simulation.dig import PHASE_NAMES
-        from loadcalc.soil.cutting import DP_RIMPULL, OUT_NAMES
 
         soil = SoilHistories(
             values={name: out[:, i] for i, name in enumerate(OUT_NAMES)},

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from loadcalc.config.machine import Machine
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
+from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area
 
 
 def holding_forces(model: NumericModel, q: np.ndarray, external: np.ndarray | None = None):

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.run import Solver
-from loadcalc.errors import LoadcalcError
+from loadcalc.core.errors import LoadcalcError
 from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation.arrays import CircuitArrays

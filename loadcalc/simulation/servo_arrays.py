@@ -7,7 +7,7 @@ The path ([H] case 1 and 2: the tip follows a prescribed digging path): the cutt
 on straight segments from where it is at t = 0 through the way-points at the path's speed,
 the tool body's angle turning linearly with the distance travelled. At every sample of the
 reference table the cylinder lengths putting the edge there at that angle are solved on the
-engine's own kinematics (loadcalc.numeric.tool_motion.inverse_lengths); the rates are their time
+engine's own kinematics (loadcalc.analysis.tool_motion.inverse_lengths); the rates are their time
 derivative along the table. SI units.
 """
 
@@ -17,11 +17,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from loadcalc.analysis.tool_motion import UnreachableError, inverse_lengths, tool_pose
 from loadcalc.config.operator import Servo as ServoSpec
 from loadcalc.config.operator import ServoPath
 from loadcalc.numeric.kernel_args import Servo
 from loadcalc.numeric.model import NumericModel
-from loadcalc.numeric.tool_motion import UnreachableError, inverse_lengths, tool_pose
 
 
 @dataclass(frozen=True)

@@ -1,10 +1,10 @@
 """Run a load-case catalogue (loadcalc.config.catalogue) and write the same result store as a
-sweep (loadcalc.results.sweep_store): one reduced file per case, the extreme, envelope and
+sweep (loadcalc.store.sweep_store): one reduced file per case, the extreme, envelope and
 case tables, plus ``loadcases.csv`` (every case's standard, design factor and headline result),
 so that ``compare``, ``report`` and ``export`` read it as they read a sweep.
 
-Every case's states are static (loadcalc.static_cases), written as the samples of a run at
-rest: the ``time`` column holds the state's index in its case (0, 1, …), the phase column the
+Every case's states are static (loadcalc.statics.catalogue_cases), written as the samples of a run
+at rest: the ``time`` column holds the state's index in its case (0, 1, …), the phase column the
 case's kind, the mechanism column what holds the state. Static cases have no cycles: the
 fatigue table is empty.
 """
@@ -22,20 +22,20 @@ import numpy as np
 import yaml
 
 from loadcalc.config.catalogue import load_catalogue
-from loadcalc.errors import LoadcalcError
-from loadcalc.results import sweep_store as store
-from loadcalc.results.channels import channel_unit, channels
-from loadcalc.results.extremes import (
+from loadcalc.core.errors import LoadcalcError
+from loadcalc.loads.channels import channel_unit, channels
+from loadcalc.loads.extremes import (
     SweepExtremes,
     case_extremes,
     pin_envelope,
     sweep_envelope,
     sweep_extremes,
 )
-from loadcalc.results.mechanism import SampleLabels
-from loadcalc.results.outcome import Outcome
-from loadcalc.results.output_dir import claim, complete, release
-from loadcalc.results.stall_margin import force_hull
+from loadcalc.loads.mechanism import SampleLabels
+from loadcalc.loads.outcome import Outcome
+from loadcalc.loads.stall_margin import force_hull
+from loadcalc.store import sweep_store as store
+from loadcalc.store.output_dir import claim, complete, release
 
 KIND = "loadcases"
 CASE_TABLE = "loadcases.csv"
@@ -65,8 +65,8 @@ def run_catalogue(
     empty or loadcalc's; ``overwrite``: any directory, loadcalc replacing only its own files).
     A case that fails (a pose out of reach, say) is recorded with its error; the others go on."""
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.static_cases import case_states
-    from loadcalc.statics import static_histories
+    from loadcalc.statics.catalogue_cases import case_states
+    from loadcalc.statics.equilibrium import static_histories
 
     catalogue_file = Path(catalogue_file)
     cat, machine, data = load_catalogue(catalogue_file)

@@ -15,7 +15,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from loadcalc.config.sweep import Block, Sweep
-from loadcalc.errors import ConfigError, Issue
+from loadcalc.core.errors import ConfigError, Issue
 
 FILE_KEYS = ("machine", "operator", "soil")
 

@@ -20,13 +20,13 @@ from pathlib import Path
 import numpy as np
 
 from loadcalc.config.sweep import Fatigue, Sweep
-from loadcalc.errors import ConfigError, Issue
-from loadcalc.results import sweep_store as store
-from loadcalc.results.channels import channel_unit
-from loadcalc.results.extremes import SweepExtremes, sweep_envelope, sweep_extremes
-from loadcalc.results.fatigue import damage_equivalent_load, weighted_sums
-from loadcalc.results.outcome import Outcome
-from loadcalc.results.output_dir import claim, complete
+from loadcalc.core.errors import ConfigError, Issue
+from loadcalc.loads.channels import channel_unit
+from loadcalc.loads.extremes import SweepExtremes, sweep_envelope, sweep_extremes
+from loadcalc.loads.fatigue import damage_equivalent_load, weighted_sums
+from loadcalc.loads.outcome import Outcome
+from loadcalc.store import sweep_store as store
+from loadcalc.store.output_dir import claim, complete
 from loadcalc.sweep.expand import Case, describe, expand
 from loadcalc.sweep.worker import Task, run_task, watch_parent
 
@@ -57,7 +57,7 @@ def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
     return digest.hexdigest()
 
 
-_PRELOAD = ["numpy", "h5py", "loadcalc.pipeline", "loadcalc.sweep.worker"]
+_PRELOAD = ["numpy", "h5py", "loadcalc.pipeline.case", "loadcalc.sweep.worker"]
 
 
 def _context():

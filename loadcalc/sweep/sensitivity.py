@@ -2,7 +2,7 @@
 which parameters to vary, the sweep cases that vary them, and the table of relative changes.
 
 Pure: documents and peak tables in, cases and tables out (files and console: the CLI and
-``results/sensitivity_store.py``). Parameters are dotted paths into the resolved run, as
+``store/sensitivity_store.py``). Parameters are dotted paths into the resolved run, as
 ``--set`` takes them; each is multiplied by every factor in turn, the others kept at base.
 """
 
@@ -16,9 +16,9 @@ from typing import Any
 
 import numpy as np
 
-from loadcalc.errors import ConfigError, Issue
-from loadcalc.results.channels import channel_unit
-from loadcalc.results.peaks import PeakTable, peak_requests
+from loadcalc.core.errors import ConfigError, Issue
+from loadcalc.loads.channels import channel_unit
+from loadcalc.loads.peaks import PeakTable, peak_requests
 
 # The default parameters: (dotted pattern, what it is physically). `*` matches any key of a
 # section (every stop, cylinder, function). Patterns that match nothing in a run (a machine

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from loadcalc.config.sweep import Fatigue
-from loadcalc.errors import LoadcalcError
-from loadcalc.results.outcome import Outcome
+from loadcalc.core.errors import LoadcalcError
+from loadcalc.loads.outcome import Outcome
 from loadcalc.sweep.expand import Case
 
 _COMPILED: dict[str, object] = {}  # topology digest → CompiledModel, per process
@@ -35,7 +35,7 @@ def _peak_rss() -> float:
 
 
 def _model(machine, loads=()):
-    from loadcalc.model.topology import build_topology
+    from loadcalc.mechanics.topology import build_topology
     from loadcalc.numeric.cache import load_or_derive
     from loadcalc.numeric.model import NumericModel
 
@@ -67,9 +67,9 @@ def watch_parent(pid: int, period: float = 1.0) -> None:
 def run_task(task: Task) -> Outcome:
     """Load, simulate and reduce one case; any error becomes a failed Outcome."""
     from loadcalc.config.loader import load_run
-    from loadcalc.pipeline import run_case
-    from loadcalc.results.extremes import case_extremes, pin_envelope
-    from loadcalc.results.fatigue import case_damage
+    from loadcalc.loads.extremes import case_extremes, pin_envelope
+    from loadcalc.loads.fatigue import case_damage
+    from loadcalc.pipeline.case import run_case
 
     start = time.perf_counter()
     case = task.case
@@ -90,17 +90,9 @@ def run_task(task: Task) -> Outcome:
         dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
         config = yaml.dump(loaded.resolved, Dumper=dumper, sort_keys=False)
         if task.histories_dir is not None:
-            from loadcalc.results.store import write_run
+            from loadcalc.store.run_store import write_run
 
-            write_run(
-                Path(task.histories_dir) / case.name,
-                model,
-                result.arrays,
-                result.histories,
-                ch,
-                result.peaks,
-                config,
-            )
+            write_run(Path(task.histories_dir) / case.name, result, config)
         return Outcome(
             case.name, case.index, True, "", time.perf_counter() - start,
             case_extremes(ch, result.labels), joints, env, names, damage, config, _peak_rss(),

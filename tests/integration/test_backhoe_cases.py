@@ -5,7 +5,7 @@
 - case 1 (servos of [H] Table 1 leading the tip along a horizontal cut): the steady deviation
   the digging force causes (the run with the force minus the run without it, held at rest at
   the end of the cut) equals J·(K + K_g)⁻¹·Jᵀ·ΔF at the path's end, J = ∂tip/∂L from
-  loadcalc.chain ([H] eq 10 and the chain rule), K the servos', K_g gravity's stiffness
+  loadcalc.analysis.chain ([H] eq 10 and the chain rule), K the servos', K_g gravity's stiffness
   (kinematics.gravity_stiffness), within 2 %, at 2 % of the shipped force (0.8 t, ~2 cm):
   what remains is the load's own geometric stiffness, linear in ΔF (0.7 % here, 3 % at 4 t,
   26 % at the shipped 40 t). Without K_g the bare J·K⁻¹·Jᵀ·ΔF is 6 % off (Table 1's bucket
@@ -33,14 +33,14 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from loadcalc import chain as hchain
-from loadcalc import kinematics as kin
+from loadcalc.analysis import chain as hchain
+from loadcalc.analysis import kinematics as kin
+from loadcalc.analysis.tool_motion import tool_pose
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
 from loadcalc.numeric.model import NumericModel
-from loadcalc.numeric.tool_motion import tool_pose
-from loadcalc.pipeline import run_case
+from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area
+from loadcalc.pipeline.case import run_case
 from loadcalc.simulation.load_arrays import prescribed_arrays
 from tests.conftest import ROOT
 

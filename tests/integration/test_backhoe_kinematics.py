@@ -13,12 +13,12 @@ import pytest
 from matplotlib.path import Path as PolyPath
 from typer.testing import CliRunner
 
-from loadcalc import kinematics as kin
+from loadcalc.analysis import kinematics as kin
 from loadcalc.cli import app
 from loadcalc.config.loader import load_machine, load_run, machine_from_data, read_yaml
-from loadcalc.errors import ConfigError
+from loadcalc.core.errors import ConfigError
 from loadcalc.numeric.model import NumericModel
-from loadcalc.pipeline import run_case
+from loadcalc.pipeline.case import run_case
 from tests.conftest import DATA, ROOT, numeric_model
 
 runner = CliRunner()
@@ -205,7 +205,7 @@ def test_hydraulic_stiffness_is_beta_area_squared_over_volume(backhoe):
 def test_reduced_mass_matrix_is_the_kinetic_energy(backhoe):
     """½·L'ᵀ·M·L' equals Σ ½·m·v² + ½·I·ω² over every body (masses from the file, cylinder
     parts × count) at random poses and rates (1e-10 relative)."""
-    from loadcalc.reactions import body_mass_properties
+    from loadcalc.analysis.reactions import body_mass_properties
 
     m = backhoe.machine
     masses, inertias = body_mass_properties(backhoe)  # from the file, cylinder parts × count

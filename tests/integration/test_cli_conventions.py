@@ -8,8 +8,8 @@ from typer.testing import CliRunner
 
 from loadcalc import __version__
 from loadcalc.cli import app
-from loadcalc.errors import ConfigError
-from loadcalc.results.compare import parse_tolerance
+from loadcalc.core.errors import ConfigError
+from loadcalc.gate.tolerances import parse_tolerance
 from tests.conftest import DATA
 
 runner = CliRunner()

@@ -18,12 +18,12 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from loadcalc import cli_common
 from loadcalc.cli import app
+from loadcalc.cli import common as cli_common
 from loadcalc.config import loader, plausible
-from loadcalc.errors import ConfigError
-from loadcalc.jit import cache_dir
-from loadcalc.results.channels import channel_unit
+from loadcalc.core.errors import ConfigError
+from loadcalc.core.jit import cache_dir
+from loadcalc.loads.channels import channel_unit
 from tests.conftest import DATA, ROOT
 
 runner = CliRunner()

@@ -8,14 +8,14 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, fsolve
 
+from loadcalc.analysis.reactions import solve_reactions
 from loadcalc.config.loader import load_machine, load_run
-from loadcalc.errors import ConfigError
-from loadcalc.hydraulics.chamber import piston_area, rod_side_area
+from loadcalc.core.errors import ConfigError
 from loadcalc.numeric.model import NumericModel
-from loadcalc.pipeline import run_case
-from loadcalc.reactions import solve_reactions
+from loadcalc.physics.contact import hunt_crossley_alpha, hunt_crossley_force
+from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area
+from loadcalc.pipeline.case import run_case
 from loadcalc.simulation.arrays import circuit_arrays
-from loadcalc.stops import hunt_crossley_alpha, hunt_crossley_force
 from tests.conftest import DATA
 
 

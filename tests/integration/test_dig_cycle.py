@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from loadcalc.config.loader import load_run
-from loadcalc.hydraulics.chamber import piston_area
 from loadcalc.numeric.kernel_args import Case
-from loadcalc.pipeline import run_case
+from loadcalc.physics.hydraulics.chamber import piston_area
+from loadcalc.pipeline.case import run_case
 from loadcalc.simulation.initial import holding_forces
 from tests.conftest import ROOT, numeric_model
 

@@ -23,9 +23,9 @@ import pytest
 from typer.testing import CliRunner
 
 from loadcalc.cli import app
-from loadcalc.results.loadcases import governs_part, needed, part_cases
-from loadcalc.results.nastran_cards import card16, real16
-from loadcalc.results.store_read import read_table
+from loadcalc.export.free_bodies import governs_part, needed, part_cases
+from loadcalc.export.nastran_cards import card16, real16
+from loadcalc.store.read import read_table
 from tests.conftest import ROOT
 
 PARTS = ["boom", "bellcrank", "bucket"]

@@ -1,6 +1,6 @@
-"""The standard load cases as a catalogue (loadcalc.stall, support, static_cases, sweep.catalogue
-and `loadcalc loadcases`): every stall state is an equilibrium of the engine's own statics
-within the reliefs and the machine's support, the extremes over the convex set of states are
+"""The standard load cases as a catalogue (loadcalc.statics.stall, support, static_cases,
+sweep.catalogue and `loadcalc loadcases`): every stall state is an equilibrium of the engine's own
+statics within the reliefs and the machine's support, the extremes over the convex set of states are
 at its vertices, the grid is fine enough (refining it moves no pin's envelope by 1 %), the
 support balances about a second point, a design factor scales a case and keeps every free body
 closed, and the catalogue's result store is read by pandas, h5py, compare, export and report.
@@ -18,12 +18,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from loadcalc.breakout import breakout
-from loadcalc.reactions import body_mass_properties
-from loadcalc.stall import _force_range, edge_vertices, stall_states, stop_pose
-from loadcalc.statics import pressed_stops, static_histories, static_state
-from loadcalc.support import axle_reactions
-from loadcalc.tipping import tipping_load, tipping_pose
+from loadcalc.analysis.reactions import body_mass_properties
+from loadcalc.statics.breakout import breakout
+from loadcalc.statics.equilibrium import pressed_stops, static_histories, static_state
+from loadcalc.statics.stall import _force_range, edge_vertices, stall_states, stop_pose
+from loadcalc.statics.support import axle_reactions
+from loadcalc.statics.tipping import tipping_load, tipping_pose
 from tests.conftest import LOADERS, ROOT, numeric_model, random_poses
 
 CATALOGUES = {name: ROOT / "configs" / "loadcases" / f"{name}_loader.yaml" for name in LOADERS}
@@ -182,14 +182,14 @@ def test_a_design_factor_scales_every_load_and_the_free_bodies_close(catalogue_r
     every exported load case and every row of the shipped carry case (f = 2: each body
     accelerates at g upwards) gives free bodies of every part that close (1e-7 of the largest
     pin force)."""
-    from loadcalc.results.loadcases import part_cases, part_load_case, residual
-    from loadcalc.results.store_read import read_table
-    from loadcalc.results.sweep_store import load_outcome
+    from loadcalc.export.free_bodies import part_cases, part_load_case, residual
+    from loadcalc.store.read import read_table
+    from loadcalc.store.sweep_store import load_outcome
 
     model = numeric_model("powerllel")
     q = tipping_pose(model)
     tip = tipping_load(model, q)
-    from loadcalc.statics import point_load
+    from loadcalc.statics.equilibrium import point_load
 
     st = static_state(model, q, point_load(model, q, tip.payload, 0.0, -0.5 * tip.force))
     one = static_histories(model, q[None], np.zeros(1, int), st.lam[None], 1.0)
@@ -323,8 +323,8 @@ def test_the_report_states_each_pin_against_the_relief_stall(small_sweep, catalo
     does not), read from the HTML with html5lib."""
     import html5lib
 
-    from loadcalc.results.stall_margin import SLACK, distance
-    from loadcalc.results.store_read import read_table, stall_hulls
+    from loadcalc.loads.stall_margin import SLACK, distance
+    from loadcalc.store.read import read_table, stall_hulls
 
     sweep_dir, _ = small_sweep
     stall_dir, _ = catalogue_runs["powerllel"]
@@ -358,9 +358,9 @@ def test_a_static_case_at_an_edge_position_is_the_pose_that_puts_it_there():
     """A static case given by its edge position solves the lengths by inverse kinematics: the
     same state (pin and cylinder forces, 1e-9) as the case given the breakout pose's lengths,
     with a 100 kN push on the edge; the edge is where asked (1e-9 m)."""
+    from loadcalc.analysis.tool_motion import tool_pose
     from loadcalc.config.catalogue import CatalogueCase
-    from loadcalc.numeric.tool_motion import tool_pose
-    from loadcalc.static_cases import case_states
+    from loadcalc.statics.catalogue_cases import case_states
 
     model = numeric_model("powerllel")
     b = breakout(model, None, "tilt")
@@ -407,8 +407,8 @@ def test_the_catalogues_nastran_deck_closes_every_subcase_in_pynastran(
     """The catalogue's SOL 101 deck as pyNastran reads it: one subcase per governing state,
     and each subcase's FORCE/MOMENT + GRAV closes the part's free body (1e-7 of its largest
     force)."""
-    from loadcalc.results.loadcases import part_cases
-    from loadcalc.results.store_read import read_table
+    from loadcalc.export.free_bodies import part_cases
+    from loadcalc.store.read import read_table
     from tests.integration.test_fea_decks import _closes, _pynastran, _subcase_loads
 
     out, _ = catalogue_runs["powerllel"]

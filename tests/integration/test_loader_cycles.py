@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from loadcalc.analysis.kinematics import workspace
 from loadcalc.config.loader import load_run
-from loadcalc.kinematics import workspace
-from loadcalc.model.stop_geometry import stop_geometry
-from loadcalc.pipeline import run_case
+from loadcalc.mechanics.stop_geometry import stop_geometry
+from loadcalc.pipeline.case import run_case
 from tests.conftest import ROOT
 
 RUNS = ROOT / "configs" / "runs"

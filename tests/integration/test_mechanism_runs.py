@@ -16,14 +16,14 @@ import yaml
 from rich.console import Console
 
 from loadcalc.config.loader import load_run
-from loadcalc.pipeline import run_case
-from loadcalc.results.fea_export import WRITERS
-from loadcalc.results.loadcases import part_cases
-from loadcalc.results.mechanism import NO_SOIL_PHASE
-from loadcalc.results.report import write_report
-from loadcalc.results.store import write_run
-from loadcalc.results.store_read import read_table
+from loadcalc.export.formats import WRITERS
+from loadcalc.export.free_bodies import part_cases
+from loadcalc.loads.mechanism import NO_SOIL_PHASE
+from loadcalc.pipeline.case import run_case
+from loadcalc.report.writer import write_report
 from loadcalc.simulation.dig import PHASE_NAMES
+from loadcalc.store.read import read_table
+from loadcalc.store.run_store import write_run
 from tests.conftest import ROOT
 
 RUNS = sorted((ROOT / "configs" / "runs").glob("*.yaml"))
@@ -112,7 +112,7 @@ def written(tmp_path_factory):
     run, res = _result(TABLE1)
     out = tmp_path_factory.mktemp("table1")
     config = yaml.safe_dump(load_run(TABLE1).resolved, sort_keys=False)
-    write_run(out, res.model, res.arrays, res.histories, res.channels, res.peaks, config)
+    write_run(out, res, config)
     return out, res
 
 
@@ -138,7 +138,7 @@ def test_peaks_csv_and_hdf5_hold_phase_and_mechanism_as_text(written):
 
 
 def test_the_console_peak_table_shows_phase_and_mechanism(written, monkeypatch):
-    import loadcalc.cli as cli
+    import loadcalc.cli.commands as cli
 
     _, res = written
     sink = io.StringIO()

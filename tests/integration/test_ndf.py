@@ -9,8 +9,8 @@ import pytest
 
 from loadcalc.config.loader import load_run
 from loadcalc.numeric import dig_layout
-from loadcalc.pipeline import run_case
-from loadcalc.soil import cutting
+from loadcalc.physics.soil import cutting
+from loadcalc.pipeline.case import run_case
 from tests.conftest import DATA, ROOT
 
 RUN = DATA / "pendulum_run.yaml"

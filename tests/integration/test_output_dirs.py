@@ -1,6 +1,6 @@
 """loadcalc never deletes or replaces what it did not write: output directories carry a marker,
 unmarked non-empty directories are refused, only loadcalc's own files are removed, a write
-that did not finish is refused by the readers (loadcalc.results.output_dir)."""
+that did not finish is refused by the readers (loadcalc.store.output_dir)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 from loadcalc.cli import app
 from loadcalc.config.loader import load_sweep
 from loadcalc.config.sweep import Sweep
-from loadcalc.results.output_dir import MARKER, read_marker
+from loadcalc.store.output_dir import MARKER, read_marker
 from loadcalc.sweep.runner import run_sweep
 from tests.conftest import DATA, ROOT
 
@@ -117,7 +117,7 @@ def test_markdown_tables_survive_a_pipe_in_an_input_string(tmp_path):
     inside its cell: the Markdown parser sees the table's own columns and rows."""
     from markdown_it import MarkdownIt
 
-    from loadcalc.results.report import Table, render_markdown
+    from loadcalc.report.writer import Table, render_markdown
 
     table = Table(("case", "value"), [("soil a|b\nnext", "1"), ("plain", "2")])
     html = MarkdownIt().enable("table").render(render_markdown([("table", table)], tmp_path))

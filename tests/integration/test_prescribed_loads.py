@@ -17,11 +17,11 @@ from typer.testing import CliRunner
 
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
-from loadcalc.pipeline import initial_loads, initial_pose, run_case
-from loadcalc.results.loadcases import part_cases, residual
-from loadcalc.results.store import write_run
-from loadcalc.results.store_read import read_table
+from loadcalc.export.free_bodies import part_cases, residual
+from loadcalc.pipeline.case import initial_loads, initial_pose, run_case
 from loadcalc.simulation.initial import holding_forces
+from loadcalc.store.read import read_table
+from loadcalc.store.run_store import write_run
 from tests.conftest import DATA
 
 RUN = DATA / "pendulum_loads_run.yaml"
@@ -34,7 +34,7 @@ def written(tmp_path_factory):
     res = run_case(loaded.run)
     out = tmp_path_factory.mktemp("loads")
     config = yaml.safe_dump(loaded.resolved, sort_keys=False)
-    write_run(out, res.model, res.arrays, res.histories, res.channels, res.peaks, config)
+    write_run(out, res, config)
     return loaded.run, res, out
 
 

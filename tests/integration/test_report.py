@@ -23,9 +23,9 @@ from loadcalc import __version__
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run, load_sweep
 from loadcalc.numeric.model import NumericModel
-from loadcalc.pipeline import run_case
-from loadcalc.results.report import md_escape, write_report
-from loadcalc.results.store import run_inputs_sha256, write_run
+from loadcalc.pipeline.case import run_case
+from loadcalc.report.writer import md_escape, write_report
+from loadcalc.store.run_store import run_inputs_sha256, write_run
 from loadcalc.sweep.runner import run_sweep
 from tests.conftest import DATA, ROOT
 
@@ -297,7 +297,7 @@ def test_run_report_names_the_machine_and_its_inputs(tmp_path):
     result = run_case(loaded.run, model)
     config = yaml.safe_dump(loaded.resolved, sort_keys=False)
     out = tmp_path / "run"
-    write_run(out, model, result.arrays, result.histories, result.channels, result.peaks, config)
+    write_run(out, result, config)
     html = tmp_path / "run.html"
     root = _parse(_report(out, html))
     header = _text(root.find("body/main/header"))

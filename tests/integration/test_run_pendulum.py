@@ -16,8 +16,8 @@ from typer.testing import CliRunner
 
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
-from loadcalc.hydraulics.chamber import piston_area
-from loadcalc.pipeline import run_case
+from loadcalc.physics.hydraulics.chamber import piston_area
+from loadcalc.pipeline.case import run_case
 from loadcalc.simulation.initial import holding_forces
 from tests.conftest import DATA
 
@@ -185,7 +185,7 @@ def test_bad_run_files_give_one_line_errors(case, tmp_path):
 def test_a_failed_write_leaves_no_output(tmp_path, monkeypatch):
     """An error while writing the HDF5 file is a one-line error (exit 2) and leaves neither
     results.h5 nor temporary files."""
-    import loadcalc.results.store as store
+    import loadcalc.store.run_store as store
 
     def boom(*_args, **_kw):
         raise OSError("disk full")

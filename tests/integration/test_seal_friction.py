@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 from loadcalc.config.loader import load_run
-from loadcalc.hydraulics.chamber import cylinder_force
-from loadcalc.jit import kernel
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.circuit_layout import (
     FP_AP,
     FP_AR,
@@ -25,8 +24,9 @@ from loadcalc.numeric.circuit_layout import (
     FP_NS,
     FP_VS,
 )  # fmt: skip
-from loadcalc.pipeline import run_case
-from loadcalc.stops import cylinder_stop_force
+from loadcalc.physics.contact import cylinder_stop_force
+from loadcalc.physics.hydraulics.chamber import cylinder_force
+from loadcalc.pipeline.case import run_case
 from tests.conftest import ROOT
 
 RUN = ROOT / "configs" / "runs" / "boom_cycle.yaml"

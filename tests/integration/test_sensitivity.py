@@ -12,13 +12,13 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from loadcalc import cli_common
 from loadcalc.cli import app
+from loadcalc.cli import common as cli_common
 from loadcalc.config.loader import load_run
-from loadcalc.errors import ConfigError
-from loadcalc.pipeline import run_case
-from loadcalc.results.extremes import extreme_requests
-from loadcalc.results.peaks import tool_requests
+from loadcalc.core.errors import ConfigError
+from loadcalc.loads.extremes import extreme_requests
+from loadcalc.loads.peaks import tool_requests
+from loadcalc.pipeline.case import run_case
 from loadcalc.sweep import sensitivity as sens
 from tests.conftest import DATA, ROOT
 
@@ -99,7 +99,7 @@ def _table(csv: pd.DataFrame) -> sens.SensitivityTable:
 
 
 def test_every_change_and_tornado_bar_is_the_peak_of_a_separate_run(done):
-    from loadcalc.plotting import tornado_figure
+    from loadcalc.report.plotting import tornado_figure
 
     out, _, csv, h5, _, units = done
     pd.testing.assert_frame_equal(csv, h5, check_dtype=False)  # the CSV and the HDF5 agree

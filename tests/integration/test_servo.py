@@ -21,10 +21,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from loadcalc.analysis.tool_motion import inverse_lengths, tool_jacobian, tool_pose
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
-from loadcalc.numeric.tool_motion import inverse_lengths, tool_jacobian, tool_pose
-from loadcalc.pipeline import initial_pose, run_case
+from loadcalc.pipeline.case import initial_pose, run_case
 from tests.conftest import DATA, numeric_model
 
 runner = CliRunner()

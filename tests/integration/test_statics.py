@@ -1,7 +1,7 @@
-"""Statics through the run's own model (loadcalc.statics) and the breakout force
-(loadcalc.breakout): the static solve is the dynamic model at rest — zero accelerations, the pin
-forces of a run's first sample — for every shipped machine, and each breakout force matches an
-independent virtual-work balance on finite differences of assembled poses."""
+"""Statics through the run's own model (loadcalc.statics.equilibrium) and the breakout force
+(loadcalc.statics.breakout): the static solve is the dynamic model at rest — zero accelerations,
+the pin forces of a run's first sample — for every shipped machine, and each breakout force matches
+an independent virtual-work balance on finite differences of assembled poses."""
 
 from __future__ import annotations
 
@@ -11,12 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from loadcalc.breakout import breakout, floor_angle, load_point
+from loadcalc.analysis.reactions import body_mass_properties
+from loadcalc.analysis.tool_motion import tool_pose
 from loadcalc.config.loader import load_run
-from loadcalc.numeric.tool_motion import tool_pose
-from loadcalc.pipeline import initial_loads, initial_pose, run_case
-from loadcalc.reactions import body_mass_properties
-from loadcalc.statics import StaticsError, point_load, static_state
+from loadcalc.pipeline.case import initial_loads, initial_pose, run_case
+from loadcalc.statics.breakout import breakout, floor_angle, load_point
+from loadcalc.statics.equilibrium import StaticsError, point_load, static_state
 from tests.conftest import LOADERS, ROOT, numeric_model
 
 RUNS = ROOT / "configs" / "runs"
@@ -185,9 +185,9 @@ def test_a_pose_on_its_stop_balances_by_virtual_work_along_the_block(name):
     pad does no work), the cylinders' virtual work equals the potential energy's change,
     F_lift·δL_lift + F_tilt·δL_tilt = Σ m_i·g·δy_i, from fourth-order differences of assembled
     poses alone (1e-6); the pad presses (F_n > 0); a pad that would pull is refused."""
-    from loadcalc.model.stop_geometry import relative_rotation, stop_geometry
-    from loadcalc.stall import stop_pose
-    from loadcalc.statics import stop_loads, stop_state
+    from loadcalc.mechanics.stop_geometry import relative_rotation, stop_geometry
+    from loadcalc.statics.equilibrium import stop_loads, stop_state
+    from loadcalc.statics.stall import stop_pose
 
     model = numeric_model(name)
     lift = model.machine.cylinders["lift"]

@@ -17,8 +17,8 @@ from typer.testing import CliRunner
 
 from loadcalc.cli import app
 from loadcalc.config.loader import load_sweep
-from loadcalc.results.compare import compare
-from loadcalc.results.store_read import read_table
+from loadcalc.gate.compare import compare
+from loadcalc.store.read import read_table
 from loadcalc.sweep.runner import run_sweep
 from tests.conftest import DATA
 
@@ -133,7 +133,7 @@ def test_extreme_rows_carry_the_phase_and_mechanism_of_their_governing_case(swep
     extreme row (cases/<case>.h5), as text."""
     import pandas as pd
 
-    from loadcalc.results.sweep_store import load_outcome
+    from loadcalc.store.sweep_store import load_outcome
 
     out, _ = swept
     csv = pd.read_csv(out / "extremes.csv")
@@ -266,7 +266,7 @@ def test_resume_refuses_changed_inputs(tmp_path):
 def test_compare_of_run_peak_tables_scales_each_unit_alone(tmp_path):
     """A peaks.csv without a unit column (written before it had one): units come from the
     channel names, so a 10 % rise of a pin force is 10 %, not diluted by the pressures' scale."""
-    from loadcalc.results.compare import compare as compare_tables
+    from loadcalc.gate.compare import compare as compare_tables
 
     base, cur = tmp_path / "base", tmp_path / "cur"
     base.mkdir()

@@ -1,6 +1,6 @@
 """Self-describing result files: the root attributes of every HDF5 file (version, time, inputs
 and their hash, machine), UTF-8 strings, nothing but joints under /joints, the unit column of
-peaks.csv, and the DataFrame readers of loadcalc.results.frames against what h5py reads."""
+peaks.csv, and the DataFrame readers of loadcalc.store.frames against what h5py reads."""
 
 from __future__ import annotations
 
@@ -22,13 +22,13 @@ from typer.testing import CliRunner
 from loadcalc import __version__
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run, load_sweep
-from loadcalc.pipeline import run_case
-from loadcalc.results import frames
-from loadcalc.results.channels import channel_unit
-from loadcalc.results.sensitivity_store import write_tables as write_sensitivity
-from loadcalc.results.store import run_inputs_sha256, write_run
-from loadcalc.results.store_read import read_histories as figure_histories
-from loadcalc.results.store_read import read_table
+from loadcalc.loads.channels import channel_unit
+from loadcalc.pipeline.case import run_case
+from loadcalc.store import frames
+from loadcalc.store.read import read_histories as figure_histories
+from loadcalc.store.read import read_table
+from loadcalc.store.run_store import run_inputs_sha256, write_run
+from loadcalc.store.sensitivity_store import write_tables as write_sensitivity
 from loadcalc.sweep.expand import expand
 from loadcalc.sweep.runner import inputs_hash, run_sweep
 from loadcalc.sweep.sensitivity import Parameter, SensitivityTable, Verdict
@@ -42,8 +42,9 @@ runner = CliRunner()
 
 def _write(out, loaded, res, model=None, peaks=None):
     config = yaml.safe_dump(loaded.resolved, sort_keys=False)
-    write_run(out, model or res.model, res.arrays, res.histories, res.channels,
-              peaks or res.peaks, config)  # fmt: skip
+    write_run(
+        out, dataclasses.replace(res, model=model or res.model, peaks=peaks or res.peaks), config
+    )
     return config
 
 
@@ -384,10 +385,10 @@ def test_frames_of_a_sweep_equal_the_files(swept):
 
 
 def test_frames_need_pandas_only_when_called(monkeypatch, run):
-    """Importing the module imports no pandas; calling a reader without it names the extra."""
-    code = "import sys, loadcalc.results.frames; print('pandas' in sys.modules)"
+    """Importing the module imports no pandas; calling a reader without it says what to install."""
+    code = "import sys, loadcalc.store.frames; print('pandas' in sys.modules)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == "False"
     monkeypatch.setitem(sys.modules, "pandas", None)  # as if it were not installed
-    with pytest.raises(ImportError, match=r"pip install 'loadcalc\[tables\]'"):
+    with pytest.raises(ImportError, match=r"pip install pandas"):
         frames.read_peaks(run[0])

@@ -1,4 +1,4 @@
-"""Static tipping load and hydraulic lift capacity (loadcalc.tipping) against independent
+"""Static tipping load and hydraulic lift capacity (loadcalc.statics.tipping) against independent
 balances: a moment balance about the front axle on mass centres placed by hand from the machine
 file's points and the assembled angles, and a virtual-work balance on finite differences of
 assembled poses with the tilt locked; a vehicle with its front axle behind its rear axle is a
@@ -11,9 +11,15 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
+from loadcalc.analysis.reactions import body_mass_properties
 from loadcalc.cli import app
-from loadcalc.reactions import body_mass_properties
-from loadcalc.tipping import lift_capacity, lift_point, rolled_back, tipping_load, tipping_pose
+from loadcalc.statics.tipping import (
+    lift_capacity,
+    lift_point,
+    rolled_back,
+    tipping_load,
+    tipping_pose,
+)
 from tests.conftest import LOADERS, MACHINES, numeric_model
 
 runner = CliRunner()

@@ -14,12 +14,12 @@ from typer.testing import CliRunner
 
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
-from loadcalc.pipeline import run_case
-from loadcalc.results.channels import tool_channels, tool_point
-from loadcalc.results.compare import MOTION, compare, failing
-from loadcalc.results.extremes import extreme_requests
-from loadcalc.results.peaks import peak_requests, tool_requests
-from loadcalc.results.store import write_run
+from loadcalc.gate.compare import MOTION, compare, failing
+from loadcalc.loads.channels import tool_channels, tool_point
+from loadcalc.loads.extremes import extreme_requests
+from loadcalc.loads.peaks import peak_requests, tool_requests
+from loadcalc.pipeline.case import run_case
+from loadcalc.store.run_store import write_run
 from tests.conftest import ROOT, numeric_model
 
 RUN = ROOT / "configs" / "runs" / "boom_cycle.yaml"
@@ -35,8 +35,7 @@ def boom(tmp_path_factory):
     result = run_case(loaded.run)
     out = tmp_path_factory.mktemp("tool")
     config = yaml.safe_dump(loaded.resolved, sort_keys=False)
-    write_run(out, result.model, result.arrays, result.histories, result.channels,
-              result.peaks, config)  # fmt: skip
+    write_run(out, result, config)
     return result, out
 
 
@@ -155,7 +154,7 @@ def test_the_run_figure_draws_the_edge_path_and_its_displacement(boom):
     displacement components over time, the data of /tool."""
     import matplotlib.pyplot as plt
 
-    from loadcalc.plotting import dig_cycle_figure
+    from loadcalc.report.plotting import dig_cycle_figure
 
     result, out = boom
     fig = dig_cycle_figure(result.model, result.histories)

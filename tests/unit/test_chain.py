@@ -1,6 +1,6 @@
-"""[H]'s chain relations (loadcalc.chain) on the shipped backhoe dredge, against the engine:
-cosine-rule lengths against assembled poses, Denavit–Hartenberg tip against the engine's tip,
-inverse kinematics round trip, the Jacobian against central differences and, through the
+"""[H]'s chain relations (loadcalc.analysis.chain) on the shipped backhoe dredge, against the
+engine: cosine-rule lengths against assembled poses, Denavit–Hartenberg tip against the engine's
+tip, inverse kinematics round trip, the Jacobian against central differences and, through the
 chain rule, against the engine's tip velocity per cylinder rate."""
 
 from __future__ import annotations
@@ -8,9 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from loadcalc import chain as ch
+from loadcalc.analysis import chain as ch
+from loadcalc.analysis.kinematics import assemble_path
 from loadcalc.config.loader import load_machine
-from loadcalc.kinematics import assemble_path
 from loadcalc.numeric.model import NumericModel
 from tests.conftest import ROOT
 
@@ -179,10 +179,10 @@ def test_a_loader_has_a_chain_without_the_backhoe_drives():
 def test_hs_closed_form_inverse_agrees_with_the_engines_newton(backhoe, chain):
     """Two formulations of [H] eq 9: the closed-form inverse of the reduced chain (this
     module, through the cosine rule to lengths) and the servo path's Newton on the assembled
-    linkage (loadcalc.numeric.tool_motion.inverse_lengths, tool angle = the bucket body's
+    linkage (loadcalc.analysis.tool_motion.inverse_lengths, tool angle = the bucket body's
     angle). From a guess 5 cm off on every cylinder (towards mid-stroke) both give the same
     lengths (1e-9 m)."""
-    from loadcalc.numeric.tool_motion import inverse_lengths, tool_pose
+    from loadcalc.analysis.tool_motion import inverse_lengths, tool_pose
     from tests.conftest import random_poses
 
     order = _order(backhoe, chain)

@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from loadcalc.kinematics import assemble_path
-from loadcalc.model.stop_geometry import stop_geometry
-from loadcalc.reactions import body_mass_properties, solve_reactions
+from loadcalc.analysis.kinematics import assemble_path
+from loadcalc.analysis.reactions import body_mass_properties, solve_reactions
+from loadcalc.mechanics.stop_geometry import stop_geometry
 from loadcalc.simulation.initial import holding_forces
 from tests.conftest import MACHINES, random_poses
 from tests.reference import lagrange_dae as ref

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from loadcalc.results.fatigue import damage_equivalent_load, damage_sums, weighted_sums
+from loadcalc.loads.fatigue import damage_equivalent_load, damage_sums, weighted_sums
 
 
 @pytest.mark.parametrize("m", [3.0, 4.0, 10.0])
@@ -45,7 +45,7 @@ def test_reversal_filter_changes_no_count():
     """Counting the turning points gives exactly the counts of the whole series."""
     import rainflow
 
-    from loadcalc.results.fatigue import reversals
+    from loadcalc.loads.fatigue import reversals
 
     rng = np.random.default_rng(3)
     x = np.cumsum(rng.normal(size=3000))

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.hydraulics.chamber import (
+from loadcalc.physics.hydraulics.chamber import (
     chamber_stiffness,
     piston_area,
     piston_pressure_rate,
     piston_volume,
 )
-from loadcalc.hydraulics.orifice import orifice_flow, signed_sqrt
+from loadcalc.physics.hydraulics.orifice import orifice_flow, signed_sqrt
 
 
 def test_orifice_flow_is_the_turbulent_law_outside_the_band():

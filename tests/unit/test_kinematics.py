@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.kinematics import assemble_path, grid_poses, stroke_grid
+from loadcalc.analysis.kinematics import assemble_path, grid_poses, stroke_grid
 from tests.conftest import random_poses
 
 

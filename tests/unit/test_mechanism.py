@@ -10,8 +10,8 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from loadcalc.results.channels import Channels
-from loadcalc.results.mechanism import (
+from loadcalc.loads.channels import Channels
+from loadcalc.loads.mechanism import (
     NO_SOIL_PHASE,
     ORDER,
     Limits,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from loadcalc.config.loader import load_machine
-from loadcalc.model.topology import build_topology
+from loadcalc.mechanics.topology import build_topology
 from loadcalc.numeric.cache import cache_key, load_or_derive
 from loadcalc.numeric.model import NumericModel
 from tests.conftest import MACHINES, random_poses
@@ -52,20 +52,20 @@ def test_pure_python_fallback_gives_the_compiled_numbers(model):
 
 
 def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
-    """numba's cache folder is keyed by the sources outside NEVER_COMPILED. That is sound only
-    if no excluded module defines a kernel and no hashed module imports an excluded one (a
-    kernel cannot call into a module it does not import, nor read its constants)."""
+    """numba's cache folder is keyed by the sources of COMPILED_PACKAGES. That is sound only if
+    no other package defines a kernel and no module of those packages imports one outside them
+    (a kernel cannot call into a module it does not import, nor read its constants)."""
     import ast
     from pathlib import Path
 
     import loadcalc
-    from loadcalc.jit import NEVER_COMPILED, compiled_sources
+    from loadcalc.core.jit import COMPILED_PACKAGES, compiled_sources
 
     root = Path(loadcalc.__file__).parent
     hashed = set(compiled_sources())
     every = set(root.rglob("*.py"))
-    assert hashed < every and root / "jit.py" in hashed and root / "cli.py" not in hashed
-    excluded = [n.removesuffix(".py").replace("/", ".") for n in NEVER_COMPILED]
+    assert hashed < every and root / "core/jit.py" in hashed
+    assert root / "cli/commands.py" not in hashed and root / "store/run_store.py" not in hashed
     for path in every - hashed:
         text = path.read_text()
         assert "@kernel" not in text and "njit" not in text and "kernel(" not in text, path
@@ -78,7 +78,5 @@ def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
             else:
                 continue
             for mod in mods:
-                inside = mod.removeprefix("loadcalc.") if mod.startswith("loadcalc.") else None
-                assert inside is None or not any(
-                    inside == e or inside.startswith(e + ".") for e in excluded
-                ), f"{path} imports {mod}"
+                inside = mod.split(".")[1] if mod.startswith("loadcalc.") else None
+                assert inside is None or inside in COMPILED_PACKAGES, f"{path} imports {mod}"

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from loadcalc.config.loader import load_machine
-from loadcalc.errors import ConfigError
-from loadcalc.hydraulics.cylinder import friction_force
-from loadcalc.jit import kernel
+from loadcalc.core.errors import ConfigError
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.circuit_layout import FP_FC, FP_MUS
+from loadcalc.physics.hydraulics.cylinder import friction_force
 from loadcalc.simulation.arrays import circuit_arrays
 from tests.conftest import MACHINES
 

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from loadcalc.soil import cutting as C
-from loadcalc.soil.bekker import penetration_force
-from loadcalc.soil.wedge import critical_beta, n_gamma, wedge_force
+from loadcalc.physics.soil import cutting as C
+from loadcalc.physics.soil.bekker import penetration_force
+from loadcalc.physics.soil.wedge import critical_beta, n_gamma, wedge_force
 
 PHI, DELTA, THETA = math.radians(29.0), math.radians(17.5), math.radians(37.5)
 

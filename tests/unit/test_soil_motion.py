@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from loadcalc.soil.accumulation import payload_rate, wedge_area, wedge_area_rate
-from loadcalc.soil.vehicle import forward_speed, horizontal_load, rimpull_max
+from loadcalc.physics.soil.accumulation import payload_rate, wedge_area, wedge_area_rate
+from loadcalc.physics.soil.vehicle import forward_speed, horizontal_load, rimpull_max
 
 
 def test_rimpull_speed_relation():

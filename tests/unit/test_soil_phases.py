@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.soil.phases import crowding_loads, filling_loads
+from loadcalc.physics.soil.phases import crowding_loads, filling_loads
 
 # wedge force F, penetration P, δ, C_a, L_T, L_BOC, w
 STATE = (60e3, 15e3, np.radians(17.5), 2e3, 0.45, 0.25, 2.9)

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from loadcalc.soil.bekker import bekker_pressure, penetration_force
-from loadcalc.soil.wedge import (
+from loadcalc.physics.soil.bekker import bekker_pressure, penetration_force
+from loadcalc.physics.soil.wedge import (
     admissible_limit,
     critical_beta,
     n_cohesion,

@@ -1,4 +1,4 @@
-"""The stall set's geometry (loadcalc.results.stall_margin): the convex hull against scipy's
+"""The stall set's geometry (loadcalc.loads.stall_margin): the convex hull against scipy's
 Qhull on random forces, the gauge against closed forms on a square, and the distance."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
-from loadcalc.results.stall_margin import distance, force_hull, gauge
+from loadcalc.loads.stall_margin import distance, force_hull, gauge
 
 
 def test_the_hull_is_qhulls_with_the_origin():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from loadcalc.config.sweep import Sweep
-from loadcalc.errors import ConfigError
+from loadcalc.core.errors import ConfigError
 from loadcalc.sweep.expand import expand
 from tests.conftest import DATA, ROOT
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.kinematics import assemble_path, workspace
+from loadcalc.analysis.kinematics import assemble_path, workspace
 
 
 def _hinge_and_edge(model, q):

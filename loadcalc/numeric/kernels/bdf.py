@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from loadcalc.dense import lu_factor, lu_solve
+from loadcalc.core.dense import lu_factor, lu_solve
 from loadcalc.numeric.kernels.case import case_observe, case_rhs
 from loadcalc.numeric.kernels.generated import njit
 

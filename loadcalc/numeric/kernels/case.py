@@ -11,7 +11,7 @@ travel and the payload area; loadcalc.numeric.kernels.dig).
 
 import numpy as np
 
-from loadcalc.dense import solve
+from loadcalc.core.dense import solve
 from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, SP_LIM, SP_REF, SP_SIGN
 from loadcalc.numeric.dig_layout import (
     DF_ENDTOL,
@@ -51,7 +51,7 @@ from loadcalc.numeric.kernels.linkage import (
 )  # fmt: skip
 from loadcalc.numeric.kernels.loads import prescribed_loads
 from loadcalc.numeric.kernels.servo import servo_forces
-from loadcalc.soil.cutting import (
+from loadcalc.physics.soil.cutting import (
     DP_T_END,
     DP_WEDGE_END,
     DP_WIDTH,

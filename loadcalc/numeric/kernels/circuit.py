@@ -1,20 +1,10 @@
 """The hydraulic circuit at one state: lever throws, valve and relief flows, cylinder forces,
-load channels and chamber pressure rates ([W] 15–19 through loadcalc.hydraulics, the stop law
-of loadcalc.stops). States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)], n = N_IND cylinders in
-topology order; the structures are those of loadcalc.numeric.kernel_args."""
+load channels and chamber pressure rates ([W] 15–19 through loadcalc.physics.hydraulics, the stop
+law of loadcalc.physics.contact). States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)], n = N_IND
+cylinders in topology order; the structures are those of loadcalc.numeric.kernel_args."""
 
 import numpy as np
 
-from loadcalc.hydraulics.chamber import (
-    cylinder_force,
-    piston_pressure_rate,
-    piston_volume,
-    rod_pressure_rate,
-    rod_volume,
-)
-from loadcalc.hydraulics.cushion import cushion_throttle, throttled_relief_flow
-from loadcalc.hydraulics.cylinder import friction_force
-from loadcalc.hydraulics.valves import makeup_flow, supply_pressure, valve_flows
 from loadcalc.numeric.circuit_layout import (
     FP_AP,
     FP_AR,
@@ -59,7 +49,17 @@ from loadcalc.numeric.circuit_layout import (
     SP_SIGN,
 )  # fmt: skip
 from loadcalc.numeric.kernels.generated import N_IND, N_LOAD, njit
-from loadcalc.stops import cylinder_stop_force, hunt_crossley_force, pad_penetration
+from loadcalc.physics.contact import cylinder_stop_force, hunt_crossley_force, pad_penetration
+from loadcalc.physics.hydraulics.chamber import (
+    cylinder_force,
+    piston_pressure_rate,
+    piston_volume,
+    rod_pressure_rate,
+    rod_volume,
+)
+from loadcalc.physics.hydraulics.cushion import cushion_throttle, throttled_relief_flow
+from loadcalc.physics.hydraulics.cylinder import friction_force
+from loadcalc.physics.hydraulics.valves import makeup_flow, supply_pressure, valve_flows
 
 
 @njit(cache=True)
@@ -223,7 +223,7 @@ def chamber_volumes(y, fpar):
 @njit(cache=True)
 def load_channels(throw, y, q, u, circuit, ext):
     """Load-channel vector: gravity, cylinder forces, external loads, then the stop blocks'
-    pad forces (loadcalc/model/stop_geometry.py: relative rotation of body sidx[k, 0] to its
+    pad forces (loadcalc/mechanics/stop_geometry.py: relative rotation of body sidx[k, 0] to its
     carrier sidx[k, 1] (-1: ground) past contact, penetration r·sin, Hunt-Crossley law)."""
     n = N_IND
     throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(throw, y, circuit)

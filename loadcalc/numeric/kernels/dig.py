@@ -2,8 +2,9 @@
 
 States y = [L (n), dL/dt (n), P_pis (n), P_rod (n), s, P]: the hydraulic linkage plus the
 vehicle's travel s [m] and the payload area P [m²] of [W] (41)–(42)
-(loadcalc.soil.accumulation). The soil loads come from loadcalc.soil.cutting.edge_state; the
-payload rides on the bucket as a point mass. ``case`` is a loadcalc.numeric.kernel_args.Case.
+(loadcalc.physics.soil.accumulation). The soil loads come from
+loadcalc.physics.soil.cutting.edge_state; the payload rides on the bucket as a point mass. ``case``
+is a loadcalc.numeric.kernel_args.Case.
 """
 
 import numpy as np
@@ -30,7 +31,7 @@ from loadcalc.numeric.dig_layout import (
 )  # fmt: skip
 from loadcalc.numeric.kernels.circuit import lever_throws
 from loadcalc.numeric.kernels.generated import N_IND, njit, tool_motion
-from loadcalc.soil.cutting import (
+from loadcalc.physics.soil.cutting import (
     DP_WEDGE_END,
     DP_WIDTH,
     O_FORCE_X,
@@ -69,7 +70,7 @@ def payload_parameters(prm, payload, digi, digf):
 
 @njit(cache=True)
 def edge_at(y, q, u, prm, phase, dig, dp):
-    """Soil state (loadcalc.soil.cutting OUT_NAMES) at the linkage state (q, u)."""
+    """Soil state (loadcalc.physics.soil.cutting OUT_NAMES) at the linkage state (q, u)."""
     n = N_IND
     digi, digf = dig.digi, dig.digf
     tp, tv = tool_motion(q, u, prm)
@@ -83,7 +84,7 @@ def edge_at(y, q, u, prm, phase, dig, dp):
 @njit(cache=True)
 def geometry_at(y, q, u, prm, dig, dp):
     """(depth, rake, ρ_w, wedge area, engaged length) of the edge at the linkage state
-    (loadcalc.soil.cutting.edge_geometry: no loads, no vehicle-speed root)."""
+    (loadcalc.physics.soil.cutting.edge_geometry: no loads, no vehicle-speed root)."""
     n = N_IND
     tp, tv = tool_motion(q, u, prm)
     alpha = q[dig.digi[DI_BUCKET]] + dig.digf[DF_ALPHA0]

@@ -3,7 +3,7 @@ accelerations ([W] 11–14 and the Kane equations of the generated module)."""
 
 import numpy as np
 
-from loadcalc.dense import lu_factor, lu_solve, lu_solve_matrix, solve
+from loadcalc.core.dense import lu_factor, lu_solve, lu_solve_matrix, solve
 from loadcalc.numeric.kernels.generated import N_IND, N_Q, closure, mass_forcing, njit
 
 

@@ -2,14 +2,14 @@
 damping): each cylinder's axial force is F₀ + K·(L_ref(t) − L) + c·(L̇_ref(t) − L̇), with the
 reference lengths and rates from piecewise-linear tables (loadcalc.numeric.kernel_args.Servo,
 packed by loadcalc.simulation.servo_arrays), plus the stroke-end contact of the cylinder
-(loadcalc.stops, as in a valve-driven run). It replaces the valves, chambers and friction of
-the circuit when ``servo.active`` is 1."""
+(loadcalc.physics.contact, as in a valve-driven run). It replaces the valves, chambers and friction
+of the circuit when ``servo.active`` is 1."""
 
 import numpy as np
 
 from loadcalc.numeric.circuit_layout import FP_AS, FP_KS, FP_LMAX, FP_LMIN, FP_NS
 from loadcalc.numeric.kernels.generated import N_IND, njit
-from loadcalc.stops import cylinder_stop_force
+from loadcalc.physics.contact import cylinder_stop_force
 
 
 @njit(cache=True)

@@ -1,0 +1,221 @@
+"""Free-body load cases of one structural part from a peak or extreme table: every force the
+part's pins and applied loads put on it, in the part's own frame, with its accelerations for
+inertia relief. Pure: rows and machine in, load cases out.
+
+Frames and signs: the part frame is the body frame of the machine file (x, y as its points are
+given). A pin force is the force **on the part** at the pin (the joint reaction of
+``/joints/<j>/force`` if the part is the joint's ``on`` body, its negative if it is the ``by``
+body), rotated into the part frame. Moments are counter-clockwise (+z). The inertia-relief
+data are the part-frame acceleration of the part frame's origin, a_O, and the angular velocity
+ω and acceleration α; a point p of the part accelerates at a_O + α×p − ω²·p. The free body
+closes: Σ F + m·(g − a_cm) = 0 and Σ p×F + Σ M + c×m·(g − a_cm) − I·α = 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+import yaml
+
+from loadcalc.config.machine import Machine
+from loadcalc.mechanics.stop_geometry import pad_in_carrier, stop_geometry
+from loadcalc.mechanics.topology import build_topology
+
+
+@dataclass(frozen=True)
+class PointLoad:
+    """A force and moment on the part at a named point (part frame)."""
+
+    name: str  # pin (joint) name, or the applied load's point
+    point: tuple[float, float]  # [m]
+    force: tuple[float, float]  # [N]
+    moment: float  # [N·m]
+
+
+@dataclass(frozen=True)
+class PartLoadCase:
+    label: str  # e.g. "joint.J1.resultant max"
+    case: str  # the sweep case (or the run)
+    time: float  # [s]
+    loads: tuple[PointLoad, ...]
+    mass: float  # [kg]
+    inertia: float  # central [kg·m²]
+    mass_centre: tuple[float, float]  # part frame [m]
+    gravity: tuple[float, float]  # gravity vector in the part frame [m/s²]
+    accel_origin: tuple[float, float]  # a_O, part frame [m/s²]
+    accel_cm: tuple[float, float]  # mass-centre acceleration, part frame [m/s²]
+    omega: float  # [rad/s]
+    alpha: float  # [rad/s²]
+    phase: str = ""  # dig phase of the row ("lever cycle" without soil)
+    mechanism: str = ""  # what governs the row, e.g. "pump relief tilt + stop rollback"
+    governs: tuple[str, ...] = ()  # every "channel extreme" this instant governs
+
+    @property
+    def title(self) -> str:
+        """What governs the case, e.g. 'J12.resultant max, J12.fx_local max (filling: soil
+        loading)': the extremes, then the phase and mechanism where known."""
+        what = ", ".join(g.removeprefix("joint.") for g in self.governs) or self.label
+        why = ": ".join(x for x in (self.phase, self.mechanism) if x)
+        return f"{what} ({why})" if why else what
+
+
+def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
+    """(joint, point, sign) of every pin on the part: sign +1 if the part is the joint's
+    ``on`` body (the reaction is the force on it), −1 if it is the ``by`` body."""
+    if part not in machine.bodies:
+        raise KeyError(part)
+    out = []
+    for j in build_topology(machine).joints:
+        if j.on == part:
+            out.append((j.name, j.on_point, 1.0))
+        elif j.by == part:
+            out.append((j.name, j.by_point, -1.0))
+    return out
+
+
+def part_load_case(
+    machine: Machine, part: str, names: tuple[str, ...], values: np.ndarray, label: str,
+    case: str, time: float, *, phase: str = "", mechanism: str = "",
+    loads: tuple[tuple[str, str, str], ...] = (),
+) -> PartLoadCase:  # fmt: skip
+    """The part's free body at one instant, from the concurrent channel values of a row (and
+    the row's phase and mechanism, carried into the load case's label text); ``loads`` are the
+    (name, body, point) of the run's prescribed loads (Run.load_points())."""
+    col = {n: i for i, n in enumerate(names)}
+
+    def v(name: str) -> float:
+        return float(values[col[name]])
+
+    body = machine.bodies[part]
+    theta = v(f"body.{part}.angle")
+    c, s = np.cos(theta), np.sin(theta)
+    to_part = np.array([[c, s], [-s, c]])  # world → part frame
+    out_loads: list[PointLoad] = []
+    for joint, pt, sign in part_pins(machine, part):
+        f = to_part @ (sign * np.array([v(f"joint.{joint}.fx"), v(f"joint.{joint}.fy")]))
+        out_loads.append(PointLoad(joint, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+    tool = machine.tool
+    if tool is not None and tool.body == part:
+        for label_pt, pt in (("edge", tool.cutting_edge), ("payload", tool.payload_centre)):
+            f = to_part @ np.array([v(f"load.Fx_{label_pt}"), v(f"load.Fy_{label_pt}")])
+            out_loads.append(PointLoad(pt, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+        # the soil moment is about the cutting edge ([W] M_P3): a couple, applied there
+        edge = tuple(body.points[tool.cutting_edge])
+        out_loads.append(PointLoad(tool.cutting_edge, edge, (0.0, 0.0), v("load.Mz_tool")))
+    for name, body_name, pt in loads:  # prescribed loads (config.run): force and couple there
+        if body_name == part:
+            f = to_part @ np.array([v(f"load.Fx_{name}"), v(f"load.Fy_{name}")])
+            mz = v(f"load.Mz_{name}")
+            out_loads.append(PointLoad(name, tuple(body.points[pt]), (f[0], f[1]), mz))
+    for name, stop in machine.stops.items():  # a stop block's pad force, at the pad
+        geo = stop_geometry(machine, name)
+        force = np.array([v(f"stop.{name}.fx"), v(f"stop.{name}.fy")])
+        if stop.body == part:
+            f = to_part @ force
+            out_loads.append(
+                PointLoad(f"stop_{name}", tuple(body.points[stop.pad]), (f[0], f[1]), 0.0)
+            )
+        elif stop.relative_to == part:
+            # at the block face (the pad's place at first contact, fixed in the carrier), with
+            # the couple of its small offset to where the pad presses now
+            face = pad_in_carrier(geo, geo.reference + geo.contact, 0.0)
+            now = pad_in_carrier(geo, v(f"body.{stop.body}.angle"), theta)
+            f = to_part @ -force
+            couple = (now[0] - face[0]) * f[1] - (now[1] - face[1]) * f[0]
+            out_loads.append(PointLoad(f"stop_{name}", tuple(face), (f[0], f[1]), couple))
+    merged = _merge(out_loads, {j for j, _, _ in part_pins(machine, part)})
+    g = to_part @ np.array([0.0, -machine.gravity])
+    a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
+    omega, alpha = v(f"body.{part}.omega"), v(f"body.{part}.alpha")
+    r = np.array([[c, -s], [s, c]]) @ np.asarray(body.mass_centre)  # origin → cm, world
+    a_o_w = a_cm_w - alpha * np.array([-r[1], r[0]]) + omega**2 * r
+    a_o, a_cm = to_part @ a_o_w, to_part @ a_cm_w
+    return PartLoadCase(
+        label, case, time, tuple(merged), body.mass, body.inertia, tuple(body.mass_centre),
+        (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha, phase, mechanism,
+    )  # fmt: skip
+
+
+def _merge(loads: list[PointLoad], pins: set[str]) -> list[PointLoad]:
+    """One load per pin, and one per location among the applied loads (the tool's edge load
+    and a prescribed load at the same point are one node in the FE model): forces and moments
+    there summed, under the first one's name."""
+    merged: dict[object, PointLoad] = {}
+    for p in loads:
+        key = p.name if p.name in pins else ("at", round(p.point[0], 9), round(p.point[1], 9))
+        q = merged.get(key)
+        if q is None:
+            merged[key] = p
+        else:
+            force = (q.force[0] + p.force[0], q.force[1] + p.force[1])
+            merged[key] = PointLoad(q.name, q.point, force, q.moment + p.moment)
+    return list(merged.values())
+
+
+def needed(kind: str, value: float) -> bool:
+    """Whether an extreme row is a design load: a maximum above zero or a minimum below it.
+    The minimum of a magnitude (a resultant, a pad force, a soil force that starts at zero)
+    and the maximum of a channel that never turns positive are its least loads: they bound
+    nothing in the part's envelope."""
+    return (kind == "max" and value > 0.0) or (kind == "min" and value < 0.0)
+
+
+def prescribed_points(config: str) -> tuple[tuple[str, str, str], ...]:
+    """(name, body, point) of the prescribed loads of a resolved run (its YAML text)."""
+    loads = (yaml.safe_load(config) or {}).get("loads") or {} if config else {}
+    return tuple((name, ld["body"], ld["point"]) for name, ld in loads.items())
+
+
+def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
+    """The load cases of one part from a peak or extreme table (store_read.TableRows): the rows
+    that govern the part (:func:`governs_part`), without the ones no envelope needs
+    (:func:`needed`) unless ``every``; rows at the same instant of the same case are one load
+    case (identical concurrent values), which lists every extreme it governs. Cases in the
+    order of their first row. Raises KeyError for a part that is not a body of a row's machine
+    or a channel missing from the table."""
+    groups: dict[tuple[str, float], list[int]] = {}
+    for r in range(len(table.channel)):
+        machine = table.machines[table.case[r]]
+        if part not in machine.bodies:
+            raise KeyError(part)
+        if not governs_part(machine, part, table.channel[r]):
+            continue
+        if not every and not needed(table.kind[r], float(table.value[r])):
+            continue
+        groups.setdefault((table.case[r], float(table.time[r])), []).append(r)
+    points = {case: prescribed_points(table.configs.get(case, "")) for case, _ in groups}
+    cases = []
+    for (case, time), rows in groups.items():
+        r = rows[0]
+        governs = tuple(f"{table.channel[i]} {table.kind[i]}" for i in rows)
+        lc = part_load_case(
+            table.machines[case], part, table.names, table.concurrent[r], governs[0], case,
+            time, phase=table.phase[r], mechanism=table.mechanism[r],
+            loads=points[case],
+        )  # fmt: skip
+        cases.append(replace(lc, governs=governs))
+    return cases
+
+
+def governs_part(machine: Machine, part: str, channel: str) -> bool:
+    """Rows that load this part: its pins' channels, its stop blocks' pad forces (and the
+    soil channels for the tool)."""
+    joints = {j for j, _, _ in part_pins(machine, part)}
+    kind, _, rest = channel.partition(".")
+    if kind == "joint":
+        return rest.split(".")[0] in joints
+    if kind == "stop":
+        stop = machine.stops.get(rest.split(".")[0])
+        return stop is not None and part in (stop.body, stop.relative_to)
+    return kind == "soil" and machine.tool is not None and machine.tool.body == part
+
+
+def residual(lc: PartLoadCase) -> tuple[np.ndarray, float]:
+    """Free-body residual (force [N], moment about the part origin [N·m]); zero if balanced."""
+    inertial = lc.mass * (np.asarray(lc.gravity) - np.asarray(lc.accel_cm))
+    force = sum(np.asarray(p.force) for p in lc.loads) + inertial
+    c = np.asarray(lc.mass_centre)
+    moment = sum(p.point[0] * p.force[1] - p.point[1] * p.force[0] + p.moment for p in lc.loads)
+    moment += c[0] * inertial[1] - c[1] * inertial[0] - lc.inertia * lc.alpha
+    return force, float(moment)

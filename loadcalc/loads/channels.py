@@ -1,0 +1,220 @@
+"""Flat, named load channels of a run: the columns of every peak and concurrent-load table.
+
+Names are dotted: ``joint.<name>.fx`` (ground frame), ``joint.<name>.fx_local`` (frame of the
+joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.;
+``hydraulics.supply_pressure``; in a dig cycle also ``soil.f_v`` … (cutting-edge loads) and
+``vehicle.speed``; every rigid body's mass-centre acceleration, angle, angular velocity and
+acceleration ``body.<name>.ax|ay|angle|omega|alpha`` (ground frame: a part's inertial load);
+the external loads ``load.<channel>``; the stop blocks' pad forces ``stop.<name>.force`` …
+(:func:`stop_channels`); with a tool, the motion of its reference point, the cutting edge
+``tool.x|y|vx|vy|dx|dy|displacement`` (:func:`tool_channels`: a motion, not a load). Units per
+channel in :data:`UNITS` (:data:`TOOL_UNITS` for the tool).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from loadcalc.mechanics.stop_geometry import pad_force, penetration, stop_geometry
+from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation.histories import TimeHistories
+
+UNITS = {
+    "fx": "N",
+    "fy": "N",
+    "fx_local": "N",
+    "fy_local": "N",
+    "resultant": "N",
+    "length": "m",
+    "velocity": "m/s",
+    "pressure_piston": "Pa",
+    "pressure_rod": "Pa",
+    "force": "N",
+    "supply_pressure": "Pa",
+    "f_v": "N",
+    "f_h": "N",
+    "moment": "N*m",
+    "wedge_force": "N",
+    "penetration": "N",
+    "horizontal_load": "N",
+    "payload_mass": "kg",
+    "speed": "m/s",
+    "ax": "m/s^2",
+    "ay": "m/s^2",
+    "angle": "rad",
+    "omega": "rad/s",
+    "alpha": "rad/s^2",
+    "fx_carrier": "N",
+    "fy_carrier": "N",
+    "deflection": "m",
+}
+SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
+TOOL_UNITS = {
+    "x": "m",
+    "y": "m",
+    "vx": "m/s",
+    "vy": "m/s",
+    "dx": "m",
+    "dy": "m",
+    "displacement": "m",
+    "ex": "m",
+    "ey": "m",
+    "tracking_error": "m",
+}
+TOOL = "tool."  # the prefix of the tool channels: the tip's motion, not a load
+
+
+@dataclass(frozen=True)
+class Channels:
+    """Channel names and values (n_samples × n_channels) with the sample times."""
+
+    t: np.ndarray
+    names: tuple[str, ...]
+    values: np.ndarray
+
+    def column(self, name: str) -> np.ndarray:
+        return self.values[:, self.names.index(name)]
+
+    def unit(self, name: str) -> str:
+        return channel_unit(name)
+
+
+def channel_unit(name: str) -> str:
+    """Unit of a named channel."""
+    if name.startswith("load."):
+        return "N*m" if name.split(".", 1)[1].startswith("Mz") else "N"
+    if name.startswith(TOOL):
+        return TOOL_UNITS.get(name[len(TOOL) :], "")
+    return UNITS.get(name.rsplit(".", 1)[-1], "")
+
+
+def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarray]:
+    """Per stop block: its normal pad force ``stop.<s>.force``; the force on its body in the
+    ground frame (``fx``, ``fy``) and the body frame (``fx_local``, ``fy_local``); the force on
+    the carrier in the carrier frame (``fx_carrier``, ``fy_carrier``); the pad's penetration
+    into the block ``deflection`` [m] (loadcalc/mechanics/stop_geometry.py)."""
+    out: dict[str, np.ndarray] = {}
+    bodies = [b.name for b in model.topology.bodies]
+    for name in model.machine.stops:
+        geo = stop_geometry(model.machine, name)
+        force = th.loads[:, list(model.load_names).index(f"Fn_{name}")]
+        a_body = th.angle[:, bodies.index(geo.body)]
+        a_carrier = th.angle[:, bodies.index(geo.carrier)] if geo.carrier else np.zeros_like(force)
+        world = pad_force(geo, force, a_carrier)
+        local = _to_frame(world, a_body)
+        carrier = _to_frame(-world, a_carrier)
+        out[f"stop.{name}.force"] = force
+        out[f"stop.{name}.fx"], out[f"stop.{name}.fy"] = world[:, 0], world[:, 1]
+        out[f"stop.{name}.fx_local"], out[f"stop.{name}.fy_local"] = local[:, 0], local[:, 1]
+        out[f"stop.{name}.fx_carrier"] = carrier[:, 0]
+        out[f"stop.{name}.fy_carrier"] = carrier[:, 1]
+        out[f"stop.{name}.deflection"] = penetration(geo, a_body, a_carrier)
+    return out
+
+
+def tool_point(model: NumericModel) -> tuple[str, str, int] | None:
+    """The tool's reference point, its cutting edge (P3): (body, point, index into the tool
+    points of :class:`~loadcalc.simulation.histories.TimeHistories`); None without a tool."""
+    tool = model.machine.tool
+    if tool is None:
+        return None
+    points = [(e.body, e.point) for e in model.topology.external_loads if e.kind == "fx"]
+    return tool.body, tool.cutting_edge, points.index((tool.body, tool.cutting_edge))
+
+
+def tool_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarray]:
+    """The motion of the tool's reference point (:func:`tool_point`) in the ground frame:
+    position ``tool.x``, ``tool.y`` [m], velocity ``tool.vx``, ``tool.vy`` [m/s], displacement
+    from the first sample ``tool.dx``, ``tool.dy`` [m] and its magnitude ``tool.displacement``
+    [m]; empty without a tool."""
+    ref = tool_point(model)
+    if ref is None:
+        return {}
+    pos, vel = th.tool_pos[:, ref[2], :], th.tool_vel[:, ref[2], :]
+    d = pos - pos[0]
+    return {
+        "tool.x": pos[:, 0],
+        "tool.y": pos[:, 1],
+        "tool.vx": vel[:, 0],
+        "tool.vy": vel[:, 1],
+        "tool.dx": d[:, 0],
+        "tool.dy": d[:, 1],
+        "tool.displacement": np.hypot(d[:, 0], d[:, 1]),
+    }
+
+
+def _to_frame(vec: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """Ground-frame vectors (n, 2) in the frame of a body at ``angle`` (n,)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.stack([c * vec[:, 0] + s * vec[:, 1], -s * vec[:, 0] + c * vec[:, 1]], axis=-1)
+
+
+def tracking_channels(th: TimeHistories, ref_index: int, path) -> dict[str, np.ndarray]:
+    """The tool edge's deviation from a servo operator's path (simulation.servo_arrays
+    PathReference, interpolated to the samples): ``tool.ex``, ``tool.ey`` [m] (edge minus
+    reference, ground frame) and its length ``tool.tracking_error`` [m]."""
+    pos = th.tool_pos[:, ref_index, :]
+    ref = np.column_stack([np.interp(th.t, path.time, path.edge[:, k]) for k in range(2)])
+    e = pos - ref
+    return {"tool.ex": e[:, 0], "tool.ey": e[:, 1], "tool.tracking_error": np.hypot(*e.T)}
+
+
+def channels(model: NumericModel, th: TimeHistories, path=None) -> Channels:
+    """Every pin force and cylinder quantity of a run as named columns; with a servo
+    operator's tool ``path`` also its tracking error (:func:`tracking_channels`)."""
+    names, cols = [], []
+    reac = th.reactions
+    for k, jname in enumerate(reac.joint_names):
+        f, fl = reac.force[:, k, :], reac.force_local[:, k, :]
+        for suffix, col in (
+            ("fx", f[:, 0]),
+            ("fy", f[:, 1]),
+            ("fx_local", fl[:, 0]),
+            ("fy_local", fl[:, 1]),
+            ("resultant", np.hypot(f[:, 0], f[:, 1])),
+        ):
+            names.append(f"joint.{jname}.{suffix}")
+            cols.append(col)
+    for i, cname in enumerate(model.topology.cylinders):
+        for suffix, col in (
+            ("length", th.q[:, i]),
+            ("velocity", th.u[:, i]),
+            ("pressure_piston", th.pressure_piston[:, i]),
+            ("pressure_rod", th.pressure_rod[:, i]),
+            ("force", th.force[:, i]),
+        ):
+            names.append(f"cylinder.{cname}.{suffix}")
+            cols.append(col)
+    names.append("hydraulics.supply_pressure")
+    cols.append(th.supply_pressure)
+    for b, body in enumerate(model.topology.bodies):  # inertial loads of each structural part
+        if body.kind != "rigid":
+            continue
+        for suffix, col in (
+            ("ax", th.cm_acc[:, b, 0]),
+            ("ay", th.cm_acc[:, b, 1]),
+            ("angle", th.angle[:, b]),
+            ("omega", th.omega[:, b]),
+            ("alpha", th.alpha[:, b]),
+        ):
+            names.append(f"body.{body.name}.{suffix}")
+            cols.append(col)
+    n_cyl = len(model.topology.cylinders)
+    for k, ext in enumerate(model.topology.external_loads):
+        names.append(f"load.{ext.name}")
+        cols.append(th.loads[:, 1 + n_cyl + k])
+    tool = tool_channels(model, th)
+    if path is not None and tool:
+        tool |= tracking_channels(th, tool_point(model)[2], path)
+    for name, col in (stop_channels(model, th) | tool).items():
+        names.append(name)
+        cols.append(col)
+    if th.soil is not None:
+        for key in SOIL_CHANNELS:
+            names.append(f"soil.{key}")
+            cols.append(th.soil.values[key])
+        names += ["soil.payload_mass", "vehicle.speed"]
+        cols += [th.soil.payload_mass, th.soil.values["vehicle_speed"]]
+    return Channels(th.t, tuple(names), np.column_stack(cols))

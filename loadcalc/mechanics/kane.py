@@ -1,0 +1,328 @@
+"""Equations of motion of a planar linkage by Kane's method (sympy.physics.mechanics).
+
+The model is derived from a :class:`~loadcalc.mechanics.topology.Topology` alone: geometry and mass
+properties are symbols (numbers are bound late, by the numeric model). Coordinates are
+``q = [q_ind, q_dep]`` (cylinder lengths, then body and cylinder angles) with ``q' = u``; the
+dependent speeds follow from the loop velocity constraints ``A_i·u_ind + A_d·u_dep = 0``
+([W] eqs 11–14). Kane's constraint solve ``A_d⁻¹·A_i`` is left as a matrix of placeholder
+symbols ``X`` that the numeric model fills by an LU solve at each call, which keeps the
+expressions small (see docs/architecture.md).
+
+Applied loads enter linearly through named channels ``lam``: gravity (its magnitude g [m/s²]),
+each cylinder's axial force [N] (positive pushes the pins apart) and the external forces [N]
+and moment [N·m] at the tool points. The forcing is stored as ``F0 + B·lam`` so each channel's
+generalised force is a column of ``B``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sm
+import sympy.physics.mechanics as me
+
+from loadcalc.config.machine import GROUND
+from loadcalc.mechanics.topology import PIN, Topology
+
+Expr2 = tuple[sm.Expr, sm.Expr]
+
+
+@dataclass
+class SymbolicModel:
+    """Symbolic kinematics and Kane equations; plain sympy Symbols only (no functions of t)."""
+
+    topology: Topology
+    q_ind: list[sm.Symbol]
+    q_dep: list[sm.Symbol]
+    u_ind: list[sm.Symbol]
+    u_dep: list[sm.Symbol]
+    udot: list[sm.Symbol]
+    X: sm.Matrix  # placeholders for A_d⁻¹·A_i (n_dep × n_ind)
+    params: list[sm.Symbol]
+    param_keys: list[tuple[str, ...]]  # what each parameter is, e.g. ("point", body, pt, "x")
+    loads: list[sm.Symbol]
+    closure: sm.Matrix  # loop-closure residual Φ(q) [m]
+    jac_dep: sm.Matrix  # ∂Φ/∂q_dep
+    jac_ind: sm.Matrix  # ∂Φ/∂q_ind
+    mass_matrix: sm.Matrix  # o×o: Kane rows then differentiated constraints
+    forcing_free: sm.Matrix  # o×1: forcing with all load channels zero
+    forcing_loads: sm.Matrix  # o×n_load: ∂forcing/∂lam
+    cm_pos: list[Expr2]  # per body in topology order
+    cm_vel: list[Expr2]
+    cm_acc: list[Expr2]
+    angle: list[sm.Expr]
+    omega: list[sm.Expr]
+    alpha: list[sm.Expr]
+    joint_pos: list[Expr2]  # per joint in topology order (the 'on' point)
+    tool_pos: list[Expr2]  # per external force channel pair point (edge, payload)
+    tool_vel: list[Expr2]
+
+
+def _rot(th: sm.Expr, p: Expr2) -> Expr2:
+    c, s = sm.cos(th), sm.sin(th)
+    return (c * p[0] - s * p[1], s * p[0] + c * p[1])
+
+
+def _add(a: Expr2, b: Expr2, k: sm.Expr = sm.S.One) -> Expr2:
+    return (a[0] + k * b[0], a[1] + k * b[1])
+
+
+class _Builder:
+    """Places every body from the tree; holds the parameter symbols as they are created."""
+
+    def __init__(self, topo: Topology):
+        self.topo = topo
+        self.params: list[sm.Symbol] = []
+        self.keys: list[tuple[str, ...]] = []
+        t = me.dynamicsymbols._t
+        self.t = t
+        self.qi = [me.dynamicsymbols(n) for n in topo.q_ind]
+        self.qd = [me.dynamicsymbols(n) for n in topo.q_dep]
+        self.q = self.qi + self.qd
+        self.ui = [me.dynamicsymbols("u_" + n) for n in topo.q_ind]
+        self.ud = [me.dynamicsymbols("u_" + n) for n in topo.q_dep]
+        self.u = self.ui + self.ud
+        self.angle_of: dict[str, sm.Expr] = {}
+        self.speed_of: dict[str, sm.Expr] = {}
+        self.origin: dict[str, Expr2] = {}
+        self.point_pos: dict[tuple[str, str], Expr2] = {}
+        qd_by_name = dict(zip(topo.q_dep, self.qd, strict=True))
+        ud_by_name = dict(zip(topo.q_dep, self.ud, strict=True))
+        for b in topo.bodies:
+            key = f"th_{b.name}" if b.kind == "rigid" else f"psi_{b.cylinder}"
+            self.angle_of[b.name] = qd_by_name[key]
+            self.speed_of[b.name] = ud_by_name[key]
+
+    def sym(self, *key: str) -> sm.Symbol:
+        s = sm.Symbol("p_" + "_".join(key))
+        self.params.append(s)
+        self.keys.append(key)
+        return s
+
+    def point(self, body: str, pt: str) -> Expr2:
+        if (body, pt) not in self.point_pos:
+            if body != GROUND:
+                raise KeyError(f"{body}.{pt} used before its body is placed")
+            self.point_pos[(body, pt)] = (self.sym("ground", pt, "x"), self.sym("ground", pt, "y"))
+        return self.point_pos[(body, pt)]
+
+    def place(self) -> None:
+        topo = self.topo
+        local: dict[tuple[str, str], Expr2] = {}
+        for b in topo.bodies:
+            if b.kind == "rigid":
+                for pt in topo.points[b.name]:
+                    local[(b.name, pt)] = (
+                        self.sym("point", b.name, pt, "x"),
+                        self.sym("point", b.name, pt, "y"),
+                    )
+        cyl_index = {c: i for i, c in enumerate(topo.cylinders)}
+        for edge in topo.tree:
+            parent_pos = self.point(edge.parent, edge.parent_point)
+            if edge.node in cyl_index:
+                c = edge.node
+                length = self.qi[cyl_index[c]]
+                psi = self.angle_of[f"{c}_barrel"]
+                e = (sm.cos(psi), sm.sin(psi))
+                if edge.node_point == "barrel":
+                    a, b = parent_pos, _add(parent_pos, e, length)
+                else:
+                    b, a = parent_pos, _add(parent_pos, e, -length)
+                self.point_pos[(f"{c}_barrel", PIN)] = a
+                self.point_pos[(f"{c}_rod", PIN)] = b
+                self.origin[f"{c}_barrel"] = a
+                self.origin[f"{c}_rod"] = b
+            else:
+                name = edge.node
+                th = self.angle_of[name]
+                origin = _add(parent_pos, _rot(th, local[(name, edge.node_point)]), -1)
+                self.origin[name] = origin
+                for pt in topo.points[name]:
+                    self.point_pos[(name, pt)] = _add(origin, _rot(th, local[(name, pt)]))
+
+    def mass_centre(self, body) -> tuple[Expr2, sm.Symbol, sm.Symbol]:
+        """Mass-centre position, mass and central inertia symbols of one body."""
+        if body.kind == "rigid":
+            m, inertia = self.sym("mass", body.name), self.sym("inertia", body.name)
+            cm = (self.sym("cm", body.name, "x"), self.sym("cm", body.name, "y"))
+            pos = _add(self.origin[body.name], _rot(self.angle_of[body.name], cm))
+        else:
+            m, inertia = self.sym("mass", body.name), self.sym("inertia", body.name)
+            d = self.sym("cg", body.name)
+            psi = self.angle_of[body.name]
+            sign = 1 if body.kind == "barrel" else -1
+            pos = _add(self.origin[body.name], (sm.cos(psi), sm.sin(psi)), sign * d)
+        return pos, m, inertia
+
+    def velocity(self, r: Expr2) -> Expr2:
+        return tuple(
+            sum(sm.diff(ri, qk) * uk for qk, uk in zip(self.q, self.u, strict=True)) for ri in r
+        )
+
+
+def _pad_forces(bld: _Builder, ext, lam: sm.Symbol, N, material_point) -> list:
+    """A stop block's pad force lam·n (n fixed in the carrier, parameters ``stop``) at the pad:
+    + on the body's material point, − on the carrier's material point coinciding with it."""
+    stop = ext.name.removeprefix("Fn_")
+    n_local = (bld.sym("stop", stop, "nx"), bld.sym("stop", stop, "ny"))
+    th_c = bld.angle_of[ext.other] if ext.other is not None else sm.S.Zero
+    n = _rot(th_c, n_local)
+    r = bld.point_pos[(ext.body, ext.point)]
+    out = [(material_point(f"P_{stop}", r), lam * (n[0] * N.x + n[1] * N.y))]
+    if ext.other is not None:
+        o = bld.origin[ext.other]
+        v_o = bld.velocity(o)
+        w = bld.speed_of[ext.other]
+        vel = (v_o[0] - w * (r[1] - o[1]), v_o[1] + w * (r[0] - o[0]))
+        p = me.Point(f"C_{stop}")
+        p.set_vel(N, vel[0] * N.x + vel[1] * N.y)
+        out.append((p, -lam * (n[0] * N.x + n[1] * N.y)))
+    return out
+
+
+def derive(topo: Topology) -> SymbolicModel:
+    """Form the Kane equations of ``topo`` (seconds; never simplifies, see SOLVER_NOTES)."""
+    bld = _Builder(topo)
+    bld.place()
+    N = me.ReferenceFrame("N")
+    t = bld.t
+
+    g = sm.Symbol("lam_gravity")
+    f_cyl = [sm.Symbol(f"lam_F_{c}") for c in topo.cylinders]
+    f_ext = [sm.Symbol(f"lam_{e.name}") for e in topo.external_loads]
+    loads = [g, *f_cyl, *f_ext]
+
+    bodies, forces = [], []
+    cm_pos, frames = [], {}
+    for b in topo.bodies:
+        pos, m, inertia = bld.mass_centre(b)
+        frame = me.ReferenceFrame(f"F_{b.name}")
+        frame.orient_axis(N, N.z, bld.angle_of[b.name])
+        frame.set_ang_vel(N, bld.speed_of[b.name] * N.z)
+        frames[b.name] = frame
+        cm = me.Point(f"cm_{b.name}")
+        v = bld.velocity(pos)
+        cm.set_vel(N, v[0] * N.x + v[1] * N.y)
+        bodies.append(
+            me.RigidBody(b.name, cm, frame, m, (me.outer(frame.z, frame.z) * inertia, cm))
+        )
+        forces.append((cm, -m * g * N.y))
+        cm_pos.append(pos)
+
+    def material_point(name: str, r: Expr2) -> me.Point:
+        p = me.Point(name)
+        v = bld.velocity(r)
+        p.set_vel(N, v[0] * N.x + v[1] * N.y)
+        return p
+
+    for c, fc in zip(topo.cylinders, f_cyl, strict=True):
+        a = bld.point_pos[(f"{c}_barrel", PIN)]
+        b = bld.point_pos[(f"{c}_rod", PIN)]
+        psi = bld.angle_of[f"{c}_barrel"]
+        e = sm.cos(psi) * N.x + sm.sin(psi) * N.y
+        forces.append((material_point(f"A_{c}", a), -fc * e))
+        forces.append((material_point(f"B_{c}", b), fc * e))
+
+    tool_pos = []
+    for ext, lam in zip(topo.external_loads, f_ext, strict=True):
+        if ext.kind == "mz":
+            forces.append((frames[ext.body], lam * N.z))
+            continue
+        if ext.kind == "pad":
+            forces += _pad_forces(bld, ext, lam, N, material_point)
+            continue
+        r = bld.point_pos[(ext.body, ext.point)]
+        direction = N.x if ext.kind == "fx" else N.y
+        forces.append((material_point(f"T_{ext.name}", r), lam * direction))
+        if ext.kind == "fx":
+            tool_pos.append(r)
+
+    closure = []
+    for jn in topo.cut_joints:
+        j = topo.joint(jn)
+        ra, rb = bld.point(j.on, j.on_point), bld.point(j.by, j.by_point)
+        closure += [ra[0] - rb[0], ra[1] - rb[1]]
+    closure = sm.Matrix(closure)
+    q_all = sm.Matrix(bld.q)
+    u_all = sm.Matrix(bld.u)
+    vel_constraints = closure.jacobian(q_all) * u_all
+
+    n_dep, n_ind = len(bld.qd), len(bld.qi)
+    X = sm.Matrix(n_dep, n_ind, lambda i, j: sm.Symbol(f"X_{i}_{j}"))
+    km = me.KanesMethod(
+        N,
+        q_ind=bld.qi,
+        u_ind=bld.ui,
+        kd_eqs=[qk.diff(t) - uk for qk, uk in zip(bld.q, bld.u, strict=True)],
+        q_dependent=bld.qd,
+        configuration_constraints=list(closure),
+        u_dependent=bld.ud,
+        velocity_constraints=list(vel_constraints),
+        constraint_solver=lambda _a, _b: X,
+    )
+    km.kanes_equations(bodies, forces)
+    mass_matrix = km.mass_matrix
+    forcing = km.forcing
+
+    # plain symbols instead of functions of time
+    qs = [sm.Symbol(str(f.func)) for f in bld.q]
+    us = [sm.Symbol(str(f.func)) for f in bld.u]
+    uds = [sm.Symbol("d" + str(f.func)) for f in bld.u]
+    plain = dict(zip([f.diff(t) for f in bld.u], uds, strict=True))
+    plain.update(zip(bld.u, us, strict=True))
+    plain.update(zip(bld.q, qs, strict=True))
+
+    def p(expr):
+        return sm.sympify(expr).xreplace(plain)
+
+    mass_matrix = mass_matrix.xreplace(plain)
+    forcing = forcing.xreplace(plain)
+    zero = dict.fromkeys(loads, 0)
+    forcing_free = forcing.xreplace(zero)
+    forcing_loads = forcing.jacobian(loads)
+
+    cm_vel = [bld.velocity(r) for r in cm_pos]
+    cm_acc = []
+    for v in cm_vel:
+        acc = tuple(
+            sum(sm.diff(vi, qk) * uk for qk, uk in zip(bld.q, bld.u, strict=True))
+            + sum(sm.diff(vi, uk) * uk.diff(t) for uk in bld.u)
+            for vi in v
+        )
+        cm_acc.append(acc)
+    angles = [bld.angle_of[b.name] for b in topo.bodies]
+    omegas = [bld.speed_of[b.name] for b in topo.bodies]
+    alphas = [w.diff(t) for w in omegas]
+    joint_pos = [bld.point(j.on, j.on_point) for j in topo.joints]
+    tool_vel = [bld.velocity(r) for r in tool_pos]
+
+    def p2(pairs):
+        return [(p(a), p(b)) for a, b in pairs]
+
+    return SymbolicModel(
+        topology=topo,
+        q_ind=qs[:n_ind],
+        q_dep=qs[n_ind:],
+        u_ind=us[:n_ind],
+        u_dep=us[n_ind:],
+        udot=uds,
+        X=X,
+        params=bld.params,
+        param_keys=bld.keys,
+        loads=loads,
+        closure=closure.xreplace(plain),
+        jac_dep=closure.jacobian(bld.qd).xreplace(plain),
+        jac_ind=closure.jacobian(bld.qi).xreplace(plain),
+        mass_matrix=mass_matrix,
+        forcing_free=forcing_free,
+        forcing_loads=forcing_loads,
+        cm_pos=p2(cm_pos),
+        cm_vel=p2(cm_vel),
+        cm_acc=p2(cm_acc),
+        angle=[p(a) for a in angles],
+        omega=[p(w) for w in omegas],
+        alpha=[p(a) for a in alphas],
+        joint_pos=p2(joint_pos),
+        tool_pos=p2(tool_pos),
+        tool_vel=p2(tool_vel),
+    )

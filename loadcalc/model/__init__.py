@@ -1,1 +1,0 @@
-"""Linkage model: topology (graph and coordinates) and the symbolic Kane equations."""
