@@ -20,9 +20,10 @@ os.environ.setdefault("LOADCALC_CACHE_DIR", str(ROOT / ".venv" / "loadcalc-cache
 from loadcalc.config.loader import load_run  # noqa: E402
 from loadcalc.numeric.kernel_args import Case, no_dig  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
-from loadcalc.pipeline.case import initial_state, run_case  # noqa: E402
+from loadcalc.pipeline.case import run_case  # noqa: E402
 from loadcalc.simulation.arrays import circuit_arrays  # noqa: E402
 from loadcalc.simulation.dig_arrays import dig_arrays  # noqa: E402
+from loadcalc.simulation.prepare import initial_state  # noqa: E402
 
 RUN = ROOT / "configs" / "runs" / "dig_table1.yaml"
 
@@ -36,7 +37,7 @@ def _rhs_cost(model, run, calls: int = 20000) -> tuple[float, float]:
     n = model.n_ind
     y = np.concatenate([initial_state(model, run), [0.9, 0.0]])  # 0.9 m travelled: in the pile
     qd = model.assemble(y[:n])[n:].copy()
-    ext = np.zeros(len(model.load_names) - 1 - n)
+    ext = np.zeros(model.n_ext)
     more = (arrays.loads, arrays.servo_args)
     filling = Case(
         model.linkage, arrays.circuit, digs.levers(2), ext, digs.phase(2, 0.0, 0.05), *more

@@ -98,7 +98,7 @@ from loadcalc.config.loader import load_run  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
 from loadcalc.physics.contact import hunt_crossley_alpha  # noqa: E402
 from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area  # noqa: E402
-from loadcalc.pipeline.case import initial_state  # noqa: E402
+from loadcalc.simulation.prepare import initial_state  # noqa: E402
 
 GROUND = "ground"
 # Largest step [s] whose peak pin forces agree within PIN_TOLERANCE with h/4 (--convergence).

@@ -34,7 +34,8 @@ from loadcalc.config.loader import LoadedRun, load_run, load_sweep
 from loadcalc.core.errors import ConfigError, Issue, LoadcalcError
 from loadcalc.loads.extremes import case_extremes
 from loadcalc.numeric.model import NumericModel
-from loadcalc.pipeline.case import CaseResult, run_case, run_model
+from loadcalc.pipeline.case import CaseResult, run_case
+from loadcalc.simulation.prepare import run_model
 from loadcalc.store import frames
 from loadcalc.store.output_dir import claim, complete
 from loadcalc.store.run_store import PEAKS, RESULTS, results_in_memory, table_in_memory, write_run

@@ -285,8 +285,8 @@ def run(
 
     from loadcalc import api
     from loadcalc.analysis.tool_motion import UnreachableError
-    from loadcalc.pipeline.case import InitialStateError, run_model
     from loadcalc.simulation.integrate import SimulationError
+    from loadcalc.simulation.prepare import InitialStateError, run_model
     from loadcalc.store.output_dir import claim
     from loadcalc.store.run_store import PEAKS, RESULTS
 
@@ -353,7 +353,7 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     its initial state (raises LoadcalcError naming the run file); returns the plausibility
     warnings of its machine and soil."""
     from loadcalc import api
-    from loadcalc.pipeline.case import InitialStateError, initial_state, run_model
+    from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
 
     loaded = api.load(run_file)
     run = loaded.run
@@ -376,7 +376,7 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
     from loadcalc import api
     from loadcalc.config.loader import load_run, load_sweep
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.pipeline.case import InitialStateError, initial_state, run_model
+    from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
     from loadcalc.sweep.expand import expand
 
     spec = load_sweep(sweep_file)

@@ -32,11 +32,12 @@ def cache_dir() -> Path:
     return Path(base) / "loadcalc"
 
 
-COMPILED_PACKAGES = ("core", "physics", "config", "mechanics", "numeric", "analysis")
-"""The packages of loadcalc that compiled code can reach: ``analysis`` (the reactions kernel)
-and every stage below it. The layers contract (``pyproject.toml``, checked by ``make test``)
-forbids them to import any package above, so no compiled function can call or read a module
-outside them; editing any other package keeps the compiled code."""
+COMPILED_PACKAGES = ("core", "physics", "numeric")
+"""The packages of loadcalc whose source compiled code is made from: every kernel lives in
+them (the physics laws, the dense solves, the generated model's spliced kernels, the
+reactions' solve) and a module of theirs that defines or splices kernels imports from them
+alone (a test checks both), so no compiled function can call or read a module outside them;
+editing any other package keeps the compiled code."""
 
 
 def package_sources(packages: tuple[str, ...]) -> list[Path]:

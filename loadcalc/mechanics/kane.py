@@ -180,18 +180,17 @@ def _pad_forces(bld: _Builder, ext, lam: sm.Symbol, N, material_point) -> list:
     return out
 
 
-def derive(topo: Topology) -> SymbolicModel:
-    """Form the Kane equations of ``topo`` (seconds; never simplifies, see SOLVER_NOTES)."""
-    bld = _Builder(topo)
-    bld.place()
-    N = me.ReferenceFrame("N")
-    t = bld.t
+def _material_point(bld: _Builder, N, name: str, r: Expr2) -> me.Point:
+    """A point moving with the body whose position is ``r`` (velocity from r's derivative)."""
+    p = me.Point(name)
+    v = bld.velocity(r)
+    p.set_vel(N, v[0] * N.x + v[1] * N.y)
+    return p
 
-    g = sm.Symbol("lam_gravity")
-    f_cyl = [sm.Symbol(f"lam_F_{c}") for c in topo.cylinders]
-    f_ext = [sm.Symbol(f"lam_{e.name}") for e in topo.external_loads]
-    loads = [g, *f_cyl, *f_ext]
 
+def _rigid_bodies(bld: _Builder, topo: Topology, N, g):
+    """Every body as a sympy RigidBody with its frame, and its weight: (bodies, forces,
+    mass-centre positions, frames by body name)."""
     bodies, forces = [], []
     cm_pos, frames = [], {}
     for b in topo.bodies:
@@ -208,47 +207,60 @@ def derive(topo: Topology) -> SymbolicModel:
         )
         forces.append((cm, -m * g * N.y))
         cm_pos.append(pos)
+    return bodies, forces, cm_pos, frames
 
-    def material_point(name: str, r: Expr2) -> me.Point:
-        p = me.Point(name)
-        v = bld.velocity(r)
-        p.set_vel(N, v[0] * N.x + v[1] * N.y)
-        return p
 
+def _cylinder_forces(bld: _Builder, topo: Topology, N, f_cyl) -> list:
+    """Each cylinder's force along its axis, on the barrel's and the rod's pins (material
+    points of the two bodies: a point along the stroke would do the wrong virtual work)."""
+    forces = []
     for c, fc in zip(topo.cylinders, f_cyl, strict=True):
         a = bld.point_pos[(f"{c}_barrel", PIN)]
         b = bld.point_pos[(f"{c}_rod", PIN)]
         psi = bld.angle_of[f"{c}_barrel"]
         e = sm.cos(psi) * N.x + sm.sin(psi) * N.y
-        forces.append((material_point(f"A_{c}", a), -fc * e))
-        forces.append((material_point(f"B_{c}", b), fc * e))
+        forces.append((_material_point(bld, N, f"A_{c}", a), -fc * e))
+        forces.append((_material_point(bld, N, f"B_{c}", b), fc * e))
+    return forces
 
-    tool_pos = []
+
+def _external_forces(bld: _Builder, topo: Topology, N, f_ext, frames) -> tuple[list, list]:
+    """The external load channels (forces at points, moments, stop pads): (forces, the tool
+    points' positions, one per x-force channel)."""
+    forces, tool_pos = [], []
     for ext, lam in zip(topo.external_loads, f_ext, strict=True):
         if ext.kind == "mz":
             forces.append((frames[ext.body], lam * N.z))
             continue
         if ext.kind == "pad":
-            forces += _pad_forces(bld, ext, lam, N, material_point)
+            forces += _pad_forces(
+                bld, ext, lam, N, lambda name, r: _material_point(bld, N, name, r)
+            )
             continue
         r = bld.point_pos[(ext.body, ext.point)]
         direction = N.x if ext.kind == "fx" else N.y
-        forces.append((material_point(f"T_{ext.name}", r), lam * direction))
+        forces.append((_material_point(bld, N, f"T_{ext.name}", r), lam * direction))
         if ext.kind == "fx":
             tool_pos.append(r)
+    return forces, tool_pos
 
+
+def _loop_closures(bld: _Builder, topo: Topology) -> sm.Matrix:
+    """Φ(q): the two position closures of every cut joint ([W] eqs 11–14)."""
     closure = []
     for jn in topo.cut_joints:
         j = topo.joint(jn)
         ra, rb = bld.point(j.on, j.on_point), bld.point(j.by, j.by_point)
         closure += [ra[0] - rb[0], ra[1] - rb[1]]
-    closure = sm.Matrix(closure)
-    q_all = sm.Matrix(bld.q)
-    u_all = sm.Matrix(bld.u)
-    vel_constraints = closure.jacobian(q_all) * u_all
+    return sm.Matrix(closure)
 
-    n_dep, n_ind = len(bld.qd), len(bld.qi)
-    X = sm.Matrix(n_dep, n_ind, lambda i, j: sm.Symbol(f"X_{i}_{j}"))
+
+def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces):
+    """KanesMethod with the dependent speeds' solve left as placeholder symbols X (filled
+    numerically by an LU solve each call): (mass matrix, forcing, X)."""
+    t = bld.t
+    vel_constraints = closure.jacobian(sm.Matrix(bld.q)) * sm.Matrix(bld.u)
+    X = sm.Matrix(len(bld.qd), len(bld.qi), lambda i, j: sm.Symbol(f"X_{i}_{j}"))
     km = me.KanesMethod(
         N,
         q_ind=bld.qi,
@@ -261,16 +273,55 @@ def derive(topo: Topology) -> SymbolicModel:
         constraint_solver=lambda _a, _b: X,
     )
     km.kanes_equations(bodies, forces)
-    mass_matrix = km.mass_matrix
-    forcing = km.forcing
+    return km.mass_matrix, km.forcing, X
 
-    # plain symbols instead of functions of time
+
+def _plain_symbols(bld: _Builder):
+    """(q, u, u' as plain symbols, the substitution of the functions of time by them)."""
+    t = bld.t
     qs = [sm.Symbol(str(f.func)) for f in bld.q]
     us = [sm.Symbol(str(f.func)) for f in bld.u]
     uds = [sm.Symbol("d" + str(f.func)) for f in bld.u]
     plain = dict(zip([f.diff(t) for f in bld.u], uds, strict=True))
     plain.update(zip(bld.u, us, strict=True))
     plain.update(zip(bld.q, qs, strict=True))
+    return qs, us, uds, plain
+
+
+def _accelerations(bld: _Builder, velocities) -> list:
+    """The time derivative of each velocity pair through q' = u and u'."""
+    t = bld.t
+    out = []
+    for v in velocities:
+        acc = tuple(
+            sum(sm.diff(vi, qk) * uk for qk, uk in zip(bld.q, bld.u, strict=True))
+            + sum(sm.diff(vi, uk) * uk.diff(t) for uk in bld.u)
+            for vi in v
+        )
+        out.append(acc)
+    return out
+
+
+def derive(topo: Topology) -> SymbolicModel:
+    """Form the Kane equations of ``topo`` (seconds; never simplifies, see SOLVER_NOTES)."""
+    bld = _Builder(topo)
+    bld.place()
+    N = me.ReferenceFrame("N")
+    t = bld.t
+
+    g = sm.Symbol("lam_gravity")
+    f_cyl = [sm.Symbol(f"lam_F_{c}") for c in topo.cylinders]
+    f_ext = [sm.Symbol(f"lam_{e.name}") for e in topo.external_loads]
+    loads = [g, *f_cyl, *f_ext]
+
+    bodies, forces, cm_pos, frames = _rigid_bodies(bld, topo, N, g)
+    forces += _cylinder_forces(bld, topo, N, f_cyl)
+    ext_forces, tool_pos = _external_forces(bld, topo, N, f_ext, frames)
+    forces += ext_forces
+    closure = _loop_closures(bld, topo)
+    mass_matrix, forcing, X = _kane(bld, N, closure, bodies, forces)
+    n_ind = len(bld.qi)
+    qs, us, uds, plain = _plain_symbols(bld)
 
     def p(expr):
         return sm.sympify(expr).xreplace(plain)
@@ -282,14 +333,7 @@ def derive(topo: Topology) -> SymbolicModel:
     forcing_loads = forcing.jacobian(loads)
 
     cm_vel = [bld.velocity(r) for r in cm_pos]
-    cm_acc = []
-    for v in cm_vel:
-        acc = tuple(
-            sum(sm.diff(vi, qk) * uk for qk, uk in zip(bld.q, bld.u, strict=True))
-            + sum(sm.diff(vi, uk) * uk.diff(t) for uk in bld.u)
-            for vi in v
-        )
-        cm_acc.append(acc)
+    cm_acc = _accelerations(bld, cm_vel)
     angles = [bld.angle_of[b.name] for b in topo.bodies]
     omegas = [bld.speed_of[b.name] for b in topo.bodies]
     alphas = [w.diff(t) for w in omegas]

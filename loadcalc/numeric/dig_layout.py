@@ -29,9 +29,6 @@ DF_BAND_HI = 9
 DF_T0 = 10  # start time of the current phase [s]
 N_DF = 11
 
-# phase codes (loadcalc.physics.soil.phases: Crowding 1, Filling 2, Rollback 3); 4: settling after
-# full roll, levers closed, no cutting
-SETTLE = 4
 
 # observables of case_observe, for the phase events
 OBS_NAMES = (

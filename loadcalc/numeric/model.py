@@ -79,6 +79,10 @@ class NumericModel:
         self.n_ind = len(self.topology.q_ind)
         self.n_dep = len(self.topology.q_dep)
         self.load_names = self.topology.load_names
+        # the load channels are [gravity, F_<cylinder> (n_ind), external loads (n_ext)]
+        self.n_ext = len(self.load_names) - 1 - self.n_ind
+        self.stops = {name: stop_geometry(machine, name) for name in machine.stops}
+        """Every stop block's geometry, by name (derived once, here)."""
         self.newton_tol = 1e-12
         self.newton_max_iter = 25
         self._guess = self.design_pose()[self.n_ind :]

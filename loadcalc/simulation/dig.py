@@ -18,15 +18,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.run import Run
-from loadcalc.numeric.dig_layout import OBS_NAMES, SETTLE
+from loadcalc.numeric.dig_layout import OBS_NAMES
 from loadcalc.numeric.kernel_args import Case
-from loadcalc.numeric.model import NumericModel
 from loadcalc.physics.soil.cutting import RAKE_MIN
-from loadcalc.physics.soil.phases import Crowding, Filling, Rollback
-from loadcalc.simulation.arrays import CircuitArrays
-from loadcalc.simulation.dig_arrays import DigArrays
+from loadcalc.physics.soil.phases import (
+    CROWDING,
+    FILLING,
+    FILLING_PAYLOAD,
+    ROLLBACK,
+    SETTLE,
+    SETTLING,
+    Crowding,
+    Filling,
+    Rollback,
+)
 from loadcalc.simulation.integrate import SimulationError, Solution, failure_message, tolerances
 from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
+from loadcalc.simulation.prepare import PreparedCase
 from loadcalc.simulation.stepping import integrate_to_event
 
 PHASE_NAMES = ("approach", Crowding.name, Filling.name, Rollback.name, "settle")
@@ -83,31 +91,27 @@ def _exits(run: Run) -> dict[int, list[tuple[str, str, float, int]]]:
     if bucket.rated_payload is not None:
         filling.insert(1, _exit(Filling, "mass_limit", "mass", bucket.rated_payload, 1))
     return {
-        1: [
+        CROWDING: [
             _exit(Crowding, "critical_speed", "vehicle_speed", dig.critical_speed, -1),
             _exit(Crowding, "critical_engagement", "engaged_length", bucket.floor_length, 1),
         ],
-        2: filling,
-        3: [_exit(Rollback, "full_roll", "roll_margin", 0.0, -1)],
+        FILLING: filling,
+        ROLLBACK: [_exit(Rollback, "full_roll", "roll_margin", 0.0, -1)],
         SETTLE: [],
     }
 
 
 def simulate_dig(
-    model: NumericModel,
-    arrays: CircuitArrays,
-    dig: DigArrays,
-    y0: np.ndarray,
-    run: Run,
-    progress: Callable[[float], None] | None = None,
-    q0: np.ndarray | None = None,
+    prepared: PreparedCase, progress: Callable[[float], None] | None = None
 ) -> DigSolution:
-    """Integrate the dig cycle from y0 until full roll plus the settling time (or the run's
-    duration, whichever comes first) and sample every ``run.output_interval``."""
+    """Integrate the dig cycle from its initial state until full roll plus the settling time
+    (or the run's duration, whichever comes first) and sample every ``run.output_interval``."""
+    model, arrays, dig, run = prepared.model, prepared.arrays, prepared.dig, prepared.run
+    y0 = prepared.y0
     k, n, solver = model.k, model.n_ind, run.solver
     duration, dt = run.duration, run.output_interval
-    qd = (model.assemble(y0[:n]) if q0 is None else q0)[n:].copy()
-    ext = np.zeros(len(model.load_names) - 1 - n)
+    qd = prepared.q0[n:].copy()
+    ext = np.zeros(model.n_ext)
     atol = np.concatenate([tolerances(n, solver), [solver.atol_length, solver.atol_length]])
     grid = np.arange(0.0, duration + 0.5 * dt, dt)
     grid = grid[grid <= duration]
@@ -116,9 +120,9 @@ def simulate_dig(
     count = [0]
     last = [0.0]
     now = [0.0]
-    ts, ys, phases, starts, wedges, ends = [], [], [], [], [], []
+    samples = _PhaseSamples()
     transitions: list[Transition] = []
-    phase, t, y, t0 = 1, 0.0, np.asarray(y0, float), 0.0
+    phase, t, y, t0 = CROWDING, 0.0, np.asarray(y0, float), 0.0
     wedge_end, t_filled = 0.0, 0.0
     end_reason = "duration"
     start_wall = time.perf_counter()
@@ -148,30 +152,19 @@ def simulate_dig(
 
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
         names = [spec[0] for spec in exits[phase]]
-        if phase == 2:
+        if FILLING_PAYLOAD[phase]:
             events.append(_time_event(t0 + template_length))
             names.append(_exit(Filling, "template_end", "", 0.0, 1)[0])
         fired = _already(events, names, t, y)
-        t_end = min(duration, t + run.dig.settle_time) if phase == SETTLE else duration
+        t_end = min(duration, t + run.dig.settle_time) if SETTLING[phase] else duration
         if fired is None and t_end > t:
             mask = (grid > t) | ((grid == 0.0) & (t == 0.0))
             t_eval = grid[mask & (grid <= t_end)]
+            ev = tuple((_OBS[s[1]], s[2], s[3]) for s in exits[phase])
+            t_event = t0 + template_length if FILLING_PAYLOAD[phase] else np.inf
             try:
-                if solver.method == "NDF":
-                    seg, counters = integrate_segment(
-                        model, case, qd, t, y, t_end, t_eval, rtol=solver.rtol, atol=atol,
-                        max_step=solver.max_step, max_order=solver.max_order,
-                        events=tuple((_OBS[s[1]], s[2], s[3]) for s in exits[phase]),
-                        t_event=t0 + template_length if phase == 2 else np.inf,
-                    )  # fmt: skip
-                    count[0] += counters.rhs
-                    if progress is not None:
-                        progress(seg.t_end)
-                else:
-                    seg = integrate_to_event(
-                        fun, t, y, t_end, t_eval, events, method=solver.method,
-                        rtol=solver.rtol, atol=atol, max_step=solver.max_step,
-                    )  # fmt: skip
+                seg = _phase_segment(model, case, qd, solver, atol, t, y, t_end, t_eval, ev,
+                                     t_event, fun, events, count, progress)  # fmt: skip
             except IntegrationFailure as exc:
                 raise SimulationError(f"{PHASE_NAMES[phase]}: {exc}") from None
             except (ValueError, RuntimeError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
@@ -181,40 +174,73 @@ def simulate_dig(
                 raise SimulationError(
                     f"solver diverged before t = {seg.t_end:.4f} s in {PHASE_NAMES[phase]}"
                 )
-            ts.append(seg.t)
-            ys.append(seg.y)
-            phases.append(np.full(seg.t.size, phase, dtype=np.int64))
-            starts.append(np.full(seg.t.size, t0))
-            wedges.append(np.full(seg.t.size, wedge_end))
-            ends.append(np.full(seg.t.size, t_filled))
+            samples.add(seg, phase, t0, wedge_end, t_filled)
             if seg.event is not None:
                 fired = (names[seg.event], seg.t_end, seg.y_end)
             else:
                 t, y = seg.t_end, seg.y_end
         if fired is None:
-            end_reason = "settled" if phase == SETTLE else "duration"
+            end_reason = "settled" if SETTLING[phase] else "duration"
             break
         reason, t, y = fired[0], float(fired[1]), np.asarray(fired[2], float)
         new = phase + 1
-        if phase == 2:
+        if FILLING_PAYLOAD[phase]:
             wedge_end, t_filled = float(observe(t, y)[_OBS["wedge_area"]]), t
         transitions.append(Transition(t, phase, new, reason))
         phase, t0 = new, t
     wall = time.perf_counter() - start_wall
     if progress is not None:
         progress(duration)
-    return DigSolution(
-        t=np.concatenate(ts),
-        y=np.ascontiguousarray(np.concatenate(ys)),
-        n_rhs=count[0],
-        wall_time=wall,
-        phase=np.concatenate(phases),
-        phase_start=np.concatenate(starts),
-        wedge_end=np.concatenate(wedges),
-        t_end=np.concatenate(ends),
-        transitions=tuple(transitions),
-        end_reason=end_reason,
-    )
+    return samples.solution(count[0], wall, tuple(transitions), end_reason)
+
+
+class _PhaseSamples:
+    """The output samples of the phases as they are integrated, each with its phase."""
+
+    def __init__(self):
+        self.t, self.y, self.phase, self.start, self.wedge, self.end = [], [], [], [], [], []
+
+    def add(self, seg, phase: int, t0: float, wedge_end: float, t_filled: float) -> None:
+        self.t.append(seg.t)
+        self.y.append(seg.y)
+        self.phase.append(np.full(seg.t.size, phase, dtype=np.int64))
+        self.start.append(np.full(seg.t.size, t0))
+        self.wedge.append(np.full(seg.t.size, wedge_end))
+        self.end.append(np.full(seg.t.size, t_filled))
+
+    def solution(self, n_rhs: int, wall: float, transitions, end_reason: str) -> DigSolution:
+        return DigSolution(
+            t=np.concatenate(self.t),
+            y=np.ascontiguousarray(np.concatenate(self.y)),
+            n_rhs=n_rhs,
+            wall_time=wall,
+            phase=np.concatenate(self.phase),
+            phase_start=np.concatenate(self.start),
+            wedge_end=np.concatenate(self.wedge),
+            t_end=np.concatenate(self.end),
+            transitions=transitions,
+            end_reason=end_reason,
+        )
+
+
+def _phase_segment(model, case, qd, solver, atol, t, y, t_end, t_eval, ev, t_event, fun, events,
+                   count, progress):  # fmt: skip
+    """One phase's integration from (t, y) to t_end or its first exit: by the compiled NDF
+    (the exits ``ev`` as (observable, threshold, direction), and the time event), or by a
+    scipy method stepped to the events of ``events``."""
+    if solver.method == "NDF":
+        seg, counters = integrate_segment(
+            model, case, qd, t, y, t_end, t_eval, rtol=solver.rtol, atol=atol,
+            max_step=solver.max_step, max_order=solver.max_order, events=ev, t_event=t_event,
+        )  # fmt: skip
+        count[0] += counters.rhs
+        if progress is not None:
+            progress(seg.t_end)
+        return seg
+    return integrate_to_event(
+        fun, t, y, t_end, t_eval, events, method=solver.method, rtol=solver.rtol, atol=atol,
+        max_step=solver.max_step,
+    )  # fmt: skip
 
 
 def _event(observe, observable: str, threshold: float, direction: int):

@@ -9,9 +9,9 @@ import numpy as np
 
 from loadcalc.analysis.reactions import Reactions, reactions
 from loadcalc.numeric.kernel_args import Case, no_dig
-from loadcalc.numeric.model import NumericModel
-from loadcalc.simulation.arrays import CircuitArrays
+from loadcalc.numeric.state_layout import P_PISTON, P_ROD, columns, travel_index
 from loadcalc.simulation.integrate import SimulationError, Solution
+from loadcalc.simulation.prepare import PreparedCase
 
 
 @dataclass(frozen=True)
@@ -56,21 +56,19 @@ class TimeHistories:
     soil: SoilHistories | None = None  # dig cycles only
 
 
-def time_histories(
-    model: NumericModel, arrays: CircuitArrays, sol: Solution, dig=None, q0=None
-) -> TimeHistories:
+def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
     """Recompute the full state at every output sample of ``sol`` (one compiled loop).
 
-    ``dig`` (a :class:`~loadcalc.simulation.dig_arrays.DigArrays`, with ``sol`` a
-    :class:`~loadcalc.simulation.dig.DigSolution`) adds the soil loads, the payload (merged
-    into the bucket for the accelerations, applied as its weight and inertial force at the
-    payload centre for the pin reactions) and the soil histories. ``q0``: the assembled pose
-    at the first sample (solved here if not given).
+    A dig cycle (``prepared.dig``, with ``sol`` a :class:`~loadcalc.simulation.dig.DigSolution`)
+    adds the soil loads, the payload (merged into the bucket for the accelerations, applied as
+    its weight and inertial force at the payload centre for the pin reactions) and the soil
+    histories.
     """
+    model, arrays, dig = prepared.model, prepared.arrays, prepared.dig
     n = model.n_ind
     ns = sol.t.size
-    n_ext = len(model.load_names) - 1 - n
-    qd0 = (model.assemble(sol.y[0, :n]) if q0 is None else q0)[n:].copy()
+    n_ext = model.n_ext
+    qd0 = prepared.q0[n:].copy()
     k = model.k
     soil = None
     if dig is None:
@@ -91,53 +89,52 @@ def time_histories(
             arrays.loads,
             arrays.servo_args,
         )
-        out, throws, exts, payload, ok = k.dig_sample_inputs(
+        inputs = k.dig_sample_inputs(
             sol.t, sol.y, qd0, case, dig.levers_by_phase(), sol.phase, sol.phase_start,
             sol.wedge_end, sol.t_end,
         )  # fmt: skip
-        if not ok:
+        throws, exts, payload = inputs.throws, inputs.external, inputs.payload
+        if not inputs.assembled:
             raise SimulationError("the linkage left its assembly between output samples")
-    (q, u, du, lam, throw, ps, qvp, qvr, force, cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok) = (
-        k.sample_histories(sol.t, sol.y, qd0, case, throws, exts, payload)
-    )
-    if not ok:
+    s = k.sample_histories(sol.t, sol.y, qd0, case, throws, exts, payload)
+    if not s.assembled:
         raise SimulationError("the linkage left its assembly between output samples")
     if dig is not None:
-        _apply_payload(model, lam, payload, cm_p, cm_a, om, al, tp)
+        _apply_payload(model, s.loads, payload, s.cm_pos, s.cm_acc, s.omega, s.alpha, s.tool_pos)
         from loadcalc.physics.soil.cutting import DP_RIMPULL, OUT_NAMES
         from loadcalc.simulation.dig import PHASE_NAMES
 
         soil = SoilHistories(
-            values={name: out[:, i] for i, name in enumerate(OUT_NAMES)},
+            values={name: inputs.soil[:, i] for i, name in enumerate(OUT_NAMES)},
             payload_mass=payload,
-            travel=sol.y[:, 4 * n],
+            travel=sol.y[:, travel_index(n)],
             phase_names=PHASE_NAMES,
             transitions=sol.transitions,
             end_reason=sol.end_reason,
             rimpull_max=float(dig.dp[DP_RIMPULL]),
         )
-    reac = reactions(model, cm_p, cm_a, al, ang, jp, tp, lam)
+    reac = reactions(model, s.cm_pos, s.cm_acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads)
     return TimeHistories(
         t=sol.t,
-        q=q,
-        u=u,
-        du=du,
-        cm_pos=cm_p,
-        cm_vel=cm_v,
-        cm_acc=cm_a,
-        angle=ang,
-        omega=om,
-        alpha=al,
-        tool_pos=tp,
-        tool_vel=tv,
-        throw=throw,
-        supply_pressure=ps,
-        valve_flow_piston=qvp,
-        valve_flow_rod=qvr,
-        pressure_piston=sol.y[:, 2 * n : 3 * n],
-        pressure_rod=sol.y[:, 3 * n : 4 * n],
-        force=force,
-        loads=lam,
+        q=s.q,
+        u=s.u,
+        du=s.du,
+        cm_pos=s.cm_pos,
+        cm_vel=s.cm_vel,
+        cm_acc=s.cm_acc,
+        angle=s.angle,
+        omega=s.omega,
+        alpha=s.alpha,
+        tool_pos=s.tool_pos,
+        tool_vel=s.tool_vel,
+        throw=s.throw,
+        supply_pressure=s.supply_pressure,
+        valve_flow_piston=s.valve_flow_piston,
+        valve_flow_rod=s.valve_flow_rod,
+        pressure_piston=sol.y[:, columns(P_PISTON, n)],
+        pressure_rod=sol.y[:, columns(P_ROD, n)],
+        force=s.force,
+        loads=s.loads,
         reactions=reac,
         soil=soil,
     )

@@ -1,9 +1,10 @@
 """Integrate the hydraulically driven linkage over a run: the compiled NDF integrator
 (:mod:`loadcalc.simulation.ndf`), or scipy's ``solve_ivp`` for reference.
 
-States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)] for the n cylinders in topology order
-(m, m/s, Pa, Pa). The dependent coordinates are solved by Newton inside every right-hand-side
-call (warm-started, see :func:`loadcalc.numeric.kernels.case.case_rhs`).
+States y are laid out by :mod:`loadcalc.numeric.state_layout` (lengths, rates, piston and
+rod pressures of the n cylinders in topology order; m, m/s, Pa, Pa). The dependent coordinates are
+solved by Newton inside every right-hand-side call (warm-started, see
+:func:`loadcalc.numeric.kernels.case.case_rhs`).
 """
 
 from __future__ import annotations
@@ -17,9 +18,8 @@ import numpy as np
 from loadcalc.config.run import Solver
 from loadcalc.core.errors import LoadcalcError
 from loadcalc.numeric.kernel_args import Case, no_dig
-from loadcalc.numeric.model import NumericModel
-from loadcalc.simulation.arrays import CircuitArrays
 from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
+from loadcalc.simulation.prepare import PreparedCase
 
 
 class SimulationError(LoadcalcError):
@@ -58,23 +58,18 @@ def tolerances(n_cyl: int, solver: Solver) -> np.ndarray:
 
 
 def simulate(
-    model: NumericModel,
-    arrays: CircuitArrays,
-    y0: np.ndarray,
-    duration: float,
-    solver: Solver,
-    output_interval: float,
+    prepared: PreparedCase,
     external: np.ndarray | None = None,
     progress: Callable[[float], None] | None = None,
-    q0: np.ndarray | None = None,
 ) -> Solution:
-    """Integrate from y0 over [0, duration] and sample every ``output_interval``; q0 is the
-    assembled pose at y0 (solved here if not given)."""
+    """Integrate a lever cycle from its initial state over [0, duration] and sample every
+    ``output_interval``; ``external`` holds the external load channels constant (default 0)."""
+    model, arrays, y0, run = prepared.model, prepared.arrays, prepared.y0, prepared.run
+    duration, solver, output_interval = run.duration, run.solver, run.output_interval
     k = model.k
     n = model.n_ind
-    q0 = model.assemble(y0[:n]) if q0 is None else q0
-    qd = q0[n:].copy()
-    ext = np.zeros(len(model.load_names) - 1 - n) if external is None else external
+    qd = prepared.q0[n:].copy()
+    ext = np.zeros(model.n_ext) if external is None else external
     ext = np.asarray(ext, float)
     case = Case(
         model.linkage,

@@ -8,14 +8,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.numeric.kernel_args import Case
+from loadcalc.numeric.kernel_results import Status
 from loadcalc.numeric.model import NumericModel
+from loadcalc.numeric.state_layout import LENGTH, P_PISTON, P_ROD, RATE, columns
 from loadcalc.simulation.stepping import Segment
 
-STATUS = {
-    -1: "the step size fell below the time resolution (a load grew without bound or the "
-    "linkage left its assembly)",
-    -2: "the state became NaN (the linkage left its assembly or a load grew without bound)",
+FAILURES = {
+    Status.STEP_TOO_SMALL: "the step size fell below the time resolution (a load grew without "
+    "bound or the linkage left its assembly)",
+    Status.NOT_FINITE: "the state became NaN (the linkage left its assembly or a load grew "
+    "without bound)",
 }
+"""What a failed call of the compiled integrator means, by its status."""
 
 
 @dataclass(frozen=True)
@@ -52,16 +56,17 @@ def out_of_range(model: NumericModel, fpar: np.ndarray, gpar: np.ndarray, y: np.
     n = model.n_ind
     names = model.topology.cylinders
     relief = gpar[GP_RELIEF]
+    lengths, rates = y[columns(LENGTH, n)], y[columns(RATE, n)]
     for i, c in enumerate(names):
-        length, lo, hi = y[i], fpar[i, FP_LMIN], fpar[i, FP_LMAX]
+        length, lo, hi = lengths[i], fpar[i, FP_LMIN], fpar[i, FP_LMAX]
         if not np.isfinite(length) or not lo - 0.05 <= length <= hi + 0.05:
             return f"cylinder '{c}' length {length:.4g} m, its stroke {lo:.4g}–{hi:.4g} m"
     for i, c in enumerate(names):
-        if not np.isfinite(y[n + i]) or abs(y[n + i]) > 20.0:
-            return f"cylinder '{c}' rate {y[n + i]:.4g} m/s"
-    for side, k in (("piston", 2), ("rod", 3)):
+        if not np.isfinite(rates[i]) or abs(rates[i]) > 20.0:
+            return f"cylinder '{c}' rate {rates[i]:.4g} m/s"
+    for side, k in (("piston", P_PISTON), ("rod", P_ROD)):
         for i, c in enumerate(names):
-            p = y[k * n + i]
+            p = y[columns(k, n)][i]
             if not np.isfinite(p) or p < -1e6 or p > 10.0 * relief:
                 return f"cylinder '{c}' {side}-side pressure {p:.4g} Pa"
     return ""
@@ -93,7 +98,7 @@ def integrate_segment(
     ev_thr = np.array([e[1] for e in events], dtype=float)
     ev_dir = np.array([e[2] for e in events], dtype=np.int64)
     try:
-        out, k, status, hit, t_stop, y_stop, count = model.k.integrate_case(
+        res = model.k.integrate_case(
             float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end),
             np.ascontiguousarray(t_eval, dtype=float), float(rtol), np.asarray(atol, float),
             float(max_step), int(max_order), qd, case, ev_obs, ev_thr, ev_dir, float(t_event),
@@ -104,15 +109,17 @@ def integrate_segment(
             f"{exc}); a state left its physical range",
             np.asarray(y0, float),
         ) from None
-    counters = Counters(*(int(c) for c in count))
-    if status < 0:
-        where = out_of_range(model, case.circuit.fpar, case.circuit.gpar, np.asarray(y_stop))
+    counters = Counters(*(int(c) for c in res.counters))
+    status = Status(int(res.status))
+    if status in FAILURES:
+        y_stop = np.asarray(res.y_stop)
+        where = out_of_range(model, case.circuit.fpar, case.circuit.gpar, y_stop)
         where = f"; first out of range: {where}" if where else ""
         raise IntegrationFailure(
-            f"diverged near t = {t_stop:.4f} s: {STATUS[int(status)]}{where}", y_stop
+            f"diverged near t = {res.t_stop:.4f} s: {FAILURES[status]}{where}", y_stop
         )
-    segment = Segment(
-        np.asarray(t_eval[:k], float), out[:k].copy(), None if hit < 0 else int(hit),
-        float(t_stop), np.asarray(y_stop, float),
-    )  # fmt: skip
+    k = res.n_samples
+    event = int(res.event) if status is Status.EVENT else None
+    segment = Segment(np.asarray(t_eval[:k], float), res.samples[:k].copy(), event,
+                      float(res.t_stop), np.asarray(res.y_stop, float))  # fmt: skip
     return segment, counters

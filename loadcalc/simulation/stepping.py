@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from loadcalc.numeric.events import crossed
+
 
 @dataclass(frozen=True)
 class Segment:
@@ -25,14 +27,6 @@ class Segment:
     event: int | None  # index into the events, None: reached t_end
     t_end: float  # event time, or t_end
     y_end: np.ndarray
-
-
-def _crossed(g_old: float, g_new: float, direction: int) -> bool:
-    if direction > 0:
-        return g_old < 0.0 <= g_new
-    if direction < 0:
-        return g_old > 0.0 >= g_new
-    return (g_old < 0.0 <= g_new) or (g_old > 0.0 >= g_new)
 
 
 def integrate_to_event(
@@ -71,7 +65,7 @@ def integrate_to_event(
         g_new = [float(e(t_new, y_new)) for e in events]
         hits = []
         for i, e in enumerate(events):
-            if _crossed(g_old[i], g_new[i], getattr(e, "direction", 0)):
+            if crossed(g_old[i], g_new[i], getattr(e, "direction", 0)):
                 hits.append((_locate(e, dense, t_old, t_new), i))
         stop = min(hits) if hits else None
         t_stop = stop[0] if stop else t_new

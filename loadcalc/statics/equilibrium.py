@@ -7,7 +7,8 @@ the cylinder forces that hold a pose against gravity and the external loads
 (:func:`~loadcalc.simulation.initial.static_pressures`, the unloaded chamber at a given
 pressure) and every pin force from the per-body Newton–Euler balance with zero accelerations
 (:func:`~loadcalc.analysis.reactions.reactions`). This is exactly the state a run starts from
-(``pipeline.initial_state``), so a static solve and the first sample of a run at rest agree.
+(``simulation.prepare.initial_state``), so a static solve and the first sample of a run at rest
+agree.
 
 Stops: a stop block in contact adds its pad force as one more unknown to the n balance
 equations of the n cylinder forces, so the pose is statically indeterminate (the split between

@@ -142,7 +142,7 @@ def test_case1_at_40_t_is_the_nonlinear_static_equilibrium_of_the_servos():
     model = res.model
     l_end, q_end = _path_end(res)
     k = np.array([run.operator.servo.cylinders[c].stiffness for c in model.topology.cylinders])
-    ext = np.zeros(len(model.load_names) - 1 - model.n_ind)
+    ext = np.zeros(model.n_ext)
     ext = model.k.prescribed_loads(res.histories.t[-1], q_end, prescribed_arrays(model, run.loads),
                                    ext)  # fmt: skip
     q_static = _static_servo_pose(model, k, l_end, res.arrays.servo.f0, ext, q_end)

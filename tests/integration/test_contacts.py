@@ -50,7 +50,7 @@ def _state(machine, lengths, f_lift, f_tilt):
 def _loads(model, arrays, y, q):
     """The load channels as the compiled right-hand side forms them (stop law included)."""
     n = model.n_ind
-    ext = np.zeros(len(model.load_names) - 1 - n)  # the stop channels are overwritten
+    ext = np.zeros(model.n_ext)  # the stop channels are overwritten
     u = model.speeds(q, np.zeros(n))
     return model.k.load_channels(np.zeros(n), y, q, u, arrays.circuit, ext)[0]
 

@@ -358,7 +358,7 @@ def test_dig_right_hand_side_without_numba_matches(dig):
         i = np.flatnonzero(sol.phase == phase)[len(np.flatnonzero(sol.phase == phase)) // 2]
         cur = dig_a.phase(phase, sol.phase_start[i], sol.wedge_end[i], sol.t_end[i])
         y = np.ascontiguousarray(sol.y[i])
-        ext = np.zeros(len(jit.load_names) - 1 - n)
+        ext = np.zeros(jit.n_ext)
         out = []
         for m in (jit, py):
             qd = m.assemble(y[:n])[n:].copy()

@@ -18,8 +18,9 @@ from typer.testing import CliRunner
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
 from loadcalc.export.free_bodies import part_cases, residual
-from loadcalc.pipeline.case import initial_loads, initial_pose, run_case
+from loadcalc.pipeline.case import run_case
 from loadcalc.simulation.initial import holding_forces
+from loadcalc.simulation.prepare import initial_loads, initial_pose
 from loadcalc.store.read import read_table
 from loadcalc.store.run_store import write_run
 from tests.conftest import DATA

@@ -24,7 +24,8 @@ from typer.testing import CliRunner
 from loadcalc.analysis.tool_motion import inverse_lengths, tool_jacobian, tool_pose
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
-from loadcalc.pipeline.case import initial_pose, run_case
+from loadcalc.pipeline.case import run_case
+from loadcalc.simulation.prepare import initial_pose
 from tests.conftest import DATA, numeric_model
 
 runner = CliRunner()

@@ -14,7 +14,8 @@ import pytest
 from loadcalc.analysis.reactions import body_mass_properties
 from loadcalc.analysis.tool_motion import tool_pose
 from loadcalc.config.loader import load_run
-from loadcalc.pipeline.case import initial_loads, initial_pose, run_case
+from loadcalc.pipeline.case import run_case
+from loadcalc.simulation.prepare import initial_loads, initial_pose
 from loadcalc.statics.breakout import breakout, floor_angle, load_point
 from loadcalc.statics.equilibrium import StaticsError, point_load, static_state
 from tests.conftest import LOADERS, ROOT, numeric_model

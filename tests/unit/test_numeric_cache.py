@@ -53,8 +53,9 @@ def test_pure_python_fallback_gives_the_compiled_numbers(model):
 
 def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
     """numba's cache folder is keyed by the sources of COMPILED_PACKAGES. That is sound only if
-    no other package defines a kernel and no module of those packages imports one outside them
-    (a kernel cannot call into a module it does not import, nor read its constants)."""
+    no other package defines a kernel and no module that defines or splices kernels imports
+    one outside them (a kernel cannot call into a module it does not import, nor read its
+    constants)."""
     import ast
     from pathlib import Path
 
@@ -65,11 +66,14 @@ def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
     hashed = set(compiled_sources())
     every = set(root.rglob("*.py"))
     assert hashed < every and root / "core/jit.py" in hashed
-    assert root / "cli/commands.py" not in hashed and root / "store/run_store.py" not in hashed
+    assert root / "numeric/kernels/bdf.py" in hashed and root / "physics/contact.py" in hashed
+    assert root / "cli/commands.py" not in hashed and root / "analysis/reactions.py" not in hashed
     for path in every - hashed:
         text = path.read_text()
         assert "@kernel" not in text and "njit" not in text and "kernel(" not in text, path
-    for path in hashed:
+    kernels = {p for p in hashed if "@kernel" in p.read_text() or "numeric/kernels/" in str(p)}
+    assert len(kernels) > 15
+    for path in kernels:
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ImportFrom) and node.module:
                 mods = [node.module]

@@ -21,6 +21,14 @@ import math
 import numpy as np
 
 from loadcalc.core.dense import lu_factor, lu_solve
+from loadcalc.numeric.events import crossed
+from loadcalc.numeric.kernel_results import (
+    STATUS_EVENT,
+    STATUS_NOT_FINITE,
+    STATUS_OK,
+    STATUS_STEP_TOO_SMALL,
+    Integration,
+)
 from loadcalc.numeric.kernels.case import case_observe, case_rhs
 from loadcalc.numeric.kernels.generated import njit
 
@@ -33,8 +41,6 @@ KAPPA = np.array([0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0])
 GAMMA = np.array([0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0, 137.0 / 60.0])
 ALPHA = (1.0 - KAPPA) * GAMMA
 ERROR_CONST = KAPPA * GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
-
-OK, EVENT, STEP_TOO_SMALL, NOT_FINITE = 0, 1, -1, -2  # status codes
 
 
 @njit(cache=True)
@@ -111,15 +117,6 @@ def _events(t, y, qd, case, ev_obs, ev_thr, t_event):
 
 
 @njit(cache=True)
-def _crossed(g_old, g_new, direction):
-    if direction > 0:
-        return g_old < 0.0 <= g_new
-    if direction < 0:
-        return g_old > 0.0 >= g_new
-    return (g_old < 0.0 <= g_new) or (g_old > 0.0 >= g_new)
-
-
-@njit(cache=True)
 def _locate(i, t_old, t_new, h, order, d, qd, case, ev_obs, ev_thr, t_event):
     """Time of event i's crossing within the step, on the interpolant (Illinois method)."""
     a, b = t_old, t_new
@@ -147,6 +144,215 @@ def _locate(i, t_old, t_new, h, order, d, qd, case, ev_obs, ev_thr, t_event):
 
 
 @njit(cache=True)
+def _initial_step(t, y, f, qd, case, atol, rtol, interval, max_step, count):
+    """First step size (Hairer, Nørsett & Wanner, as scipy's select_initial_step, order 1)."""
+    scale = atol + rtol * np.abs(y)
+    d0, d1 = _rms(y / scale), _rms(f / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, interval)
+    f1 = case_rhs(t + h0, y + h0 * f, qd, case)
+    count[0] += 1
+    d2 = _rms((f1 - f) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** 0.5
+    return min(100.0 * h0, h1, interval, max_step)
+
+
+@njit(cache=True)
+def _newton(t_new, y_pred, psi, c, lu, piv, scale, newton_tol, eta, qd, case, count):
+    """Simplified Newton on the NDF equations at t_new from the predictor y_pred: returns
+    (converged, y_new, the correction dd, iterations, the contraction estimate eta)."""
+    n = y_pred.size
+    y_new = y_pred.copy()
+    dd = np.zeros(n)
+    norm_old = -1.0
+    n_iter = 0
+    for it in range(NEWTON_MAXITER):
+        n_iter = it + 1
+        fk = case_rhs(t_new, y_new, qd, case)
+        count[0] += 1
+        if not np.all(np.isfinite(fk)):
+            break
+        dy = lu_solve(lu, piv, c * fk - psi - dd)
+        norm = _rms(dy / scale)
+        rate = norm / norm_old if norm_old > 0.0 else -1.0
+        if rate >= 0.0 and (
+            rate >= 1.0 or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * norm > newton_tol
+        ):
+            break
+        y_new += dy
+        dd += dy
+        # the contraction rate of the last Newton solve stands in for the first iteration's
+        # (Hairer & Wanner, RADAU5's FACCON): a step whose first correction is already small
+        # needs no second right-hand side
+        if rate < 0.0 and eta * norm < newton_tol:
+            return True, y_new, dd, n_iter, max(eta, EPS) ** 0.8
+        if norm == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * norm < newton_tol):
+            if rate > 0.0:
+                eta = rate / (1.0 - rate)
+            return True, y_new, dd, n_iter, eta
+        norm_old = norm
+    return False, y_new, dd, n_iter, eta
+
+
+@njit(cache=True)
+def _solve_step(t_new, y_pred, psi, c, jac, current_jac, lu, piv, lu_ok, scale, newton_tol,
+                eta, qd, case, atol, rtol, count):  # fmt: skip
+    """Newton at t_new, refactorising I − c·J when needed and, when Newton fails with a
+    Jacobian from an earlier step (``current_jac`` False), once more with a new one. Returns
+    (converged, y_new, dd, iterations, eta, jac, current_jac, lu, piv, lu_ok)."""
+    n = y_pred.size
+    while True:
+        if not lu_ok:
+            lu, piv = lu_factor(np.eye(n) - c * jac)
+            count[2] += 1
+            lu_ok = True
+        converged, y_new, dd, n_iter, eta = _newton(
+            t_new, y_pred, psi, c, lu, piv, scale, newton_tol, eta, qd, case, count
+        )
+        if converged:
+            return True, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok
+        eta = 1.0
+        if current_jac:
+            return False, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok
+        fp = case_rhs(t_new, y_pred, qd, case)
+        count[0] += 1
+        if not np.all(np.isfinite(fp)):
+            return False, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok
+        jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
+        count[0] += n
+        count[1] += 1
+        lu_ok = False
+        current_jac = True
+
+
+@njit(cache=True)
+def _predict(d, order):
+    """The predictor Σ d_j (j ≤ order) and ψ = Σ γ_j·d_j / α_order (j ≥ 1) of the NDF step."""
+    n = d.shape[1]
+    y_pred = np.zeros(n)
+    for j in range(order + 1):
+        y_pred += d[j]
+    psi = np.zeros(n)
+    for j in range(1, order + 1):
+        psi += d[j] * GAMMA[j]
+    psi /= ALPHA[order]
+    return y_pred, psi
+
+
+@njit(cache=True)
+def _update_differences(d, dd, order):
+    """The backward differences after an accepted step with correction dd (in place):
+    d^{j+1} y_n = d^j y_n − d^j y_{n−1}."""
+    d[order + 2] = dd - d[order + 1]
+    d[order + 1] = dd
+    for j in range(order, -1, -1):
+        d[j] += d[j + 1]
+
+
+@njit(cache=True)
+def _new_order(d, order, max_order, error_norm, scale, safety):
+    """(order change −1, 0 or +1, step factor) from the error estimates of the orders around
+    the current one, after order + 1 steps of equal size."""
+    em = math.inf
+    ep = math.inf
+    if order > 1:
+        em = _rms(ERROR_CONST[order - 1] * d[order] / scale)
+    if order < max_order:
+        ep = _rms(ERROR_CONST[order + 1] * d[order + 2] / scale)
+    norms = np.array([em, error_norm, ep])
+    best, delta = -1.0, 0
+    for j in range(3):
+        fac = norms[j] ** (-1.0 / (order + j)) if norms[j] > 0.0 else math.inf
+        if fac > best:
+            best, delta = fac, j - 1
+    return delta, min(MAX_FACTOR, safety * best)
+
+
+@njit(cache=True)
+def _first_event(g_old, g_new, ev_dir, t_old, t, h, order, d, qd, case, ev_obs, ev_thr,
+                 t_event):  # fmt: skip
+    """(index, time) of the earliest event crossed in the step from t_old to t, located on
+    the step's interpolant; (−1, t) when none was."""
+    hit, t_stop = -1, t
+    for i in range(g_new.size):
+        direction = ev_dir[i] if i < ev_obs.size else 1
+        if crossed(g_old[i], g_new[i], direction):
+            ti = _locate(i, t_old, t, h, order, d, qd, case, ev_obs, ev_thr, t_event)
+            if hit < 0 or ti < t_stop:
+                hit, t_stop = i, ti
+    return hit, t_stop
+
+
+@njit(cache=True)
+def _fill(out, k_out, t_eval, t_until, t, h, order, d):
+    """Samples of the interpolant at every t_eval up to t_until; returns the rows filled."""
+    while k_out < t_eval.size and t_eval[k_out] <= t_until:
+        out[k_out] = _dense(t_eval[k_out], t, h, order, d)
+        k_out += 1
+    return k_out
+
+
+@njit(cache=True)
+def _accepted_step(t, t_end, y, h_abs, min_step, d, order, n_equal, atol, rtol, jac, lu, piv,
+                   lu_ok, newton_tol, eta, qd, case, count):  # fmt: skip
+    """Steps from t, the step size shrunk after each rejection (Newton failing, or the error
+    estimate above 1), until one is accepted: (True, t_new, y_new, dd, h_abs, n_equal,
+    Newton iterations, error norm, scale, safety, jac, lu, piv, lu_ok, eta), or False first
+    when the step size fell below ``min_step``."""
+    n = y.size
+    current_jac = False
+    accepted = False
+    y_new = y
+    dd = np.zeros(n)
+    n_iter = 0
+    t_new = t
+    scale = atol.copy()
+    error_norm, safety = 0.0, 0.0
+    while not accepted:
+        if h_abs < min_step:
+            return (False, t, y, dd, h_abs, n_equal, n_iter, 0.0, scale, 0.0, jac, lu, piv,
+                    lu_ok, eta)  # fmt: skip
+        t_new = t + h_abs
+        if t_new > t_end:
+            t_new = t_end
+            _change_d(d, order, (t_new - t) / h_abs)
+            n_equal = 0
+            lu_ok = False
+        h = t_new - t
+        h_abs = h
+        y_pred, psi = _predict(d, order)
+        scale = atol + rtol * np.abs(y_pred)
+        c = h / ALPHA[order]
+        converged, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok = _solve_step(
+            t_new, y_pred, psi, c, jac, current_jac, lu, piv, lu_ok, scale, newton_tol, eta,
+            qd, case, atol, rtol, count,
+        )  # fmt: skip
+        if not converged:
+            h_abs *= 0.5
+            _change_d(d, order, 0.5)
+            n_equal = 0
+            lu_ok = False
+            count[4] += 1
+            continue
+        safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+        scale = atol + rtol * np.abs(y_new)
+        error_norm = _rms(ERROR_CONST[order] * dd / scale)
+        if error_norm > 1.0:
+            factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
+            h_abs *= factor
+            _change_d(d, order, factor)
+            n_equal = 0
+            count[4] += 1
+        else:
+            accepted = True
+    return (True, t_new, y_new, dd, h_abs, n_equal, n_iter, error_norm, scale, safety, jac, lu,
+            piv, lu_ok, eta)  # fmt: skip
+
+
+@njit(cache=True)
 def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, case, ev_obs,
                    ev_thr, ev_dir, t_event):  # fmt: skip
     """Integrate case_rhs from (t0, y0) to t_end or the first terminal event.
@@ -155,10 +361,8 @@ def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, c
     ev_obs, ev_thr, ev_dir: observable index (loadcalc.numeric.dig_layout OBS_NAMES),
     threshold and direction (+1 rising, −1 falling, 0 either) of each event; t_event: a time
     event (inf: none), reported as event index ev_obs.size. qd is the warm start of the
-    position solve (updated in place).
-
-    Returns (samples (k, n), k, status, event index or −1, t_stop, y_stop, counters) with
-    counters = [rhs calls, Jacobians, LU factorisations, accepted steps, rejected steps].
+    position solve (updated in place). Returns an
+    :class:`~loadcalc.numeric.kernel_results.Integration`.
     """
     n = y0.size
     count = np.zeros(5, dtype=np.int64)
@@ -172,23 +376,9 @@ def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, c
     f = case_rhs(t, y, qd, case)
     count[0] += 1
     if not np.all(np.isfinite(f)):
-        return out, k_out, NOT_FINITE, -1, t, y, count
+        return Integration(out, k_out, STATUS_NOT_FINITE, -1, t, y, count)
     g_old = _events(t, y, qd, case, ev_obs, ev_thr, t_event)
-    # initial step (Hairer, Nørsett & Wanner, as scipy's select_initial_step, order 1)
-    interval = t_end - t0
-    scale = atol + rtol * np.abs(y)
-    d0, d1 = _rms(y / scale), _rms(f / scale)
-    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-    h0 = min(h0, interval)
-    f1 = case_rhs(t + h0, y + h0 * f, qd, case)
-    count[0] += 1
-    d2 = _rms((f1 - f) / scale) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** 0.5
-    h_abs = min(100.0 * h0, h1, interval, max_step)
-
+    h_abs = _initial_step(t, y, f, qd, case, atol, rtol, t_end - t0, max_step, count)
     newton_tol = max(10.0 * EPS / rtol, min(0.03, rtol**0.5))
     d = np.zeros((MAX_ORDER + 3, n))
     d[0] = y
@@ -207,139 +397,29 @@ def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, c
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
         if t_end - t <= min_step:  # a last sliver below the time resolution: done
             break
-        if h_abs > max_step:
-            _change_d(d, order, max_step / h_abs)
-            h_abs = max_step
+        h_clamped = max_step if h_abs > max_step else (min_step if h_abs < min_step else h_abs)
+        if h_clamped != h_abs:
+            _change_d(d, order, h_clamped / h_abs)
+            h_abs = h_clamped
             n_equal = 0
-        elif h_abs < min_step:
-            _change_d(d, order, min_step / h_abs)
-            h_abs = min_step
-            n_equal = 0
-        current_jac = False
-        accepted = False
-        y_new = y
-        dd = np.zeros(n)
-        n_iter = 0
-        t_new = t
-        scale = atol.copy()
-        while not accepted:
-            if h_abs < min_step:
-                return out, k_out, STEP_TOO_SMALL, -1, t, y, count
-            t_new = t + h_abs
-            if t_new > t_end:
-                t_new = t_end
-                _change_d(d, order, (t_new - t) / h_abs)
-                n_equal = 0
-                lu_ok = False
-            h = t_new - t
-            h_abs = h
-            y_pred = np.zeros(n)
-            for j in range(order + 1):
-                y_pred += d[j]
-            scale = atol + rtol * np.abs(y_pred)
-            psi = np.zeros(n)
-            for j in range(1, order + 1):
-                psi += d[j] * GAMMA[j]
-            psi /= ALPHA[order]
-            c = h / ALPHA[order]
-            converged = False
-            while not converged:
-                if not lu_ok:
-                    lu, piv = lu_factor(np.eye(n) - c * jac)
-                    count[2] += 1
-                    lu_ok = True
-                # simplified Newton on the NDF equations
-                y_new = y_pred.copy()
-                dd = np.zeros(n)
-                norm_old = -1.0
-                n_iter = 0
-                for it in range(NEWTON_MAXITER):
-                    n_iter = it + 1
-                    fk = case_rhs(t_new, y_new, qd, case)
-                    count[0] += 1
-                    if not np.all(np.isfinite(fk)):
-                        break
-                    dy = lu_solve(lu, piv, c * fk - psi - dd)
-                    norm = _rms(dy / scale)
-                    rate = norm / norm_old if norm_old > 0.0 else -1.0
-                    if rate >= 0.0 and (
-                        rate >= 1.0
-                        or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * norm > newton_tol
-                    ):
-                        break
-                    y_new += dy
-                    dd += dy
-                    # the contraction rate of the last Newton solve stands in for the first
-                    # iteration's (Hairer & Wanner, RADAU5's FACCON): a step whose first
-                    # correction is already small needs no second right-hand side
-                    if rate < 0.0 and eta * norm < newton_tol:
-                        converged = True
-                        eta = max(eta, EPS) ** 0.8
-                        break
-                    if norm == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * norm < newton_tol):
-                        converged = True
-                        if rate > 0.0:
-                            eta = rate / (1.0 - rate)
-                        break
-                    norm_old = norm
-                if not converged:
-                    eta = 1.0
-                    if current_jac:
-                        break
-                    fp = case_rhs(t_new, y_pred, qd, case)
-                    count[0] += 1
-                    if not np.all(np.isfinite(fp)):
-                        break
-                    jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
-                    count[0] += n
-                    count[1] += 1
-                    lu_ok = False
-                    current_jac = True
-            if not converged:
-                h_abs *= 0.5
-                _change_d(d, order, 0.5)
-                n_equal = 0
-                lu_ok = False
-                count[4] += 1
-                continue
-            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
-            scale = atol + rtol * np.abs(y_new)
-            error_norm = _rms(ERROR_CONST[order] * dd / scale)
-            if error_norm > 1.0:
-                factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
-                h_abs *= factor
-                _change_d(d, order, factor)
-                n_equal = 0
-                count[4] += 1
-            else:
-                accepted = True
+        (ok, t_new, y_new, dd, h_abs, n_equal, n_iter, error_norm, scale, safety, jac, lu, piv,
+         lu_ok, eta) = _accepted_step(
+                t, t_end, y, h_abs, min_step, d, order, n_equal, atol, rtol, jac, lu, piv,
+                lu_ok, newton_tol, eta, qd, case, count,
+            )  # fmt: skip
+        if not ok:
+            return Integration(out, k_out, STATUS_STEP_TOO_SMALL, -1, t, y, count)
         count[3] += 1
         n_equal += 1
         t_old = t
         t = t_new
         y = y_new
-        # update the differences: d^{j+1} y_n = d^j y_n − d^j y_{n−1}
-        d[order + 2] = dd - d[order + 1]
-        d[order + 1] = dd
-        for j in range(order, -1, -1):
-            d[j] += d[j + 1]
+        _update_differences(d, dd, order)
         h_step, order_step = h_abs, order
         d_step = d[: order + 1].copy()
         if n_equal >= order + 1:
-            em = math.inf
-            ep = math.inf
-            if order > 1:
-                em = _rms(ERROR_CONST[order - 1] * d[order] / scale)
-            if order < max_order:
-                ep = _rms(ERROR_CONST[order + 1] * d[order + 2] / scale)
-            norms = np.array([em, error_norm, ep])
-            best, delta = -1.0, 0
-            for j in range(3):
-                fac = norms[j] ** (-1.0 / (order + j)) if norms[j] > 0.0 else math.inf
-                if fac > best:
-                    best, delta = fac, j - 1
+            delta, factor = _new_order(d, order, max_order, error_norm, scale, safety)
             order += delta
-            factor = min(MAX_FACTOR, safety * best)
             h_abs *= factor
             _change_d(d, order, factor)
             n_equal = 0
@@ -348,25 +428,16 @@ def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, c
             d_step = d[: order + 1].copy()
         # events on the accepted states, located on the interpolant
         g_new = _events(t, y, qd, case, ev_obs, ev_thr, t_event)
-        hit, t_stop = -1, t
-        for i in range(g_new.size):
-            direction = ev_dir[i] if i < ev_obs.size else 1
-            if _crossed(g_old[i], g_new[i], direction):
-                ti = _locate(
-                    i, t_old, t, h_step, order_step, d_step, qd, case, ev_obs, ev_thr, t_event
-                )
-                if hit < 0 or ti < t_stop:
-                    hit, t_stop = i, ti
+        hit, t_stop = _first_event(
+            g_old, g_new, ev_dir, t_old, t, h_step, order_step, d_step, qd, case, ev_obs,
+            ev_thr, t_event,
+        )  # fmt: skip
         g_old = g_new
-        while k_out < t_eval.size and t_eval[k_out] <= t_stop:
-            out[k_out] = _dense(t_eval[k_out], t, h_step, order_step, d_step)
-            k_out += 1
+        k_out = _fill(out, k_out, t_eval, t_stop, t, h_step, order_step, d_step)
         if not np.all(np.isfinite(y)):
-            return out, k_out, NOT_FINITE, -1, t, y, count
+            return Integration(out, k_out, STATUS_NOT_FINITE, -1, t, y, count)
         if hit >= 0:
             y_stop = y if t_stop == t else _dense(t_stop, t, h_step, order_step, d_step)
-            return out, k_out, EVENT, hit, t_stop, y_stop, count
-    while k_out < t_eval.size and t_eval[k_out] <= t_end:
-        out[k_out] = _dense(t_eval[k_out], t, h_step, order_step, d_step)
-        k_out += 1
-    return out, k_out, OK, -1, t, y, count
+            return Integration(out, k_out, STATUS_EVENT, hit, t_stop, y_stop, count)
+    k_out = _fill(out, k_out, t_eval, t_end, t, h_step, order_step, d_step)
+    return Integration(out, k_out, STATUS_OK, -1, t, y, count)

@@ -29,6 +29,7 @@ from loadcalc.numeric.dig_layout import (
     OB_VOLUME,
     OB_WEDGE,
 )  # fmt: skip
+from loadcalc.numeric.kernel_results import DigSamples, Samples
 from loadcalc.numeric.kernels.circuit import chamber_rates, lever_throws, load_channels
 from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, geometry_at, payload_parameters
 from loadcalc.numeric.kernels.generated import (
@@ -51,6 +52,16 @@ from loadcalc.numeric.kernels.linkage import (
 )  # fmt: skip
 from loadcalc.numeric.kernels.loads import prescribed_loads
 from loadcalc.numeric.kernels.servo import servo_forces
+from loadcalc.numeric.state_layout import (
+    LENGTH,
+    P_PISTON,
+    P_ROD,
+    RATE,
+    block,
+    payload_index,
+    start,
+    travel_index,
+)
 from loadcalc.physics.soil.cutting import (
     DP_T_END,
     DP_WEDGE_END,
@@ -60,6 +71,7 @@ from loadcalc.physics.soil.cutting import (
     O_VEHICLE_SPEED,
     SP_GAMMA,
 )  # fmt: skip
+from loadcalc.physics.soil.phases import DIGGING, SUPPORTED
 
 
 @njit(cache=True)
@@ -76,11 +88,12 @@ def case_rhs(t, y, qd_guess, case):
     link = case.linkage
     prm = link.prm
     q, u, x, ok = positions_speeds(
-        y[:n], y[n : 2 * n], qd_guess, prm, link.newton_tol, link.newton_max_iter
-    )
+        block(y, LENGTH, n), block(y, RATE, n), qd_guess, prm, link.newton_tol,
+        link.newton_max_iter,
+    )  # fmt: skip
     dig = case.dig
     phase = dig.phase
-    if phase > 0:
+    if DIGGING[phase]:
         o, throw, prm_s, ext, payload = dig_inputs(
             t, y, q, u, case, case.levers, phase, dig.dp, dig.digf, N_LOAD - 1 - n
         )
@@ -102,14 +115,15 @@ def case_rhs(t, y, qd_guess, case):
         qd_guess[:] = q[N_IND:]
     dy = np.empty(y.shape[0])
     if case.servo.active:  # no chambers: the pressures stay as they were at t = 0
-        dy[:n] = y[n : 2 * n]
-        dy[n : 2 * n] = du[:n]
-        dy[2 * n : 4 * n] = 0.0
+        block(dy, LENGTH, n)[:] = block(y, RATE, n)
+        block(dy, RATE, n)[:] = du[:n]
+        block(dy, P_PISTON, n)[:] = 0.0
+        block(dy, P_ROD, n)[:] = 0.0
     else:
         chamber_rates(y, du, q_pis, q_rod, case.circuit.fpar, case.circuit.gpar, dy)
-    if phase > 0:
-        dy[4 * n] = o[O_VEHICLE_SPEED]
-        dy[4 * n + 1] = o[O_PAYLOAD_RATE]
+    if DIGGING[phase]:
+        dy[travel_index(n)] = o[O_VEHICLE_SPEED]
+        dy[payload_index(n)] = o[O_PAYLOAD_RATE]
     if not ok:
         dy[:] = np.nan
     return dy
@@ -123,15 +137,16 @@ def case_observe(t, y, qd_guess, case):
     n = N_IND
     link, dig, circuit = case.linkage, case.dig, case.circuit
     obs = np.zeros(N_OBS)
-    if dig.phase == 0:
+    if not DIGGING[dig.phase]:
         return obs
     q, u, x, ok = positions_speeds(
-        y[:n], y[n : 2 * n], qd_guess, link.prm, link.newton_tol, link.newton_max_iter
-    )
+        block(y, LENGTH, n), block(y, RATE, n), qd_guess, link.prm, link.newton_tol,
+        link.newton_max_iter,
+    )  # fmt: skip
     depth, rake, rho, wedge, engaged = geometry_at(y, q, u, link.prm, dig, dig.dp)
-    if dig.phase == 1:  # the vehicle's speed (its root of [W] 33) ends crowding only
+    if SUPPORTED[dig.phase]:  # the vehicle's speed (its root of [W] 33) ends crowding only
         obs[OB_SPEED] = edge_at(y, q, u, link.prm, dig.phase, dig, dig.dp)[O_VEHICLE_SPEED]
-    area = y[4 * n + 1] + wedge  # payload and wedge
+    area = y[payload_index(n)] + wedge  # payload and wedge
     margin = np.inf
     k = dig.digi[DI_ROLLSTOP]
     sidx, spar = circuit.stop_index, circuit.stop_par
@@ -143,9 +158,9 @@ def case_observe(t, y, qd_guess, case):
     i = dig.digi[DI_TILT]
     fpar = circuit.fpar
     if dig.digi[DI_TILTDIR] > 0:
-        margin = min(margin, fpar[i, FP_LMAX] - y[i] - dig.digf[DF_ENDTOL])
+        margin = min(margin, fpar[i, FP_LMAX] - y[start(LENGTH, n) + i] - dig.digf[DF_ENDTOL])
     else:
-        margin = min(margin, y[i] - fpar[i, FP_LMIN] - dig.digf[DF_ENDTOL])
+        margin = min(margin, y[start(LENGTH, n) + i] - fpar[i, FP_LMIN] - dig.digf[DF_ENDTOL])
     obs[OB_ENGAGED] = engaged
     obs[OB_RAKE] = rake
     obs[OB_MASS] = dig.sp[SP_GAMMA] * dig.dp[DP_WIDTH] * area
@@ -159,7 +174,8 @@ def case_observe(t, y, qd_guess, case):
 @njit(cache=True)
 def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     """Everything at every output sample: coordinates, speeds, accelerations, load channels,
-    circuit quantities and body kinematics (one compiled loop instead of per-sample calls).
+    circuit quantities and body kinematics (one compiled loop instead of per-sample calls),
+    as a :class:`~loadcalc.numeric.kernel_results.Samples`.
 
     throws (ns, n) and exts (ns, n_ext) are the lever throws and external loads per sample;
     payload (ns,) the payload mass carried by the tool [kg] (dig cycles, else zeros): the
@@ -191,8 +207,9 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     for s in range(ns):
         y = ys[s]
         q, u, x, ok = positions_speeds(
-            y[:n], y[n : 2 * n], qd, prm, link.newton_tol, link.newton_max_iter
-        )
+            block(y, LENGTH, n), block(y, RATE, n), qd, prm, link.newton_tol,
+            link.newton_max_iter,
+        )  # fmt: skip
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
         ext = exts[s]
@@ -204,23 +221,24 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         if case.servo.active:
             force = servo_forces(ts[s], y, case.servo, case.circuit.fpar)
             lam[1 : 1 + n] = force
-        du, u = accelerations(q, y[n : 2 * n], payload_parameters(prm, payload[s], digi, digf), lam)
+        prm_s = payload_parameters(prm, payload[s], digi, digf)
+        du, u = accelerations(q, block(y, RATE, n), prm_s, lam)
         k = body_kinematics(q, u, du, prm)
         out_q[s], out_u[s], out_du[s], out_lam[s] = q, u, du, lam
         out_throw[s], out_ps[s], out_qvp[s], out_qvr[s], out_f[s] = throw, ps, qvp, qvr, force
         cm_p[s], cm_v[s], cm_a[s] = k[0], k[1], k[2]
         ang[s], om[s], al[s] = k[3], k[4], k[5]
         jp[s], tp[s], tv[s] = k[6], k[7], k[8]
-    return (out_q, out_u, out_du, out_lam, out_throw, out_ps, out_qvp, out_qvr, out_f,
-            cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok_all)  # fmt: skip
+    return Samples(out_q, out_u, out_du, out_lam, out_throw, out_ps, out_qvp, out_qvr, out_f,
+                   cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok_all)  # fmt: skip
 
 
 @njit(cache=True)
 def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_ends):
     """Per output sample of a dig cycle: soil state (ns, N_OUT), lever throws, external loads,
-    payload mass. ``by_phase`` holds the Levers of every phase code (a tuple); phases, t0s,
-    wedge_ends and t_ends give each sample's phase, its start time, the wedge at the end of
-    filling and when filling ended."""
+    payload mass (a :class:`~loadcalc.numeric.kernel_results.DigSamples`). ``by_phase`` holds
+    the Levers of every phase code (a tuple); phases, t0s, wedge_ends and t_ends give each
+    sample's phase, its start time, the wedge at the end of filling and when filling ended."""
     ns = ts.shape[0]
     n = N_IND
     n_ext = N_LOAD - 1 - n
@@ -236,11 +254,11 @@ def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_en
     for s in range(ns):
         y = np.ascontiguousarray(ys[s])
         q, ok, it, step = solve_positions(
-            y[:n], qd, link.prm, link.newton_tol, link.newton_max_iter
+            block(y, LENGTH, n), qd, link.prm, link.newton_tol, link.newton_max_iter
         )
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
-        u, x = dependent_speeds(q, np.ascontiguousarray(y[n : 2 * n]), link.prm)
+        u, x = dependent_speeds(q, np.ascontiguousarray(block(y, RATE, n)), link.prm)
         dps[DP_WEDGE_END] = wedge_ends[s]
         dps[DP_T_END] = t_ends[s]
         dfs[DF_T0] = t0s[s]
@@ -249,4 +267,4 @@ def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_en
             ts[s], y, q, u, case, by_phase[p], p, dps, dfs, n_ext
         )
         soil[s], throws[s], exts[s], payload[s] = o, throw, ext, m_p
-    return soil, throws, exts, payload, ok_all
+    return DigSamples(soil, throws, exts, payload, ok_all)

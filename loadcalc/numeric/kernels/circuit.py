@@ -1,7 +1,7 @@
 """The hydraulic circuit at one state: lever throws, valve and relief flows, cylinder forces,
 load channels and chamber pressure rates ([W] 15–19 through loadcalc.physics.hydraulics, the stop
-law of loadcalc.physics.contact). States y = [L (n), dL/dt (n), P_pis (n), P_rod (n)], n = N_IND
-cylinders in topology order; the structures are those of loadcalc.numeric.kernel_args."""
+law of loadcalc.physics.contact). The state y is laid out by loadcalc.numeric.state_layout (n =
+N_IND cylinders in topology order); the structures are those of loadcalc.numeric.kernel_args."""
 
 import numpy as np
 
@@ -49,6 +49,7 @@ from loadcalc.numeric.circuit_layout import (
     SP_SIGN,
 )  # fmt: skip
 from loadcalc.numeric.kernels.generated import N_IND, N_LOAD, njit
+from loadcalc.numeric.state_layout import LENGTH, P_PISTON, P_ROD, RATE, block, start
 from loadcalc.physics.contact import cylinder_stop_force, hunt_crossley_force, pad_penetration
 from loadcalc.physics.hydraulics.chamber import (
     cylinder_force,
@@ -59,7 +60,15 @@ from loadcalc.physics.hydraulics.chamber import (
 )
 from loadcalc.physics.hydraulics.cushion import cushion_throttle, throttled_relief_flow
 from loadcalc.physics.hydraulics.cylinder import friction_force
-from loadcalc.physics.hydraulics.valves import makeup_flow, supply_pressure, valve_flows
+from loadcalc.physics.hydraulics.valves import (
+    fed_pressure,
+    flow_share,
+    makeup_flow,
+    pump_demand,
+    shared_flows,
+    supply_pressure,
+    valve_flows,
+)
 
 
 @njit(cache=True)
@@ -83,6 +92,109 @@ def lever_table(ts, levers):
 
 
 @njit(cache=True)
+def _supply(throw, p_pis, p_rod, circuit):
+    """(open area of every valve [m²], leakage included; the load-sensing supply pressure
+    [Pa]) at the lever throws."""
+    n = N_IND
+    fpar, gpar = circuit.fpar, circuit.gpar
+    vt, va, nv = circuit.valve_throw, circuit.valve_area, circuit.valve_n
+    area = np.zeros(n)
+    highest = -np.inf
+    for i in range(n):
+        a = np.interp(abs(throw[i]), vt[i, : nv[i]], va[i, : nv[i]]) if nv[i] > 0 else 0.0
+        area[i] = a + fpar[i, FP_LEAK]
+        highest = max(highest, fed_pressure(throw[i], a, p_pis[i], p_rod[i]))
+    return area, supply_pressure(highest, gpar[GP_MARGIN], gpar[GP_RELIEF], gpar[GP_STANDBY])
+
+
+@njit(cache=True)
+def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
+    """The valves' flows of every cylinder ([W] 15–16, through its cushion throttles g_pis,
+    g_rod), the pump's flow shared when the functions draw more than it delivers: (q_pis into
+    the piston chambers, q_rod out of the rod chambers, g_pis, g_rod)."""
+    n = N_IND
+    p_tank = gpar[GP_PT]
+    qv_pis = np.zeros(n)
+    qv_rod = np.zeros(n)
+    g_pis = np.zeros(n)
+    g_rod = np.zeros(n)
+    for i in range(n):
+        length = lengths[i]
+        g_pis[i] = cushion_throttle(
+            length - fpar[i, FP_LMIN], fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCP]
+        )
+        g_rod[i] = cushion_throttle(
+            fpar[i, FP_LMAX] - length, fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCR]
+        )
+        qv_pis[i], qv_rod[i] = valve_flows(
+            throw[i], area[i], ps, p_tank, p_pis[i], p_rod[i], fpar[i, FP_C1I], fpar[i, FP_C1O],
+            fpar[i, FP_C2I], fpar[i, FP_C2O], gpar[GP_RHO], gpar[GP_PLAM], g_pis[i], g_rod[i],
+        )  # fmt: skip
+    demand = 0.0
+    for i in range(n):
+        demand += pump_demand(throw[i], qv_pis[i], qv_rod[i])
+    share = flow_share(demand, gpar[GP_QMAX])
+    if share < 1.0:
+        for i in range(n):
+            qv_pis[i], qv_rod[i] = shared_flows(throw[i], qv_pis[i], qv_rod[i], share)
+    return qv_pis, qv_rod, g_pis, g_rod
+
+
+@njit(cache=True)
+def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar):
+    """The chambers' net flows: the valves' plus the port reliefs (through the cushion
+    throttle, to what the valve connects the chamber to) and the make-up valves (q_pis into
+    the piston chambers, q_rod out of the rod chambers) [m³/s]."""
+    n = N_IND
+    p_tank = gpar[GP_PT]
+    q_pis = np.zeros(n)
+    q_rod = np.zeros(n)
+    for i in range(n):
+        crack, k_rel = fpar[i, FP_PPORT], fpar[i, FP_KREL]
+        # what each chamber's valve orifice connects it to (meter-in/meter-out switch)
+        down_pis, down_rod = (ps, p_tank) if throw[i] >= 0.0 else (p_tank, ps)
+        q_pis[i] = (
+            qv_pis[i]
+            - throttled_relief_flow(
+                p_pis[i], down_pis, area[i], g_pis[i], crack, k_rel, fpar[i, FP_C1O],
+                gpar[GP_RHO], gpar[GP_PLAM],
+            )
+            + makeup_flow(p_pis[i], p_tank, fpar[i, FP_KMU])
+        )  # fmt: skip
+        q_rod[i] = (
+            qv_rod[i]
+            + throttled_relief_flow(
+                p_rod[i], down_rod, area[i], g_rod[i], crack, k_rel, fpar[i, FP_C2O],
+                gpar[GP_RHO], gpar[GP_PLAM],
+            )
+            - makeup_flow(p_rod[i], p_tank, fpar[i, FP_KMU])
+        )  # fmt: skip
+    return q_pis, q_rod
+
+
+@njit(cache=True)
+def _forces(lengths, rates, p_pis, p_rod, fpar):
+    """Axial force of every cylinder [N]: A_pis·P_pis − A_rod·P_rod ([W] 19) minus seal
+    friction ([H] 16) plus the stroke-end contact."""
+    n = N_IND
+    force = np.zeros(n)
+    for i in range(n):
+        length, vel = lengths[i], rates[i]
+        f_hyd = cylinder_force(p_pis[i], p_rod[i], fpar[i, FP_AP], fpar[i, FP_AR])
+        force[i] = (
+            f_hyd
+            - friction_force(
+                vel, f_hyd, fpar[i, FP_FC], fpar[i, FP_MUS], fpar[i, FP_FV], fpar[i, FP_VS]
+            )
+            + cylinder_stop_force(
+                length, vel, fpar[i, FP_LMIN], fpar[i, FP_LMAX], fpar[i, FP_KS],
+                fpar[i, FP_NS], fpar[i, FP_AS],
+            )
+        )  # fmt: skip
+    return force
+
+
+@njit(cache=True)
 def circuit_state(throw, y, circuit):
     """Supply pressure, net chamber flows and cylinder axial forces at state y and lever throws.
 
@@ -93,117 +205,13 @@ def circuit_state(throw, y, circuit):
     """
     n = N_IND
     fpar, gpar = circuit.fpar, circuit.gpar
-    vt, va, nv = circuit.valve_throw, circuit.valve_area, circuit.valve_n
-    area = np.zeros(n)
-    highest = -np.inf
-    for i in range(n):
-        a = np.interp(abs(throw[i]), vt[i, : nv[i]], va[i, : nv[i]]) if nv[i] > 0 else 0.0
-        area[i] = a + fpar[i, FP_LEAK]
-        if throw[i] > 0.0 and a > 0.0:
-            highest = max(highest, y[2 * n + i])
-        elif throw[i] < 0.0 and a > 0.0:
-            highest = max(highest, y[3 * n + i])
-    ps = supply_pressure(highest, gpar[GP_MARGIN], gpar[GP_RELIEF], gpar[GP_STANDBY])
-    p_tank = gpar[GP_PT]
-    qv_pis = np.zeros(n)
-    qv_rod = np.zeros(n)
-    q_pis = np.zeros(n)
-    q_rod = np.zeros(n)
-    force = np.zeros(n)
-    g_pis = np.zeros(n)
-    g_rod = np.zeros(n)
-    for i in range(n):
-        length = y[i]
-        g_pis[i] = cushion_throttle(
-            length - fpar[i, FP_LMIN], fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCP]
-        )
-        g_rod[i] = cushion_throttle(
-            fpar[i, FP_LMAX] - length, fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCR]
-        )
-        qp, qr = valve_flows(
-            throw[i],
-            area[i],
-            ps,
-            p_tank,
-            y[2 * n + i],
-            y[3 * n + i],
-            fpar[i, FP_C1I],
-            fpar[i, FP_C1O],
-            fpar[i, FP_C2I],
-            fpar[i, FP_C2O],
-            gpar[GP_RHO],
-            gpar[GP_PLAM],
-            g_pis[i],
-            g_rod[i],
-        )
-        qv_pis[i], qv_rod[i] = qp, qr
-    # flow sharing: the pump delivers at most GP_QMAX; every meter-in flow is scaled alike
-    demand = 0.0
-    for i in range(n):
-        if throw[i] > 0.0:
-            demand += max(qv_pis[i], 0.0)
-        elif throw[i] < 0.0:
-            demand += max(-qv_rod[i], 0.0)
-    if demand > gpar[GP_QMAX]:
-        share = gpar[GP_QMAX] / demand
-        for i in range(n):
-            if throw[i] > 0.0 and qv_pis[i] > 0.0:
-                qv_pis[i] *= share
-            elif throw[i] < 0.0 and qv_rod[i] < 0.0:
-                qv_rod[i] *= share
-    for i in range(n):
-        p_pis, p_rod = y[2 * n + i], y[3 * n + i]
-        crack, k_rel = fpar[i, FP_PPORT], fpar[i, FP_KREL]
-        # what each chamber's valve orifice connects it to (meter-in/meter-out switch)
-        down_pis, down_rod = (ps, p_tank) if throw[i] >= 0.0 else (p_tank, ps)
-        q_pis[i] = (
-            qv_pis[i]
-            - throttled_relief_flow(
-                p_pis,
-                down_pis,
-                area[i],
-                g_pis[i],
-                crack,
-                k_rel,
-                fpar[i, FP_C1O],
-                gpar[GP_RHO],
-                gpar[GP_PLAM],
-            )
-            + makeup_flow(p_pis, p_tank, fpar[i, FP_KMU])
-        )
-        q_rod[i] = (
-            qv_rod[i]
-            + throttled_relief_flow(
-                p_rod,
-                down_rod,
-                area[i],
-                g_rod[i],
-                crack,
-                k_rel,
-                fpar[i, FP_C2O],
-                gpar[GP_RHO],
-                gpar[GP_PLAM],
-            )
-            - makeup_flow(p_rod, p_tank, fpar[i, FP_KMU])
-        )
-        length, vel = y[i], y[n + i]
-        f_hyd = cylinder_force(p_pis, p_rod, fpar[i, FP_AP], fpar[i, FP_AR])
-        force[i] = (
-            f_hyd
-            - friction_force(
-                vel, f_hyd, fpar[i, FP_FC], fpar[i, FP_MUS], fpar[i, FP_FV], fpar[i, FP_VS]
-            )
-            + cylinder_stop_force(
-                length,
-                vel,
-                fpar[i, FP_LMIN],
-                fpar[i, FP_LMAX],
-                fpar[i, FP_KS],
-                fpar[i, FP_NS],
-                fpar[i, FP_AS],
-            )
-        )
-    return throw, ps, qv_pis, qv_rod, q_pis, q_rod, force
+    lengths, rates = block(y, LENGTH, n), block(y, RATE, n)
+    p_pis, p_rod = block(y, P_PISTON, n), block(y, P_ROD, n)
+    area, ps = _supply(throw, p_pis, p_rod, circuit)
+    qv_pis, qv_rod, g_pis, g_rod = _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar)
+    q_pis, q_rod = _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar,
+                              gpar)  # fmt: skip
+    return throw, ps, qv_pis, qv_rod, q_pis, q_rod, _forces(lengths, rates, p_pis, p_rod, fpar)
 
 
 @njit(cache=True)
@@ -213,7 +221,7 @@ def chamber_volumes(y, fpar):
     v_pis = np.empty(n)
     v_rod = np.empty(n)
     for i in range(n):
-        stroke = y[i] - fpar[i, FP_LMIN]
+        stroke = y[start(LENGTH, n) + i] - fpar[i, FP_LMIN]
         full = fpar[i, FP_LMAX] - fpar[i, FP_LMIN]
         v_pis[i] = piston_volume(stroke, fpar[i, FP_AP], fpar[i, FP_VDP])
         v_rod[i] = rod_volume(stroke, full, fpar[i, FP_AR], fpar[i, FP_VDR])
@@ -251,13 +259,17 @@ def load_channels(throw, y, q, u, circuit, ext):
 
 @njit(cache=True)
 def chamber_rates(y, du, q_pis, q_rod, fpar, gpar, dy):
-    """Fill dy[:4n]: dL/dt, d²L/dt² (from Kane) and the chamber pressure rates ([W] 17-18)."""
+    """Fill the four blocks of dy (loadcalc.numeric.state_layout): dL/dt, d²L/dt² (from Kane)
+    and the chamber pressure rates ([W] 17-18)."""
     n = N_IND
     v_pis, v_rod = chamber_volumes(y, fpar)
     beta = gpar[GP_BETA]
+    rates = block(y, RATE, n)
+    dl, dv = block(dy, LENGTH, n), block(dy, RATE, n)
+    dp_pis, dp_rod = block(dy, P_PISTON, n), block(dy, P_ROD, n)
     for i in range(n):
-        vel = y[n + i]
-        dy[i] = vel
-        dy[n + i] = du[i]
-        dy[2 * n + i] = piston_pressure_rate(beta, q_pis[i], fpar[i, FP_AP], vel, v_pis[i])
-        dy[3 * n + i] = rod_pressure_rate(beta, q_rod[i], fpar[i, FP_AR], vel, v_rod[i])
+        vel = rates[i]
+        dl[i] = vel
+        dv[i] = du[i]
+        dp_pis[i] = piston_pressure_rate(beta, q_pis[i], fpar[i, FP_AP], vel, v_pis[i])
+        dp_rod[i] = rod_pressure_rate(beta, q_rod[i], fpar[i, FP_AR], vel, v_rod[i])

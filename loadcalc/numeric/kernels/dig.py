@@ -31,6 +31,7 @@ from loadcalc.numeric.dig_layout import (
 )  # fmt: skip
 from loadcalc.numeric.kernels.circuit import lever_throws
 from loadcalc.numeric.kernels.generated import N_IND, njit, tool_motion
+from loadcalc.numeric.state_layout import payload_index, travel_index
 from loadcalc.physics.soil.cutting import (
     DP_WEDGE_END,
     DP_WIDTH,
@@ -44,6 +45,7 @@ from loadcalc.physics.soil.cutting import (
     edge_state,
     wedge_transfer,
 )  # fmt: skip
+from loadcalc.physics.soil.phases import FILLING_PAYLOAD, HOLDING_PAYLOAD
 
 
 @njit(cache=True)
@@ -76,8 +78,8 @@ def edge_at(y, q, u, prm, phase, dig, dp):
     tp, tv = tool_motion(q, u, prm)
     alpha = q[digi[DI_BUCKET]] + digf[DF_ALPHA0]
     return edge_state(
-        phase, y[4 * n], y[4 * n + 1], tp[0, 0], tp[0, 1], tv[0, 0], tv[0, 1], alpha,
-        u[digi[DI_BUCKET]], dig.sp, dp, dig.table,
+        phase, y[travel_index(n)], y[payload_index(n)], tp[0, 0], tp[0, 1], tv[0, 0], tv[0, 1],
+        alpha, u[digi[DI_BUCKET]], dig.sp, dp, dig.table,
     )  # fmt: skip
 
 
@@ -88,7 +90,7 @@ def geometry_at(y, q, u, prm, dig, dp):
     n = N_IND
     tp, tv = tool_motion(q, u, prm)
     alpha = q[dig.digi[DI_BUCKET]] + dig.digf[DF_ALPHA0]
-    return edge_geometry(y[4 * n], tp[0, 0], tp[0, 1], alpha, dig.sp, dp)
+    return edge_geometry(y[travel_index(n)], tp[0, 0], tp[0, 1], alpha, dig.sp, dp)
 
 
 @njit(cache=True)
@@ -100,12 +102,12 @@ def dig_inputs(t, y, q, u, case, levers, phase, dp, digf, n_ext):
     n = N_IND
     dig, prm = case.dig, case.linkage.prm
     o = edge_at(y, q, u, prm, phase, dig, dp)
-    if phase >= 3:  # the last wedge joins the payload gradually
+    if HOLDING_PAYLOAD[phase]:  # the last wedge joins the payload gradually
         transfer = dp[DP_WEDGE_END] * wedge_transfer(t, dp)
         o[O_PAYLOAD_AREA] = max(o[O_PAYLOAD_AREA] - transfer, 0.0)
     payload = dig.sp[SP_GAMMA] * dp[DP_WIDTH] * o[O_PAYLOAD_AREA]
     throw = lever_throws(t - digf[DF_T0], levers)
-    if phase == 2:
+    if FILLING_PAYLOAD[phase]:
         v = o[O_VEHICLE_SPEED]
         err = 0.0
         if v < digf[DF_BAND_LO]:

@@ -9,23 +9,25 @@ import numpy as np
 
 from loadcalc.numeric.circuit_layout import FP_AS, FP_KS, FP_LMAX, FP_LMIN, FP_NS
 from loadcalc.numeric.kernels.generated import N_IND, njit
+from loadcalc.numeric.state_layout import LENGTH, RATE, block
 from loadcalc.physics.contact import cylinder_stop_force
 
 
 @njit(cache=True)
 def servo_forces(t, y, servo, fpar):
     """Axial force of every cylinder [N] (+ pushes the pins apart) at time t [s] and state y
-    (lengths y[:n] [m], rates y[n:2n] [m/s]); ``fpar`` the circuit's cylinder table (its
-    stroke ends and their contact law)."""
+    (its LENGTH [m] and RATE [m/s] blocks, loadcalc.numeric.state_layout); ``fpar`` the
+    circuit's cylinder table (its stroke ends and their contact law)."""
     n = N_IND
+    lengths, rates = block(y, LENGTH, n), block(y, RATE, n)
     force = np.empty(n)
     for i in range(n):
         k = servo.n[i]
         length = np.interp(t, servo.time[i, :k], servo.length[i, :k])
         rate = np.interp(t, servo.time[i, :k], servo.rate[i, :k])
         ends = cylinder_stop_force(
-            y[i],
-            y[n + i],
+            lengths[i],
+            rates[i],
             fpar[i, FP_LMIN],
             fpar[i, FP_LMAX],
             fpar[i, FP_KS],
@@ -33,6 +35,6 @@ def servo_forces(t, y, servo, fpar):
             fpar[i, FP_AS],
         )  # the stroke-end contact, as in a valve-driven run
         force[i] = (
-            servo.f0[i] + servo.k[i] * (length - y[i]) + servo.c[i] * (rate - y[n + i]) + ends
+            servo.f0[i] + servo.k[i] * (length - lengths[i]) + servo.c[i] * (rate - rates[i]) + ends
         )
     return force

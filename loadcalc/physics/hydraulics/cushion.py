@@ -16,6 +16,7 @@ in m, pressures in Pa, flows in m³/s.
 from __future__ import annotations
 
 from loadcalc.core.jit import kernel
+from loadcalc.core.smooth import smoothstep
 from loadcalc.physics.hydraulics.orifice import orifice_flow
 from loadcalc.physics.hydraulics.valves import relief_flow
 
@@ -28,8 +29,7 @@ def cushion_throttle(
     into = cushion_length - distance_to_end
     if inverse_area <= 0.0 or into <= 0.0:
         return 0.0
-    x = min(into / entry, 1.0)
-    return x * x * (3.0 - 2.0 * x) * inverse_area
+    return smoothstep(min(into / entry, 1.0)) * inverse_area
 
 
 @kernel

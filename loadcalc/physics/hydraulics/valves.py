@@ -1,9 +1,14 @@
-"""Pump, control-valve switching and line valves ([W] §2.2, eqs 15–16).
+"""Pump, control-valve switching and line valves ([W] §2.2, eqs 15–16): the load-sensing
+supply and how the pump's flow is shared between the functions it feeds.
 
-Scalar functions (compiled by numba when present). Pressures in Pa, flows in m³/s.
+Scalar functions (compiled by numba when present). Pressures in Pa, flows in m³/s; a
+function's ``throw`` > 0 extends its cylinder (the pump feeds the piston side), < 0 retracts
+it (the pump feeds the rod side).
 """
 
 from __future__ import annotations
+
+import math
 
 from loadcalc.core.jit import kernel
 from loadcalc.physics.hydraulics.orifice import orifice_flow, series_area
@@ -17,6 +22,48 @@ def supply_pressure(highest_load: float, margin: float, relief: float, standby: 
     is active, which leaves the pump at ``standby``).
     """
     return min(max(highest_load + margin, standby), relief)
+
+
+@kernel
+def fed_pressure(throw: float, open_area: float, p_pis: float, p_rod: float) -> float:
+    """The load-sensing signal of one function [Pa]: the pressure of the chamber its valve
+    feeds from the pump (the piston side extending, the rod side retracting); −inf while its
+    spool is closed (throw 0, or no open area), so that it does not raise the supply."""
+    if throw > 0.0 and open_area > 0.0:
+        return p_pis
+    if throw < 0.0 and open_area > 0.0:
+        return p_rod
+    return -math.inf
+
+
+@kernel
+def pump_demand(throw: float, q_pis: float, q_rod: float) -> float:
+    """The flow one function draws from the pump [m³/s]: its meter-in flow, into the piston
+    side extending (``q_pis`` > 0), into the rod side retracting (``q_rod`` < 0: flow out of
+    the rod chamber is positive); 0 while its spool is centred."""
+    if throw > 0.0:
+        return max(q_pis, 0.0)
+    if throw < 0.0:
+        return max(-q_rod, 0.0)
+    return 0.0
+
+
+@kernel
+def flow_share(demand: float, pump_flow: float) -> float:
+    """The factor every meter-in flow is scaled by when the functions together draw more than
+    the pump delivers (``pump_flow`` [m³/s]; the pump's flow shared in proportion): 1 when it
+    suffices."""
+    return pump_flow / demand if demand > pump_flow else 1.0
+
+
+@kernel
+def shared_flows(throw: float, q_pis: float, q_rod: float, share: float):
+    """(Q_pis, Q_rod) of one function with its meter-in flow scaled by :func:`flow_share`."""
+    if throw > 0.0 and q_pis > 0.0:
+        return q_pis * share, q_rod
+    if throw < 0.0 and q_rod < 0.0:
+        return q_pis, q_rod * share
+    return q_pis, q_rod
 
 
 @kernel

@@ -48,6 +48,7 @@ import math
 import numpy as np
 
 from loadcalc.core.jit import kernel
+from loadcalc.core.smooth import smoothstep
 from loadcalc.physics.soil.accumulation import (
     payload_rate,
     wedge_area,
@@ -55,7 +56,14 @@ from loadcalc.physics.soil.accumulation import (
     wedge_depth,
 )
 from loadcalc.physics.soil.bekker import penetration_force
-from loadcalc.physics.soil.phases import crowding_loads, filling_loads
+from loadcalc.physics.soil.phases import (
+    CUTTING,
+    FILLING_PAYLOAD,
+    HOLDING_PAYLOAD,
+    SUPPORTED,
+    crowding_loads,
+    filling_loads,
+)
 from loadcalc.physics.soil.vehicle import forward_speed, horizontal_load
 from loadcalc.physics.soil.wedge import critical_beta, wedge_force
 
@@ -168,22 +176,13 @@ def _interp_beta(rho, lo, hi, table):
 
 
 @kernel
-def _smoothstep(x):
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    return x * x * (3.0 - 2.0 * x)
-
-
-@kernel
 def _edge_loads(phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp):
     """(F_V, F_H, M, F, P, L_T, V_cut, mobilisation) with the vehicle at speed v_fwd: the
     wedge of the floor-capped depth, the penetration at the edge depth."""
     width = dp[DP_WIDTH]
     v_cut = math.hypot(vx + v_fwd, vy)
     advance = (vx + v_fwd) * ca + vy * sa  # edge speed into the pile along its own direction
-    mob = _smoothstep(advance / dp[DP_VMOB])
+    mob = smoothstep(advance / dp[DP_VMOB])
     d_w = wedge_depth(depth, rho, dp[DP_FLOOR])
     l_t = d_w / math.sin(rho)
     force = mob * wedge_force(
@@ -192,7 +191,7 @@ def _edge_loads(phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp):
     )  # fmt: skip
     pen = mob * penetration_force(sp[SP_KC], sp[SP_KPHI], sp[SP_N], dp[DP_B], depth, width)
     adhesion = mob * sp[SP_CA]
-    if phase == 1:
+    if SUPPORTED[phase]:
         f_v, f_h, moment = crowding_loads(
             force, pen, sp[SP_DELTA], adhesion, l_t, dp[DP_LBOC], width
         )
@@ -250,10 +249,10 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
     depth, rake, rho, wedge, engaged = edge_geometry(travel, x, y, alpha, sp, dp)
     beta = _interp_beta(rho, dp[DP_RHO_LO], dp[DP_RHO_HI], table)
     ca, sa = math.cos(alpha), math.sin(alpha)
-    v_fwd = dp[DP_VGEAR] if phase <= 2 else 0.0  # rollback and after: the vehicle is held
+    v_fwd = dp[DP_VGEAR] if CUTTING[phase] else 0.0  # rollback and after: the vehicle is held
     f_v = f_h = moment = force = pen = l_t = 0.0
     v_cut = math.hypot(vx + v_fwd, vy)
-    if depth > 0.0 and (phase == 1 or phase == 2):
+    if depth > 0.0 and CUTTING[phase]:
         # V_FWD solves V = V_gear1·(1 − H(V)/Rimpull_max): Illinois on [0, V_gear1], where
         # the residual rises monotonically from ≤ 0 to ≥ 0
         a, b = 0.0, dp[DP_VGEAR]
@@ -274,7 +273,7 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
                 else:
                     ga *= 0.5
                 b, gb = c, gc
-        if phase == 2 and v_fwd > dp[DP_VMAX]:  # the operator eases off the accelerator
+        if FILLING_PAYLOAD[phase] and v_fwd > dp[DP_VMAX]:  # the operator eases off the pedal
             v_fwd = dp[DP_VMAX]
         f_v, f_h, moment, force, pen, l_t, v_cut, mob = _edge_loads(
             phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp
@@ -283,14 +282,14 @@ def edge_state(phase, travel, payload_area, x, y, vx, vy, alpha, alpha_rate, sp,
     fy = -f_h * sa - f_v * ca
     chi_rate = vx * ct + vy * st + v_fwd * ct  # (43)
     rate = 0.0
-    if phase == 2 and depth > 0.0:
+    if FILLING_PAYLOAD[phase] and depth > 0.0:
         depth_rate = (vx + v_fwd) * st - vy * ct  # (44)
         rho_rate = -alpha_rate if dp[DP_RHO_LO] < rake < dp[DP_RHO_HI] else 0.0
         w_rate = wedge_area_rate(depth, depth_rate, rho, rho_rate, dp[DP_FLOOR])
         rate = payload_rate(chi_rate, depth, w_rate)
-    if phase == 2:
+    if FILLING_PAYLOAD[phase]:
         payload = payload_area
-    elif phase >= 3:
+    elif HOLDING_PAYLOAD[phase]:
         payload = payload_area + dp[DP_WEDGE_END]
     else:
         payload = 0.0

@@ -12,7 +12,32 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from loadcalc.core.jit import kernel
+
+NO_SOIL, CROWDING, FILLING, ROLLBACK, SETTLE = 0, 1, 2, 3, 4
+"""Phase codes: 0 a run without soil (a lever cycle), then the dig phases in their order;
+settling (4) follows full roll with the levers closed and no cutting."""
+
+# What each phase does, by code (row NO_SOIL first): the one table the dig kernels and the
+# phase sequence ask, instead of comparing codes.
+_F, _T = False, True
+DIGGING = np.array([_F, _T, _T, _T, _T])
+"""A dig phase: the soil states (travel, payload area) are integrated."""
+CUTTING = np.array([_F, _T, _T, _F, _F])
+"""The vehicle pushes the edge into the pile (V_FWD of [W] 33) and the edge cuts; from
+rollback on the vehicle is held and no cutting force acts."""
+SUPPORTED = np.array([_F, _T, _F, _F, _F])
+"""The pile supports the edge from below (the load rule of [W] 30–32; else that of 36–38),
+and the vehicle's speed is the exit that ends the phase."""
+FILLING_PAYLOAD = np.array([_F, _F, _T, _F, _F])
+"""The payload fills from the cut ([W] 42–43), the operator's speed band and cap act, and the
+lever template's end is an exit."""
+HOLDING_PAYLOAD = np.array([_F, _F, _F, _T, _T])
+"""The payload is complete: the last wedge joins it (over the wedge transfer time)."""
+SETTLING = np.array([_F, _F, _F, _F, _T])
+"""The levers are closed and the phase ends after the run's settling time."""
 
 
 @kernel
@@ -41,7 +66,7 @@ class Crowding:
     below, so the vertical components cancel ([W] eqs 30–32)."""
 
     name = "crowding"
-    code = 1
+    code = CROWDING
     exits = ("critical_speed", "critical_engagement")
 
 
@@ -49,7 +74,7 @@ class Filling:
     """Phase 2: lift and tilt move; support and the adhesion on L_BOC vanish ([W] 36–38)."""
 
     name = "filling"
-    code = 2
+    code = FILLING
     exits = (
         "rake_limit",
         "mass_limit",
@@ -64,5 +89,5 @@ class Rollback:
     """Phase 3: the bucket rolls back out of the pile; no cutting force ([W] §2.3)."""
 
     name = "rollback"
-    code = 3
+    code = ROLLBACK
     exits = ("full_roll",)

@@ -1,0 +1,60 @@
+"""The layout of a run's state vector ``y``: one definition for the kernels, the integrator,
+the histories and the tests.
+
+For ``n`` cylinders (in the topology's order) ``y`` holds four blocks of ``n`` values, and a
+dig cycle two more states after them ([W] §2.2–2.3):
+
+    block LENGTH     pin-to-pin lengths L                [m]
+    block RATE       their rates dL/dt                   [m/s]
+    block P_PISTON   piston-side chamber pressures       [Pa]
+    block P_ROD      rod-side chamber pressures          [Pa]
+    travel_index(n)  the vehicle's travel s              [m]    (dig cycles)
+    payload_index(n) the payload area P                  [m²]   (dig cycles)
+
+The kernels take a block with :func:`block` (a view) or one cylinder's value at
+``start(block, n) + i``; code outside them takes columns of sampled states with
+:func:`columns`.
+"""
+
+from loadcalc.core.jit import kernel
+
+LENGTH, RATE, P_PISTON, P_ROD = 0, 1, 2, 3
+"""The blocks of ``y``, each ``n`` values long (one per cylinder)."""
+N_BLOCKS = 4
+N_DIG = 2
+"""States a dig cycle adds after the blocks: the travel, then the payload area."""
+
+
+@kernel
+def start(k, n):
+    """Index of cylinder 0's value in block ``k``."""
+    return k * n
+
+
+@kernel
+def block(y, k, n):
+    """Block ``k`` of ``y`` (a view: writing into it writes ``y``)."""
+    return y[k * n : (k + 1) * n]
+
+
+@kernel
+def travel_index(n):
+    """Index of the vehicle's travel s [m] (dig cycles)."""
+    return N_BLOCKS * n
+
+
+@kernel
+def payload_index(n):
+    """Index of the payload area P [m²] (dig cycles)."""
+    return N_BLOCKS * n + 1
+
+
+def columns(k: int, n: int) -> slice:
+    """The slice of block ``k`` (``ys[:, columns(P_ROD, n)]``: the rod pressures of every
+    sample)."""
+    return slice(k * n, (k + 1) * n)
+
+
+def size(n: int, dig: bool) -> int:
+    """Length of ``y`` for ``n`` cylinders, with or without the dig states."""
+    return N_BLOCKS * n + (N_DIG if dig else 0)
