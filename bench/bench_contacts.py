@@ -21,9 +21,15 @@ ROOT = Path(__file__).resolve().parents[1]
 RUNS = ["boom_cycle", "bucket_cycle", "dig_table1"]
 # parameters that no drawing or data sheet states (contact laws and numerical devices) …
 CONTACT = (
-    "stops.*.restitution", "stops.*.stiffness", "end_stop.restitution", "end_stop.stiffness",
-    "end_stop.cushion", "laminar_band", "relief_conductance", "wedge_transfer_time",
-)  # fmt: skip
+    "stops.*.restitution",
+    "stops.*.stiffness",
+    "end_stop.restitution",
+    "end_stop.stiffness",
+    "end_stop.cushion",
+    "laminar_band",
+    "relief_conductance",
+    "wedge_transfer_time",
+)
 # … and settings a user reads off the machine (relief valves, pump), or an empirical soil fit
 SETTINGS = ("relief_pressure", "pump.displacement", "pump.max_flow", "penetration_width_factor")
 
@@ -46,10 +52,19 @@ def main() -> None:
         with tempfile.TemporaryDirectory() as tmp:
             start = time.perf_counter()
             subprocess.run(
-                [str(exe), "sensitivity", str(ROOT / "configs" / "runs" / f"{run}.yaml"),
-                 "-o", tmp, "--workers", str(args.workers)],
-                check=True, capture_output=True, text=True,
-            )  # fmt: skip
+                [
+                    str(exe),
+                    "sensitivity",
+                    str(ROOT / "configs" / "runs" / f"{run}.yaml"),
+                    "-o",
+                    tmp,
+                    "--workers",
+                    str(args.workers),
+                ],
+                check=True,
+                capture_output=True,
+                text=True,
+            )
             wall = time.perf_counter() - start
             table = pd.read_csv(Path(tmp) / "sensitivity.csv")
         table = table[table["channel"].str.match(r"(joint\..*\.resultant|stop\..*\.force)")]
@@ -65,8 +80,10 @@ def main() -> None:
         if moved.empty:
             print("  none")
         for _, r in moved.sort_values("change", ascending=False).iterrows():
-            print(f"  {r['channel']}: {r['parameter']} ×{r['factor']:g} → "
-                  f"{100 * r['relative_change']:+.1f} %")  # fmt: skip
+            print(
+                f"  {r['channel']}: {r['parameter']} ×{r['factor']:g} → "
+                f"{100 * r['relative_change']:+.1f} %"
+            )
 
 
 if __name__ == "__main__":

@@ -38,8 +38,10 @@ def main() -> None:
             case_extremes(channels(model, th))
             t2 = time.perf_counter()
             rate = f", {len(s) / (t2 - t0):,.0f} states/s" if len(s) > 1 else ""
-            print(f"  {case.name:18s} {len(s):7d} states in {len(s.poses):5d} poses: "
-                  f"states {t1 - t0:6.2f} s, tables {t2 - t1:5.2f} s{rate}")  # fmt: skip
+            print(
+                f"  {case.name:18s} {len(s):7d} states in {len(s.poses):5d} poses: "
+                f"states {t1 - t0:6.2f} s, tables {t2 - t1:5.2f} s{rate}"
+            )
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
             run_catalogue(path, Path(tmp) / "out")

@@ -77,8 +77,10 @@ def large(n: int) -> None:
         start = time.perf_counter()
         summary = run_sweep(spec, sweep_file, Path(tmp) / "out", workers=2)
         wall = time.perf_counter() - start
-    print(f"{summary.cases} cases on 2 workers: {wall / 60:.2f} min ({summary.cases / wall:.2f} "
-          f"cases/s), {len(summary.failed)} failed")  # fmt: skip
+    print(
+        f"{summary.cases} cases on 2 workers: {wall / 60:.2f} min ({summary.cases / wall:.2f} "
+        f"cases/s), {len(summary.failed)} failed"
+    )
 
 
 def main() -> None:
@@ -94,8 +96,10 @@ def main() -> None:
     print(f"sweep of {n} dig cycles (library soils × 3 pile distances):")
     print(f"  in-process (--workers 1): {wall0:6.1f} s, {n / wall0:5.2f} cases/s")
     print(f"  pool of 1 worker : {wall1:6.1f} s, {r1:5.2f} cases/s ({failed1} failed)")
-    print(f"  pool of 2 workers: {wall2:6.1f} s, {r2:5.2f} cases/s ({failed2} failed), "
-          f"speed-up {r2 / r1:.2f}×")  # fmt: skip
+    print(
+        f"  pool of 2 workers: {wall2:6.1f} s, {r2:5.2f} cases/s ({failed2} failed), "
+        f"speed-up {r2 / r1:.2f}×"
+    )
     print(f"  1,000 cases at 2 workers: {1000 / r2 / 60:.1f} min projected")
     print(
         f"  peak memory per worker process: {max(peak1, peak2):.0f} MB (in-process: {peak0:.0f} MB)"

@@ -47,9 +47,16 @@ if TYPE_CHECKING:
     from loadcalc.sweep.runner import SweepSummary
 
 __all__ = [
-    "Catalogue", "Simulation", "Sweep", "catalogue", "check_assembly", "governing_histories",
-    "load", "simulate", "sweep",
-]  # fmt: skip
+    "Catalogue",
+    "Simulation",
+    "Sweep",
+    "catalogue",
+    "check_assembly",
+    "governing_histories",
+    "load",
+    "simulate",
+    "sweep",
+]
 
 
 def load(run_file: str | Path, set: Iterable[str] = ()) -> LoadedRun:  # noqa: A002
@@ -62,7 +69,7 @@ def load(run_file: str | Path, set: Iterable[str] = ()) -> LoadedRun:  # noqa: A
 def check_assembly(where: str | Path, model: NumericModel, grid: int = 9) -> None:
     """The machine assembles, well conditioned, over its stroke grid (as ``validate`` checks a
     machine file); raises ConfigError naming ``where``."""
-    from loadcalc.analysis.kinematics import check_workspace
+    from loadcalc.analysis.workspace import check_workspace
 
     problems = check_workspace(model, n=grid)
     if problems:
@@ -170,9 +177,15 @@ def sweep(
     if histories:
         spec = spec.model_copy(update={"histories": True})
     summary = run_sweep(
-        spec, sweep_file, Path(out_dir), workers=workers, scheduler=scheduler, resume=resume,
-        on_case=on_case, overwrite=overwrite,
-    )  # fmt: skip
+        spec,
+        sweep_file,
+        Path(out_dir),
+        workers=workers,
+        scheduler=scheduler,
+        resume=resume,
+        on_case=on_case,
+        overwrite=overwrite,
+    )
     return Sweep(Path(out_dir), summary)
 
 

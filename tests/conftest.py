@@ -50,7 +50,7 @@ def loader(request):
 
 def random_poses(model, n: int, seed: int = 7) -> np.ndarray:
     """n assembled poses at random lengths inside the strokes (10 % margin), reproducible."""
-    from loadcalc.analysis.kinematics import assemble_path
+    from loadcalc.analysis.assembly import assemble_path
 
     rng = np.random.default_rng(seed)
     cyl = list(model.machine.cylinders.values())

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from loadcalc.analysis import assembly, stiffness
 from loadcalc.analysis import chain as hchain
-from loadcalc.analysis import kinematics as kin
 from loadcalc.analysis.tool_motion import tool_pose
 from loadcalc.config.loader import load_run
 from loadcalc.config.run import Run
@@ -106,7 +106,7 @@ def static_servo_pose(model, k, l_ref, f0, ext, q_guess, tol=1e-10) -> np.ndarra
     central differences of the residual over assembled poses."""
 
     def residual(lengths, q_start):
-        q = kin.assemble_path(model, lengths[None, :], q_start=q_start)[0]
+        q = assembly.assemble_path(model, lengths[None, :], q_start=q_start)[0]
         return f0 + k * (l_ref - lengths) - holding_forces(model, q, ext), q
 
     lengths, q = np.array(l_ref, float), q_guess
@@ -122,7 +122,7 @@ def static_servo_pose(model, k, l_ref, f0, ext, q_guess, tol=1e-10) -> np.ndarra
         lengths = lengths + step
         if np.max(np.abs(step)) < tol:
             break
-    return kin.assemble_path(model, lengths[None, :], q_start=q)[0]
+    return assembly.assemble_path(model, lengths[None, :], q_start=q)[0]
 
 
 def damped_modes(mass, stiffness, damping) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -201,11 +201,11 @@ def path_case(path: Path, overrides: tuple[str, ...] = ()) -> PathCase:
     servo = res.arrays.servo
     n = model.n_ind
     l_end = servo.length[np.arange(n), servo.n - 1]
-    q_end = kin.assemble_path(model, l_end[None, :], q_start=th.q[-1])[0]
+    q_end = assembly.assemble_path(model, l_end[None, :], q_start=th.q[-1])[0]
     k, _ = servo_kc(run, model)
     jac = chain_jacobian(model, q_end)
     force = tip_force(run, th.t[-1])
-    k_g = kin.gravity_stiffness(model, q_end)
+    k_g = stiffness.gravity_stiffness(model, q_end)
     q_static = static_servo_pose(
         model, k, l_end, servo.f0, external(model, run, th.t[-1], q_end), q_end
     )
@@ -274,7 +274,7 @@ def release_case(path: Path, overrides: tuple[str, ...] = ()) -> ReleaseCase:
         q_eq, eq = th.q[-1], disp[th.t > th.t[-1] - STEADY].mean(axis=0)
     if servo is not None:  # the servos: damped modes of M, K + K_g, C; complex modal coordinates
         k, c = servo_kc(run, model)
-        modes = kin.clamped_modes(model, q_eq, stiffness=k)
+        modes = stiffness.clamped_modes(model, q_eq, stiffness=k)
         lam, _, left = damped_modes(modes.mass, modes.stiffness, np.diag(c))
         state = np.hstack([th.q[:, :n] - q_eq[:n], th.u[:, :n]])
         eta = state[after] @ left[0]
@@ -282,7 +282,7 @@ def release_case(path: Path, overrides: tuple[str, ...] = ()) -> ReleaseCase:
         linear_all = lam.imag / (2.0 * np.pi)
         damping = -lam.real / np.abs(lam)
     else:  # valves closed: the clamped modes; mode 1's modal velocity after the first swing
-        modes = kin.clamped_modes(model, q_eq)
+        modes = stiffness.clamped_modes(model, q_eq)
         eta = modes.vectors[:, 0] @ modes.mass @ th.u[:, :n].T
         ring = (th.t > t_r + 1.5) & (th.t < t_r + 6.0)
         freq = zero_crossing_frequency(th.t[ring], eta[ring])
@@ -379,8 +379,13 @@ def figure_path(pc: PathCase, title: str, name: str) -> None:
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.8), layout="constrained")
     a.plot(pc.ref[:, 0], pc.ref[:, 1], "k--", lw=1.2, label="path (reference)")
     a.plot(pc.edge[:, 0], pc.edge[:, 1], "C0", lw=1.5, label="tip, 40 t")
-    a.plot(pc.ref[:, 0] + pc.error_unloaded[:, 0], pc.ref[:, 1] + pc.error_unloaded[:, 1],
-           "C2", lw=1.0, label="tip, no digging force")  # fmt: skip
+    a.plot(
+        pc.ref[:, 0] + pc.error_unloaded[:, 0],
+        pc.ref[:, 1] + pc.error_unloaded[:, 1],
+        "C2",
+        lw=1.0,
+        label="tip, no digging force",
+    )
     a.set(xlabel="x [m]", ylabel="y [m]", title="tooth tip P3")
     a.set_aspect("equal", adjustable="datalim")
     a.legend(fontsize=8)
@@ -413,12 +418,15 @@ def figure_release(servo: ReleaseCase, hyd: ReleaseCase, name: str) -> None:
         axes[k].grid(alpha=0.3)
     axes[0].set_title("[H] case 3: 40 t at the tip, ramped on, removed in a step at 5 s")
     for i, c in enumerate(hyd.cylinders):
-        axes[2].plot(hyd.t, hyd.pressure_piston[:, i] / 1e6, f"C{i}-", lw=1.0,
-                     label=f"{c} piston")  # fmt: skip
+        axes[2].plot(hyd.t, hyd.pressure_piston[:, i] / 1e6, f"C{i}-", lw=1.0, label=f"{c} piston")
         axes[2].plot(hyd.t, hyd.pressure_rod[:, i] / 1e6, f"C{i}:", lw=1.2, label=f"{c} rod")
     axes[2].axhline(0.0, color="k", lw=0.8)
-    axes[2].set(xlabel="t [s]", ylabel="chamber pressure [MPa]", ylim=(-2.0, 45.0),
-                title="valves closed: chamber pressures (gauge; tank 0)")  # fmt: skip
+    axes[2].set(
+        xlabel="t [s]",
+        ylabel="chamber pressure [MPa]",
+        ylim=(-2.0, 45.0),
+        title="valves closed: chamber pressures (gauge; tank 0)",
+    )
     axes[2].legend(fontsize=7, ncol=6, loc="upper center")
     axes[2].grid(alpha=0.3)
     _save(fig, name)
@@ -437,27 +445,40 @@ def main() -> None:
     figures = not parser.parse_args().no_figures
 
     c1 = path_case(CASES["case1"])
-    print_path("case 1, digging horizontally (servos of [H] Table 1)", c1,
-               "< 1.5 cm vertical, horizontal lag < 2 cm (flexible vs rigid structure)",
-               [("while cutting, force held", 2.5, 6.5)])  # fmt: skip
+    print_path(
+        "case 1, digging horizontally (servos of [H] Table 1)",
+        c1,
+        "< 1.5 cm vertical, horizontal lag < 2 cm (flexible vs rigid structure)",
+        [("while cutting, force held", 2.5, 6.5)],
+    )
     for factor in (0.1, 0.02):  # the linear limit of the hand check
         small = path_case(CASES["case1"], scaled_loads(load_run(CASES["case1"]).run, factor))
         due = small.steady - small.steady_unloaded
-        print(f"  at {factor:g} × the force: due to the force {_mm(due)} mm, "
-              f"J·(K + K_g)⁻¹·Jᵀ·ΔF {_mm(small.hand_gravity)} mm, J·K⁻¹·Jᵀ·ΔF "
-              f"{_mm(small.hand)} mm")  # fmt: skip
+        print(
+            f"  at {factor:g} × the force: due to the force {_mm(due)} mm, "
+            f"J·(K + K_g)⁻¹·Jᵀ·ΔF {_mm(small.hand_gravity)} mm, J·K⁻¹·Jᵀ·ΔF "
+            f"{_mm(small.hand)} mm"
+        )
     run1 = load_run(CASES["case1"]).run  # the machine's closed-valve K at the cut's start
-    oil = kin.hydraulic_stiffness(c1.model, [run1.initial_pose[c] for c in run1.machine.cylinders])
+    lengths1 = [run1.initial_pose[c] for c in run1.machine.cylinders]
+    oil = stiffness.hydraulic_stiffness(c1.model, lengths1)
     machine_k = tuple(
         f"operator.servo.cylinders.{s.cylinder}.stiffness={float(s.k)!r}" for s in oil
     )
     c1m = path_case(CASES["case1"], machine_k)
-    print_path(f"case 1 with the machine's closed-valve K ({', '.join(f'{s.k:.3g}' for s in oil)}"
-               " N/m, kinematics --stiffness at the start)", c1m, "-")  # fmt: skip
+    print_path(
+        f"case 1 with the machine's closed-valve K ({', '.join(f'{s.k:.3g}' for s in oil)}"
+        " N/m, kinematics --stiffness at the start)",
+        c1m,
+        "-",
+    )
     c2 = path_case(CASES["case2"])
-    print_path("case 2, scooping (servos of [H] Table 1)", c2,
-               "entry as case 1, ≈ 3 cm vertical when the bucket turns",
-               [("entry", 0.5, 2.736), ("scoop, bucket turning", 2.736, 6.736)])  # fmt: skip
+    print_path(
+        "case 2, scooping (servos of [H] Table 1)",
+        c2,
+        "entry as case 1, ≈ 3 cm vertical when the bucket turns",
+        [("entry", 0.5, 2.736), ("scoop, bucket turning", 2.736, 6.736)],
+    )
     c3s = release_case(CASES["case3_servo"])
     print_release("case 3, servos of [H] Table 1 (bucket c = 5e5 N·s/m as printed)", c3s)
     c3r = release_case(CASES["case3_servo"], ("operator.servo.cylinders.bucket_cyl.damping=5.0e4",))

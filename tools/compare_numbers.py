@@ -52,10 +52,20 @@ STAGE = Path(tempfile.gettempdir()) / "loadcalc-compare-numbers"
 
 
 def _commands(configs: Path, out: Path, workers: int) -> list[list[str]]:
-    cmds = [["run", str(p), "-o", str(out / "runs" / p.stem)]
-            for p in sorted((configs / "runs").glob("*.yaml"))]  # fmt: skip
-    cmds.append(["sweep", str(configs / "sweeps" / "ci_small.yaml"), "-o", str(out / "ci_small"),
-                 "--workers", str(workers)])  # fmt: skip
+    cmds = [
+        ["run", str(p), "-o", str(out / "runs" / p.stem)]
+        for p in sorted((configs / "runs").glob("*.yaml"))
+    ]
+    cmds.append(
+        [
+            "sweep",
+            str(configs / "sweeps" / "ci_small.yaml"),
+            "-o",
+            str(out / "ci_small"),
+            "--workers",
+            str(workers),
+        ]
+    )
     for p in sorted((configs / "loadcases").glob("*.yaml")):
         name = p.stem.removesuffix("_loader")
         cmds.append(["loadcases", str(p), "-o", str(out / f"loadcases_{name}")])
@@ -83,13 +93,19 @@ def produce_ref(rev: str, out: Path, workers: int) -> None:
     """``produce`` with revision ``rev`` of this repository, from a temporary worktree."""
     with tempfile.TemporaryDirectory(prefix="loadcalc-ref-") as tmp:
         tree = Path(tmp) / "tree"
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree), rev],
-                       check=True, capture_output=True)  # fmt: skip
+        subprocess.run(
+            ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(tree), rev],
+            check=True,
+            capture_output=True,
+        )
         try:
             produce(out, tree, workers)
         finally:
-            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
-                           check=False, capture_output=True)  # fmt: skip
+            subprocess.run(
+                ["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)],
+                check=False,
+                capture_output=True,
+            )
 
 
 def _equal(a, b) -> bool:
@@ -163,8 +179,9 @@ def diff_trees(a: Path, b: Path) -> list[str]:
     """Every difference between the output trees ``a`` and ``b``."""
     files_a = {p.relative_to(a) for p in a.rglob("*") if p.is_file()}
     files_b = {p.relative_to(b) for p in b.rglob("*") if p.is_file()}
-    problems = [f"{rel}: only in {'A' if rel in files_a else 'B'}"
-                for rel in sorted(files_a ^ files_b)]  # fmt: skip
+    problems = [
+        f"{rel}: only in {'A' if rel in files_a else 'B'}" for rel in sorted(files_a ^ files_b)
+    ]
     for rel in sorted(files_a & files_b):
         pa, pb = a / rel, b / rel
         if rel.suffix == ".h5":

@@ -25,8 +25,10 @@ def main(path: str, terminal_speed: float = 0.02) -> None:
     for name, cyl in machine.cylinders.items():
         fn = next(f for f in hyd.functions.values() if f.cylinder == name)
         a_p, a_r = piston_area(cyl.bore), rod_side_area(cyl.bore, cyl.rod_diameter)
-        for end, a_in, a_out, cd in (("rod (extending)", a_p, a_r, fn.c2_out),
-                                     ("piston (retracting)", a_r, a_p, fn.c1_out)):  # fmt: skip
+        for end, a_in, a_out, cd in (
+            ("rod (extending)", a_p, a_r, fn.c2_out),
+            ("piston (retracting)", a_r, a_p, fn.c1_out),
+        ):
             full = q_pump / (cyl.count * a_in)
             drive = relief * a_in / a_out
             area = terminal_speed * a_out / (cd * math.sqrt(2.0 * drive / rho))

@@ -213,7 +213,8 @@ def tilt_figures(length):
     d_theta = (length[:, -1] - length[:, 2]) / (THETA[-1] - THETA[2])
     parallel = np.mean(d_theta / slope.mean(axis=1), axis=-1)
     outside = np.maximum(l_max[:, None] - length[..., -1], 0).sum(-1) + np.maximum(
-        length[..., 0] - l_min[:, None], 0).sum(-1)  # fmt: skip
+        length[..., 0] - l_min[:, None], 0
+    ).sum(-1)
     return {
         "slope_min": slope.min(axis=(1, 2)),
         "length_min": l_min,
@@ -231,19 +232,25 @@ def tilt_penalty(f):
     """Penalty (n) of tilt figures: 0 when every target is met."""
     sq = np.square
     bad = f["slope_min"] <= 0.02  # tilt length not rising with roll back everywhere
-    return np.where(bad, 1e3 + 1e3 * np.maximum(0.02 - f["slope_min"], 0), sum((
-        sq((f["ma"] - MA_TARGET) / 0.02),
-        sq(np.maximum(FILL_STROKE - f["fill_stroke"], 0) / 0.005),
-        sq((f["parallel"] - PARALLEL) / 0.03),
-        sq((f["margin_rollback_dig"] - 0.015) / 0.01),
-        sq((f["margin_dump_top"] - 0.015) / 0.01),
-        sq(np.maximum(f["length_max"] / f["length_min"] - 1.75, 0) / 0.02),
-        sq(np.maximum(1.5 - f["length_max"] / f["length_min"], 0) / 0.02),
-        sq(np.maximum(0.9 - f["length_min"], 0) / 0.05),
-        sq(np.maximum(f["length_min"] - 1.8, 0) / 0.05),
-        sq(np.maximum(0.12 - f["slope_min"], 0) / 0.02),
-        sq(f["outside"] / 0.005),
-    )))  # fmt: skip
+    return np.where(
+        bad,
+        1e3 + 1e3 * np.maximum(0.02 - f["slope_min"], 0),
+        sum(
+            (
+                sq((f["ma"] - MA_TARGET) / 0.02),
+                sq(np.maximum(FILL_STROKE - f["fill_stroke"], 0) / 0.005),
+                sq((f["parallel"] - PARALLEL) / 0.03),
+                sq((f["margin_rollback_dig"] - 0.015) / 0.01),
+                sq((f["margin_dump_top"] - 0.015) / 0.01),
+                sq(np.maximum(f["length_max"] / f["length_min"] - 1.75, 0) / 0.02),
+                sq(np.maximum(1.5 - f["length_max"] / f["length_min"], 0) / 0.02),
+                sq(np.maximum(0.9 - f["length_min"], 0) / 0.05),
+                sq(np.maximum(f["length_min"] - 1.8, 0) / 0.05),
+                sq(np.maximum(0.12 - f["slope_min"], 0) / 0.02),
+                sq(f["outside"] / 0.005),
+            )
+        ),
+    )
 
 
 def toggle_penalty(m, a):
@@ -259,8 +266,10 @@ def place_penalty(p, names):
     out = 0.0
     for k in names:
         x0, x1, y0, y1 = BOX[k]
-        out += sum((max(0.0, e) / 0.05) ** 2 for e in (x0 - p[k][0], p[k][0] - x1,
-                                                      y0 - p[k][1], p[k][1] - y1))  # fmt: skip
+        out += sum(
+            (max(0.0, e) / 0.05) ** 2
+            for e in (x0 - p[k][0], p[k][0] - x1, y0 - p[k][1], p[k][1] - y1)
+        )
     fixed = {"J1": J1, "J12": J12}
     for a, b, lo, hi in LINKS:
         if a in names and (b in names or b in fixed):
@@ -282,8 +291,9 @@ def ground_penalty(p, names):
 
 def swept_penalty(*points):
     """Moving pins (… × 2 over every pose) must stay in front of x = SWEPT_X_MIN."""
-    return sum(float(np.sum(np.square(np.maximum(SWEPT_X_MIN - q[..., 0], 0) / 0.05)))
-               for q in points)  # fmt: skip
+    return sum(
+        float(np.sum(np.square(np.maximum(SWEPT_X_MIN - q[..., 0], 0) / 0.05))) for q in points
+    )
 
 
 def penalty(p):
@@ -292,9 +302,14 @@ def penalty(p):
     turn, m7, a7, j7 = bellcrank(p, j6)
     j8 = j6 + apply(rot(turn), p["J8"] - p["J6"])
     f = tilt_figures(tilt_lengths(p, j6, turn, p["J8"][None], p["J2"][None])[0])
-    return float(toggle_penalty(m9, a9) + toggle_penalty(m7, a7) + place_penalty(p, FREE)
-                 + ground_penalty(p, ("J2", "J4")) + swept_penalty(j6, j7, j8)
-                 + tilt_penalty(f)[0])  # fmt: skip
+    return float(
+        toggle_penalty(m9, a9)
+        + toggle_penalty(m7, a7)
+        + place_penalty(p, FREE)
+        + ground_penalty(p, ("J2", "J4"))
+        + swept_penalty(j6, j7, j8)
+        + tilt_penalty(f)[0]
+    )
 
 
 def sample(rng, names, n):
@@ -370,7 +385,7 @@ _compiled = []
 
 def cost(p):
     """penalty + cond(∂Φ/∂q_dep) above COND_TARGET anywhere on loadcalc's 9 × 9 stroke grid."""
-    from loadcalc.analysis.kinematics import workspace
+    from loadcalc.analysis.workspace import workspace
     from loadcalc.config.loader import machine_from_data
     from loadcalc.core.errors import LoadcalcError
     from loadcalc.numeric.model import NumericModel
@@ -411,18 +426,27 @@ def machine_data(p):
         for k in where["points"]:
             if k in p:
                 where["points"][k] = [round(float(c), 4) for c in p[k]]
-    for name, ends in (("y_link", ("J4", "J7")), ("bucket_link", ("J6", "J10")),
-                       ("guide_link", ("J9", "J11")), ("bellcrank", None)):  # fmt: skip
+    for name, ends in (
+        ("y_link", ("J4", "J7")),
+        ("bucket_link", ("J6", "J10")),
+        ("guide_link", ("J9", "J11")),
+        ("bellcrank", None),
+    ):
         body, old = data["bodies"][name], base["bodies"][name]
         pts = body["points"]
         body["mass_centre"] = [round(float(c), 4) for c in np.mean(list(pts.values()), axis=0)]
         if ends is None:  # the bellcrank: same plate, its sides changed
-            sides = [np.subtract(pts[a], pts[b]) for a, b in (("J6", "J7"), ("J7", "J8"),
-                                                                ("J8", "J6"))]  # fmt: skip
-            sides0 = [np.subtract(old["points"][a], old["points"][b]) for a, b in (
-                ("J6", "J7"), ("J7", "J8"), ("J8", "J6"))]  # fmt: skip
-            f_mass, f_inertia = 1.0, sum(np.sum(np.square(sides), 1)) / sum(
-                np.sum(np.square(sides0), 1))  # fmt: skip
+            sides = [
+                np.subtract(pts[a], pts[b]) for a, b in (("J6", "J7"), ("J7", "J8"), ("J8", "J6"))
+            ]
+            sides0 = [
+                np.subtract(old["points"][a], old["points"][b])
+                for a, b in (("J6", "J7"), ("J7", "J8"), ("J8", "J6"))
+            ]
+            f_mass, f_inertia = (
+                1.0,
+                sum(np.sum(np.square(sides), 1)) / sum(np.sum(np.square(sides0), 1)),
+            )
         else:
             f = math.dist(*(pts[k] for k in ends)) / math.dist(*(old["points"][k] for k in ends))
             f_mass, f_inertia = f, f**3
@@ -457,7 +481,8 @@ def check(data):
     """Print the criteria, each from loadcalc's own kinematics; return the workspace problems."""
     from scipy.optimize import brentq
 
-    from loadcalc.analysis.kinematics import assemble_path, check_workspace, workspace
+    from loadcalc.analysis.assembly import assemble_path
+    from loadcalc.analysis.workspace import check_workspace, workspace
     from loadcalc.config.loader import machine_from_data
     from loadcalc.numeric.model import NumericModel
 

@@ -287,9 +287,13 @@ def _triangle(machine, i, parent, ppoint, child, cpoint, local, pt, theta_design
         w = local(child, cpoint, pt(*c_end), i)
         g = _wrap(_angle(v) - theta_design[i] - _angle(w))
         return Triangle(
-            cname, float(np.hypot(*v)), float(np.hypot(*w)), _angle(v), _angle(w),
+            cname,
+            float(np.hypot(*v)),
+            float(np.hypot(*w)),
+            _angle(v),
+            _angle(w),
             1.0 if g >= 0.0 else -1.0,
-        )  # fmt: skip
+        )
     return None
 
 
@@ -443,8 +447,10 @@ def inverse(chain: Chain, tip, phi: float, elbow: float | None = None) -> np.nda
     w = np.asarray(tip, float) - a3 * _unit(phi) - chain.base
     c2 = (w @ w - a1 * a1 - a2 * a2) / (2.0 * a1 * a2)
     if abs(c2) > 1.0:
-        raise ChainError(f"tip {tuple(np.round(tip, 3))} m at φ = {np.degrees(phi):.1f}° is out "
-                         "of the boom and stick's reach")  # fmt: skip
+        raise ChainError(
+            f"tip {tuple(np.round(tip, 3))} m at φ = {np.degrees(phi):.1f}° is out "
+            "of the boom and stick's reach"
+        )
     th2 = (chain.elbow if elbow is None else elbow) * np.arccos(c2)
     th1 = _angle(w) - np.arctan2(a2 * np.sin(th2), a1 + a2 * np.cos(th2))
     th3 = _wrap(phi - th1 - th2)

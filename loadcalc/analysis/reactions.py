@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND
-from loadcalc.mechanics.stop_geometry import pad_force, stop_geometry
+from loadcalc.mechanics.stop_geometry import pad_force
 from loadcalc.numeric.model import BodyKinematics, NumericModel
 from loadcalc.numeric.newton_euler import newton_euler_solve
 
@@ -115,7 +115,7 @@ def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam) -> Re
             moment[:, i] -= value
             continue
         if ext.kind == "pad":  # stop block: F·n at the pad, + on the body, − on the carrier
-            geo = stop_geometry(model.machine, ext.name.removeprefix("Fn_"))
+            geo = model.stops[ext.name.removeprefix("Fn_")]
             th_c = angle[:, index[ext.other]] if ext.other is not None else np.zeros(n)
             fv = pad_force(geo, value, th_c)
             point = _body_point(model, ext.body, ext.point, cm[:, i, :], angle[:, i])
@@ -147,9 +147,14 @@ def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam) -> Re
         dtype=np.int64,
     ).reshape(nc, 4)
     sol, residual = newton_euler_solve(
-        np.ascontiguousarray(rhs), np.ascontiguousarray(jpos), np.ascontiguousarray(cm),
-        np.ascontiguousarray(angle), joint_on.astype(np.int64), joint_by.astype(np.int64), pins,
-    )  # fmt: skip
+        np.ascontiguousarray(rhs),
+        np.ascontiguousarray(jpos),
+        np.ascontiguousarray(cm),
+        np.ascontiguousarray(angle),
+        joint_on.astype(np.int64),
+        joint_by.astype(np.int64),
+        pins,
+    )
 
     jf = sol[:, : 2 * nj].reshape(n, nj, 2)
     on_angle = np.stack([angle[:, index[j.on]] for j in topo.joints], axis=1)

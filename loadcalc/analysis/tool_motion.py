@@ -49,9 +49,13 @@ def tool_jacobian(model: NumericModel, q: np.ndarray) -> np.ndarray:
 
 
 def inverse_lengths(
-    model: NumericModel, edge, angle: float, guess: np.ndarray, tol: float = 1e-10,
+    model: NumericModel,
+    edge,
+    angle: float,
+    guess: np.ndarray,
+    tol: float = 1e-10,
     max_iter: int = 30,
-) -> np.ndarray:  # fmt: skip
+) -> np.ndarray:
     """The pose q whose cutting edge is at ``edge`` [m] with the tool at ``angle`` [rad], by
     Newton on the cylinder lengths from the pose ``guess`` (three cylinders: exact; two: the
     edge only, the angle follows). Raises UnreachableError outside the strokes or when Newton

@@ -42,7 +42,7 @@ def validate(
     """Check an input file. Machine: schema, names, mobility, assembly and conditioning over the
     strokes; soil, operator, run, sweep and load-case catalogue files: their schema and
     cross-references."""
-    from loadcalc.analysis.kinematics import check_workspace
+    from loadcalc.analysis.workspace import check_workspace
     from loadcalc.config import loader, plausible
 
     try:
@@ -110,13 +110,13 @@ def kinematics(
     """Workspace table over the stroke grid (every cylinder's length, hinge and tip position,
     tool angle, mechanical advantages, conditioning); optionally the reach envelope, the
     closed-valve stiffness and modes, and the [H] chain."""
-    from loadcalc.analysis import kinematics as kin
+    from loadcalc.analysis import assembly, reach, stiffness, workspace
 
     try:
         model = _model(machine_file)
-        ws = kin.workspace_table(model, n=grid)
-        name, lengths = kin.resolve_pose(model, pose)
-        q_pose = kin.assemble_pose(model, lengths) if (stiffness or chain) else None
+        ws = workspace.workspace_table(model, n=grid)
+        name, lengths = assembly.resolve_pose(model, pose)
+        q_pose = assembly.assemble_pose(model, lengths) if (stiffness or chain) else None
     except (LoadcalcError, ValueError) as exc:
         fail(f"{machine_file}: {exc}" if not isinstance(exc, ConfigError) else str(exc))
     _print_workspace(model, ws)
@@ -124,10 +124,10 @@ def kinematics(
         _print_chain(machine_file, model, name, q_pose)
     if stiffness:
         _print_stiffness(machine_file, model, name, q_pose)
-    poses = kin.named_poses(model.machine)
+    poses = assembly.named_poses(model.machine)
     if png is not None or envelope is not None:
         try:
-            qs = [kin.assemble_pose(model, x) for x in poses.values()]
+            qs = [assembly.assemble_pose(model, x) for x in poses.values()]
         except AssemblyError as exc:
             fail(f"{machine_file}: poses: {exc}")
     if png is not None:
@@ -139,7 +139,7 @@ def kinematics(
         from loadcalc.report.plotting import reach_envelope_figure
 
         try:
-            env = kin.reach_envelope(model)
+            env = reach.reach_envelope(model)
         except AssemblyError as exc:
             fail(f"{machine_file}: {exc}")
         _save_figure(reach_envelope_figure(model, env, ws.tip, qs, list(poses)), envelope)
@@ -187,17 +187,35 @@ def _print_chain(machine_file: Path, model, pose_name: str, q) -> None:
     except ch.ChainError as exc:
         fail(f"{machine_file}: --chain: {exc}")
     table = Table(title=escape(f"{model.machine.name}: [H] chain at pose '{pose_name}'"))
-    cols = ("joint", "link", "a [m]", "offset [deg]", "θ [deg]", "cylinder", "L [m]",
-            "dL/dθ [m/rad]", "∂x/∂θ [m/rad]", "∂y/∂θ [m/rad]")  # fmt: skip
+    cols = (
+        "joint",
+        "link",
+        "a [m]",
+        "offset [deg]",
+        "θ [deg]",
+        "cylinder",
+        "L [m]",
+        "dL/dθ [m/rad]",
+        "∂x/∂θ [m/rad]",
+        "∂y/∂θ [m/rad]",
+    )
     for col in cols:
-        table.add_column(escape(col), justify="left" if col in ("joint", "link", "cylinder") else
-                         "right")  # fmt: skip
+        table.add_column(
+            escape(col), justify="left" if col in ("joint", "link", "cylinder") else "right"
+        )
     for i, joint in enumerate(c.joints):
         table.add_row(
-            joint, c.bodies[i], f"{c.a[i]:.4f}", f"{np.degrees(c.offset[i]):.3f}",
-            f"{np.degrees(theta[i]):.3f}", c.cylinders[i] or "", f"{lengths[i]:.4f}",
-            f"{rates[i]:.4f}", f"{jac[0, i]:.4f}", f"{jac[1, i]:.4f}",
-        )  # fmt: skip
+            joint,
+            c.bodies[i],
+            f"{c.a[i]:.4f}",
+            f"{np.degrees(c.offset[i]):.3f}",
+            f"{np.degrees(theta[i]):.3f}",
+            c.cylinders[i] or "",
+            f"{lengths[i]:.4f}",
+            f"{rates[i]:.4f}",
+            f"{jac[0, i]:.4f}",
+            f"{jac[1, i]:.4f}",
+        )
     out.print(table)
     out.print(
         f"tip ({tip[0]:.4f}, {tip[1]:.4f}) m, orientation φ = θ1 + θ2 + θ3 = "
@@ -208,12 +226,12 @@ def _print_chain(machine_file: Path, model, pose_name: str, q) -> None:
 
 
 def _print_stiffness(machine_file: Path, model, pose_name: str, q) -> None:
-    from loadcalc.analysis import kinematics as kin
+    from loadcalc.analysis import stiffness
 
     try:
-        springs = kin.hydraulic_stiffness(model, q[: model.n_ind])
-        modes = kin.clamped_modes(model, q, [s.k for s in springs])
-        bare = kin.clamped_modes(model, q, [s.k for s in springs], gravity=False)
+        springs = stiffness.hydraulic_stiffness(model, q[: model.n_ind])
+        modes = stiffness.clamped_modes(model, q, [s.k for s in springs])
+        bare = stiffness.clamped_modes(model, q, [s.k for s in springs], gravity=False)
     except ValueError as exc:
         fail(f"{machine_file}: --stiffness: {exc}")
     beta = model.machine.hydraulics.bulk_modulus
@@ -223,16 +241,31 @@ def _print_stiffness(machine_file: Path, model, pose_name: str, q) -> None:
             f"(β = {beta / 1e9:g} GPa)"
         )
     )
-    cols = ("cylinder", "L [m]", "A_p [m²]", "A_r [m²]", "V_p [m³]", "V_r [m³]",
-            "β·A_p²/V_p [N/m]", "β·A_r²/V_r [N/m]", "K [N/m]")  # fmt: skip
+    cols = (
+        "cylinder",
+        "L [m]",
+        "A_p [m²]",
+        "A_r [m²]",
+        "V_p [m³]",
+        "V_r [m³]",
+        "β·A_p²/V_p [N/m]",
+        "β·A_r²/V_r [N/m]",
+        "K [N/m]",
+    )
     for col in cols:
         table.add_column(escape(col), justify="left" if col == "cylinder" else "right")
     for s, length in zip(springs, q[: model.n_ind], strict=True):
         table.add_row(
-            s.cylinder, f"{length:.3f}", f"{s.area_piston:.4g}", f"{s.area_rod:.4g}",
-            f"{s.volume_piston:.4g}", f"{s.volume_rod:.4g}", f"{s.k_piston:.3g}",
-            f"{s.k_rod:.3g}", f"{s.k:.3g}",
-        )  # fmt: skip
+            s.cylinder,
+            f"{length:.3f}",
+            f"{s.area_piston:.4g}",
+            f"{s.area_rod:.4g}",
+            f"{s.volume_piston:.4g}",
+            f"{s.volume_rod:.4g}",
+            f"{s.k_piston:.3g}",
+            f"{s.k_rod:.3g}",
+            f"{s.k:.3g}",
+        )
     out.print(table)
     names = [s.cylinder for s in springs]
     table = Table(title=escape(f"{model.machine.name}: modes of the clamped linkage"))
@@ -317,8 +350,9 @@ def run(
         ) as bar:
             task = bar.add_task("run", total=duration)
             start = time.perf_counter()
-            sim = api.simulate(loaded, model=model, check=False,
-                               progress=lambda t: bar.update(task, completed=t))  # fmt: skip
+            sim = api.simulate(
+                loaded, model=model, check=False, progress=lambda t: bar.update(task, completed=t)
+            )
         detail(f"simulated {duration:g} s in {time.perf_counter() - start:.2f} s")
         start = time.perf_counter()
         sim.save(out_dir, overwrite=True)  # claimed above

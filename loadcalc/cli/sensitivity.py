@@ -79,8 +79,11 @@ def sensitivity(
     missing = sens.untabulated(base)
     if missing:
         rows = ", ".join(f"{c} {k}" for c, k in missing)
-        err.print(f"not in the sweep's extreme rows, so not tabulated: {rows}", markup=False,
-                  soft_wrap=True)  # fmt: skip
+        err.print(
+            f"not in the sweep's extreme rows, so not tabulated: {rows}",
+            markup=False,
+            soft_wrap=True,
+        )
     for v in variations:
         if v.peaks is None:
             err.print(
@@ -159,14 +162,23 @@ def _run(run_sweep, spec, sweep_file: Path, workers: int, resume: bool):
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     with Progress(
-        TextColumn("cases"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-        console=err, transient=True, disable=not err.is_terminal,
-    ) as bar:  # fmt: skip
+        TextColumn("cases"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+        disable=not err.is_terminal,
+    ) as bar:
         task = bar.add_task("sensitivity", total=None)
         return run_sweep(
-            spec, sweep_file, sweep_file.parent, workers=workers, resume=resume,
+            spec,
+            sweep_file,
+            sweep_file.parent,
+            workers=workers,
+            resume=resume,
             on_case=lambda outcome, done, total: bar.update(task, completed=done, total=total),
-        )  # fmt: skip
+        )
 
 
 def _outcomes(spec, sweep_file: Path, cases):

@@ -38,18 +38,30 @@ def breakout(
     except LoadcalcError as exc:
         fail(f"{machine_file}: {exc}" if str(machine_file) not in str(exc) else str(exc))
     table = Table(title=f"{machine.name}: breakout, the smaller of the relief and tipping limits")
-    for col in ("circuit", "force [kN]", "set by", "at relief [kN]", "tipping [kN]",
-                "relief [MPa]", "chamber", "held within relief",
-                *(f"{c} [m]" for c in model.topology.cylinders)):  # fmt: skip
+    for col in (
+        "circuit",
+        "force [kN]",
+        "set by",
+        "at relief [kN]",
+        "tipping [kN]",
+        "relief [MPa]",
+        "chamber",
+        "held within relief",
+        *(f"{c} [m]" for c in model.topology.cylinders),
+    ):
         table.add_column(escape(col), justify="left" if col == "circuit" else "right")
     for b in results:
         table.add_row(
-            b.circuit, f"{b.force / 1e3:.1f}", b.limit, f"{b.hydraulic / 1e3:.1f}",
+            b.circuit,
+            f"{b.force / 1e3:.1f}",
+            b.limit,
+            f"{b.hydraulic / 1e3:.1f}",
             "–" if b.tipping is None else f"{b.tipping / 1e3:.1f}",
-            f"{b.pressure / 1e6:.2f}", b.chamber,
+            f"{b.pressure / 1e6:.2f}",
+            b.chamber,
             "yes" if b.other_within_relief else f"no (at {b.held_limit / 1e3:.1f} kN)",
             *(f"{b.lengths[c]:.4f}" for c in model.topology.cylinders),
-        )  # fmt: skip
+        )
     out.print(table)
     pins = Table(title=escape("pin forces at the breakout force [kN] (on the joint's first body)"))
     pins.add_column("joint")
@@ -89,19 +101,39 @@ def tipping(machine_file: Path):
         table.add_column(col, justify="left" if col in ("quantity", "at") else "right")
     pose = ", ".join(f"{c} {v:.4f} m" for c, v in tip.lengths.items())
     table.add_row("static tipping load", f"{tip.load:.0f}", "kg", f"tipping pose: {pose}")
-    table.add_row("rated operating capacity (50 %)", f"{tip.rated_operating_capacity:.0f}",
-                  "kg", "upper bound of the full-turn value")  # fmt: skip
-    table.add_row("hydraulic lift capacity", f"{cap.load:.0f}", "kg",
-                  f"lift {cap.at.lift_length:.4f} m, set by the {cap.at.limit} relief")  # fmt: skip
+    table.add_row(
+        "rated operating capacity (50 %)",
+        f"{tip.rated_operating_capacity:.0f}",
+        "kg",
+        "upper bound of the full-turn value",
+    )
+    table.add_row(
+        "hydraulic lift capacity",
+        f"{cap.load:.0f}",
+        "kg",
+        f"lift {cap.at.lift_length:.4f} m, set by the {cap.at.limit} relief",
+    )
     out.print(table)
     over = Table(title=escape("hydraulic lift capacity over the lift stroke, bucket rolled back"))
-    for col in ("lift [m]", "tilt [m]", "capacity [kg]", "set by", "lift relief load [kN]",
-                "tilt port-relief load [kN]"):  # fmt: skip
+    for col in (
+        "lift [m]",
+        "tilt [m]",
+        "capacity [kg]",
+        "set by",
+        "lift relief load [kN]",
+        "tilt port-relief load [kN]",
+    ):
         over.add_column(escape(col), justify="right")
     for p in cap.points[::5] + ((cap.points[-1],) if (len(cap.points) - 1) % 5 else ()):
         tilt_limit = "–" if p.tilt_limit is None else f"{p.tilt_limit / 1e3:.1f}"
-        over.add_row(f"{p.lift_length:.4f}", f"{p.tilt_length:.4f}", f"{p.load:.0f}", p.limit,
-                     f"{p.lift_limit / 1e3:.1f}", tilt_limit)  # fmt: skip
+        over.add_row(
+            f"{p.lift_length:.4f}",
+            f"{p.tilt_length:.4f}",
+            f"{p.load:.0f}",
+            p.limit,
+            f"{p.lift_limit / 1e3:.1f}",
+            tilt_limit,
+        )
     out.print(over)
     out.print(f"static tipping load: {tip.load:.0f} kg", level="result")
 
@@ -127,10 +159,15 @@ def loadcases(
 
     try:
         with Progress(
-            TextColumn("load cases"), BarColumn(), MofNCompleteColumn(),
-            TextColumn("{task.fields[last]}"), TimeElapsedColumn(), console=err,
-            transient=True, disable=not err.is_terminal,
-        ) as bar:  # fmt: skip
+            TextColumn("load cases"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[last]}"),
+            TimeElapsedColumn(),
+            console=err,
+            transient=True,
+            disable=not err.is_terminal,
+        ) as bar:
             task = bar.add_task("loadcases", total=None, last="")
 
             def on_case(name, ok, done, total):

@@ -63,9 +63,15 @@ def sweep(
                 bar.update(task, completed=done, total=total, last=f"{outcome.name}{mark}")
 
             summary = api.sweep(
-                sweep_file, output, workers=workers, scheduler=scheduler, resume=resume,
-                histories=histories, on_case=on_case, overwrite=overwrite,
-            ).summary  # fmt: skip
+                sweep_file,
+                output,
+                workers=workers,
+                scheduler=scheduler,
+                resume=resume,
+                histories=histories,
+                on_case=on_case,
+                overwrite=overwrite,
+            ).summary
     except LoadcalcError as exc:
         fail(str(exc))
     except OSError as exc:
@@ -241,10 +247,12 @@ def report(
     governing: Annotated[int, typer.Option(help="governing cases plotted over time")] = 3,
     stall: Annotated[
         Path | None,
-        typer.Option(help="results of `loadcalc loadcases`: the sweep's pins against its "
-                     "relief-stall envelope"),
+        typer.Option(
+            help="results of `loadcalc loadcases`: the sweep's pins against its "
+            "relief-stall envelope"
+        ),
     ] = None,
-):  # fmt: skip
+):
     """Write a report of a run's, a sweep's or a load-case catalogue's results: tables and
     plots (Markdown or HTML).
 

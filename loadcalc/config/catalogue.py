@@ -46,9 +46,11 @@ class CatalogueCase(Strict):
         min_length=1, description="the standard or practice the case follows, as cited [-]"
     )
     design_factor: float = Field(
-        default=1.0, gt=0.0, le=5.0,
+        default=1.0,
+        gt=0.0,
+        le=5.0,
         description="factor on every load of the case, self-weight included [-]",
-    )  # fmt: skip
+    )
     description: str = Field(default="", description="free text [-]")
     circuit: Literal["tilt", "lift"] | None = Field(
         default=None, description="breakout: the circuit at relief [-]"
@@ -61,25 +63,33 @@ class CatalogueCase(Strict):
         description="breakout: lift-cylinder length of the pose (default: edge at ground) [m]",
     )
     fraction: float = Field(
-        default=0.5, gt=0.0, le=1.0,
+        default=0.5,
+        gt=0.0,
+        le=1.0,
         description="rated_load: fraction of the static tipping load (ISO 14397-1: 0.5) [-]",
-    )  # fmt: skip
+    )
     against: Literal["edge", "stops"] | None = Field(
         default=None, description="relief_stall: the pinned cutting edge or the stop blocks [-]"
     )
     grid: int = Field(
-        default=41, ge=2, le=401,
+        default=41,
+        ge=2,
+        le=401,
         description="relief_stall: lengths per cylinder stroke of the pose grid [-]",
-    )  # fmt: skip
+    )
     refine: int = Field(
-        default=2, ge=0, le=5,
+        default=2,
+        ge=0,
+        le=5,
         description="relief_stall: refinements around the governing poses [-]",
-    )  # fmt: skip
+    )
     tyre_friction: float | None = Field(
-        default=None, gt=0.0, le=1.5,
+        default=None,
+        gt=0.0,
+        le=1.5,
         description="relief_stall: the tyres' friction coefficient μ_d on this case's floor, "
         "in place of the machine file's vehicle.tyre_friction [-]",
-    )  # fmt: skip
+    )
     pose: Name | dict[Name, PositiveFloat] | None = Field(
         default=None,
         description="static: a named pose of the machine file, or every cylinder's length [m]",
@@ -148,8 +158,13 @@ def load_catalogue(path: str | Path) -> tuple[Catalogue, Machine, dict]:
         tool = machine.tool
         for j, load in enumerate(case.loads):
             if tool is None or load.point not in machine.bodies[tool.body].points:
-                issues.append(Issue(str(path), f"cases[{k}].loads[{j}].point",
-                                    f"'{load.point}' is not a point of the tool body"))  # fmt: skip
+                issues.append(
+                    Issue(
+                        str(path),
+                        f"cases[{k}].loads[{j}].point",
+                        f"'{load.point}' is not a point of the tool body",
+                    )
+                )
     if issues:
         raise ConfigError(issues)
     return cat, machine, data

@@ -193,3 +193,19 @@ class Hydraulics(Strict):
     )
     pump: Pump = Field(description="the load-sensing pump")
     functions: dict[str, Function] = Field(description="one control valve per function, by name")
+
+    def function_of(self, cylinder: str) -> Function | None:
+        """The function whose valve drives ``cylinder`` (at most one: config.checks), or None."""
+        return next((f for f in self.functions.values() if f.cylinder == cylinder), None)
+
+    def port_relief(self, cylinder: str) -> float | None:
+        """The cracking pressure of ``cylinder``'s port reliefs [Pa]: the one lookup of it
+        (None: no valve drives the cylinder)."""
+        function = self.function_of(cylinder)
+        return None if function is None else function.port_relief_pressure
+
+    def relief_limit(self, cylinder: str) -> float:
+        """The pressure that limits a sustained force of ``cylinder`` [Pa]: the pump's relief,
+        capped by the cylinder's port relief where a valve drives it."""
+        port = self.port_relief(cylinder)
+        return self.pump.relief_pressure if port is None else min(self.pump.relief_pressure, port)

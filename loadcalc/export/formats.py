@@ -24,11 +24,29 @@ REFERENCE_NODE0 = 9001  # Abaqus and Nastran reference nodes: 9001, 9002, … in
 MASS_CENTRE_GRID = 9000  # the skeleton's mass-centre grid (CONM2)
 
 CSV_COLUMNS = (
-    "load_case", "title", "case", "time [s]", "phase", "mechanism", "point", "x [m]", "y [m]",
-    "fx [N]", "fy [N]", "mz [N*m]", "gx [m/s^2]", "gy [m/s^2]", "ax_origin [m/s^2]",
-    "ay_origin [m/s^2]", "omega [rad/s]", "alpha [rad/s^2]", "mass [kg]", "inertia [kg*m^2]",
-    "xc [m]", "yc [m]",
-)  # fmt: skip
+    "load_case",
+    "title",
+    "case",
+    "time [s]",
+    "phase",
+    "mechanism",
+    "point",
+    "x [m]",
+    "y [m]",
+    "fx [N]",
+    "fy [N]",
+    "mz [N*m]",
+    "gx [m/s^2]",
+    "gy [m/s^2]",
+    "ax_origin [m/s^2]",
+    "ay_origin [m/s^2]",
+    "omega [rad/s]",
+    "alpha [rad/s^2]",
+    "mass [kg]",
+    "inertia [kg*m^2]",
+    "xc [m]",
+    "yc [m]",
+)
 """One schema: a row per point load of a case; the case's inertia-relief data and the part's
 mass properties repeated on each of its rows, each in its own column with its unit."""
 
@@ -60,8 +78,15 @@ def to_csv(part: str, cases: list[PartLoadCase]) -> str:
     w.writerow(CSV_COLUMNS)
     for k, lc in enumerate(cases, 1):
         head = [k, lc.title, lc.case, repr(float(lc.time)), lc.phase, lc.mechanism]
-        tail = [*lc.gravity, *lc.accel_origin, lc.omega, lc.alpha, lc.mass, lc.inertia,
-                *lc.mass_centre]  # fmt: skip
+        tail = [
+            *lc.gravity,
+            *lc.accel_origin,
+            lc.omega,
+            lc.alpha,
+            lc.mass,
+            lc.inertia,
+            *lc.mass_centre,
+        ]
         for p in lc.loads:  # every number as the shortest text that reads back exactly
             nums = [*p.point, *p.force, p.moment, *tail]
             w.writerow(head + [p.name] + [repr(float(v)) for v in nums])
@@ -174,8 +199,15 @@ def to_nastran_deck(part: str, cases: list[PartLoadCase]) -> str:
     out = comment(
         f"loadcalc: SOL 101 deck of part '{part}' (N, m, s; part frame), {len(cases)} load cases"
     )
-    out += ["SOL 101", "CEND", f"TITLE = loadcalc load cases of part {part}", "ECHO = NONE",
-           "DISPLACEMENT = ALL", "SPCFORCES = ALL", "FORCE = ALL"]  # fmt: skip
+    out += [
+        "SOL 101",
+        "CEND",
+        f"TITLE = loadcalc load cases of part {part}",
+        "ECHO = NONE",
+        "DISPLACEMENT = ALL",
+        "SPCFORCES = ALL",
+        "FORCE = ALL",
+    ]
     for k, lc in enumerate(cases, 1):
         governs = ", ".join(g.removeprefix("joint.") for g in lc.governs) or lc.label
         why = ": ".join(x for x in (lc.phase, lc.mechanism) if x)
@@ -213,7 +245,7 @@ def to_nastran_deck(part: str, cases: list[PartLoadCase]) -> str:
             0.0,
             0.0,
             lc0.inertia,
-        ),  # fmt: skip
+        ),
         card16("SUPORT", MASS_CENTRE_GRID, "126"),
         card16("MAT1", 1, 2.1e11, None, 0.3),  # massless: the part's mass is the CONM2
         card16("PBAR", 1, 1, 0.01, 1e-4, 1e-4, 1e-4, 0.0),
@@ -224,7 +256,17 @@ def to_nastran_deck(part: str, cases: list[PartLoadCase]) -> str:
     return "\n".join(out) + "\n"
 
 
-WRITERS = {"csv": to_csv, "ansys": to_apdl, "abaqus": to_abaqus, "nastran": to_nastran,
-           "nastran-deck": to_nastran_deck}  # fmt: skip
-SUFFIXES = {"csv": ".csv", "ansys": ".mac", "abaqus": ".inp", "nastran": ".bdf",
-            "nastran-deck": ".dat"}  # default -o  # fmt: skip
+WRITERS = {
+    "csv": to_csv,
+    "ansys": to_apdl,
+    "abaqus": to_abaqus,
+    "nastran": to_nastran,
+    "nastran-deck": to_nastran_deck,
+}
+SUFFIXES = {
+    "csv": ".csv",
+    "ansys": ".mac",
+    "abaqus": ".inp",
+    "nastran": ".bdf",
+    "nastran-deck": ".dat",
+}  # default -o

@@ -75,10 +75,18 @@ def part_pins(machine: Machine, part: str) -> list[tuple[str, str, float]]:
 
 
 def part_load_case(
-    machine: Machine, part: str, names: tuple[str, ...], values: np.ndarray, label: str,
-    case: str, time: float, *, phase: str = "", mechanism: str = "",
+    machine: Machine,
+    part: str,
+    names: tuple[str, ...],
+    values: np.ndarray,
+    label: str,
+    case: str,
+    time: float,
+    *,
+    phase: str = "",
+    mechanism: str = "",
     loads: tuple[tuple[str, str, str], ...] = (),
-) -> PartLoadCase:  # fmt: skip
+) -> PartLoadCase:
     """The part's free body at one instant, from the concurrent channel values of a row (and
     the row's phase and mechanism, carried into the load case's label text); ``loads`` are the
     (name, body, point) of the run's prescribed loads (Run.load_points())."""
@@ -132,9 +140,21 @@ def part_load_case(
     a_o_w = a_cm_w - alpha * np.array([-r[1], r[0]]) + omega**2 * r
     a_o, a_cm = to_part @ a_o_w, to_part @ a_cm_w
     return PartLoadCase(
-        label, case, time, tuple(merged), body.mass, body.inertia, tuple(body.mass_centre),
-        (g[0], g[1]), (a_o[0], a_o[1]), (a_cm[0], a_cm[1]), omega, alpha, phase, mechanism,
-    )  # fmt: skip
+        label,
+        case,
+        time,
+        tuple(merged),
+        body.mass,
+        body.inertia,
+        tuple(body.mass_centre),
+        (g[0], g[1]),
+        (a_o[0], a_o[1]),
+        (a_cm[0], a_cm[1]),
+        omega,
+        alpha,
+        phase,
+        mechanism,
+    )
 
 
 def _merge(loads: list[PointLoad], pins: set[str]) -> list[PointLoad]:
@@ -190,10 +210,17 @@ def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
         r = rows[0]
         governs = tuple(f"{table.channel[i]} {table.kind[i]}" for i in rows)
         lc = part_load_case(
-            table.machines[case], part, table.names, table.concurrent[r], governs[0], case,
-            time, phase=table.phase[r], mechanism=table.mechanism[r],
+            table.machines[case],
+            part,
+            table.names,
+            table.concurrent[r],
+            governs[0],
+            case,
+            time,
+            phase=table.phase[r],
+            mechanism=table.mechanism[r],
             loads=points[case],
-        )  # fmt: skip
+        )
         cases.append(replace(lc, governs=governs))
     return cases
 

@@ -45,8 +45,13 @@ def _tolerance_text(c: Change) -> str:
     return f"tolerance {c.tolerance:.1%}{source}"
 
 
-WORDS = {"grew": "grew", "shrank": "shrank", "same": "within tolerance", "skipped": "skipped",
-         "moved": "moved (a motion, not a load: passes)"}  # fmt: skip
+WORDS = {
+    "grew": "grew",
+    "shrank": "shrank",
+    "same": "within tolerance",
+    "skipped": "skipped",
+    "moved": "moved (a motion, not a load: passes)",
+}
 
 
 def _message(c: Change) -> str:

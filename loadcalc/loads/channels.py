@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loadcalc.mechanics.stop_geometry import pad_force, penetration, stop_geometry
+from loadcalc.mechanics.stop_geometry import pad_force, penetration
 from loadcalc.numeric.model import NumericModel
 from loadcalc.simulation.histories import TimeHistories
 
@@ -98,7 +98,7 @@ def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarra
     out: dict[str, np.ndarray] = {}
     bodies = [b.name for b in model.topology.bodies]
     for name in model.machine.stops:
-        geo = stop_geometry(model.machine, name)
+        geo = model.stops[name]
         force = th.loads[:, list(model.load_names).index(f"Fn_{name}")]
         a_body = th.angle[:, bodies.index(geo.body)]
         a_carrier = th.angle[:, bodies.index(geo.carrier)] if geo.carrier else np.zeros_like(force)

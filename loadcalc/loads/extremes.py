@@ -85,8 +85,18 @@ def sweep_extremes(cases: list[tuple[str, PeakTable]]) -> SweepExtremes:
         values = np.array([table.value[r] for _, table in cases])
         k = int(np.argmax(values) if kind == "max" else np.argmin(values))
         case, table = cases[k]
-        rows.append((channel, kind, case, table.time[r], table.value[r], table.concurrent[r],
-                     table.phase[r], table.mechanism[r]))  # fmt: skip
+        rows.append(
+            (
+                channel,
+                kind,
+                case,
+                table.time[r],
+                table.value[r],
+                table.concurrent[r],
+                table.phase[r],
+                table.mechanism[r],
+            )
+        )
     return SweepExtremes(
         channel=tuple(r[0] for r in rows),
         kind=tuple(r[1] for r in rows),

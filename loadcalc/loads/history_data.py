@@ -36,6 +36,11 @@ def history_data(model: NumericModel, th) -> HistoryData:
     v = th.soil.values
     soil = {k: v[k] for k in ("f_h", "f_v", "moment", "horizontal_load", "vehicle_speed")}
     return HistoryData(
-        th.t, pressures, pins, soil, v["phase"].astype(int), th.soil.phase_names,
+        th.t,
+        pressures,
+        pins,
+        soil,
+        v["phase"].astype(int),
+        th.soil.phase_names,
         th.soil.payload_mass,
-    )  # fmt: skip
+    )

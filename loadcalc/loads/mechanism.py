@@ -80,14 +80,21 @@ def machine_limits(machine: Machine) -> Limits:
         lo.append(cyl.length_min)
         hi.append(cyl.length_max)
         cushion.append(getattr(cyl.end_stop, "cushion_length", 0.0))
-        relief.append(np.nan if f is None else f.port_relief_pressure)
+        port = hyd.port_relief(cname) if hyd is not None else None
+        relief.append(np.nan if port is None else port)
         dead.append(np.inf if f is None else _dead_band(f.valve_throw, f.valve_area))
     return Limits(
-        tuple(names), tuple(funcs), np.array(lo), np.array(hi), np.array(cushion),
-        np.array(relief), np.array(dead),
-        np.inf if hyd is None else hyd.pump.relief_pressure, tuple(machine.stops),
+        tuple(names),
+        tuple(funcs),
+        np.array(lo),
+        np.array(hi),
+        np.array(cushion),
+        np.array(relief),
+        np.array(dead),
+        np.inf if hyd is None else hyd.pump.relief_pressure,
+        tuple(machine.stops),
         machine.gravity,
-    )  # fmt: skip
+    )
 
 
 def _dead_band(throws, areas) -> float:
@@ -142,8 +149,10 @@ def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
         head_cushion = length > lim.length_max[i] - lim.cushion[i]
         if np.isfinite(lim.port_relief[i]):
             cracking = (1.0 - PRESSURE_TOL) * lim.port_relief[i]
-            relief += [(f"relief {c} piston port", (p_pis >= cracking) & ~cap_cushion),
-                       (f"relief {c} rod port", (p_rod >= cracking) & ~head_cushion)]  # fmt: skip
+            relief += [
+                (f"relief {c} piston port", (p_pis >= cracking) & ~cap_cushion),
+                (f"relief {c} rod port", (p_rod >= cracking) & ~head_cushion),
+            ]
         u = throw.get(c, np.zeros(n))
         held = np.zeros(n, dtype=bool)
         for p, side in ((p_pis, 1.0), (p_rod, -1.0)):
@@ -156,8 +165,10 @@ def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
         ends += [(f"end stop {c} retracted", at_min), (f"end stop {c} extended", at_max)]
         near_min = cap_cushion & (speed < -SPEED_TOL)
         near_max = head_cushion & (speed > SPEED_TOL)
-        cushions += [(f"cushion {c} retracted", near_min & ~at_min),
-                     (f"cushion {c} extended", near_max & ~at_max)]  # fmt: skip
+        cushions += [
+            (f"cushion {c} retracted", near_min & ~at_min),
+            (f"cushion {c} extended", near_max & ~at_max),
+        ]
     return relief, pump, ends, cushions
 
 
@@ -244,9 +255,13 @@ def sample_phases(n: int, codes: np.ndarray | None = None, names=()) -> np.ndarr
 
 
 def classify(
-    machine: Machine, ch: Channels, throw: Mapping[str, np.ndarray], soil=None,
-    wedge_transfer_time: float = 0.0, loads: tuple[str, ...] = (),
-) -> SampleLabels:  # fmt: skip
+    machine: Machine,
+    ch: Channels,
+    throw: Mapping[str, np.ndarray],
+    soil=None,
+    wedge_transfer_time: float = 0.0,
+    loads: tuple[str, ...] = (),
+) -> SampleLabels:
     """Phase and mechanism of every sample of a run; ``soil`` is the run's
     :class:`~loadcalc.simulation.histories.SoilHistories` (None without soil),
     ``wedge_transfer_time`` [s] the run's ``dig.wedge_transfer_time`` and ``loads`` the names

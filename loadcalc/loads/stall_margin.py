@@ -116,9 +116,12 @@ class PinMargin:
 
 
 def stall_margins(
-    joints: tuple[str, ...], forces: np.ndarray, rows: tuple[str, ...],
-    stall_joints: tuple[str, ...], hulls: list,
-) -> list[PinMargin]:  # fmt: skip
+    joints: tuple[str, ...],
+    forces: np.ndarray,
+    rows: tuple[str, ...],
+    stall_joints: tuple[str, ...],
+    hulls: list,
+) -> list[PinMargin]:
     """Per pin, its load ratio and margins (module doc) for the forces ``forces`` (n_row,
     n_joint, 2) [N] of the extreme rows named ``rows``, against the stall hulls (one per
     ``stall_joints``). Raises ValueError when the two name different pins (other machines)."""

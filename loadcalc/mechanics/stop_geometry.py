@@ -77,9 +77,19 @@ def stop_geometry(machine: Machine, name: str) -> StopGeometry:
     radius = float(np.hypot(*r_carrier))
     tangent = np.array([-r_carrier[1], r_carrier[0]]) / radius
     return StopGeometry(
-        name, stop.body, carrier, jname, hinge_body, hinge_carrier, pad, float(reference),
-        contact, sign, radius, -sign * tangent,
-    )  # fmt: skip
+        name,
+        stop.body,
+        carrier,
+        jname,
+        hinge_body,
+        hinge_carrier,
+        pad,
+        float(reference),
+        contact,
+        sign,
+        radius,
+        -sign * tangent,
+    )
 
 
 def relative_rotation(geo: StopGeometry, angle_body, angle_carrier):

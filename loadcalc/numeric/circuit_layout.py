@@ -1,6 +1,7 @@
-"""Column layout of the circuit arrays the compiled system right-hand side takes
-(``numeric/system.tmpl``), packed by :mod:`loadcalc.simulation.arrays`: one definition for
-the packer and the kernel. SI units."""
+"""Column layout of the circuit arrays the compiled right-hand side takes
+(:mod:`loadcalc.numeric.kernels.circuit`), packed by :mod:`loadcalc.simulation.arrays`: one
+definition for the packer and the kernels (docs/nomenclature.md, "The kernels' arrays"). SI
+units."""
 
 # per-cylinder parameter table fpar (all cylinders of a function together)
 FP_AP = 0  # piston area A_pis [m²]

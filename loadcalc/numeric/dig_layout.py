@@ -43,5 +43,12 @@ OBS_NAMES = (
 )
 N_OBS = len(OBS_NAMES)
 (
-    OB_SPEED, OB_ENGAGED, OB_RAKE, OB_MASS, OB_VOLUME, OB_DEPTH, OB_ROLL_MARGIN, OB_WEDGE,
-) = range(N_OBS)  # fmt: skip
+    OB_SPEED,
+    OB_ENGAGED,
+    OB_RAKE,
+    OB_MASS,
+    OB_VOLUME,
+    OB_DEPTH,
+    OB_ROLL_MARGIN,
+    OB_WEDGE,
+) = range(N_OBS)

@@ -109,6 +109,11 @@ def no_servo(n_cyl: int) -> Servo:
 def no_dig(n_cyl: int) -> Dig:
     """The Dig of a run without soil (phase 0; arrays of the right types, never read)."""
     return Dig(
-        0, np.zeros(n_cyl), np.zeros(C.N_SP), np.zeros(C.N_DP), np.zeros(2),
-        np.zeros(L.N_DI, dtype=np.int64), np.zeros(L.N_DF),
-    )  # fmt: skip
+        0,
+        np.zeros(n_cyl),
+        np.zeros(C.N_SP),
+        np.zeros(C.N_DP),
+        np.zeros(2),
+        np.zeros(L.N_DI, dtype=np.int64),
+        np.zeros(L.N_DF),
+    )

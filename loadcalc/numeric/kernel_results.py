@@ -24,6 +24,53 @@ STATUS_STEP_TOO_SMALL, STATUS_NOT_FINITE = int(Status.STEP_TOO_SMALL), int(Statu
 """The codes as plain integers, for the compiled integrator."""
 
 
+class Settings(NamedTuple):
+    """The compiled integrator's settings (:func:`integrate_case`)."""
+
+    rtol: float
+    atol: np.ndarray  # (n_y,) absolute tolerance per state
+    max_step: float  # [s]
+    max_order: int  # of the NDF formulas, 1–5
+
+
+class Events(NamedTuple):
+    """A segment's terminal events: for each, the observable it watches (an index of
+    loadcalc.numeric.dig_layout OBS_NAMES), its threshold and direction (+1 rising, −1
+    falling, 0 either); and a time event, reported as event index ``observable.size``."""
+
+    observable: np.ndarray  # (k,) int
+    threshold: np.ndarray  # (k,)
+    direction: np.ndarray  # (k,) int
+    time: float  # [s], inf: none
+
+
+class Linear(NamedTuple):
+    """The simplified Newton iteration's linear algebra, carried from step to step."""
+
+    jac: np.ndarray  # (n_y, n_y) Jacobian of the right-hand side
+    lu: np.ndarray  # (n_y, n_y) LU factors of I − c·jac
+    piv: np.ndarray  # (n_y,) int: their pivots
+    lu_ok: bool  # lu factorises I − c·jac for the step's current c
+    current: bool  # jac was evaluated in the step being attempted
+    eta: float  # the contraction estimate of the last Newton solve
+
+
+class Step(NamedTuple):
+    """The outcome of attempting steps from one state until one is accepted."""
+
+    ok: bool  # False: the step size fell below the time resolution first
+    t: float  # [s] the accepted state's time
+    y: np.ndarray  # the accepted state
+    dd: np.ndarray  # its Newton correction (the next backward difference)
+    h_abs: float  # [s] the accepted step size
+    n_equal: int  # steps taken at this size and order
+    n_iter: int  # Newton iterations of the accepted step
+    error_norm: float  # its error estimate (≤ 1)
+    scale: np.ndarray  # atol + rtol·|y|
+    safety: float  # the step-size safety factor
+    linear: Linear
+
+
 class Integration(NamedTuple):
     """One call of the compiled integrator (:func:`integrate_case`)."""
 

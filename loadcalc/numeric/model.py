@@ -12,14 +12,17 @@ import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
 from loadcalc.core.errors import AssemblyError
-from loadcalc.mechanics.stop_geometry import stop_geometry
+from loadcalc.mechanics.stop_geometry import StopGeometry, stop_geometry
 from loadcalc.mechanics.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
 from loadcalc.numeric.kernel_args import Linkage
 
 
-def parameter_vector(keys: tuple[tuple[str, ...], ...], machine: Machine) -> np.ndarray:
-    """Numbers for the model's parameter symbols, in their order (cylinder parts × count)."""
+def parameter_vector(
+    keys: tuple[tuple[str, ...], ...], machine: Machine, stops: dict[str, StopGeometry]
+) -> np.ndarray:
+    """Numbers for the model's parameter symbols, in their order (cylinder parts × count);
+    ``stops``: the geometry of the machine's stop blocks."""
     parts = {}
     for cname, cyl in machine.cylinders.items():
         parts[f"{cname}_barrel"] = (cyl.barrel, cyl.count)
@@ -42,7 +45,7 @@ def parameter_vector(keys: tuple[tuple[str, ...], ...], machine: Machine) -> np.
         elif kind == "cg":
             values.append(parts[key[1]][0].cg_distance)
         elif kind == "stop":  # contact normal in the carrier frame
-            values.append(stop_geometry(machine, key[1]).normal[0 if key[2] == "nx" else 1])
+            values.append(stops[key[1]].normal[0 if key[2] == "nx" else 1])
         else:  # pragma: no cover - keys come from symbolic.py
             raise KeyError(key)
     return np.array(values, dtype=float)
@@ -67,22 +70,25 @@ class NumericModel:
     """Kane equations and kinematics of one machine, evaluated numerically."""
 
     def __init__(
-        self, machine: Machine, compiled: CompiledModel | None = None, jit=None,
+        self,
+        machine: Machine,
+        compiled: CompiledModel | None = None,
+        jit=None,
         loads: tuple[tuple[str, str, str], ...] = (),
-    ):  # fmt: skip
+    ):
         """``loads``: the (name, body, point) of a run's prescribed loads (Run.load_points())."""
         self.machine = machine
         self.topology: Topology = build_topology(machine, loads)
         self.compiled = compiled or load_or_derive(self.topology, jit=jit)
         self.k = self.compiled.module
-        self.prm = parameter_vector(self.compiled.param_keys, machine)
+        self.stops = {name: stop_geometry(machine, name) for name in machine.stops}
+        """Every stop block's geometry, by name (derived once, here)."""
+        self.prm = parameter_vector(self.compiled.param_keys, machine, self.stops)
         self.n_ind = len(self.topology.q_ind)
         self.n_dep = len(self.topology.q_dep)
         self.load_names = self.topology.load_names
         # the load channels are [gravity, F_<cylinder> (n_ind), external loads (n_ext)]
         self.n_ext = len(self.load_names) - 1 - self.n_ind
-        self.stops = {name: stop_geometry(machine, name) for name in machine.stops}
-        """Every stop block's geometry, by name (derived once, here)."""
         self.newton_tol = 1e-12
         self.newton_max_iter = 25
         self._guess = self.design_pose()[self.n_ind :]

@@ -151,8 +151,11 @@ def _instant(t: TableRows, i: int, static: bool) -> tuple[str, ...]:
     if not static:
         return (f"{t.time[i]:.3f}",)
     col = {n: k for k, n in enumerate(t.names)}
-    lengths = [(n.split(".")[1], t.concurrent[i, k]) for n, k in col.items()
-               if n.startswith("cylinder.") and n.endswith(".length")]  # fmt: skip
+    lengths = [
+        (n.split(".")[1], t.concurrent[i, k])
+        for n, k in col.items()
+        if n.startswith("cylinder.") and n.endswith(".length")
+    ]
     return (f"{int(t.time[i])}", ", ".join(f"{c} {v:.4f}" for c, v in lengths))
 
 
@@ -170,9 +173,10 @@ def _by_mechanism(t: TableRows, top: int, static: bool = False) -> list[Block]:
         largest[u] = max(largest.get(u, 0.0), abs(v))
     share = [abs(v) / (largest[u] or 1.0) for v, u in zip(t.value, units, strict=True)]
     order = [
-        i for i in np.argsort(-np.array(share), kind="stable")
+        i
+        for i in np.argsort(-np.array(share), kind="stable")
         if t.channel[i].startswith(("joint.", "cylinder."))
-    ]  # fmt: skip
+    ]
     groups: dict[str, list[int]] = {}
     for i in order[:top]:
         groups.setdefault(t.mechanism[i] or UNCLASSIFIED, []).append(i)
@@ -182,8 +186,17 @@ def _by_mechanism(t: TableRows, top: int, static: bool = False) -> list[Block]:
         cells = []
         for i in rows:
             value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-            cells.append((t.channel[i], t.kind[i], value, unit, t.case[i],
-                          *_instant(t, i, static), t.phase[i]))  # fmt: skip
+            cells.append(
+                (
+                    t.channel[i],
+                    t.kind[i],
+                    value,
+                    unit,
+                    t.case[i],
+                    *_instant(t, i, static),
+                    t.phase[i],
+                )
+            )
         caption = f"The largest pin and cylinder rows governed by {mechanism}"
         blocks += [("h3", f"Governed by: {mechanism}"), ("table", Table(header, cells, caption))]
     return blocks
@@ -205,8 +218,11 @@ def _mechanism_summary(t: TableRows) -> Table:
     cells = []
     for m in ordered:
         i = peak[m]
-        pin = ("–", "–", "–") if i is None else (
-            f"{t.channel[i]} {t.kind[i]}", _scaled(t.value[i], "N")[0], t.case[i])  # fmt: skip
+        pin = (
+            ("–", "–", "–")
+            if i is None
+            else (f"{t.channel[i]} {t.kind[i]}", _scaled(t.value[i], "N")[0], t.case[i])
+        )
         phases = ", ".join(sorted({t.phase[j] for j in rows[m]} - {""}))
         cells.append((m, str(len(rows[m])), *pin, phases))
     header = ("mechanism", "rows", "largest pin force", "kN", "case", "phases")
@@ -215,13 +231,31 @@ def _mechanism_summary(t: TableRows) -> Table:
 
 def _every_row(t: TableRows, source: str, static: bool = False) -> Table:
     """One line per row of the extreme (or peak) table, in its order."""
-    header = ("channel", "kind", "value", "unit", "case", *_instant_header(static), "phase",
-              "mechanism")  # fmt: skip
+    header = (
+        "channel",
+        "kind",
+        "value",
+        "unit",
+        "case",
+        *_instant_header(static),
+        "phase",
+        "mechanism",
+    )
     cells = []
     for i in range(len(t.channel)):
         value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-        cells.append((t.channel[i], t.kind[i], value, unit, t.case[i], *_instant(t, i, static),
-                      t.phase[i], t.mechanism[i] or UNCLASSIFIED))  # fmt: skip
+        cells.append(
+            (
+                t.channel[i],
+                t.kind[i],
+                value,
+                unit,
+                t.case[i],
+                *_instant(t, i, static),
+                t.phase[i],
+                t.mechanism[i] or UNCLASSIFIED,
+            )
+        )
     return Table(header, cells, f"Every row of {source} ({len(cells)} rows), in its order")
 
 
@@ -288,34 +322,47 @@ def sweep_blocks(
     name = manifest.get("sweep", results.name)
     sweep_file = Path(manifest["sweep_file"]).name if manifest.get("sweep_file") else ""
     with h5py.File(results / "extremes.h5", "r") as f:
-        attrs = {k: _text(f.attrs[k]) for k in ("inputs_sha256", "loadcalc_version", "created_utc")
-                 if k in f.attrs}  # fmt: skip
+        attrs = {
+            k: _text(f.attrs[k])
+            for k in ("inputs_sha256", "loadcalc_version", "created_utc")
+            if k in f.attrs
+        }
         joints = tuple(_text(j) for j in f["envelope"].attrs["joints"])
         env = f["envelope"][()]
     version = attrs.get("loadcalc_version") or (read_marker(results) or {}).get("version", "")
     written = attrs.get("created_utc") or _utc((results / "extremes.h5").stat().st_mtime)
     source = "catalogue" if catalogue else "sweep"
-    facts = Facts([
-        ("Machine" if len(set(machines.values())) == 1 else "Machines", _machines(machines)),
-        (f"{source.capitalize()} file", sweep_file or "not recorded"),
-        (f"Inputs hash (SHA-256 of the {source} file and every file it names)",
-         attrs.get("inputs_sha256") or manifest.get("inputs") or "not recorded"),
-        ("Cases", f"{len(cases)} ({len(cases) - len(failed)} done, {len(failed)} failed)"),
-        ("loadcalc", f"{__version__} (this report); {version or 'unknown'} (the {source})"),
-        ("Results written (UTC)", written),
-        ("Report written (UTC)", _now()),
-        ("Results folder", results.resolve().name),
-    ])  # fmt: skip
+    facts = Facts(
+        [
+            ("Machine" if len(set(machines.values())) == 1 else "Machines", _machines(machines)),
+            (f"{source.capitalize()} file", sweep_file or "not recorded"),
+            (
+                f"Inputs hash (SHA-256 of the {source} file and every file it names)",
+                attrs.get("inputs_sha256") or manifest.get("inputs") or "not recorded",
+            ),
+            ("Cases", f"{len(cases)} ({len(cases) - len(failed)} done, {len(failed)} failed)"),
+            ("loadcalc", f"{__version__} (this report); {version or 'unknown'} (the {source})"),
+            ("Results written (UTC)", written),
+            ("Report written (UTC)", _now()),
+            ("Results folder", results.resolve().name),
+        ]
+    )
     blocks: list[Block] = [
-        ("h1", f"loadcalc report: {'load cases' if catalogue else 'sweep'} {name}, "
-               f"{_machine_title(machines)}"),
+        (
+            "h1",
+            f"loadcalc report: {'load cases' if catalogue else 'sweep'} {name}, "
+            f"{_machine_title(machines)}",
+        ),
         ("facts", facts),
         ("h2", "Governing load cases (largest extremes) by mechanism"),
-        ("p", "Each row is a balanced load case: extremes.csv holds every channel at that "
-              "instant (all pin forces, the body accelerations and the applied loads), and the "
-              "phase and mechanism governing it (docs/results.md)."),
+        (
+            "p",
+            "Each row is a balanced load case: extremes.csv holds every channel at that "
+            "instant (all pin forces, the body accelerations and the applied loads), and the "
+            "phase and mechanism governing it (docs/results.md).",
+        ),
         *_by_mechanism(table, top, catalogue),
-    ]  # fmt: skip
+    ]
     if catalogue:
         blocks += _catalogue_blocks(results, figures)
     if failed:
@@ -323,41 +370,72 @@ def sweep_blocks(
         header = ("case", "parameters", "error")
         blocks += [("h2", "Failed cases"), ("table", Table(header, rows, "Cases that failed"))]
     _save(envelope_figure(joints, env), figures / "envelopes.png")
-    alt = (f"Polar plots of the pin-force envelopes of {len(joints)} pins ({', '.join(joints)})"
-           f" in their body frames: for each 10° direction sector the largest force in kN over "
-           f"all {len(cases) - len(failed)} finished cases. The largest sector force is "
-           f"{env.max() / 1e3:.1f} kN at {joints[int(np.argmax(env.max(axis=1)))]}; the numbers "
-           "are in envelope.csv.")  # fmt: skip
-    blocks += [("h2", "Pin-force envelopes (body frames, all cases)"),
-               ("img", Figure(figures / "envelopes.png", alt))]  # fmt: skip
+    alt = (
+        f"Polar plots of the pin-force envelopes of {len(joints)} pins ({', '.join(joints)})"
+        f" in their body frames: for each 10° direction sector the largest force in kN over "
+        f"all {len(cases) - len(failed)} finished cases. The largest sector force is "
+        f"{env.max() / 1e3:.1f} kN at {joints[int(np.argmax(env.max(axis=1)))]}; the numbers "
+        "are in envelope.csv."
+    )
+    blocks += [
+        ("h2", "Pin-force envelopes (body frames, all cases)"),
+        ("img", Figure(figures / "envelopes.png", alt)),
+    ]
     if stall is not None:
         blocks += stall_blocks(table, stall, figures, checked)
     if catalogue:
         every = _every_row(table, "extremes.csv", static=True)
         blocks += [("h2", "Every extreme row"), ("table", every)]
         return blocks
+    blocks += _fatigue_blocks(results, top)
+    blocks += _history_blocks(results, table, histories, figures, inputs)
+    blocks += [("h2", "Every extreme row"), ("table", _every_row(table, "extremes.csv"))]
+    blocks += [("h2", "Cases"), ("table", _case_table(cases, machines, inputs))]
+    return blocks
+
+
+def _fatigue_blocks(results: Path, top: int) -> list[Block]:
+    """The ``top`` largest damage-equivalent forces of a sweep (fatigue.csv), weighted."""
     fat = _csv(results / "fatigue.csv")
     fat.sort(key=lambda r: -float(r["DEL (weighted)"]))
     rows = []
     for r in [r for r in fat if r["unit"] == "N"][:top]:
-        rows.append((r["channel"], r["m"], _scaled(float(r["DEL (weighted)"]), "N")[0],
-                     _scaled(float(r["DEL (worst case)"]), "N")[0], r["case"]))  # fmt: skip
+        rows.append(
+            (
+                r["channel"],
+                r["m"],
+                _scaled(float(r["DEL (weighted)"]), "N")[0],
+                _scaled(float(r["DEL (worst case)"]), "N")[0],
+                r["case"],
+            )
+        )
     header = ("channel", "m", "DEL", "worst case DEL", "worst case")
     caption = f"The {len(rows)} largest damage-equivalent forces [kN]"
-    blocks += [("h2", "Damage-equivalent loads [kN] (weighted over the sweep)")]
-    blocks += [("table", Table(header, rows, caption))]
-    blocks += _history_blocks(results, table, histories, figures, inputs)
-    blocks += [("h2", "Every extreme row"), ("table", _every_row(table, "extremes.csv"))]
-    params = Table(
+    return [
+        ("h2", "Damage-equivalent loads [kN] (weighted over the sweep)"),
+        ("table", Table(header, rows, caption)),
+    ]
+
+
+def _case_table(cases: list[dict], machines: dict, inputs: dict) -> Table:
+    """Every case of a sweep: its machine, weight, parameters, status, time and inputs hash."""
+    return Table(
         ("case", "machine", "weight", "parameters", "status", "wall [s]", "inputs SHA-256"),
-        [(c["case"], machines.get(c["case"], "–"), c["weight"], c["parameters"], c["status"],
-          c["wall [s]"], inputs[c["case"]].sha256[:12] if c["case"] in inputs else "–")
-         for c in cases],
+        [
+            (
+                c["case"],
+                machines.get(c["case"], "–"),
+                c["weight"],
+                c["parameters"],
+                c["status"],
+                c["wall [s]"],
+                inputs[c["case"]].sha256[:12] if c["case"] in inputs else "–",
+            )
+            for c in cases
+        ],
         f"Every case of the sweep ({len(cases)}); inputs SHA-256: the first 12 digits of the "
         "hash of the case's resolved run",
-    )  # fmt: skip
-    blocks += [("h2", "Cases"), ("table", params)]
-    return blocks
+    )
 
 
 def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
@@ -366,8 +444,11 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
     rows = []
     for r in _csv(results / "loadcases.csv"):
         value = float(r["result"])
-        shown = "–" if value != value else (
-            _scaled(value, r["unit"])[0] + " " + _scaled(value, r["unit"])[1])  # fmt: skip
+        shown = (
+            "–"
+            if value != value
+            else (_scaled(value, r["unit"])[0] + " " + _scaled(value, r["unit"])[1])
+        )
         rows.append((r["case"], r["kind"], r["standard"], r["design factor"], shown, r["note"]))
     header = ("case", "kind", "standard", "design factor", "result", "what sets it")
     caption = (
@@ -385,10 +466,12 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
         png = figures / f"workspace_{r['case']}.png"
         _save(workspace_peaks_figure(cylinders, lengths, joints, peaks, r["case"]), png)
         k = int(np.argmax(peaks.max(axis=0)))
-        alt = (f"Case {r['case']}: for each of {len(joints)} pins, its largest force in kN at "
-               f"each of {len(lengths)} poses, coloured over the {cylinders[0]} and "
-               f"{cylinders[1]} lengths, the pose of its largest ringed; the largest of all is "
-               f"{peaks[:, k].max() / 1e3:.0f} kN at {joints[k]}.")  # fmt: skip
+        alt = (
+            f"Case {r['case']}: for each of {len(joints)} pins, its largest force in kN at "
+            f"each of {len(lengths)} poses, coloured over the {cylinders[0]} and "
+            f"{cylinders[1]} lengths, the pose of its largest ringed; the largest of all is "
+            f"{peaks[:, k].max() / 1e3:.0f} kN at {joints[k]}."
+        )
         blocks += [("h3", f"Where in the workspace: {r['case']}"), ("img", Figure(png, alt))]
     return blocks
 
@@ -424,11 +507,18 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> li
         return f"{100 * x:.1f}" if np.isfinite(x) else "a direction no stall state loads"
 
     rows = [
-        (m.joint, f"{m.sweep_max / 1e3:.1f}", f"{m.stall_max / 1e3:.1f}",
-         f"{m.ratio:.3f}" if np.isfinite(m.ratio) else "∞", pct(m.margin),
-         m.row, pct(m.resultant_margin), "yes" if m.inside else "no")
+        (
+            m.joint,
+            f"{m.sweep_max / 1e3:.1f}",
+            f"{m.stall_max / 1e3:.1f}",
+            f"{m.ratio:.3f}" if np.isfinite(m.ratio) else "∞",
+            pct(m.margin),
+            m.row,
+            pct(m.resultant_margin),
+            "yes" if m.inside else "no",
+        )
         for m in margins
-    ]  # fmt: skip
+    ]
     outside = [m.joint for m in margins if not m.inside]
     verdict = (
         "Every pin's forces here lie inside its relief-stall set: the stall cases cover them."
@@ -436,8 +526,16 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> li
         else f"Outside the relief-stall set: {', '.join(outside)}; those pins need the load "
         "cases here beside the stall cases."
     )
-    header = ("pin", "largest here [kN]", "largest in stall [kN]", "load ratio",
-              "margin [%]", "set by the row", "resultant margin [%]", "inside")  # fmt: skip
+    header = (
+        "pin",
+        "largest here [kN]",
+        "largest in stall [kN]",
+        "load ratio",
+        "margin [%]",
+        "set by the row",
+        "resultant margin [%]",
+        "inside",
+    )
     caption = (
         "Per pin: load ratio r = the smallest scale of the stall set (the convex hull of the "
         "pin's relief-stall forces and zero, joint's body frame) that holds the pin's force of "
@@ -454,13 +552,19 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> li
     ratios, setting = [m.ratio for m in margins], [m.index for m in margins]
     _save(stall_set_figure(joints, hulls, forces, ratios, setting), png)
     worst = max(margins, key=lambda m: m.ratio)
-    alt = (f"Per pin ({', '.join(joints)}), in its body frame in kN: the relief-stall set as a "
-           f"filled polygon and the force of each of the {len(table.channel)} extreme rows here as "
-           "dots, "
-           f"the row that sets the load ratio ringed. The largest ratio is {worst.ratio:.3f} at "
-           f"{worst.joint}; the numbers are in the table above.")  # fmt: skip
-    return [("h2", "Against the relief-stall envelope"), ("p", text),
-            ("table", Table(header, rows, caption)), ("img", Figure(png, alt))]  # fmt: skip
+    alt = (
+        f"Per pin ({', '.join(joints)}), in its body frame in kN: the relief-stall set as a "
+        f"filled polygon and the force of each of the {len(table.channel)} extreme rows here as "
+        "dots, "
+        f"the row that sets the load ratio ringed. The largest ratio is {worst.ratio:.3f} at "
+        f"{worst.joint}; the numbers are in the table above."
+    )
+    return [
+        ("h2", "Against the relief-stall envelope"),
+        ("p", text),
+        ("table", Table(header, rows, caption)),
+        ("img", Figure(png, alt)),
+    ]
 
 
 # --- a run ----------------------------------------------------------------------------------
@@ -473,29 +577,39 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     if inputs is None:
         raise ConfigError([Issue(str(results / RESULTS), "", "no config: run it again")])
     with h5py.File(results / RESULTS, "r") as f:
-        attrs = {k: _text(f.attrs[k]) for k in ("loadcalc_version", "created_utc")
-                 if k in f.attrs}  # fmt: skip
+        attrs = {k: _text(f.attrs[k]) for k in ("loadcalc_version", "created_utc") if k in f.attrs}
         transitions = f["soil/transitions"][()] if "soil" in f else None
     machine = inputs.machine
-    facts = Facts([
-        ("Machine", machine),
-        ("Run file", "not recorded (results.h5 holds the resolved run, not its file name)"),
-        ("Inputs hash (SHA-256 of the resolved run)", inputs.sha256),
-        ("Cases", "1 (a single run)"),
-        ("loadcalc", f"{__version__} (this report); {attrs.get('loadcalc_version', 'unknown')} "
-                     "(the run)"),
-        ("Results written (UTC)", attrs.get("created_utc", "not recorded")),
-        ("Report written (UTC)", _now()),
-        ("Results folder", results.resolve().name),
-    ])  # fmt: skip
-    blocks: list[Block] = [("h1", f"loadcalc report: run {results.resolve().name}, {machine}"),
-                           ("facts", facts)]  # fmt: skip
+    facts = Facts(
+        [
+            ("Machine", machine),
+            ("Run file", "not recorded (results.h5 holds the resolved run, not its file name)"),
+            ("Inputs hash (SHA-256 of the resolved run)", inputs.sha256),
+            ("Cases", "1 (a single run)"),
+            (
+                "loadcalc",
+                f"{__version__} (this report); {attrs.get('loadcalc_version', 'unknown')} "
+                "(the run)",
+            ),
+            ("Results written (UTC)", attrs.get("created_utc", "not recorded")),
+            ("Report written (UTC)", _now()),
+            ("Results folder", results.resolve().name),
+        ]
+    )
+    blocks: list[Block] = [
+        ("h1", f"loadcalc report: run {results.resolve().name}, {machine}"),
+        ("facts", facts),
+    ]
     if transitions is not None:
-        rows = [(_text(r["from_phase"]), _text(r["to_phase"]), f"{r['time']:.3f}",
-                 _text(r["reason"])) for r in transitions]  # fmt: skip
+        rows = [
+            (_text(r["from_phase"]), _text(r["to_phase"]), f"{r['time']:.3f}", _text(r["reason"]))
+            for r in transitions
+        ]
         header = ("from", "to", "time [s]", "ended by")
-        blocks += [("h2", "Dig phases"),
-                   ("table", Table(header, rows, "The dig cycle's phase changes"))]  # fmt: skip
+        blocks += [
+            ("h2", "Dig phases"),
+            ("table", Table(header, rows, "The dig cycle's phase changes")),
+        ]
     blocks += [("h2", "Peak loads by mechanism"), *_by_mechanism(table, top)]
     histories = {"run": results / RESULTS}
     blocks += _history_blocks(results, table, histories, figures, {"run": inputs})
@@ -532,8 +646,9 @@ def _disagreements(t: TableRows, case: str, pins: dict[str, np.ndarray]) -> list
             continue
         got = float(force.max() if t.kind[i] == "max" else force.min())
         if not np.isclose(got, t.value[i], rtol=1e-9, atol=1e-6):
-            out.append(f"{t.channel[i]} {t.kind[i]}: {got / 1e3:.1f} kN, not "
-                       f"{t.value[i] / 1e3:.1f} kN")  # fmt: skip
+            out.append(
+                f"{t.channel[i]} {t.kind[i]}: {got / 1e3:.1f} kN, not {t.value[i] / 1e3:.1f} kN"
+            )
     return out
 
 

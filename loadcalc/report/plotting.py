@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from loadcalc.analysis.kinematics import all_point_positions  # noqa: E402
+from loadcalc.analysis.assembly import all_point_positions  # noqa: E402
 from loadcalc.loads.channels import tool_channels  # noqa: E402
 from loadcalc.loads.history_data import HistoryData, history_data  # noqa: E402
 from loadcalc.numeric.model import NumericModel  # noqa: E402
@@ -67,9 +67,14 @@ def _shade_phases(axes, t: np.ndarray, phase: np.ndarray, names: tuple[str, ...]
         for ax in axes:
             ax.axvspan(t[a], t[b], color=_PHASE_COLOURS.get(code, "white"), lw=0, zorder=0)
         axes[0].text(
-            0.5 * (t[a] + t[b]), 1.02, names[code], transform=axes[0].get_xaxis_transform(),
-            ha="center", va="bottom", fontsize=8,
-        )  # fmt: skip
+            0.5 * (t[a] + t[b]),
+            1.02,
+            names[code],
+            transform=axes[0].get_xaxis_transform(),
+            ha="center",
+            va="bottom",
+            fontsize=8,
+        )
 
 
 def history_figure(data: HistoryData, title: str = "", into=None) -> Figure:
@@ -151,8 +156,13 @@ def tool_panels(into, t, position, displacement, phase=None, phase_names=()) -> 
     if phase is not None:
         for k in np.flatnonzero(np.diff(phase)) + 1:
             ax.plot(*position[k], "|", color="0.3", ms=10)
-            ax.annotate(phase_names[int(phase[k])], position[k], textcoords="offset points",
-                        xytext=(4, 4), fontsize=7)  # fmt: skip
+            ax.annotate(
+                phase_names[int(phase[k])],
+                position[k],
+                textcoords="offset points",
+                xytext=(4, 4),
+                fontsize=7,
+            )
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x forward [m]")
     ax.set_ylabel("y up [m]")
@@ -199,9 +209,12 @@ def envelope_figure(joints: tuple[str, ...], envelope: np.ndarray) -> Figure:
 
 
 def stall_set_figure(
-    joints: tuple[str, ...], hulls: list[np.ndarray], forces: np.ndarray, ratios: list[float],
+    joints: tuple[str, ...],
+    hulls: list[np.ndarray],
+    forces: np.ndarray,
+    ratios: list[float],
     setting: list[int],
-) -> Figure:  # fmt: skip
+) -> Figure:
     """Per pin, in its body frame [kN]: the relief-stall set (the convex hull of its stall
     forces and zero, filled), the force of every extreme row of a sweep (dots), and the row
     ``setting[j]`` that sets the load ratio r (ringed; r in the title, ≤ 1 inside)."""
@@ -218,8 +231,9 @@ def stall_set_figure(
         ax.scatter(f[:, 0], f[:, 1], s=6, color="tab:red", label="dig cycles", zorder=3)
         r = ratios[j]
         if setting[j] >= 0:
-            ax.scatter(*f[setting[j]], s=45, facecolors="none", edgecolors="k", zorder=4,
-                       label="sets r")  # fmt: skip
+            ax.scatter(
+                *f[setting[j]], s=45, facecolors="none", edgecolors="k", zorder=4, label="sets r"
+            )
         ax.axhline(0.0, color="0.6", lw=0.5)
         ax.axvline(0.0, color="0.6", lw=0.5)
         ax.set_aspect("equal", adjustable="datalim")
@@ -233,9 +247,12 @@ def stall_set_figure(
 
 
 def workspace_peaks_figure(
-    cylinders: tuple[str, ...], lengths: np.ndarray, joints: tuple[str, ...], peaks: np.ndarray,
+    cylinders: tuple[str, ...],
+    lengths: np.ndarray,
+    joints: tuple[str, ...],
+    peaks: np.ndarray,
     title: str = "",
-) -> Figure:  # fmt: skip
+) -> Figure:
     """Per pin, over the workspace (the first two cylinders' lengths [m]): its largest force
     [kN] at each pose of a case, as coloured dots, the pose of its largest ringed."""
     n = len(joints)
@@ -251,8 +268,9 @@ def workspace_peaks_figure(
         k = int(np.argmax(peaks[:, j]))
         ax.scatter(x[k], y[k], s=50, facecolors="none", edgecolors="r")
         fig.colorbar(dots, ax=ax, shrink=0.8).ax.tick_params(labelsize=6)
-        ax.set_title(f"{name}: {peaks[k, j] / 1e3:.0f} kN at ({x[k]:.3f}, {y[k]:.3f}) m",
-                     fontsize=8)  # fmt: skip
+        ax.set_title(
+            f"{name}: {peaks[k, j] / 1e3:.0f} kN at ({x[k]:.3f}, {y[k]:.3f}) m", fontsize=8
+        )
         ax.set_xlabel(f"{cylinders[0]} length [m]", fontsize=7)
         ax.set_ylabel(f"{cylinders[1]} length [m]", fontsize=7)
         ax.tick_params(labelsize=7)
@@ -267,13 +285,19 @@ def trigger_figure(rows: list[dict], critical_speed: float, floor_length: float)
     marks = {"critical_speed": ("o", "speed"), "critical_engagement": ("s", "engagement")}
     for trigger, (marker, label) in marks.items():
         sel = [r for r in rows if r["trigger"] == trigger]
-        ax.scatter([r["speed"] for r in sel], [r["depth"] for r in sel], marker=marker,
-                   label=f"{label} ({len(sel)})")  # fmt: skip
+        ax.scatter(
+            [r["speed"] for r in sel],
+            [r["depth"] for r in sel],
+            marker=marker,
+            label=f"{label} ({len(sel)})",
+        )
     ax.axvline(critical_speed, color="k", lw=0.8, ls="--")
     ax.set_xlabel("forward speed at the end of crowding [m/s]")
     ax.set_ylabel("cutting depth d [m]")
-    ax.set_title(f"what ends crowding (V_crit = {critical_speed} m/s, L_T,crit = {floor_length} m)",
-                 fontsize=9)  # fmt: skip
+    ax.set_title(
+        f"what ends crowding (V_crit = {critical_speed} m/s, L_T,crit = {floor_length} m)",
+        fontsize=9,
+    )
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     for r in rows:
@@ -331,11 +355,21 @@ def reach_envelope_figure(
     for face in envelope.faces:
         pts = face.reshape(-1, 2)
         ax.plot(pts[:, 0], pts[:, 1], ".", color="0.8", ms=1.5, zorder=0)
-    ax.plot(grid_tips[:, 0], grid_tips[:, 1], "+", color="tab:blue", ms=4, lw=0.6,
-            label="tip on the stroke grid", zorder=1)  # fmt: skip
+    ax.plot(
+        grid_tips[:, 0],
+        grid_tips[:, 1],
+        "+",
+        color="tab:blue",
+        ms=4,
+        lw=0.6,
+        label="tip on the stroke grid",
+        zorder=1,
+    )
     line = envelope.outline
     ax.plot(line[:, 0], line[:, 1], "-", color="tab:red", lw=1.6, label="reach envelope", zorder=2)
-    ax.set_title(f"{model.machine.name}: tool-tip reach over the strokes, linkage at "
-                 f"{len(poses)} poses", fontsize=10)  # fmt: skip
+    ax.set_title(
+        f"{model.machine.name}: tool-tip reach over the strokes, linkage at {len(poses)} poses",
+        fontsize=10,
+    )
     ax.legend(fontsize=7, loc="best")
     return fig

@@ -33,9 +33,17 @@ from loadcalc.report.data import (
 )
 
 __all__ = [
-    "UNCLASSIFIED", "Block", "Facts", "Figure", "Table", "governing_cases", "md_escape",
-    "render_html", "render_markdown", "write_report",
-]  # fmt: skip
+    "UNCLASSIFIED",
+    "Block",
+    "Facts",
+    "Figure",
+    "Table",
+    "governing_cases",
+    "md_escape",
+    "render_html",
+    "render_markdown",
+    "write_report",
+]
 
 _MD_SPECIAL = re.compile(r"([\\`*_\[\]<>|~&])")
 
@@ -89,9 +97,12 @@ def render_html(blocks: list[Block], base: Path) -> str:
 
 
 def write_report(
-    results: Path, output: Path, histories: dict[str, Path], top: int = 15,
+    results: Path,
+    output: Path,
+    histories: dict[str, Path],
+    top: int = 15,
     stall: Path | None = None,
-) -> None:  # fmt: skip
+) -> None:
     """Write the report (Markdown, or HTML if ``output`` ends in .html) and its figures.
 
     ``histories``: results.h5 of the governing cases of a sweep (loadcalc report finds or re-runs

@@ -10,7 +10,7 @@ import numpy as np
 
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
-from loadcalc.mechanics.stop_geometry import stop_geometry
+from loadcalc.mechanics.stop_geometry import StopGeometry, stop_geometry
 from loadcalc.numeric.circuit_layout import (
     FP_AP,
     FP_AR,
@@ -89,9 +89,14 @@ class CircuitArrays:
     def circuit(self) -> Circuit:
         """The circuit as the kernels take it."""
         return Circuit(
-            self.fpar, self.valve_throw, self.valve_area, self.valve_n, self.gpar,
-            self.stop_index, self.stop_par,
-        )  # fmt: skip
+            self.fpar,
+            self.valve_throw,
+            self.valve_area,
+            self.valve_n,
+            self.gpar,
+            self.stop_index,
+            self.stop_par,
+        )
 
     @property
     def levers(self) -> Levers:
@@ -108,8 +113,11 @@ def pad_rows(rows: list[tuple[float, ...]], width: int = 1) -> tuple[np.ndarray,
     return out, np.array([len(r) for r in rows], dtype=np.int64)
 
 
-def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays:
-    """Arrays for the compiled right-hand side from the machine's hydraulics and the levers."""
+def circuit_arrays(
+    machine: Machine, operator: Operator | None, stops: dict[str, StopGeometry] | None = None
+) -> CircuitArrays:
+    """Arrays for the compiled right-hand side from the machine's hydraulics and the levers;
+    ``stops``: the stop blocks' geometry when already derived (``NumericModel.stops``)."""
     hyd = machine.hydraulics
     if hyd is None:
         raise ValueError("the machine has no hydraulics section")
@@ -131,9 +139,8 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
         else:
             row[[FP_VDP, FP_VDR]] = f.dead_volume_piston, f.dead_volume_rod
             row[[FP_C1I, FP_C1O, FP_C2I, FP_C2O]] = f.c1_in, f.c1_out, f.c2_in, f.c2_out
-            row[[FP_PPORT, FP_KREL, FP_KMU]] = (
-                f.port_relief_pressure, f.relief_conductance, f.makeup_conductance,
-            )  # fmt: skip
+            row[FP_PPORT] = hyd.port_relief(cname)
+            row[[FP_KREL, FP_KMU]] = f.relief_conductance, f.makeup_conductance
             row[FP_LEAK] = f.leakage_area
             vt.append(f.valve_throw)
             va.append(f.valve_area)
@@ -163,25 +170,31 @@ def circuit_arrays(machine: Machine, operator: Operator | None) -> CircuitArrays
     )
     gpar = np.zeros(N_GPAR)
     gpar[[GP_RHO, GP_BETA, GP_PT, GP_PLAM]] = (
-        hyd.oil_density, hyd.bulk_modulus, hyd.tank_pressure, hyd.laminar_band,
-    )  # fmt: skip
+        hyd.oil_density,
+        hyd.bulk_modulus,
+        hyd.tank_pressure,
+        hyd.laminar_band,
+    )
     gpar[[GP_RELIEF, GP_MARGIN, GP_STANDBY]] = hyd.pump.relief_pressure, hyd.pump.margin, standby
     gpar[[GP_G, GP_QMAX]] = machine.gravity, hyd.pump.flow_limit()
-    stop_index, stop_par = stop_arrays(machine)
+    stop_index, stop_par = stop_arrays(machine, stops)
     return CircuitArrays(
         fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names), stop_index, stop_par
     )
 
 
-def stop_arrays(machine: Machine) -> tuple[np.ndarray, np.ndarray]:
+def stop_arrays(
+    machine: Machine, stops: dict[str, StopGeometry] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Index and parameter arrays of the stop blocks (q = [lengths, body angles, ...]); the
-    parameter columns are the SP_* of loadcalc/numeric/circuit_layout.py."""
+    parameter columns are the SP_* of loadcalc/numeric/circuit_layout.py. ``stops``: their
+    geometry when already derived, else derived here."""
     n_cyl = len(machine.cylinders)
     bodies = list(machine.bodies)
     index = np.zeros((len(machine.stops), 2), dtype=np.int64)
     par = np.zeros((len(machine.stops), N_SPAR))
     for k, (name, stop) in enumerate(machine.stops.items()):
-        geo = stop_geometry(machine, name)
+        geo = stops[name] if stops is not None else stop_geometry(machine, name)
         index[k, 0] = n_cyl + bodies.index(stop.body)
         index[k, 1] = -1 if geo.carrier is None else n_cyl + bodies.index(geo.carrier)
         alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)

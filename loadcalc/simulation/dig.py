@@ -128,28 +128,15 @@ def simulate_dig(
     start_wall = time.perf_counter()
     while True:
         case = Case(
-            model.linkage, arrays.circuit, dig.levers(phase), ext,
-            dig.phase(phase, t0, wedge_end, t_filled), arrays.loads, arrays.servo_args,
-        )  # fmt: skip
-
-        def fun(tt, yy, case=case):
-            count[0] += 1
-            now[0] = tt
-            if progress is not None and tt - last[0] > 0.01 * duration:
-                last[0] = tt
-                progress(tt)
-            return k.case_rhs(tt, np.ascontiguousarray(yy), qd, case)
-
-        memo: dict = {}
-
-        def observe(tt, yy, case=case, memo=memo):
-            # the events of a step all ask at the same (t, y): evaluate once
-            key = (tt, yy.tobytes())
-            if memo.get("key") != key:
-                memo["key"] = key
-                memo["obs"] = k.case_observe(tt, np.ascontiguousarray(yy), qd, case)
-            return memo["obs"]
-
+            model.linkage,
+            arrays.circuit,
+            dig.levers(phase),
+            ext,
+            dig.phase(phase, t0, wedge_end, t_filled),
+            arrays.loads,
+            arrays.servo_args,
+        )
+        fun, observe = _callbacks(k, case, qd, count, now, last, progress, duration)
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
         names = [spec[0] for spec in exits[phase]]
         if FILLING_PAYLOAD[phase]:
@@ -163,8 +150,23 @@ def simulate_dig(
             ev = tuple((_OBS[s[1]], s[2], s[3]) for s in exits[phase])
             t_event = t0 + template_length if FILLING_PAYLOAD[phase] else np.inf
             try:
-                seg = _phase_segment(model, case, qd, solver, atol, t, y, t_end, t_eval, ev,
-                                     t_event, fun, events, count, progress)  # fmt: skip
+                seg = _phase_segment(
+                    model,
+                    case,
+                    qd,
+                    solver,
+                    atol,
+                    t,
+                    y,
+                    t_end,
+                    t_eval,
+                    ev,
+                    t_event,
+                    fun,
+                    events,
+                    count,
+                    progress,
+                )
             except IntegrationFailure as exc:
                 raise SimulationError(f"{PHASE_NAMES[phase]}: {exc}") from None
             except (ValueError, RuntimeError, np.linalg.LinAlgError, ZeroDivisionError) as exc:
@@ -223,24 +225,69 @@ class _PhaseSamples:
         )
 
 
-def _phase_segment(model, case, qd, solver, atol, t, y, t_end, t_eval, ev, t_event, fun, events,
-                   count, progress):  # fmt: skip
+def _callbacks(k, case, qd, count, now, last, progress, duration):
+    """The right-hand side and the event observables of one phase as functions of (t, y), for
+    the scipy methods; the right-hand side counts its calls and reports progress."""
+
+    def fun(tt, yy):
+        count[0] += 1
+        now[0] = tt
+        if progress is not None and tt - last[0] > 0.01 * duration:
+            last[0] = tt
+            progress(tt)
+        return k.case_rhs(tt, np.ascontiguousarray(yy), qd, case)
+
+    memo: dict = {}
+
+    def observe(tt, yy):
+        # the events of a step all ask at the same (t, y): evaluate once
+        key = (tt, yy.tobytes())
+        if memo.get("key") != key:
+            memo["key"] = key
+            memo["obs"] = k.case_observe(tt, np.ascontiguousarray(yy), qd, case)
+        return memo["obs"]
+
+    return fun, observe
+
+
+def _phase_segment(
+    model, case, qd, solver, atol, t, y, t_end, t_eval, ev, t_event, fun, events, count, progress
+):
     """One phase's integration from (t, y) to t_end or its first exit: by the compiled NDF
     (the exits ``ev`` as (observable, threshold, direction), and the time event), or by a
     scipy method stepped to the events of ``events``."""
     if solver.method == "NDF":
         seg, counters = integrate_segment(
-            model, case, qd, t, y, t_end, t_eval, rtol=solver.rtol, atol=atol,
-            max_step=solver.max_step, max_order=solver.max_order, events=ev, t_event=t_event,
-        )  # fmt: skip
+            model,
+            case,
+            qd,
+            t,
+            y,
+            t_end,
+            t_eval,
+            rtol=solver.rtol,
+            atol=atol,
+            max_step=solver.max_step,
+            max_order=solver.max_order,
+            events=ev,
+            t_event=t_event,
+        )
         count[0] += counters.rhs
         if progress is not None:
             progress(seg.t_end)
         return seg
     return integrate_to_event(
-        fun, t, y, t_end, t_eval, events, method=solver.method, rtol=solver.rtol, atol=atol,
+        fun,
+        t,
+        y,
+        t_end,
+        t_eval,
+        events,
+        method=solver.method,
+        rtol=solver.rtol,
+        atol=atol,
         max_step=solver.max_step,
-    )  # fmt: skip
+    )
 
 
 def _event(observe, observable: str, threshold: float, direction: int):

@@ -97,8 +97,14 @@ def dig_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> D
     rho_lo, rho_hi, table = C.beta_table(phi, delta, theta)
     sp = np.zeros(C.N_SP)
     sp[[C.SP_GAMMA, C.SP_PHI, C.SP_DELTA, C.SP_C, C.SP_CA, C.SP_Q, C.SP_THETA]] = [
-        soil.density, phi, delta, soil.cohesion, soil.adhesion, soil.surcharge, theta,
-    ]  # fmt: skip
+        soil.density,
+        phi,
+        delta,
+        soil.cohesion,
+        soil.adhesion,
+        soil.surcharge,
+        theta,
+    ]
     sp[[C.SP_N, C.SP_KC, C.SP_KPHI]] = [soil.bekker_n, soil.bekker_kc, soil.bekker_kphi]
     if q0 is None:
         q0 = model.assemble([run.initial_pose[c] for c in model.topology.cylinders])

@@ -73,9 +73,14 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
     soil = None
     if dig is None:
         case = Case(
-            model.linkage, arrays.circuit, arrays.levers, np.zeros(n_ext), no_dig(n), arrays.loads,
+            model.linkage,
+            arrays.circuit,
+            arrays.levers,
+            np.zeros(n_ext),
+            no_dig(n),
+            arrays.loads,
             arrays.servo_args,
-        )  # fmt: skip
+        )
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
         payload = np.zeros(ns)
@@ -90,9 +95,16 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             arrays.servo_args,
         )
         inputs = k.dig_sample_inputs(
-            sol.t, sol.y, qd0, case, dig.levers_by_phase(), sol.phase, sol.phase_start,
-            sol.wedge_end, sol.t_end,
-        )  # fmt: skip
+            sol.t,
+            sol.y,
+            qd0,
+            case,
+            dig.levers_by_phase(),
+            sol.phase,
+            sol.phase_start,
+            sol.wedge_end,
+            sol.t_end,
+        )
         throws, exts, payload = inputs.throws, inputs.external, inputs.payload
         if not inputs.assembled:
             raise SimulationError("the linkage left its assembly between output samples")

@@ -100,10 +100,18 @@ def simulate(
     if solver.method == "NDF":
         try:
             seg, counters = integrate_segment(
-                model, case, qd, 0.0, y0, duration, t_eval,
-                rtol=solver.rtol, atol=atol, max_step=solver.max_step,
+                model,
+                case,
+                qd,
+                0.0,
+                y0,
+                duration,
+                t_eval,
+                rtol=solver.rtol,
+                atol=atol,
+                max_step=solver.max_step,
                 max_order=solver.max_order,
-            )  # fmt: skip
+            )
         except IntegrationFailure as exc:
             raise SimulationError(str(exc)) from None
         if progress is not None:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.numeric.kernel_args import Case
-from loadcalc.numeric.kernel_results import Status
+from loadcalc.numeric.kernel_results import Events, Settings, Status
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.state_layout import LENGTH, P_PISTON, P_ROD, RATE, columns
 from loadcalc.simulation.stepping import Segment
@@ -94,15 +94,17 @@ def integrate_segment(
 
     Raises IntegrationFailure when the integrator stops early.
     """
-    ev_obs = np.array([e[0] for e in events], dtype=np.int64)
-    ev_thr = np.array([e[1] for e in events], dtype=float)
-    ev_dir = np.array([e[2] for e in events], dtype=np.int64)
+    ev = Events(
+        np.array([e[0] for e in events], dtype=np.int64),
+        np.array([e[1] for e in events], dtype=float),
+        np.array([e[2] for e in events], dtype=np.int64),
+        float(t_event),
+    )
+    opts = Settings(float(rtol), np.asarray(atol, float), float(max_step), int(max_order))
+    y0 = np.ascontiguousarray(y0, dtype=float)
+    t_eval = np.ascontiguousarray(t_eval, dtype=float)
     try:
-        res = model.k.integrate_case(
-            float(t0), np.ascontiguousarray(y0, dtype=float), float(t_end),
-            np.ascontiguousarray(t_eval, dtype=float), float(rtol), np.asarray(atol, float),
-            float(max_step), int(max_order), qd, case, ev_obs, ev_thr, ev_dir, float(t_event),
-        )  # fmt: skip
+        res = model.k.integrate_case(float(t0), y0, float(t_end), t_eval, opts, qd, case, ev)
     except (ZeroDivisionError, np.linalg.LinAlgError, ValueError) as exc:  # raised in numba
         raise IntegrationFailure(
             f"diverged after t = {t0:.4f} s: the right-hand side failed ({type(exc).__name__}: "
@@ -120,6 +122,11 @@ def integrate_segment(
         )
     k = res.n_samples
     event = int(res.event) if status is Status.EVENT else None
-    segment = Segment(np.asarray(t_eval[:k], float), res.samples[:k].copy(), event,
-                      float(res.t_stop), np.asarray(res.y_stop, float))  # fmt: skip
+    segment = Segment(
+        np.asarray(t_eval[:k], float),
+        res.samples[:k].copy(),
+        event,
+        float(res.t_stop),
+        np.asarray(res.y_stop, float),
+    )
     return segment, counters

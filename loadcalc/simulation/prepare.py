@@ -92,7 +92,7 @@ def initial_state(model: NumericModel, run: Run, q0: np.ndarray | None = None) -
 def run_arrays(model: NumericModel, run: Run, q0: np.ndarray) -> tuple[CircuitArrays, object]:
     """The circuit, lever, prescribed-load and servo tables of a run from pose q0, and the
     servo's tool path (None without one)."""
-    arrays = circuit_arrays(run.machine, run.operator)
+    arrays = circuit_arrays(run.machine, run.operator, model.stops)
     if run.loads:
         arrays = replace(arrays, loads=prescribed_arrays(model, run.loads))
     servo = run.operator.servo

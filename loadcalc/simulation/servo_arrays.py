@@ -63,8 +63,9 @@ def servo_arrays(
     lengths0 = q0[:n].copy()
     if spec.path is None:
         t = np.zeros((n, 1))
-        return Servo(1, k, c, np.asarray(f0, float), t, lengths0[:, None], t,
-                     np.ones(n, dtype=np.int64)), None  # fmt: skip
+        return Servo(
+            1, k, c, np.asarray(f0, float), t, lengths0[:, None], t, np.ones(n, dtype=np.int64)
+        ), None
     if n == 2 and spec.path.tool_angle_deg is not None:
         raise UnreachableError(
             "servo.path.tool_angle_deg: two cylinders set the edge only; the tool's angle "
@@ -83,6 +84,14 @@ def servo_arrays(
     rate = np.gradient(lengths, ref.time, axis=0)
     m = ref.time.size
     time = np.tile(ref.time, (n, 1))
-    servo = Servo(1, k, c, np.asarray(f0, float), time, lengths.T.copy(), rate.T.copy(),
-                  np.full(n, m, dtype=np.int64))  # fmt: skip
+    servo = Servo(
+        1,
+        k,
+        c,
+        np.asarray(f0, float),
+        time,
+        lengths.T.copy(),
+        rate.T.copy(),
+        np.full(n, m, dtype=np.int64),
+    )
     return servo, ref

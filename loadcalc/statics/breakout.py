@@ -88,7 +88,7 @@ def breakout_pose(
     """(q, boom_lowered): the pose with the floor level and the edge at height ``ground``
     [m] (``lift_length`` None), the lift at its shortest when that is out of reach; or the
     floor level at ``lift_length`` [m]. Raises StaticsError when no pose is found."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     cyl = model.topology.cylinders
     i_lift, i_tilt = cyl.index(tool.lift_cylinder), cyl.index(tool.tilt_cylinder)
     lo = np.array([model.machine.cylinders[c].length_min for c in cyl])
@@ -122,21 +122,24 @@ def relief_pressure(model: NumericModel, cylinder: str) -> float:
     hyd = model.machine.hydraulics
     if hyd is None:
         raise StaticsError("breakout: the machine has no hydraulics section")
-    ports = [f.port_relief_pressure for f in hyd.functions.values() if f.cylinder == cylinder]
-    return min([hyd.pump.relief_pressure, *ports])
+    return hyd.relief_limit(cylinder)
 
 
 def breakout(
-    model: NumericModel, pose: float | None = None, circuit: str = "tilt", *,
-    offset: float = OFFSET, pressure: float | None = None,
-) -> Breakout:  # fmt: skip
+    model: NumericModel,
+    pose: float | None = None,
+    circuit: str = "tilt",
+    *,
+    offset: float = OFFSET,
+    pressure: float | None = None,
+) -> Breakout:
     """Breakout force of ``circuit`` ('tilt' or 'lift') at the breakout pose
     (:func:`breakout_pose`; ``pose``: a lift length [m], None: edge at ground level),
     limited by ``pressure`` [Pa] (default :func:`relief_pressure`) in the chamber that resists
     the load, the other chamber at tank pressure."""
     if circuit not in CIRCUITS:
         raise StaticsError(f"breakout circuit '{circuit}': expected one of {', '.join(CIRCUITS)}")
-    tool = _tool(model)
+    tool = loader_tool(model)
     cname = tool.tilt_cylinder if circuit == "tilt" else tool.lift_cylinder
     i = model.topology.cylinders.index(cname)
     q, lowered = breakout_pose(model, pose)
@@ -154,22 +157,36 @@ def breakout(
             f"pose under gravity ({f0[i]:.4g} N needed, {f_rel:.4g} N at relief)"
         )
     tipping = tipping_force(model, q, point)
-    force, limit = (tipping, "tipping") if tipping is not None and tipping < hydraulic \
-        else (hydraulic, "relief")  # fmt: skip
+    force, limit = (
+        (tipping, "tipping")
+        if tipping is not None and tipping < hydraulic
+        else (hydraulic, "relief")
+    )
     state = static_state(model, q, point_load(model, q, point, 0.0, -force))
     others = [k for k in range(model.n_ind) if k != i]
     held = all(_within_relief(model, state, k) for k in others)
-    limits = [_port_limit(model, k, f0[k], slope[k]) for k in others]
+    limits = [port_limit(model, k, f0[k], slope[k]) for k in others]
     limits = [x for x in limits if x is not None]
     return Breakout(
-        circuit=circuit, cylinder=cname, force=float(force), hydraulic=float(hydraulic),
-        tipping=tipping, limit=limit, point=point,
-        edge=tool_pose(model, q)[0], lengths=dict(zip(model.topology.cylinders,
-        map(float, q[: model.n_ind]), strict=True)), boom_lowered=lowered, pressure=p_rel,
-        chamber=chamber, relief_force=float(f_rel), gravity_force=float(f0[i]),
-        influence=float(slope[i]), state=state, other_within_relief=held,
+        circuit=circuit,
+        cylinder=cname,
+        force=float(force),
+        hydraulic=float(hydraulic),
+        tipping=tipping,
+        limit=limit,
+        point=point,
+        edge=tool_pose(model, q)[0],
+        lengths=dict(zip(model.topology.cylinders, map(float, q[: model.n_ind]), strict=True)),
+        boom_lowered=lowered,
+        pressure=p_rel,
+        chamber=chamber,
+        relief_force=float(f_rel),
+        gravity_force=float(f0[i]),
+        influence=float(slope[i]),
+        state=state,
+        other_within_relief=held,
         held_limit=min(limits) if limits else None,
-    )  # fmt: skip
+    )
 
 
 def tipping_force(model: NumericModel, q: np.ndarray, point) -> float | None:
@@ -190,27 +207,28 @@ def tipping_force(model: NumericModel, q: np.ndarray, point) -> float | None:
 def _within_relief(model: NumericModel, state: StaticState, k: int) -> bool:
     """Cylinder k's loaded chamber at or below its port relief (no hydraulics: True)."""
     hyd = model.machine.hydraulics
-    cname = model.topology.cylinders[k]
-    ports = [f.port_relief_pressure for f in hyd.functions.values() if f.cylinder == cname]
-    if state.pressure_piston is None or not ports:
+    port = hyd.port_relief(model.topology.cylinders[k])
+    if state.pressure_piston is None or port is None:
         return True
-    return bool(max(state.pressure_piston[k], state.pressure_rod[k]) <= min(ports))
+    return bool(max(state.pressure_piston[k], state.pressure_rod[k]) <= port)
 
 
-def _port_limit(model: NumericModel, k: int, f0: float, slope: float) -> float | None:
-    """Breakout load F [N] at which cylinder k's loaded chamber reaches its port relief (the
-    other chamber at tank), None without one or when the load unloads it."""
-    hyd = model.machine.hydraulics
+def port_limit(model: NumericModel, k: int, f0: float, slope: float) -> float | None:
+    """Bucket load F [N] at which cylinder k's loaded chamber reaches its port relief (the
+    other chamber at tank) when its force is f0 + slope·F, None without a port relief or when
+    the load unloads it."""
     cname = model.topology.cylinders[k]
-    ports = [f.port_relief_pressure for f in hyd.functions.values() if f.cylinder == cname]
-    if not ports or slope == 0.0:
+    port = model.machine.hydraulics.port_relief(cname)
+    if port is None or slope == 0.0:
         return None
-    f_lim = chamber_force(model, cname, "piston" if slope > 0.0 else "rod", min(ports))
+    f_lim = chamber_force(model, cname, "piston" if slope > 0.0 else "rod", port)
     force = (f_lim - f0) / slope
     return float(force) if force > 0.0 else None
 
 
-def _tool(model: NumericModel):
+def loader_tool(model: NumericModel):
+    """The tool of a two-cylinder loader linkage (lift and tilt cylinders, a bucket); raises
+    StaticsError naming what a loader procedure needs when the machine is not one."""
     tool = model.machine.tool
     if tool is None or tool.lift_cylinder is None or tool.tilt_cylinder is None:
         raise StaticsError("breakout needs a tool with lift_cylinder and tilt_cylinder")

@@ -57,8 +57,10 @@ def case_states(model: NumericModel, case: CatalogueCase) -> CaseStates:
     g = model.machine.gravity
     if case.kind == "breakout":
         b = breakout(model, case.lift_length, case.circuit, offset=case.offset)
-        what = (f"breakout by the {b.circuit} circuit, set by {b.limit} "
-                f"({b.force / 1e3:.1f} kN; at relief {b.hydraulic / 1e3:.1f} kN)")  # fmt: skip
+        what = (
+            f"breakout by the {b.circuit} circuit, set by {b.limit} "
+            f"({b.force / 1e3:.1f} kN; at relief {b.hydraulic / 1e3:.1f} kN)"
+        )
         return CaseStates(_one(b.state, what), b.force, "N", what)
     if case.kind in ("tipping", "rated_load"):
         q = tipping_pose(model)
@@ -71,17 +73,19 @@ def case_states(model: NumericModel, case: CatalogueCase) -> CaseStates:
             if case.kind == "tipping"
             else f"{fraction:g} × the static tipping load: {w / g:.0f} kg at the payload centre"
         )
-        return CaseStates(_one(state, what), w / g, "kg", what)  # fmt: skip
+        return CaseStates(_one(state, what), w / g, "kg", what)
     if case.kind == "lift_capacity":
         cap = lift_capacity(model)
-        what = (f"hydraulic lift capacity {cap.load:.0f} kg at lift {cap.at.lift_length:.4f} m, "
-                f"set by the {cap.at.limit} relief")  # fmt: skip
+        what = (
+            f"hydraulic lift capacity {cap.load:.0f} kg at lift {cap.at.lift_length:.4f} m, "
+            f"set by the {cap.at.limit} relief"
+        )
         return CaseStates(_one(cap.state, what), cap.load, "kg", what)
     if case.kind == "relief_stall":
         states = stall_states(model, case.against, case.grid, case.refine, case.tyre_friction)
         what = f"relief stall against the {'pinned edge' if case.against == 'edge' else 'stops'}"
         return CaseStates(states, float(len(states)), "states", what)
-    if case.edge is not None:  # the lengths that put the edge there (numeric/tool_motion)
+    if case.edge is not None:  # the lengths that put the edge there (analysis/tool_motion)
         q = inverse_lengths(model, case.edge, 0.0, model.design_pose())
         where = f"edge at ({case.edge[0]:g}, {case.edge[1]:g}) m"
     else:

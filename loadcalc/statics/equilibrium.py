@@ -29,7 +29,7 @@ import numpy as np
 
 from loadcalc.analysis.reactions import Reactions, reactions
 from loadcalc.core.errors import LoadcalcError
-from loadcalc.mechanics.stop_geometry import relative_rotation, stop_geometry
+from loadcalc.mechanics.stop_geometry import relative_rotation
 from loadcalc.numeric.model import NumericModel
 from loadcalc.physics.hydraulics.chamber import cylinder_force, piston_area, rod_side_area
 from loadcalc.simulation.histories import TimeHistories
@@ -104,7 +104,7 @@ def pressed_stops(model: NumericModel, q: np.ndarray) -> list[str]:
     angle = dict(zip(model.topology.q_dep, np.asarray(q, float)[model.n_ind :], strict=True))
     out = []
     for name in model.machine.stops:
-        geo = stop_geometry(model.machine, name)
+        geo = model.stops[name]
         rel = relative_rotation(geo, angle[f"th_{geo.body}"], angle.get(f"th_{geo.carrier}", 0.0))
         if geo.sign * (rel - geo.contact) > 0.0:
             out.append(name)
@@ -145,9 +145,14 @@ def static_state(
 
 
 def stop_state(
-    model: NumericModel, q, stop: str, given: dict[str, float], loads=None, *,
+    model: NumericModel,
+    q,
+    stop: str,
+    given: dict[str, float],
+    loads=None,
+    *,
     p_other: float | None = None,
-) -> StaticState:  # fmt: skip
+) -> StaticState:
     """The pose q held at rest with the stop block ``stop`` in contact (a rigid support at the
     pose: its pad force F_n is a reaction ≥ 0) and the forces [N] of all cylinders but one
     ``given`` ({cylinder: force}): the remaining cylinder's force and F_n solve the n
@@ -214,16 +219,25 @@ def _state(model: NumericModel, q: np.ndarray, lam: np.ndarray, p_other) -> Stat
     zero = np.zeros(q.size)
     kin = model.body_kinematics(q, zero, zero)
     reac = reactions(
-        model, kin.cm_pos[None], np.zeros_like(kin.cm_pos)[None], np.zeros_like(kin.angle)[None],
-        kin.angle[None], kin.joint_pos[None], kin.tool_pos[None], lam[None],
-    )  # fmt: skip
+        model,
+        kin.cm_pos[None],
+        np.zeros_like(kin.cm_pos)[None],
+        np.zeros_like(kin.angle)[None],
+        kin.angle[None],
+        kin.joint_pos[None],
+        kin.tool_pos[None],
+        lam[None],
+    )
     return StaticState(q, lam, model.topology.cylinders, force, p_pis, p_rod, reac)
 
 
 def static_histories(
-    model: NumericModel, poses: np.ndarray, pose: np.ndarray, lam: np.ndarray,
+    model: NumericModel,
+    poses: np.ndarray,
+    pose: np.ndarray,
+    lam: np.ndarray,
     factor: float = 1.0,
-) -> TimeHistories:  # fmt: skip
+) -> TimeHistories:
     """Static states as the samples of a run (``t`` = the state's index, 0, 1, …), for the
     same channels, tables and exports: the distinct ``poses`` (m, n_q), the pose index of every
     state ``pose`` (n,) and its load-channel vector ``lam`` (n, n_load) with gravity first.
@@ -258,9 +272,25 @@ def static_histories(
     reac = reactions(model, cm, acc, alpha, angle, jpos, tool, lam)
     zeros_q, zeros_c = np.zeros((n, nq)), np.zeros((n, n_cyl))
     return TimeHistories(
-        t=np.arange(n, dtype=float), q=poses[pose], u=zeros_q, du=zeros_q, cm_pos=cm,
-        cm_vel=np.zeros_like(cm), cm_acc=acc, angle=angle, omega=alpha, alpha=alpha,
-        tool_pos=tool, tool_vel=np.zeros_like(tool), throw=zeros_c,
-        supply_pressure=np.full(n, p_tank), valve_flow_piston=zeros_c, valve_flow_rod=zeros_c,
-        pressure_piston=p_pis, pressure_rod=p_rod, force=force, loads=lam, reactions=reac,
-    )  # fmt: skip
+        t=np.arange(n, dtype=float),
+        q=poses[pose],
+        u=zeros_q,
+        du=zeros_q,
+        cm_pos=cm,
+        cm_vel=np.zeros_like(cm),
+        cm_acc=acc,
+        angle=angle,
+        omega=alpha,
+        alpha=alpha,
+        tool_pos=tool,
+        tool_vel=np.zeros_like(tool),
+        throw=zeros_c,
+        supply_pressure=np.full(n, p_tank),
+        valve_flow_piston=zeros_c,
+        valve_flow_rod=zeros_c,
+        pressure_piston=p_pis,
+        pressure_rod=p_rod,
+        force=force,
+        loads=lam,
+        reactions=reac,
+    )

@@ -35,9 +35,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.core.errors import AssemblyError
-from loadcalc.mechanics.stop_geometry import relative_rotation, stop_geometry
+from loadcalc.mechanics.stop_geometry import relative_rotation
 from loadcalc.numeric.model import NumericModel
-from loadcalc.statics.breakout import _tool
+from loadcalc.statics.breakout import loader_tool
 from loadcalc.statics.equilibrium import (
     StaticsError,
     chamber_force,
@@ -48,8 +48,12 @@ from loadcalc.statics.equilibrium import (
 from loadcalc.statics.support import axle_reactions, has_chassis
 
 AGAINST = ("edge", "stops")
-SUPPORT_LIMITS = ("the rear axle lifts (tipping forwards)", "the front axle lifts",
-                  "the tyres slide (pushed back)", "the tyres slide (pulled forward)")  # fmt: skip
+SUPPORT_LIMITS = (
+    "the rear axle lifts (tipping forwards)",
+    "the front axle lifts",
+    "the tyres slide (pushed back)",
+    "the tyres slide (pulled forward)",
+)
 
 
 @dataclass(frozen=True)
@@ -79,11 +83,10 @@ def concat(sets: list[StaticSet]) -> StaticSet:
 
 def port_relief(model: NumericModel, cylinder: str) -> float:
     """The port-relief pressure of ``cylinder``'s function [Pa]; StaticsError without one."""
-    hyd = model.machine.hydraulics
-    ports = [f.port_relief_pressure for f in hyd.functions.values() if f.cylinder == cylinder]
-    if not ports:
+    port = model.machine.hydraulics.port_relief(cylinder)
+    if port is None:
         raise StaticsError(f"relief stall: the {cylinder} cylinder has no port relief")
-    return min(ports)
+    return port
 
 
 def relief_force(model: NumericModel, cylinder: str, sense: str) -> float:
@@ -104,7 +107,7 @@ def edge_states(
     ``grid`` pose grid, then ``refine`` times around the pose of every pin's largest force
     and body-frame component extremes (a 9 × 9 grid over ± one spacing, a quarter of it apart),
     since the extremes lie where the limiting condition changes (a kink, not a smooth peak)."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     if grid < 2:
         raise StaticsError("relief stall: a grid of at least 2 lengths per cylinder is needed")
     cyl = model.topology.cylinders
@@ -148,7 +151,7 @@ def _empty(model: NumericModel) -> StaticSet:
     return StaticSet(np.zeros((0, n_q)), np.zeros(0, int), np.zeros((0, len(model.load_names))), ())
 
 
-def grid_poses(model: NumericModel, lift_axis, tilt_axis, start: np.ndarray) -> list[np.ndarray]:
+def branch_poses(model: NumericModel, lift_axis, tilt_axis, start: np.ndarray) -> list[np.ndarray]:
     """The poses of the grid lift_axis × tilt_axis [m] that assemble on the branch of pose
     ``start``: continuation from the grid point nearest to it, each pose solved from an
     assembled neighbour's (breadth first), so no pose jumps to the linkage's other branch."""
@@ -182,7 +185,7 @@ def _edge_states_at(model: NumericModel, lift_axis, tilt_axis, start, friction=N
     names = list(model.load_names)
     i_fx, i_fy = names.index("Fx_edge"), names.index("Fy_edge")
     poses, pose, lam, mech = [], [], [], []
-    for q in grid_poses(model, lift_axis, tilt_axis, start):
+    for q in branch_poses(model, lift_axis, tilt_axis, start):
         if pressed_stops(model, q):
             continue
         vertices = edge_vertices(model, q, friction=friction)
@@ -249,8 +252,10 @@ def edge_vertices(
             consts.append(c0[m])
             labels.append(SUPPORT_LIMITS[m])
     a, c = np.array(rows), np.array(consts)
-    scale = np.maximum(np.abs(a).max(axis=1) * np.abs(np.array(
-        [_force_range(model, x)[1] for x in cyl])).max(), np.abs(c))  # fmt: skip
+    scale = np.maximum(
+        np.abs(a).max(axis=1) * np.abs(np.array([_force_range(model, x)[1] for x in cyl])).max(),
+        np.abs(c),
+    )
     out, seen = [], []
     for i in range(len(a)):
         for j in range(i + 1, len(a)):
@@ -277,11 +282,11 @@ def stop_pose(model: NumericModel, stop: str, lift_length: float) -> np.ndarray 
     from clear to pressed along 33 tilt lengths over the stroke (followed by continuation from
     mid-stroke, on the machine's assembly branch), then bisection on the tilt length to
     1e-11 m (the pose on the clear side); None when the tilt stroke does not reach it."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     cyl = model.topology.cylinders
     il, it = cyl.index(tool.lift_cylinder), cyl.index(tool.tilt_cylinder)
     t = model.machine.cylinders[tool.tilt_cylinder]
-    geo = stop_geometry(model.machine, stop)
+    geo = model.stops[stop]
     lengths = np.empty(len(cyl))
     lengths[il] = lift_length
 
@@ -339,7 +344,7 @@ def stop_states(model: NumericModel, grid: int = 41, refine: int = 2) -> StaticS
     (F_n ≥ 0) and the lift stays within its relief. Where the block comes into or out of the
     tilt stroke's reach between two lengths, the length where it does is found by bisection
     (1e-9 m); then ``refine`` times around the poses of the extremes, as for the edge."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     lift = model.machine.cylinders[tool.lift_cylinder]
     il = model.topology.cylinders.index(tool.lift_cylinder)
     stops = [s for s, b in model.machine.stops.items() if b.body == tool.body]
@@ -427,9 +432,12 @@ def _interval(lo: float, hi: float, conds, name: str) -> list[tuple[float, str]]
 
 
 def stall_states(
-    model: NumericModel, against: str = "edge", grid: int = 41, refine: int = 2,
+    model: NumericModel,
+    against: str = "edge",
+    grid: int = 41,
+    refine: int = 2,
     friction: float | None = None,
-) -> StaticSet:  # fmt: skip
+) -> StaticSet:
     """The relief-stall states ``against`` the pinned edge or the stop blocks, over ``grid``
     lengths of each cylinder's stroke (the lift's only, against the stops)."""
     if model.machine.hydraulics is None:

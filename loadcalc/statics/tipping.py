@@ -36,7 +36,7 @@ import numpy as np
 from loadcalc.analysis.reactions import body_mass_properties
 from loadcalc.core.errors import AssemblyError
 from loadcalc.numeric.model import NumericModel
-from loadcalc.statics.breakout import _port_limit, _tool, relief_pressure
+from loadcalc.statics.breakout import loader_tool, port_limit, relief_pressure
 from loadcalc.statics.equilibrium import (
     StaticsError,
     StaticState,
@@ -133,18 +133,24 @@ def tipping_load(model: NumericModel, q) -> Tipping:
         raise StaticsError("tipping load: the unloaded machine already tips about the front axle")
     force = restoring / arm
     return Tipping(
-        load=force / g, force=force, rated_operating_capacity=ROC_FRACTION * force / g,
-        lengths=_lengths(model, q), payload=point, front_axle=np.asarray(v.front_axle, float),
-        restoring=restoring, linkage_mass=float(mass.sum()), rear_reaction=rear,
+        load=force / g,
+        force=force,
+        rated_operating_capacity=ROC_FRACTION * force / g,
+        lengths=_lengths(model, q),
+        payload=point,
+        front_axle=np.asarray(v.front_axle, float),
+        restoring=restoring,
+        linkage_mass=float(mass.sum()),
+        rear_reaction=rear,
         front_reaction=front,
-    )  # fmt: skip
+    )
 
 
 def rolled_back(model: NumericModel, lift_length: float, guess=None) -> np.ndarray:
     """The pose at ``lift_length`` [m] with the bucket rolled back fully: the tilt cylinder at
     its roll-back end of stroke (``tool.tilt_rollback``), or where the roll-back stop block
     just touches when it closes first (by bisection, the pose on the clear side)."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     cyl = model.topology.cylinders
     i_lift, i_tilt = cyl.index(tool.lift_cylinder), cyl.index(tool.tilt_cylinder)
     t = model.machine.cylinders[tool.tilt_cylinder]
@@ -187,7 +193,7 @@ def tipping_pose(model: NumericModel) -> np.ndarray:
     """The tipping pose: the hinge pin at the height of the boom pivot (the boom's pivot–hinge
     line horizontal), the bucket rolled back fully. Raises StaticsError when out of the
     stroke."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     topo = model.topology
     hinge = topo.joint(tool.hinge_joint)
     names = [j.name for j in topo.joints]
@@ -221,7 +227,7 @@ def tipping_pose(model: NumericModel) -> np.ndarray:
 def lift_point(model: NumericModel, q) -> tuple[LiftPoint, np.ndarray, np.ndarray]:
     """The hydraulic lift capacity at pose q (a vertical load −W·ŷ at the payload centre), with
     the gravity-only cylinder forces F_0 and their change per newton of load, ∂F_cyl/∂W."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     q = np.asarray(q, float)
     cyl = model.topology.cylinders
     i_lift, i_tilt = cyl.index(tool.lift_cylinder), cyl.index(tool.tilt_cylinder)
@@ -238,20 +244,26 @@ def lift_point(model: NumericModel, q) -> tuple[LiftPoint, np.ndarray, np.ndarra
             f"lift capacity: the {tool.lift_cylinder} cylinder at relief does not hold the "
             f"rolled-back pose at lift {q[i_lift]:.4g} m under gravity"
         )
-    w_tilt = _port_limit(model, i_tilt, f0[i_tilt], slope[i_tilt])
+    w_tilt = port_limit(model, i_tilt, f0[i_tilt], slope[i_tilt])
     force, limit = (w_tilt, "tilt") if w_tilt is not None and w_tilt < w_lift else (w_lift, "lift")
     g = model.machine.gravity
     pt = LiftPoint(
-        lift_length=float(q[i_lift]), tilt_length=float(q[i_tilt]), load=force / g, force=force,
-        limit=limit, lift_limit=w_lift, tilt_limit=w_tilt, payload=point,
-    )  # fmt: skip
+        lift_length=float(q[i_lift]),
+        tilt_length=float(q[i_tilt]),
+        load=force / g,
+        force=force,
+        limit=limit,
+        lift_limit=w_lift,
+        tilt_limit=w_tilt,
+        payload=point,
+    )
     return pt, f0, slope
 
 
 def lift_capacity(model: NumericModel, n: int = 41) -> LiftCapacity:
     """The hydraulic lift capacity over the lift stroke (``n`` equally spaced lift lengths,
     ends included), the bucket rolled back fully at each: the smallest of the grid."""
-    tool = _tool(model)
+    tool = loader_tool(model)
     if model.machine.hydraulics is None:
         raise StaticsError("lift capacity: the machine has no hydraulics section")
     lift = model.machine.cylinders[tool.lift_cylinder]
@@ -264,6 +276,10 @@ def lift_capacity(model: NumericModel, n: int = 41) -> LiftCapacity:
     at = points[k]
     state = static_state(model, poses[k], point_load(model, poses[k], at.payload, 0.0, -at.force))
     return LiftCapacity(
-        load=at.load, force=at.force, at=at, points=tuple(points),
-        pressure=relief_pressure(model, tool.lift_cylinder), state=state,
-    )  # fmt: skip
+        load=at.load,
+        force=at.force,
+        at=at,
+        points=tuple(points),
+        pressure=relief_pressure(model, tool.lift_cylinder),
+        state=state,
+    )

@@ -191,11 +191,14 @@ def _write_joints(f: h5py.File, model, th: TimeHistories) -> None:
         _ds(g, "force_local", reac.force_local[:, k], "N", frame=f"{j.on} body frame")
     checks = f.create_group("checks")
     _ds(
-        checks, "newton_euler_residual", reac.residual, "N",
+        checks,
+        "newton_euler_residual",
+        reac.residual,
+        "N",
         meaning="norm of the per-sample residual of the 3·n_body Newton–Euler equations the "
         "reactions are recovered from (zero when the accelerations satisfy the equations of "
         "motion); relative: divide by force_scale",
-    )  # fmt: skip
+    )
     _ds(checks, "force_scale", reac.scale, "N", meaning="largest applied or inertial force")
 
 
@@ -263,9 +266,13 @@ def _write_stops(f: h5py.File, model, ch: Channels) -> None:
         _ds(s, "force", pair(""), "N", meaning="on the body by the block", frame="ground")
         _ds(s, "force_local", pair("_local"), "N", meaning="on the body", frame=stop.body)
         _ds(
-            s, "force_carrier", pair("_carrier"), "N", meaning="on the carrier by the pad",
+            s,
+            "force_carrier",
+            pair("_carrier"),
+            "N",
+            meaning="on the carrier by the pad",
             frame=stop.relative_to,
-        )  # fmt: skip
+        )
         _ds(s, "deflection", ch.column(f"stop.{name}.deflection"), "m", meaning="pad into block")
 
 
@@ -285,22 +292,36 @@ def _write_tool(f: h5py.File, model, ch: Channels) -> None:
     _ds(g, "position", pair("x", "y"), "m", frame="ground")
     _ds(g, "velocity", pair("vx", "vy"), "m/s", frame="ground")
     _ds(
-        g, "displacement", pair("dx", "dy"), "m", frame="ground",
+        g,
+        "displacement",
+        pair("dx", "dy"),
+        "m",
+        frame="ground",
         meaning="position minus the position at the first sample (/time[0])",
-    )  # fmt: skip
+    )
     _ds(
-        g, "displacement_magnitude", ch.column("tool.displacement"), "m",
+        g,
+        "displacement_magnitude",
+        ch.column("tool.displacement"),
+        "m",
         meaning="length of displacement",
-    )  # fmt: skip
+    )
     if "tool.tracking_error" in ch.names:  # a servo operator's path
         _ds(
-            g, "tracking_error", pair("ex", "ey"), "m", frame="ground",
+            g,
+            "tracking_error",
+            pair("ex", "ey"),
+            "m",
+            frame="ground",
             meaning="position minus the servo path's reference position at the sample",
-        )  # fmt: skip
+        )
         _ds(
-            g, "tracking_error_magnitude", ch.column("tool.tracking_error"), "m",
+            g,
+            "tracking_error_magnitude",
+            ch.column("tool.tracking_error"),
+            "m",
             meaning="length of tracking_error",
-        )  # fmt: skip
+        )
 
 
 def _write_soil(f: h5py.File, th: TimeHistories) -> None:

@@ -32,8 +32,19 @@ if TYPE_CHECKING:  # the records come from the sweep stage above; only their typ
 CSV = "sensitivity.csv"
 HDF5 = "sensitivity.h5"
 SWEEP = Path("sweep") / "sweep.yaml"
-COLUMNS = ("channel", "kind", "unit", "parameter", "factor", "parameter_base",
-           "parameter_value", "base_value", "varied_value", "relative_change", "error")  # fmt: skip
+COLUMNS = (
+    "channel",
+    "kind",
+    "unit",
+    "parameter",
+    "factor",
+    "parameter_base",
+    "parameter_value",
+    "base_value",
+    "varied_value",
+    "relative_change",
+    "error",
+)
 UNITS = {  # of each column ("unit": the peak's unit, per row)
     "factor": "1",
     "parameter_base": "SI, the parameter's own",
@@ -89,21 +100,31 @@ def write_tables(
             d = f.create_dataset("sensitivity", data=rec)
             d.attrs["units"] = [UNITS.get(c, "") for c in COLUMNS]
             d.attrs["relative_change"] = "(|varied| - |base|) / max(|base|, floor) [-]"
-            p = f.create_dataset("parameters", data=_records({
-                "path": tuple(x.path for x in parameters),
-                "value": np.array([x.value for x in parameters], float),
-                "source": tuple(x.source for x in parameters),
-                "description": tuple(x.description for x in parameters),
-            }))  # fmt: skip
+            p = f.create_dataset(
+                "parameters",
+                data=_records(
+                    {
+                        "path": tuple(x.path for x in parameters),
+                        "value": np.array([x.value for x in parameters], float),
+                        "source": tuple(x.source for x in parameters),
+                        "description": tuple(x.description for x in parameters),
+                    }
+                ),
+            )
             p.attrs["units"] = ["", "SI, the parameter's own", "", ""]
-            v = f.create_dataset("verdicts", data=_records({
-                "channel": tuple(x.channel for x in verdicts),
-                "kind": tuple(x.kind for x in verdicts),
-                "unit": tuple(x.unit for x in verdicts),
-                "base_value": np.array([x.base_value for x in verdicts], float),
-                "largest_change": np.array([x.largest for x in verdicts], float),
-                "verdict": tuple(x.text for x in verdicts),
-            }))  # fmt: skip
+            v = f.create_dataset(
+                "verdicts",
+                data=_records(
+                    {
+                        "channel": tuple(x.channel for x in verdicts),
+                        "kind": tuple(x.kind for x in verdicts),
+                        "unit": tuple(x.unit for x in verdicts),
+                        "base_value": np.array([x.base_value for x in verdicts], float),
+                        "largest_change": np.array([x.largest for x in verdicts], float),
+                        "verdict": tuple(x.text for x in verdicts),
+                    }
+                ),
+            )
             v.attrs["units"] = ["", "", "", "per row: unit", "1", ""]
 
     def text(path: Path) -> None:
@@ -112,9 +133,11 @@ def write_tables(
             w.writerow(COLUMNS)
             for r in range(len(table.channel)):
                 w.writerow(
-                    [repr(float(v)) if isinstance(v, np.floating) else v
-                     for v in (getattr(table, c)[r] for c in COLUMNS)]
-                )  # fmt: skip
+                    [
+                        repr(float(v)) if isinstance(v, np.floating) else v
+                        for v in (getattr(table, c)[r] for c in COLUMNS)
+                    ]
+                )
 
     atomic_write(out_dir / HDF5, h5)
     atomic_write(out_dir / CSV, text)

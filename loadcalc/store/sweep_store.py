@@ -137,15 +137,29 @@ def load_outcome(out_dir: Path, name: str) -> Outcome:
             return dec(key) if key in g else ("",) * len(g["channel"])
 
         table = PeakTable(
-            channel=dec("channel"), kind=dec("kind"), time=g["time"][()], value=g["value"][()],
-            sample=g["sample"][()], names=dec("names"), concurrent=g["concurrent"][()],
-            phase=text("phase"), mechanism=text("mechanism"),
-        )  # fmt: skip
+            channel=dec("channel"),
+            kind=dec("kind"),
+            time=g["time"][()],
+            value=g["value"][()],
+            sample=g["sample"][()],
+            names=dec("names"),
+            concurrent=g["concurrent"][()],
+            phase=text("phase"),
+            mechanism=text("mechanism"),
+        )
         return Outcome(
-            name, int(f.attrs["index"]), True, "", float(f.attrs["wall_time"]), table,
-            tuple(f["envelope"].attrs["joints"]), f["envelope"][()],
-            tuple(f["damage"].attrs["channels"]), f["damage"][()], str(f.attrs["config"]),
-        )  # fmt: skip
+            name,
+            int(f.attrs["index"]),
+            True,
+            "",
+            float(f.attrs["wall_time"]),
+            table,
+            tuple(f["envelope"].attrs["joints"]),
+            f["envelope"][()],
+            tuple(f["damage"].attrs["channels"]),
+            f["damage"][()],
+            str(f.attrs["config"]),
+        )
 
 
 def sweep_attrs(sweep_dir: Path) -> dict[str, object]:
@@ -195,11 +209,18 @@ def write_tables(
             )
             for r in range(len(extremes.channel)):
                 w.writerow(
-                    [extremes.channel[r], extremes.kind[r], extremes.case[r],
-                     f"{extremes.time[r]:.6g}", f"{extremes.value[r]:.9g}",
-                     units(extremes.channel[r]), extremes.phase[r], extremes.mechanism[r]]
+                    [
+                        extremes.channel[r],
+                        extremes.kind[r],
+                        extremes.case[r],
+                        f"{extremes.time[r]:.6g}",
+                        f"{extremes.value[r]:.9g}",
+                        units(extremes.channel[r]),
+                        extremes.phase[r],
+                        extremes.mechanism[r],
+                    ]
                     + [f"{v:.9g}" for v in extremes.concurrent[r]]
-                )  # fmt: skip
+                )
 
     def extremes_h5(path: Path) -> None:
         fields = [("channel", TEXT), ("kind", TEXT), ("case", TEXT), ("time", "f8")]
@@ -236,16 +257,25 @@ def write_tables(
             w = csv.writer(fh)
             w.writerow(["channel", "unit", "m", "DEL (weighted)", "DEL (worst case)", "case"])
             for channel, m, weighted, worst, case in fatigue:
-                w.writerow([channel, units(channel), f"{m:g}", f"{weighted:.6g}", f"{worst:.6g}",
-                            case])  # fmt: skip
+                w.writerow(
+                    [channel, units(channel), f"{m:g}", f"{weighted:.6g}", f"{worst:.6g}", case]
+                )
 
     def cases_csv(path: Path) -> None:
         with open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(["case", "weight", "parameters", "status", "error", "wall [s]"])
             for c in cases:
-                w.writerow([c["name"], f"{c['weight']:.6g}", c["parameters"], c["status"],
-                            c.get("error", ""), f"{c.get('wall', 0.0):.3f}"])  # fmt: skip
+                w.writerow(
+                    [
+                        c["name"],
+                        f"{c['weight']:.6g}",
+                        c["parameters"],
+                        c["status"],
+                        c.get("error", ""),
+                        f"{c.get('wall', 0.0):.3f}",
+                    ]
+                )
 
     atomic_write(out_dir / "extremes.h5", extremes_h5)
     atomic_write(out_dir / "envelope.csv", envelope_csv)
@@ -265,7 +295,8 @@ def write_case_table(out_dir: Path, name: str, catalogue, results) -> None:
             w.writerow(["case", "kind", "standard", "design factor", "result", "unit", "note"])
             for c in catalogue.cases:
                 _, value, unit, note = by_name[c.name]
-                w.writerow([c.name, c.kind, c.standard, f"{c.design_factor:g}",
-                            f"{value:.9g}", unit, note])  # fmt: skip
+                w.writerow(
+                    [c.name, c.kind, c.standard, f"{c.design_factor:g}", f"{value:.9g}", unit, note]
+                )
 
     atomic_write(out_dir / name, write)

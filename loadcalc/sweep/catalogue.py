@@ -57,73 +57,104 @@ def catalogue_hash(files: list[Path]) -> str:
     return digest.hexdigest()
 
 
+def _run_case(model, cat, case, data, index: int, start: float, out_dir: Path):
+    """One catalogue case's states as the samples of a run, reduced as a sweep case is and
+    saved with its pins' force hulls (and, over several poses, each pin's largest force per
+    pose): (the Outcome, its headline (result, unit, note))."""
+    from loadcalc.statics.catalogue_cases import case_states
+    from loadcalc.statics.equilibrium import static_histories
+
+    cs = case_states(model, case)
+    s = cs.states
+    th = static_histories(model, s.poses, s.pose, s.lam, case.design_factor)
+    ch = channels(model, th)
+    labels = SampleLabels(
+        np.array([case.kind] * len(s), dtype=object), np.array(s.mechanism, dtype=object)
+    )
+    joints, env = pin_envelope(ch)
+    config = yaml.safe_dump(
+        {"machine": data, "catalogue": cat.name, "loadcase": case.model_dump(mode="json")},
+        sort_keys=False,
+    )
+    o = Outcome(
+        case.name,
+        index,
+        True,
+        "",
+        time.perf_counter() - start,
+        case_extremes(ch, labels),
+        joints,
+        env,
+        (),
+        np.zeros((0, 0)),
+        config,
+    )
+    force = th.reactions.force_local
+    names_j = th.reactions.joint_names
+    hulls = {j: force_hull(force[:, k, :]) for k, j in enumerate(names_j)}
+    peaks = None
+    if len(s.poses) > 1:  # where in the workspace each pin is loaded most
+        mag = np.hypot(force[..., 0], force[..., 1])
+        per_pose = np.zeros((len(s.poses), len(names_j)))
+        np.maximum.at(per_pose, s.pose, mag)
+        peaks = (model.topology.cylinders, s.poses[:, : model.n_ind], names_j, per_pose)
+    store.save_outcome(out_dir, o, hulls, peaks)
+    result, unit, note = cs.result, cs.unit, cs.note
+    if case.kind in ("relief_stall", "static"):  # headline: the largest pin force
+        mag = np.hypot(force[..., 0], force[..., 1])
+        i, j = np.unravel_index(int(np.argmax(mag)), mag.shape)
+        result, unit = float(mag[i, j]) / case.design_factor, "N"
+        note = f"{note}: the largest pin force, at {names_j[j]}"
+        if len(s) > 1:
+            note += f" ({s.mechanism[i]}; {len(s)} states)"
+    return o, (result, unit, note)
+
+
 def run_catalogue(
-    catalogue_file: str | Path, out_dir: Path, *, overwrite: bool = False,
+    catalogue_file: str | Path,
+    out_dir: Path,
+    *,
+    overwrite: bool = False,
     on_case: Callable[[str, bool, int, int], None] | None = None,
-) -> CatalogueSummary:  # fmt: skip
+) -> CatalogueSummary:
     """Run every case of the catalogue and write the result store into ``out_dir`` (new,
     empty or loadcalc's; ``overwrite``: any directory, loadcalc replacing only its own files).
     A case that fails (a pose out of reach, say) is recorded with its error; the others go on."""
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.statics.catalogue_cases import case_states
-    from loadcalc.statics.equilibrium import static_histories
 
     catalogue_file = Path(catalogue_file)
     cat, machine, data = load_catalogue(catalogue_file)
     names = [c.name for c in cat.cases]
-    files = [store.MANIFEST, "extremes.csv", "extremes.h5", "envelope.csv", "fatigue.csv",
-             "cases.csv", CASE_TABLE] + [f"cases/{n}.h5" for n in names]  # fmt: skip
+    files = [
+        store.MANIFEST,
+        "extremes.csv",
+        "extremes.h5",
+        "envelope.csv",
+        "fatigue.csv",
+        "cases.csv",
+        CASE_TABLE,
+    ] + [f"cases/{n}.h5" for n in names]
     owned = overwrite or store.read_manifest(out_dir) is not None
     claim(out_dir, KIND, files, overwrite=owned, fresh=True, field="--output")
     try:
         model = NumericModel(machine)
         manifest = {
-            "sweep": cat.name, "kind": KIND, "sessions": 1, "cases": {},
+            "sweep": cat.name,
+            "kind": KIND,
+            "sessions": 1,
+            "cases": {},
             "inputs": catalogue_hash([catalogue_file, catalogue_file.parent / cat.machine]),
             "sweep_file": os.path.relpath(catalogue_file.resolve(), out_dir.resolve()),
-        }  # fmt: skip
+        }
         outcomes, failed, results = [], [], []
         for index, case in enumerate(cat.cases):
             start = time.perf_counter()
             what = f"{case.kind}; {case.standard}; design factor {case.design_factor:g}"
             entry = {"index": index, "weight": 1.0, "session": 1, "parameters": what}
             try:
-                cs = case_states(model, case)
-                s = cs.states
-                th = static_histories(model, s.poses, s.pose, s.lam, case.design_factor)
-                ch = channels(model, th)
-                labels = SampleLabels(np.array([case.kind] * len(s), dtype=object),
-                                      np.array(s.mechanism, dtype=object))  # fmt: skip
-                joints, env = pin_envelope(ch)
-                config = yaml.safe_dump(
-                    {"machine": data, "catalogue": cat.name,
-                     "loadcase": case.model_dump(mode="json")}, sort_keys=False,
-                )  # fmt: skip
-                o = Outcome(
-                    case.name, index, True, "", time.perf_counter() - start,
-                    case_extremes(ch, labels), joints, env, (), np.zeros((0, 0)), config,
-                )  # fmt: skip
-                force = th.reactions.force_local
-                names_j = th.reactions.joint_names
-                hulls = {j: force_hull(force[:, k, :]) for k, j in enumerate(names_j)}
-                peaks = None
-                if len(s.poses) > 1:  # where in the workspace each pin is loaded most
-                    mag = np.hypot(force[..., 0], force[..., 1])
-                    per_pose = np.zeros((len(s.poses), len(names_j)))
-                    np.maximum.at(per_pose, s.pose, mag)
-                    lengths = s.poses[:, : model.n_ind]
-                    peaks = (model.topology.cylinders, lengths, names_j, per_pose)
-                store.save_outcome(out_dir, o, hulls, peaks)
+                o, headline = _run_case(model, cat, case, data, index, start, out_dir)
                 outcomes.append(o)
-                result, unit, note = cs.result, cs.unit, cs.note
-                if case.kind in ("relief_stall", "static"):  # headline: the largest pin force
-                    mag = np.hypot(force[..., 0], force[..., 1])
-                    i, j = np.unravel_index(int(np.argmax(mag)), mag.shape)
-                    result, unit = float(mag[i, j]) / case.design_factor, "N"
-                    note = f"{note}: the largest pin force, at {names_j[j]}"
-                    if len(s) > 1:
-                        note += f" ({s.mechanism[i]}; {len(s)} states)"
-                results.append((case.name, result, unit, note))
+                results.append((case.name, *headline))
                 entry |= {"status": "done", "error": ""}
             except LoadcalcError as exc:
                 message = str(exc).replace("\n", "; ")

@@ -85,9 +85,11 @@ def _local(tasks: list[Task], workers: int, pool: bool) -> Iterator[Outcome]:
         batch = suspects[:1] or pending
         lost: list[Task] = []
         with ProcessPoolExecutor(
-            max_workers=1 if suspects else workers, mp_context=context,
-            initializer=watch_parent, initargs=(os.getpid(),),
-        ) as pool:  # fmt: skip
+            max_workers=1 if suspects else workers,
+            mp_context=context,
+            initializer=watch_parent,
+            initargs=(os.getpid(),),
+        ) as pool:
             futures = {pool.submit(run_task, t): t for t in batch}
             try:
                 for future in as_completed(futures):
@@ -106,10 +108,17 @@ def _local(tasks: list[Task], workers: int, pool: bool) -> Iterator[Outcome]:
             t = lost[0]
             pending.remove(t)
             yield Outcome(
-                t.case.name, t.case.index, False,
+                t.case.name,
+                t.case.index,
+                False,
                 "its worker process died (killed, out of memory or crashed), also when run alone",
-                0.0, None, (), None, (), None,
-            )  # fmt: skip
+                0.0,
+                None,
+                (),
+                None,
+                (),
+                None,
+            )
 
 
 def _dask(tasks: list[Task], address: str) -> Iterator[Outcome]:
@@ -259,10 +268,17 @@ def _del_rows(fat: Fatigue, ok: list[Case], outcomes: list[Outcome]):
             [
                 damage_equivalent_load(o.damage[i], m, fat.reference_cycles, fat.design_cycles)
                 for o in outcomes
-            ]  # fmt: skip
+            ]
         )
         for k, mk in enumerate(m):
             worst = int(np.argmax(per_case[:, k]))
-            rows.append((channel, float(mk), float(weighted[k]), float(per_case[worst, k]),
-                         outcomes[worst].name))  # fmt: skip
+            rows.append(
+                (
+                    channel,
+                    float(mk),
+                    float(weighted[k]),
+                    float(per_case[worst, k]),
+                    outcomes[worst].name,
+                )
+            )
     return rows

@@ -267,9 +267,19 @@ def sensitivity_table(base: PeakTable, variations: Sequence[Variation]) -> Sensi
             error = v.error or ("" if key in values else f"no row {key[0]} {key[1]} in the case")
             p = v.parameter
             records.append(
-                (*key, unit, p.path, v.factor, p.value, p.value * v.factor, b, x,
-                 (abs(x) - abs(b)) / scale, error)
-            )  # fmt: skip
+                (
+                    *key,
+                    unit,
+                    p.path,
+                    v.factor,
+                    p.value,
+                    p.value * v.factor,
+                    b,
+                    x,
+                    (abs(x) - abs(b)) / scale,
+                    error,
+                )
+            )
     fields = list(SensitivityTable.__dataclass_fields__)
     columns = list(zip(*records, strict=True)) or [()] * len(fields)
     return SensitivityTable(
@@ -280,8 +290,14 @@ def sensitivity_table(base: PeakTable, variations: Sequence[Variation]) -> Sensi
     )
 
 
-_NUMERIC = ("factor", "parameter_base", "parameter_value", "base_value", "varied_value",
-            "relative_change")  # fmt: skip
+_NUMERIC = (
+    "factor",
+    "parameter_base",
+    "parameter_value",
+    "base_value",
+    "varied_value",
+    "relative_change",
+)
 
 
 def peaks_of(table: SensitivityTable) -> list[tuple[str, str]]:
@@ -295,9 +311,10 @@ def tornado_data(
     """(parameters, factors, changes (n_parameter × n_factor) [-]) of one peak, parameters
     sorted by their largest |change| over the factors, largest first (failed cases last)."""
     sel = [
-        i for i, (c, k) in enumerate(zip(table.channel, table.kind, strict=True))
+        i
+        for i, (c, k) in enumerate(zip(table.channel, table.kind, strict=True))
         if (c, k) == (channel, kind)
-    ]  # fmt: skip
+    ]
     params = list(dict.fromkeys(table.parameter[i] for i in sel))
     factors = sorted({float(table.factor[i]) for i in sel})
     changes = np.full((len(params), len(factors)), np.nan)
@@ -337,15 +354,17 @@ def verdicts(table: SensitivityTable, threshold: float) -> list[Verdict]:
     for channel, kind in peaks_of(table):
         params, factors, changes = tornado_data(table, channel, kind)
         i = next(
-            j for j, (c, k) in enumerate(zip(table.channel, table.kind, strict=True))
+            j
+            for j, (c, k) in enumerate(zip(table.channel, table.kind, strict=True))
             if (c, k) == (channel, kind)
-        )  # fmt: skip
+        )
         hit = [j for j, row in enumerate(changes) if np.nanmax(np.abs(row), initial=0) >= threshold]
         failed = tuple(
             (params[j], factors[k])
-            for j in range(len(params)) for k in range(len(factors))
+            for j in range(len(params))
+            for k in range(len(factors))
             if np.isnan(changes[j, k])
-        )  # fmt: skip
+        )
         text = (
             "sensitive to "
             + ", ".join(f"{params[j]} ({' / '.join(map(_percent, changes[j]))})" for j in hit)

@@ -94,15 +94,35 @@ def run_task(task: Task) -> Outcome:
 
             write_run(Path(task.histories_dir) / case.name, result, config)
         return Outcome(
-            case.name, case.index, True, "", time.perf_counter() - start,
-            case_extremes(ch, result.labels), joints, env, names, damage, config, _peak_rss(),
-        )  # fmt: skip
+            case.name,
+            case.index,
+            True,
+            "",
+            time.perf_counter() - start,
+            case_extremes(ch, result.labels),
+            joints,
+            env,
+            names,
+            damage,
+            config,
+            _peak_rss(),
+        )
     except LoadcalcError as exc:
         message = str(exc).replace("\n", "; ")
     except Exception as exc:  # a case must not stop the sweep: record what happened
         last = traceback.extract_tb(exc.__traceback__)[-1]
         message = f"{type(exc).__name__}: {exc} ({Path(last.filename).name}:{last.lineno})"
     return Outcome(
-        case.name, case.index, False, message, time.perf_counter() - start,
-        None, (), None, (), None, "", _peak_rss(),
-    )  # fmt: skip
+        case.name,
+        case.index,
+        False,
+        message,
+        time.perf_counter() - start,
+        None,
+        (),
+        None,
+        (),
+        None,
+        "",
+        _peak_rss(),
+    )

@@ -33,8 +33,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+from loadcalc.analysis import assembly, stiffness
 from loadcalc.analysis import chain as hchain
-from loadcalc.analysis import kinematics as kin
 from loadcalc.analysis.tool_motion import tool_pose
 from loadcalc.cli import app
 from loadcalc.config.loader import load_run
@@ -86,7 +86,7 @@ def _path_end(res):
     """The servos' reference lengths at the end of the path, the assembled pose there."""
     servo, model = res.arrays.servo, res.model
     l_end = servo.length[np.arange(model.n_ind), servo.n - 1]
-    return l_end, kin.assemble_path(model, l_end[None, :], q_start=res.histories.q[-1])[0]
+    return l_end, assembly.assemble_path(model, l_end[None, :], q_start=res.histories.q[-1])[0]
 
 
 def test_every_case_run_and_operator_validates_strictly():
@@ -110,7 +110,7 @@ def test_case1_steady_deviation_is_j_kinv_jt_df():
     k = np.diag([run.operator.servo.cylinders[c].stiffness for c in model.topology.cylinders])
     df = np.array([factor * base.loads["tip_force"].fx[-1], 0.0])
     bare = jac @ np.linalg.solve(k, jac.T @ df)
-    with_gravity = jac @ np.linalg.solve(k + kin.gravity_stiffness(model, q_end), jac.T @ df)
+    with_gravity = jac @ np.linalg.solve(k + stiffness.gravity_stiffness(model, q_end), jac.T @ df)
     assert np.linalg.norm(due) > 0.015  # a deviation the test can see (2 cm)
     assert np.linalg.norm(due - with_gravity) < 0.02 * np.linalg.norm(with_gravity)
     assert 0.03 < np.linalg.norm(due - bare) / np.linalg.norm(bare) < 0.10
@@ -143,14 +143,15 @@ def test_case1_at_40_t_is_the_nonlinear_static_equilibrium_of_the_servos():
     l_end, q_end = _path_end(res)
     k = np.array([run.operator.servo.cylinders[c].stiffness for c in model.topology.cylinders])
     ext = np.zeros(model.n_ext)
-    ext = model.k.prescribed_loads(res.histories.t[-1], q_end, prescribed_arrays(model, run.loads),
-                                   ext)  # fmt: skip
+    ext = model.k.prescribed_loads(
+        res.histories.t[-1], q_end, prescribed_arrays(model, run.loads), ext
+    )
     q_static = _static_servo_pose(model, k, l_end, res.arrays.servo.f0, ext, q_end)
     static = tool_pose(model, q_static)[0] - tool_pose(model, q_end)[0]
     steady = _steady_error(res)
     assert np.max(np.abs(steady - static)) < 1e-3
     assert np.linalg.norm(steady) > 1.0  # 40 t on Table 1's springs: a metre off the path
-    jac = kin.tip_per_length(model, q_end)
+    jac = stiffness.tip_per_length(model, q_end)
     slot = model.load_names.index("Fx_tip_force") - 1 - model.n_ind
     linear = jac @ np.linalg.solve(np.diag(k), jac.T @ ext[slot : slot + 2])
     assert np.linalg.norm(steady - linear) > 0.1 * np.linalg.norm(steady)  # not linear at 40 t
@@ -170,7 +171,7 @@ def test_case3_servo_rings_at_the_damped_linearised_modes():
     names = model.topology.cylinders
     k = np.array([run.operator.servo.cylinders[c].stiffness for c in names])
     c = np.diag([run.operator.servo.cylinders[c].damping for c in names])
-    modes = kin.clamped_modes(model, th.q[0], stiffness=k)  # the servos hold q₀ at rest
+    modes = stiffness.clamped_modes(model, th.q[0], stiffness=k)  # the servos hold q₀ at rest
     lam, left = _damped_modes(modes.mass, modes.stiffness, c)
     after = th.t >= RELEASE
     state = np.hstack([th.q[:, :n] - th.q[0, :n], th.u[:, :n]])[after]
@@ -221,7 +222,7 @@ def test_case3_closed_valves_make_up_valves_bound_and_refill_the_chambers():
     assert at_tank >= 4  # cavitation: the make-up valves are in play
     rest = th.tool_pos[th.t > th.t[-1] - 1.0, 0].mean(axis=0) - th.tool_pos[0, 0]
     assert np.linalg.norm(rest) > 0.05  # the oil let in moved the rest
-    modes = kin.clamped_modes(model, th.q[-1])
+    modes = stiffness.clamped_modes(model, th.q[-1])
     eta = modes.vectors[:, 0] @ modes.mass @ th.u[:, : model.n_ind].T
     ring = (th.t > RELEASE + 1.5) & (th.t < RELEASE + 6.0)
     s = np.sign(eta[ring])

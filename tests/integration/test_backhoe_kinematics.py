@@ -13,7 +13,7 @@ import pytest
 from matplotlib.path import Path as PolyPath
 from typer.testing import CliRunner
 
-from loadcalc.analysis import kinematics as kin
+from loadcalc.analysis import assembly, reach, stiffness, workspace
 from loadcalc.cli import app
 from loadcalc.config.loader import load_machine, load_run, machine_from_data, read_yaml
 from loadcalc.core.errors import ConfigError
@@ -44,18 +44,18 @@ def test_three_cylinder_table_holds_every_stroke_combination(backhoe):
     each row's tip is the engine's tip at the lengths the row states (assembled on its own,
     1e-9 m): no dimension is collapsed."""
     n = 4
-    ws = kin.workspace_table(backhoe, n)
-    axes = kin.stroke_grid(backhoe, n)
+    ws = workspace.workspace_table(backhoe, n)
+    axes = workspace.stroke_grid(backhoe, n)
     assert ws.cylinders == ("boom_cyl", "stick_cyl", "bucket_cyl")
     rows = [tuple(r) for r in ws.lengths]
     assert len(rows) == n**3 == len(set(rows))
     assert set(rows) == set(itertools.product(*(tuple(a) for a in axes)))
     for r in (0, 5, 21, 38, 63):
-        q = kin.assemble_pose(backhoe, ws.lengths[r])
+        q = assembly.assemble_pose(backhoe, ws.lengths[r])
         tip = backhoe.body_kinematics(q, np.zeros_like(q), np.zeros_like(q)).tool_pos[0]
         assert np.max(np.abs(tip - ws.tip[r])) < 1e-9
     assert set(ws.advantages) == {f"{c} tip MA" for c in ws.cylinders}
-    assert np.all(ws.condition < kin.COND_LIMIT)
+    assert np.all(ws.condition < workspace.COND_LIMIT)
     assert ws.grid(ws.tip).shape == (n, n, n, 2)
 
 
@@ -64,22 +64,64 @@ def test_three_cylinder_table_holds_every_stroke_combination(backhoe):
 # generalisation.
 OLD_ROWS = {
     "powerllel": [
-        (1.6768, 0.9632, 0.5475621111308133, -101.19366965944815, 0.4622078005979191,
-         0.7285511127481215, 30.850816497922754),
-        (2.3488, 1.2518, 2.169601651347312, -22.381617653142587, 0.3768513043661072,
-         0.2664998279131795, 23.256137117263133),
-        (3.0208, 1.5404, 4.084722251265842, 38.707445904483265, 0.33248023630827767,
-         0.40854001013642244, 24.938452475993557),
+        (
+            1.6768,
+            0.9632,
+            0.5475621111308133,
+            -101.19366965944815,
+            0.4622078005979191,
+            0.7285511127481215,
+            30.850816497922754,
+        ),
+        (
+            2.3488,
+            1.2518,
+            2.169601651347312,
+            -22.381617653142587,
+            0.3768513043661072,
+            0.2664998279131795,
+            23.256137117263133,
+        ),
+        (
+            3.0208,
+            1.5404,
+            4.084722251265842,
+            38.707445904483265,
+            0.33248023630827767,
+            0.40854001013642244,
+            24.938452475993557,
+        ),
     ],
     "zbar": [
-        (1.158, 1.4387, 0.45797020931843413, -115.91626400070227, 0.28406615071788666,
-         1.235681553842985, 21.72775730142998),
-        (1.67850, 1.88495, 2.241334372943391, -12.663131868799937, 0.28654700539245176,
-         0.3633234968171339, 12.80573538006027),
-        (2.199, 2.3312, 4.0628072795924375, 78.87364669125812, 0.29814662213379967,
-         1.605537300542231, 22.62653315096194),
+        (
+            1.158,
+            1.4387,
+            0.45797020931843413,
+            -115.91626400070227,
+            0.28406615071788666,
+            1.235681553842985,
+            21.72775730142998,
+        ),
+        (
+            1.67850,
+            1.88495,
+            2.241334372943391,
+            -12.663131868799937,
+            0.28654700539245176,
+            0.3633234968171339,
+            12.80573538006027,
+        ),
+        (
+            2.199,
+            2.3312,
+            4.0628072795924375,
+            78.87364669125812,
+            0.29814662213379967,
+            1.605537300542231,
+            22.62653315096194,
+        ),
     ],
-}  # fmt: skip
+}
 
 
 @pytest.mark.parametrize("name", ["powerllel", "zbar"])
@@ -88,8 +130,8 @@ def test_loader_table_is_unchanged(name):
     follow from the engine directly: hinge height and angle from the assembled pose, the MAs
     by central differences of assembled poses (h = 1e-5 m, 1e-6 relative), cond from ∂Φ/∂q_dep."""
     model = numeric_model(name)
-    ws = kin.workspace_table(model, 3)
-    old = kin.workspace(model, 3)
+    ws = workspace.workspace_table(model, 3)
+    old = workspace.workspace(model, 3)
     topo = model.topology
     hinge = topo.joints.index(topo.joint(model.machine.tool.hinge_joint))
     for r, row in zip((0, 4, 8), OLD_ROWS[name], strict=True):
@@ -101,7 +143,7 @@ def test_loader_table_is_unchanged(name):
         assert old.tilt_advantage[i, j] == ws.advantages["tilt MA"][r]
         # from the engine, not from the workspace code
         lengths = ws.lengths[r]
-        q = kin.assemble_pose(model, lengths)
+        q = assembly.assemble_pose(model, lengths)
         k = model.body_kinematics(q, np.zeros_like(q), np.zeros_like(q))
         d = k.tool_pos[0] - k.joint_pos[hinge]
         assert abs(k.joint_pos[hinge, 1] - row[2]) < 1e-9
@@ -112,9 +154,13 @@ def test_loader_table_is_unchanged(name):
             e = np.zeros(2)
             top = list(model.machine.cylinders.values())[c].length_max
             e[c] = h if lengths[c] + h <= top else -h
-            ka, kb = (model.body_kinematics(p, np.zeros_like(p), np.zeros_like(p))
-                      for p in (kin.assemble_pose(model, lengths + e),
-                                kin.assemble_pose(model, lengths - e)))  # fmt: skip
+            ka, kb = (
+                model.body_kinematics(p, np.zeros_like(p), np.zeros_like(p))
+                for p in (
+                    assembly.assemble_pose(model, lengths + e),
+                    assembly.assemble_pose(model, lengths - e),
+                )
+            )
             ya = (ka.joint_pos[hinge] if pick == 0 else ka.tool_pos[0])[1]
             yb = (kb.joint_pos[hinge] if pick == 0 else kb.tool_pos[0])[1]
             assert abs(1.0 / abs((ya - yb) / (2 * e[c])) - ma) < 1e-6 * ma
@@ -122,12 +168,20 @@ def test_loader_table_is_unchanged(name):
 
 def test_loader_kinematics_command_keeps_its_columns():
     result = runner.invoke(
-        app, ["kinematics", str(ROOT / "configs/machines/powerllel_loader.yaml"), "--grid", "2"],
+        app,
+        ["kinematics", str(ROOT / "configs/machines/powerllel_loader.yaml"), "--grid", "2"],
         env=WIDE,
-    )  # fmt: skip
+    )
     assert result.exit_code == 0, result.output
-    for col in ("lift L [m]", "tilt L [m]", "hinge height [m]", "bucket angle [deg]",
-                "lift MA [-]", "tilt MA [-]", "cond [-]"):  # fmt: skip
+    for col in (
+        "lift L [m]",
+        "tilt L [m]",
+        "hinge height [m]",
+        "bucket angle [deg]",
+        "lift MA [-]",
+        "tilt MA [-]",
+        "cond [-]",
+    ):
         assert col in result.output
     assert "4 rows: every combination of 2 × 2" in result.output
 
@@ -135,19 +189,19 @@ def test_loader_kinematics_command_keeps_its_columns():
 def test_named_poses(backhoe):
     """The backhoe names reach, digging ([H] case 3, the default) and curled; a loader without
     poses has them from its strokes; a pose is checked against the strokes and the cylinders."""
-    poses = kin.named_poses(backhoe.machine)
+    poses = assembly.named_poses(backhoe.machine)
     assert list(poses) == ["reach", "digging", "curled"]
-    assert kin.resolve_pose(backhoe)[0] == "digging"
-    assert np.allclose(kin.resolve_pose(backhoe)[1], backhoe.design_pose()[:3], atol=6e-4)
-    name, lengths = kin.resolve_pose(backhoe, "stick_cyl=5.0")
+    assert assembly.resolve_pose(backhoe)[0] == "digging"
+    assert np.allclose(assembly.resolve_pose(backhoe)[1], backhoe.design_pose()[:3], atol=6e-4)
+    name, lengths = assembly.resolve_pose(backhoe, "stick_cyl=5.0")
     assert lengths[1] == 5.0 and lengths[0] == backhoe.design_pose()[0]
     with pytest.raises(ValueError, match="reach, digging, curled, design"):
-        kin.resolve_pose(backhoe, "dig")
+        assembly.resolve_pose(backhoe, "dig")
     with pytest.raises(ValueError, match="outside its stroke"):
-        kin.resolve_pose(backhoe, "boom_cyl=9.0")
+        assembly.resolve_pose(backhoe, "boom_cyl=9.0")
     loader = numeric_model("zbar")
-    assert list(kin.named_poses(loader.machine)) == ["retracted", "mid_stroke", "extended"]
-    assert kin.resolve_pose(loader)[0] == "design"
+    assert list(assembly.named_poses(loader.machine)) == ["retracted", "mid_stroke", "extended"]
+    assert assembly.resolve_pose(loader)[0] == "design"
     data = read_yaml(BACKHOE)
     bad = copy.deepcopy(data)
     bad["poses"]["digging"] = {"boom_cyl": 9.0, "stick_cyl": 7.0}
@@ -165,15 +219,18 @@ def test_reach_envelope_bounds_the_reach_and_is_not_a_hull(backhoe):
     behind the boom's knee the tip cannot reach)."""
     from scipy.spatial import ConvexHull
 
-    env = kin.reach_envelope(backhoe, m=21)
+    env = reach.reach_envelope(backhoe, m=21)
     h = env.resolution
     outline = PolyPath(env.outline)
-    tips = kin.workspace_table(backhoe, 5).tip
+    tips = workspace.workspace_table(backhoe, 5).tip
     inside = outline.contains_points(tips) | outline.contains_points(tips, radius=4 * h)
     assert np.all(inside)
     pts = np.concatenate([f.reshape(-1, 2) for f in env.faces])
-    for extreme in (pts[np.argmax(pts[:, 0])], pts[np.argmin(pts[:, 1])],
-                    pts[np.argmax(pts[:, 1])]):  # fmt: skip
+    for extreme in (
+        pts[np.argmax(pts[:, 0])],
+        pts[np.argmin(pts[:, 1])],
+        pts[np.argmax(pts[:, 1])],
+    ):
         assert np.min(np.hypot(*(env.outline - extreme).T)) < 2 * h
     x, y = env.outline.T
     area = 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
@@ -186,8 +243,8 @@ def test_hydraulic_stiffness_is_beta_area_squared_over_volume(backhoe):
     volume (hoses included), at the digging pose (1e-12 relative); of the order of [H] Table 1:
     boom 1e8, stick 5e7 within 15 %, bucket 2.4× [H]'s 5e6 (as the file states)."""
     m = backhoe.machine
-    _, lengths = kin.resolve_pose(backhoe, "digging")
-    springs = kin.hydraulic_stiffness(backhoe, lengths)
+    _, lengths = assembly.resolve_pose(backhoe, "digging")
+    springs = stiffness.hydraulic_stiffness(backhoe, lengths)
     beta = m.hydraulics.bulk_modulus
     for s, length, fn in zip(springs, lengths, m.hydraulics.functions.values(), strict=True):
         cyl = m.cylinders[s.cylinder]
@@ -214,8 +271,8 @@ def test_reduced_mass_matrix_is_the_kinetic_energy(backhoe):
     lo = np.array([c.length_min for c in cyl])
     hi = np.array([c.length_max for c in cyl])
     for lengths in lo + (hi - lo) * rng.random((5, 3)):
-        q = kin.assemble_pose(backhoe, lengths)
-        mm = kin.reduced_mass_matrix(backhoe, q)
+        q = assembly.assemble_pose(backhoe, lengths)
+        mm = stiffness.reduced_mass_matrix(backhoe, q)
         rate = rng.normal(size=3)
         u = backhoe.speeds(q, rate)
         k = backhoe.body_kinematics(q, u, np.zeros_like(u))
@@ -244,13 +301,15 @@ def test_linearised_modes_match_the_ringing_of_a_release():
     tell the two linearisations apart."""
     overrides = []
     for c in ("boom_cyl", "stick_cyl", "bucket_cyl"):
-        overrides += [f"machine.cylinders.{c}.friction.coulomb=0.0",
-                      f"machine.cylinders.{c}.friction.viscous=0.0"]  # fmt: skip
+        overrides += [
+            f"machine.cylinders.{c}.friction.coulomb=0.0",
+            f"machine.cylinders.{c}.friction.viscous=0.0",
+        ]
     res = run_case(load_run(DATA / "backhoe_ringing.yaml", tuple(overrides)).run)
     th, model = res.histories, res.model
     ringing = th.t > 0.6
-    modes = kin.clamped_modes(model, th.q[-1])
-    bare = kin.clamped_modes(model, th.q[-1], gravity=False)
+    modes = stiffness.clamped_modes(model, th.q[-1])
+    bare = stiffness.clamped_modes(model, th.q[-1], gravity=False)
     eta = modes.vectors.T @ modes.mass @ th.u[:, : model.n_ind].T
     measured = [_zero_crossing_frequency(th.t[ringing], eta[k, ringing]) for k in range(3)]
     assert np.max(np.abs(np.array(measured) / modes.frequency_hz - 1.0)) < 0.01
@@ -266,16 +325,33 @@ def test_kinematics_command_prints_stiffness_modes_chain_and_draws_the_envelope(
     png = tmp_path / "envelope.png"
     result = runner.invoke(
         app,
-        ["kinematics", str(BACKHOE), "--grid", "3", "--stiffness", "--chain",
-         "--envelope", str(png)],
+        [
+            "kinematics",
+            str(BACKHOE),
+            "--grid",
+            "3",
+            "--stiffness",
+            "--chain",
+            "--envelope",
+            str(png),
+        ],
         env=WIDE,
-    )  # fmt: skip
+    )
     assert result.exit_code == 0, result.output
     text = result.output
     assert "27 rows: every combination of 3 × 3 × 3" in text
-    for col in ("boom_cyl L [m]", "tip x [m]", "stick_cyl tip MA [-]", "K [N/m]",
-                "β·A_p²/V_p [N/m]", "V_p [m³]", "f [Hz]", "tip dx [m/m]", "dL/dθ [m/rad]",
-                "[H] chain at pose 'digging'"):  # fmt: skip
+    for col in (
+        "boom_cyl L [m]",
+        "tip x [m]",
+        "stick_cyl tip MA [-]",
+        "K [N/m]",
+        "β·A_p²/V_p [N/m]",
+        "V_p [m³]",
+        "f [Hz]",
+        "tip dx [m/m]",
+        "dL/dθ [m/rad]",
+        "[H] chain at pose 'digging'",
+    ):
         assert col in text, col
     assert png.stat().st_size > 10_000
     bad = runner.invoke(app, ["kinematics", str(BACKHOE), "--stiffness", "--pose", "nowhere"])

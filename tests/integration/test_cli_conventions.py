@@ -30,9 +30,10 @@ def test_tolerance_takes_a_percentage_or_a_fraction_and_refuses_a_bare_5():
 
 def test_units_in_console_tables_are_not_eaten_as_markup(tmp_path):
     result = runner.invoke(
-        app, ["run", str(RUN), "-o", str(tmp_path / "o"), "--set", "duration=0.2"],
+        app,
+        ["run", str(RUN), "-o", str(tmp_path / "o"), "--set", "duration=0.2"],
         env={"COLUMNS": "200"},
-    )  # fmt: skip
+    )
     assert result.exit_code == 0, result.output
     assert "time [s]" in result.output
 

@@ -363,8 +363,10 @@ def test_shell_completion_script_and_choices():
     assert LOADCALC.exists()
     shown = subprocess.run(  # from bash (not exec'd, so bash is the parent shell)
         ["bash", "-c", f"'{LOADCALC}' --show-completion; true"],
-        capture_output=True, text=True, timeout=60,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert "complete -o default -F _loadcalc_completion loadcalc" in shown.stdout
     assert "_LOADCALC_COMPLETE=complete_bash" in shown.stdout
     kinds = ["machine", "run", "operator", "soil", "sweep", "catalogue"]

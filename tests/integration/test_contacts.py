@@ -143,8 +143,9 @@ def test_hunt_crossley_rebound_gives_the_specified_restitution(
         return s[0]
 
     leaves.terminal, leaves.direction = True, -1
-    sol = solve_ivp(rhs, (0.0, 5.0), [0.0, v_ref], events=leaves, rtol=1e-10, atol=1e-14,
-                    max_step=1e-4)  # fmt: skip
+    sol = solve_ivp(
+        rhs, (0.0, 5.0), [0.0, v_ref], events=leaves, rtol=1e-10, atol=1e-14, max_step=1e-4
+    )
     v_out = sol.y_events[0][0][1]
     assert abs(-v_out / v_ref - restitution) < 0.02 * restitution
     assert hunt_crossley_force(1e-12, v_ref, stiffness, exponent, alpha) < 1e-2
@@ -196,11 +197,15 @@ def test_the_pump_flow_must_be_stated(tmp_path):
     [
         ("    pad: pad\n", "    pad: J12\n", "stops.rollback.pad", "lies on the hinge"),
         ("    pad: pad\n", "    pad: padd\n", "stops.rollback.pad", "unknown point 'padd'"),
-        ("    relative_to: boom\n", "    relative_to: ground\n", "stops.rollback.relative_to",
-         "share no revolute joint"),
+        (
+            "    relative_to: boom\n",
+            "    relative_to: ground\n",
+            "stops.rollback.relative_to",
+            "share no revolute joint",
+        ),
         ("    closes: increasing\n", "    closes: up\n", "stops.rollback.closes", "increasing"),
     ],
-)  # fmt: skip
+)
 def test_a_bad_stop_block_is_a_one_line_error(tmp_path, old, new, field, reason):
     """A stop whose pad is missing or on the hinge, or whose bodies share no hinge, is a
     validation error naming the file and the field, exit code 2."""
@@ -234,8 +239,12 @@ def test_pad_forces_written_and_read_back(tmp_path):
 
     out = tmp_path / "bucket"
     run = ROOT / "configs" / "runs" / "bucket_cycle.yaml"
-    proc = subprocess.run([sys.executable, "-m", "loadcalc", "run", str(run), "-o", str(out)],
-                          capture_output=True, text=True, timeout=600)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "loadcalc", "run", str(run), "-o", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert proc.returncode == 0, proc.stderr
     peaks = pd.read_csv(out / "peaks.csv")
     with h5py.File(out / "results.h5", "r") as f:
@@ -247,8 +256,9 @@ def test_pad_forces_written_and_read_back(tmp_path):
             assert np.allclose(np.hypot(*force.T), normal, rtol=1e-9, atol=1e-6)
             theta = f[f"bodies/{g.attrs['carrier']}/angle"][()]
             c, s = np.cos(theta), np.sin(theta)
-            back = np.column_stack([c * carrier[:, 0] - s * carrier[:, 1],
-                                    s * carrier[:, 0] + c * carrier[:, 1]])  # fmt: skip
+            back = np.column_stack(
+                [c * carrier[:, 0] - s * carrier[:, 1], s * carrier[:, 0] + c * carrier[:, 1]]
+            )
             assert np.allclose(back, -force, rtol=1e-9, atol=1e-6)
             row = peaks[(peaks["channel"] == f"stop.{name}.force") & (peaks["kind"] == "max")]
             assert len(row) == 1 and row["value"].iloc[0] == pytest.approx(normal.max())

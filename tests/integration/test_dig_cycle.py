@@ -236,8 +236,14 @@ def test_written_soil_group(tmp_path):
         assert np.all(np.diff(tr["time"]) > 0)
         # the vehicle position is the integral of its speed
         t = f["time"][()]
-        travel = np.concatenate([[0.0], np.cumsum(np.diff(t) * 0.5 * (
-            soil["vehicle_speed"][1:] + soil["vehicle_speed"][:-1]))])  # fmt: skip
+        travel = np.concatenate(
+            [
+                [0.0],
+                np.cumsum(
+                    np.diff(t) * 0.5 * (soil["vehicle_speed"][1:] + soil["vehicle_speed"][:-1])
+                ),
+            ]
+        )
         assert soil["position"][()] == pytest.approx(travel, abs=2e-3)
         peaks = [c.decode() for c in f["peaks"]["channel"]]
         assert "soil.f_h" in peaks and "soil.f_v" in peaks
@@ -363,9 +369,14 @@ def test_dig_right_hand_side_without_numba_matches(dig):
         for m in (jit, py):
             qd = m.assemble(y[:n])[n:].copy()
             case = Case(
-                m.linkage, arrays.circuit, dig_a.levers(phase), ext, cur, arrays.loads,
+                m.linkage,
+                arrays.circuit,
+                dig_a.levers(phase),
+                ext,
+                cur,
+                arrays.loads,
                 arrays.servo_args,
-            )  # fmt: skip
+            )
             out.append(m.k.case_rhs(sol.t[i], y, qd, case))
         scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))
         assert np.all(np.abs(out[0] - out[1]) <= 1e-9 * scale), phase

@@ -87,8 +87,9 @@ def _closes(points, forces, moments, body, omega, alpha, mass, inertia, c):
     """Residual of the free body (force [N], moment about the origin [N·m]) for point forces
     and couples and the body-force field b(p) = body + ω²p − α ẑ×p per unit mass."""
     c = np.asarray(c, float)
-    force = np.sum(forces, axis=0) + mass * (np.asarray(body) + omega**2 * c
-                                             - alpha * np.array([-c[1], c[0]]))  # fmt: skip
+    force = np.sum(forces, axis=0) + mass * (
+        np.asarray(body) + omega**2 * c - alpha * np.array([-c[1], c[0]])
+    )
     pts = np.asarray(points)
     fs = np.asarray(forces)
     moment = np.sum(pts[:, 0] * fs[:, 1] - pts[:, 1] * fs[:, 0]) + np.sum(moments)
@@ -135,8 +136,7 @@ def test_nastran_include_file_holds_the_same_load_sets(small_sweep, tmp_path, pa
     bulk = _pynastran(_export(out, part, "nastran", tmp_path / "b.bdf"), bulk_only=True)
     deck = _pynastran(_export(out, part, "nastran-deck", tmp_path / "b.dat"))
     assert bulk["loads"] == deck["loads"] and bulk["combinations"] == deck["combinations"]
-    assert not bulk["grids"] and set(bulk["cards"]) == {"FORCE", "GRAV", "LOAD", "MOMENT",
-                                                          "RFORCE"}  # fmt: skip
+    assert not bulk["grids"] and set(bulk["cards"]) == {"FORCE", "GRAV", "LOAD", "MOMENT", "RFORCE"}
 
 
 @pytest.mark.parametrize("part", PARTS)
@@ -145,19 +145,38 @@ def test_csv_one_schema_with_units_closes_every_case(small_sweep, tmp_path, part
     unit; every case's rows alone close its free body."""
     out, _ = small_sweep
     df = pd.read_csv(_export(out, part, "csv", tmp_path / "p.csv"))
-    for col in ("fx [N]", "fy [N]", "mz [N*m]", "gx [m/s^2]", "ax_origin [m/s^2]",
-                "omega [rad/s]", "alpha [rad/s^2]", "mass [kg]", "inertia [kg*m^2]"):  # fmt: skip
+    for col in (
+        "fx [N]",
+        "fy [N]",
+        "mz [N*m]",
+        "gx [m/s^2]",
+        "ax_origin [m/s^2]",
+        "omega [rad/s]",
+        "alpha [rad/s^2]",
+        "mass [kg]",
+        "inertia [kg*m^2]",
+    ):
         assert col in df.columns and df[col].dtype == float, col
     assert not df["point"].isin(["ACCEL_ORIGIN", "GRAVITY", "OMEGA_ALPHA"]).any()
     for _, rows in df.groupby("load_case"):
         one = rows.iloc[0]
-        body = np.array([one["gx [m/s^2]"] - one["ax_origin [m/s^2]"],
-                         one["gy [m/s^2]"] - one["ay_origin [m/s^2]"]])  # fmt: skip
+        body = np.array(
+            [
+                one["gx [m/s^2]"] - one["ax_origin [m/s^2]"],
+                one["gy [m/s^2]"] - one["ay_origin [m/s^2]"],
+            ]
+        )
         f_res, m_res, scale = _closes(
-            rows[["x [m]", "y [m]"]].to_numpy(), rows[["fx [N]", "fy [N]"]].to_numpy(),
-            rows["mz [N*m]"].to_numpy(), body, one["omega [rad/s]"], one["alpha [rad/s^2]"],
-            one["mass [kg]"], one["inertia [kg*m^2]"], (one["xc [m]"], one["yc [m]"]),
-        )  # fmt: skip
+            rows[["x [m]", "y [m]"]].to_numpy(),
+            rows[["fx [N]", "fy [N]"]].to_numpy(),
+            rows["mz [N*m]"].to_numpy(),
+            body,
+            one["omega [rad/s]"],
+            one["alpha [rad/s^2]"],
+            one["mass [kg]"],
+            one["inertia [kg*m^2]"],
+            (one["xc [m]"], one["yc [m]"]),
+        )
         assert f_res < 1e-7 * scale and m_res < 1e-7 * scale
 
 
@@ -190,8 +209,9 @@ def _abaqus(text):
 
 
 @pytest.mark.parametrize("part", PARTS)
-def test_apdl_and_abaqus_close_every_case_on_one_reference_node_per_pin(small_sweep, tmp_path,
-                                                                         part):  # fmt: skip
+def test_apdl_and_abaqus_close_every_case_on_one_reference_node_per_pin(
+    small_sweep, tmp_path, part
+):
     """APDL: one pilot node per pin, numbered above the model's nodes (*GET MAXD); Abaqus: one
     node per PIN_ set (a set of n nodes would take n times the load). Loads, ACEL/OMEGA/DOMEGA
     and GRAV/ROTA/CENTRIF close each case with the part's mass properties."""
@@ -259,8 +279,16 @@ def test_identical_rows_are_one_case_and_least_loads_are_dropped(small_sweep, tm
 def test_real16_keeps_the_most_digits_that_fit_and_cards_have_paired_lines():
     """Reals: the shortest exact text when it fits, else ≥ 9 significant digits in 15
     characters; a card is 2·n lines of 8 + 4×16 columns, continuation lines starting '*'."""
-    for x in (3.9308, -0.3589, 1e-20, -1.2345678901234567e-7, 6.02214076e23, 123456789.123456,
-              -254039.33231732147, 2 * math.pi):  # fmt: skip
+    for x in (
+        3.9308,
+        -0.3589,
+        1e-20,
+        -1.2345678901234567e-7,
+        6.02214076e23,
+        123456789.123456,
+        -254039.33231732147,
+        2 * math.pi,
+    ):
         text = real16(x)
         assert len(text) <= 15 and "." in text
         assert float(text) == pytest.approx(x, rel=5e-10)

@@ -80,8 +80,11 @@ def _results(xml):
         failures = sum(any(isinstance(r, Failure) for r in c.result) for c in children)
         skipped = sum(any(isinstance(r, Skipped) for r in c.result) for c in children)
         assert (suite.tests, suite.failures, suite.errors, suite.skipped) == (
-            len(children), failures, 0, skipped,
-        ), suite.name  # fmt: skip
+            len(children),
+            failures,
+            0,
+            skipped,
+        ), suite.name
         for key, n in zip(totals, (len(children), failures, 0, skipped), strict=True):
             totals[key] += n
         for c in children:

@@ -86,9 +86,13 @@ def test_the_bounds_can_be_raised_on_purpose(copied):
     """limits.* raise a bound (here the step floor, for a short run)."""
     result, _ = _run(
         copied / "pendulum_run.yaml",
-        "--set", "duration=0.05", "--set", "solver.max_step=5e-7",
-        "--set", "limits.min_step=1e-7",
-    )  # fmt: skip
+        "--set",
+        "duration=0.05",
+        "--set",
+        "solver.max_step=5e-7",
+        "--set",
+        "limits.min_step=1e-7",
+    )
     assert result.exit_code == 0, result.output
 
 
@@ -172,16 +176,30 @@ def _sweep(tmp_path, parameters, **extra):
 @pytest.mark.parametrize(
     ("parameters", "extra", "field", "reason"),
     [
-        ([{"zip": {"dig.pile_distance": [0.2, 0.3], "weight": ["a", 1]}}], {}, "weight[0]",
-         "expected a number"),
-        ([{"zip": {"dig.pile_distance": [0.2, 0.3], "weight": [-1.0, 2.0]}}], {}, "weight[0]",
-         "≥ 0"),
+        (
+            [{"zip": {"dig.pile_distance": [0.2, 0.3], "weight": ["a", 1]}}],
+            {},
+            "weight[0]",
+            "expected a number",
+        ),
+        (
+            [{"zip": {"dig.pile_distance": [0.2, 0.3], "weight": [-1.0, 2.0]}}],
+            {},
+            "weight[0]",
+            "≥ 0",
+        ),
         ([{"grid": {"dig.pile_distance": []}}], {}, "parameters[0]", "no cases"),
-        ([{"grid": {"dig.pile_distance": list(range(100))}},
-          {"grid": {"dig.critical_speed": list(range(1, 101))}}], {"max_cases": 1000},
-         "parameters", "max_cases"),
+        (
+            [
+                {"grid": {"dig.pile_distance": list(range(100))}},
+                {"grid": {"dig.critical_speed": list(range(1, 101))}},
+            ],
+            {"max_cases": 1000},
+            "parameters",
+            "max_cases",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_sweeps_are_refused_before_any_case_runs(tmp_path, parameters, extra, field, reason):
     result, path = _sweep(tmp_path, parameters, **extra)
     _one_line_error(result, str(path), field, reason)
@@ -225,8 +243,12 @@ def test_validate_checks_every_case_of_a_sweep(tmp_path):
     assert result.exit_code == 2 and "Traceback" not in result.output
     lines = result.output.strip().splitlines()
     assert all(line.startswith(f"{path}: case c000") for line in lines)
-    assert sum("dig.critical_spead: unknown field (did you mean 'critical_speed'?)" in x
-               for x in lines) == 2  # fmt: skip
+    assert (
+        sum(
+            "dig.critical_spead: unknown field (did you mean 'critical_speed'?)" in x for x in lines
+        )
+        == 2
+    )
     assert sum("dig.pile_distance" in x for x in lines) == 1
     path.write_text(yaml.safe_dump({**doc, "base": "missing.yaml"}))
     _one_line_error(runner.invoke(app, ["validate", str(path)]), "base", "file not found")

@@ -209,8 +209,15 @@ def test_a_design_factor_scales_every_load_and_the_free_bodies_close(catalogue_r
     machine = table.machines[next(iter(table.machines))]
     for part in machine.bodies:
         for r in range(len(carry.channel)):
-            lc = part_load_case(machine, part, carry.names, carry.concurrent[r], "row", "carry",
-                                float(carry.time[r]))  # fmt: skip
+            lc = part_load_case(
+                machine,
+                part,
+                carry.names,
+                carry.concurrent[r],
+                "row",
+                "carry",
+                float(carry.time[r]),
+            )
             force, moment = residual(lc)
             big = max(np.hypot(*p.force) for p in lc.loads)
             assert np.hypot(*force) <= 1e-7 * big and abs(moment) <= 1e-7 * big * 5.0
@@ -268,21 +275,34 @@ def test_loadcases_command_gates_exports_and_reports(tmp_path, catalogue_runs):
     out = tmp_path / "lc"
     path = CATALOGUES["powerllel"]
     env = {**os.environ, "COLUMNS": "200"}
-    done = subprocess.run([EXE, "loadcases", str(path), "-o", str(out)], capture_output=True,
-                          text=True, env=env, check=False)  # fmt: skip
+    done = subprocess.run(
+        [EXE, "loadcases", str(path), "-o", str(out)],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     ref, _ = catalogue_runs["powerllel"]
     assert (out / "extremes.csv").read_text() == (ref / "extremes.csv").read_text()
     base = ROOT / "configs" / "baselines" / "loadcases_powerllel"
-    gate = subprocess.run([EXE, "compare", str(base), str(out), "--tolerance", "1%"],
-                          capture_output=True, text=True, check=False)  # fmt: skip
+    gate = subprocess.run(
+        [EXE, "compare", str(base), str(out), "--tolerance", "1%"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert gate.returncode == 0, gate.stdout + gate.stderr
     deck = tmp_path / "boom.bdf"
     args = ["export", str(out), "--part", "boom", "--format", "nastran-deck", "-o", str(deck)]
     exp = subprocess.run([EXE, *args], capture_output=True, text=True, check=False)
     assert exp.returncode == 0 and "SUBCASE" in deck.read_text()
-    rep = subprocess.run([EXE, "report", str(out), "-o", str(tmp_path / "r.html")],
-                         capture_output=True, text=True, check=False)  # fmt: skip
+    rep = subprocess.run(
+        [EXE, "report", str(out), "-o", str(tmp_path / "r.html")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert rep.returncode == 0, rep.stderr
     doc = html5lib.parse((tmp_path / "r.html").read_text(), namespaceHTMLElements=False)
     titles = [h.text for h in doc.iter("h2")]
@@ -295,12 +315,14 @@ def test_loadcases_command_gates_exports_and_reports(tmp_path, catalogue_runs):
     ("text", "field"),
     [
         ("cases: [{name: a, kind: breakout, standard: x}]", "cases[0]"),
-        ("cases: [{name: a, kind: breakout, circuit: tilt, standard: x, design_factor: -1}]",
-         "cases[0].design_factor"),
+        (
+            "cases: [{name: a, kind: breakout, circuit: tilt, standard: x, design_factor: -1}]",
+            "cases[0].design_factor",
+        ),
         ("cases: [{name: a, kind: melt, standard: x}]", "cases[0].kind"),
         ("cases: [{name: a, kind: static, pose: {lift: 2.0}, standard: x}]", "cases[0].pose"),
     ],
-)  # fmt: skip
+)
 def test_a_bad_catalogue_is_one_line_exit_2_and_writes_nothing(tmp_path, text, field):
     """A catalogue with a missing, negative or unknown field is refused in one line naming the
     file and the field, exit code 2, and the output directory is left without results."""
@@ -308,8 +330,9 @@ def test_a_bad_catalogue_is_one_line_exit_2_and_writes_nothing(tmp_path, text, f
     machine = ROOT / "configs" / "machines" / "powerllel_loader.yaml"
     bad.write_text(f"name: bad\nmachine: {machine}\n{text}\n")
     out = tmp_path / "out"
-    done = subprocess.run([EXE, "loadcases", str(bad), "-o", str(out)], capture_output=True,
-                          text=True, check=False)  # fmt: skip
+    done = subprocess.run(
+        [EXE, "loadcases", str(bad), "-o", str(out)], capture_output=True, text=True, check=False
+    )
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1, done.stderr
     assert str(bad) in lines[0] and field in lines[0]
@@ -329,9 +352,22 @@ def test_the_report_states_each_pin_against_the_relief_stall(small_sweep, catalo
     sweep_dir, _ = small_sweep
     stall_dir, _ = catalogue_runs["powerllel"]
     html = sweep_dir.parent / f"{sweep_dir.name}_stall.html"
-    done = subprocess.run([EXE, "report", str(sweep_dir), "-o", str(html), "--governing", "0",
-                           "--stall", str(stall_dir)], capture_output=True, text=True,
-                          check=False)  # fmt: skip
+    done = subprocess.run(
+        [
+            EXE,
+            "report",
+            str(sweep_dir),
+            "-o",
+            str(html),
+            "--governing",
+            "0",
+            "--stall",
+            str(stall_dir),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     doc = html5lib.parse(html.read_text(), namespaceHTMLElements=False)
     img = next(i for i in doc.iter("img") if "relief-stall set" in i.get("alt", ""))
@@ -424,8 +460,9 @@ def test_the_catalogues_nastran_deck_closes_every_subcase_in_pynastran(
     for k, lc in enumerate(cases, 1):
         pts, fs, ms, body, omega, alpha = _subcase_loads(deck, k)
         assert omega == 0.0 and alpha == 0.0  # static states: no rotation
-        f_res, m_res, scale = _closes(pts, fs, ms, body, 0.0, 0.0, conm2["mass"],
-                                      conm2["I"][-1], cm)  # fmt: skip
+        f_res, m_res, scale = _closes(
+            pts, fs, ms, body, 0.0, 0.0, conm2["mass"], conm2["I"][-1], cm
+        )
         assert f_res < 1e-7 * scale and m_res < 1e-7 * scale, (k, lc.title)
 
 
@@ -435,9 +472,22 @@ def test_a_stall_of_another_machine_is_one_line_and_writes_no_report(small_sweep
     sweep_dir, _ = small_sweep
     stall_dir, _ = catalogue_runs["zbar"]
     html = sweep_dir.parent / f"{sweep_dir.name}_wrong_stall.html"
-    done = subprocess.run([EXE, "report", str(sweep_dir), "-o", str(html), "--governing", "0",
-                           "--stall", str(stall_dir)], capture_output=True, text=True,
-                          check=False)  # fmt: skip
+    done = subprocess.run(
+        [
+            EXE,
+            "report",
+            str(sweep_dir),
+            "-o",
+            str(html),
+            "--governing",
+            "0",
+            "--stall",
+            str(stall_dir),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1, done.stderr
     assert str(stall_dir) in lines[0] and "--stall" in lines[0] and "different machine" in lines[0]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from loadcalc.analysis.kinematics import workspace
+from loadcalc.analysis.workspace import workspace
 from loadcalc.config.loader import load_run
 from loadcalc.mechanics.stop_geometry import stop_geometry
 from loadcalc.pipeline.case import run_case

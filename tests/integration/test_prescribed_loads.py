@@ -112,14 +112,20 @@ def test_reactions_and_exported_free_bodies_include_the_loads(written):
 @pytest.mark.parametrize(
     "old, new, words",
     [
-        ("    body: arm\n    point: tip\n    time: [0.0]", "    body: boom\n    point: tip\n"
-         "    time: [0.0]", "loads.preload.body: 'boom' is not a body"),
-        ("    point: tip\n    time: [0.0]", "    point: nose\n    time: [0.0]",
-         "loads.preload.point: 'nose' is not a point of arm"),
+        (
+            "    body: arm\n    point: tip\n    time: [0.0]",
+            "    body: boom\n    point: tip\n    time: [0.0]",
+            "loads.preload.body: 'boom' is not a body",
+        ),
+        (
+            "    point: tip\n    time: [0.0]",
+            "    point: nose\n    time: [0.0]",
+            "loads.preload.point: 'nose' is not a point of arm",
+        ),
         ("    fy: [-10000.0]", "    fy: [-10000.0, 0.0]", "fy: 2 values for 1 breakpoints"),
         ("    frame: body", "    frame: arm", "frame"),
     ],
-)  # fmt: skip
+)
 def test_bad_loads_are_one_line_errors(tmp_path, old, new, words):
     """A load on a body or point the machine lacks, a table of the wrong length or an unknown
     frame: one line naming the file and the field, exit code 2."""

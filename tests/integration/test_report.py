@@ -54,8 +54,9 @@ def _copy(results, tmp_path, name="results"):
 
 
 def _report(results, output, governing=2):
-    res = runner.invoke(app, ["report", str(results), "-o", str(output), "--governing",
-                              str(governing)])  # fmt: skip
+    res = runner.invoke(
+        app, ["report", str(results), "-o", str(output), "--governing", str(governing)]
+    )
     assert res.exit_code == 0, res.output
     return output.read_text(encoding="utf-8")
 
@@ -71,9 +72,10 @@ def _text(element) -> str:
 def _table(root, caption: str):
     """The table whose caption starts with ``caption``."""
     found = [
-        t for t in root.iter("table")
+        t
+        for t in root.iter("table")
         if t.find("caption") is not None and _text(t.find("caption")).startswith(caption)
-    ]  # fmt: skip
+    ]
     assert len(found) == 1, caption
     return found[0]
 

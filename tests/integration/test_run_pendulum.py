@@ -250,12 +250,25 @@ def test_a_diverging_solver_is_a_one_line_error(tmp_path):
     results."""
     out = tmp_path / "o"
     res = subprocess.run(
-        [sys.executable, "-m", "loadcalc", "run", str(DATA / "pendulum_run.yaml"), "-o", str(out),
-         "--set", "machine.cylinders.lift.end_stop={stiffness: 1.0}",
-         "--set", "operator.levers.lift={time: [0, 0.2, 20], throw: [0, 1, 1]}",
-         "--set", "duration=20"],
-        capture_output=True, text=True, timeout=300,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "loadcalc",
+            "run",
+            str(DATA / "pendulum_run.yaml"),
+            "-o",
+            str(out),
+            "--set",
+            "machine.cylinders.lift.end_stop={stiffness: 1.0}",
+            "--set",
+            "operator.levers.lift={time: [0, 0.2, 20], throw: [0, 1, 1]}",
+            "--set",
+            "duration=20",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert res.returncode == 2
     text = res.stderr.strip().splitlines()
     warnings = [x for x in text if x.startswith("warning:")]

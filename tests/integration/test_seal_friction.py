@@ -23,7 +23,7 @@ from loadcalc.numeric.circuit_layout import (
     FP_MUS,
     FP_NS,
     FP_VS,
-)  # fmt: skip
+)
 from loadcalc.physics.contact import cylinder_stop_force
 from loadcalc.physics.hydraulics.chamber import cylinder_force
 from loadcalc.pipeline.case import run_case
@@ -63,8 +63,9 @@ def _constant_law_force(y, fpar):
             p = fpar[i]
             f_hyd = cylinder_force(y[s, 2 * n + i], y[s, 3 * n + i], p[FP_AP], p[FP_AR])
             friction = p[FP_FC] * math.tanh(vel / p[FP_VS]) + p[FP_FV] * vel
-            stop = cylinder_stop_force(length, vel, p[FP_LMIN], p[FP_LMAX], p[FP_KS], p[FP_NS],
-                                       p[FP_AS])  # fmt: skip
+            stop = cylinder_stop_force(
+                length, vel, p[FP_LMIN], p[FP_LMAX], p[FP_KS], p[FP_NS], p[FP_AS]
+            )
             out[s, i] = f_hyd - friction + stop
     return out
 

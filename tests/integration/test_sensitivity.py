@@ -35,8 +35,18 @@ runner = CliRunner()
 
 def _args(out, *extra):
     params = [x for p in PARAMS for x in ("--param", p)]
-    return ["sensitivity", str(RUN), "-o", str(out), "--factor", "0.5,3", "--set", SET[0],
-            *params, *extra]  # fmt: skip
+    return [
+        "sensitivity",
+        str(RUN),
+        "-o",
+        str(out),
+        "--factor",
+        "0.5,3",
+        "--set",
+        SET[0],
+        *params,
+        *extra,
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -217,11 +227,18 @@ def test_verdict_threshold_is_inclusive_and_sorted():
     def table(changes):
         n = len(changes)
         return sens.SensitivityTable(
-            ("joint.J1.resultant",) * n, ("max",) * n, ("N",) * n,
-            tuple(p for p, _, _ in changes), np.array([f for _, f, _ in changes]),
-            np.ones(n), np.ones(n), np.full(n, 100.0), np.full(n, 100.0),
-            np.array([c for _, _, c in changes]), ("",) * n,
-        )  # fmt: skip
+            ("joint.J1.resultant",) * n,
+            ("max",) * n,
+            ("N",) * n,
+            tuple(p for p, _, _ in changes),
+            np.array([f for _, f, _ in changes]),
+            np.ones(n),
+            np.ones(n),
+            np.full(n, 100.0),
+            np.full(n, 100.0),
+            np.array([c for _, _, c in changes]),
+            ("",) * n,
+        )
 
     robust = sens.verdicts(table([("a", 0.5, -0.0499), ("a", 2, 0.0499)]), 0.05)[0]
     assert robust.text == "robust" and robust.sensitive == ()

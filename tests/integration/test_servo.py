@@ -127,8 +127,11 @@ def test_a_servo_driven_past_its_stroke_meets_the_end_stop():
     a few mm of penetration, instead of the run failing."""
     from loadcalc.config.loader import load_run as load
 
-    pose = ("initial_pose.boom_cyl=6.88", "initial_pose.stick_cyl=7.1103",
-            "initial_pose.bucket_cyl=2.9384")  # fmt: skip
+    pose = (
+        "initial_pose.boom_cyl=6.88",
+        "initial_pose.stick_cyl=7.1103",
+        "initial_pose.bucket_cyl=2.9384",
+    )
     run = load(DATA.parent.parent / "configs" / "runs" / "backhoe_case1_dig.yaml", pose).run
     res = run_case(run)
     i = res.model.topology.cylinders.index("bucket_cyl")

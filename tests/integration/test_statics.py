@@ -164,16 +164,25 @@ def test_the_breakout_command_prints_both_circuits_and_refuses_a_backhoe():
 
     exe = str(Path(sys.executable).parent / "loadcalc")
     path = ROOT / "configs" / "machines" / "powerllel_loader.yaml"
-    done = subprocess.run([exe, "breakout", str(path)], capture_output=True, text=True,
-                          env={**os.environ, "COLUMNS": "200"}, check=False)  # fmt: skip
+    done = subprocess.run(
+        [exe, "breakout", str(path)],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "200"},
+        check=False,
+    )
     assert done.returncode == 0, done.stderr
     model = numeric_model("powerllel")
     for circuit in ("tilt", "lift"):
         force = breakout(model, None, circuit).force / 1e3
         assert f"breakout by the {circuit} circuit: {force:.1f} kN" in done.stdout
     assert "[kN]" in done.stdout and "[MPa]" in done.stdout
-    bad = subprocess.run([exe, "breakout", str(ROOT / "configs/machines/backhoe_dredge.yaml")],
-                         capture_output=True, text=True, check=False)  # fmt: skip
+    bad = subprocess.run(
+        [exe, "breakout", str(ROOT / "configs/machines/backhoe_dredge.yaml")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     lines = bad.stderr.strip().splitlines()
     assert bad.returncode == 2 and len(lines) == 1 and "lift_cylinder" in lines[0]
 
@@ -219,8 +228,10 @@ def test_a_pose_on_its_stop_balances_by_virtual_work_along_the_block(name):
     k_n = list(model.load_names).index("Fn_rollback")
     f_hold = static_state(model, q).force[i_l]  # the pose held clear of the block
     # ±30 kN of lift force beyond holding: the sign that presses the bucket onto its block
-    f_lift = max((f_hold + 30e3, f_hold - 30e3),
-                 key=lambda f: stop_loads(model, q, "rollback", {"lift": f})[k_n])  # fmt: skip
+    f_lift = max(
+        (f_hold + 30e3, f_hold - 30e3),
+        key=lambda f: stop_loads(model, q, "rollback", {"lift": f})[k_n],
+    )
     st = stop_state(model, q, "rollback", {"lift": f_lift})
     f = st.lam[1 : 1 + model.n_ind]
     assert f @ d == pytest.approx(dv, rel=1e-6)

@@ -62,10 +62,20 @@ def test_no_worker_outlives_a_killed_sweep(tmp_path):
     path = tmp_path / "long.yaml"
     path.write_text(yaml.safe_dump(doc))
     proc = subprocess.Popen(
-        [sys.executable, "-m", "loadcalc", "sweep", str(path), "-o", str(tmp_path / "o"),
-         "--workers", "2"],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "loadcalc",
+            "sweep",
+            str(path),
+            "-o",
+            str(tmp_path / "o"),
+            "--workers",
+            "2",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     parent = psutil.Process(proc.pid)
     deadline = time.time() + 120
     family: list[psutil.Process] = []
@@ -76,8 +86,7 @@ def test_no_worker_outlives_a_killed_sweep(tmp_path):
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     deadline = time.time() + 15
-    while time.time() < deadline and any(p.is_running() and p.status() != "zombie"
-                                         for p in family):  # fmt: skip
+    while time.time() < deadline and any(p.is_running() and p.status() != "zombie" for p in family):
         time.sleep(0.5)
     alive = [p for p in family if p.is_running() and p.status() != "zombie"]
     assert not alive, [p.cmdline() for p in alive]

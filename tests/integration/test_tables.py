@@ -229,14 +229,32 @@ def test_sensitivity_h5_names_its_sweep_and_keeps_text_utf8(swept, tmp_path):
     sweep, _ = swept
     (tmp_path / "sweep").symlink_to(sweep, target_is_directory=True)
     table = SensitivityTable(
-        channel=("joint.J1.resultant",), kind=("max",), unit=("N",), parameter=("a.b",),
-        factor=np.array([0.5]), parameter_base=np.array([2.0]), parameter_value=np.array([1.0]),
-        base_value=np.array([1e5]), varied_value=np.array([1.1e5]),
-        relative_change=np.array([0.1]), error=("",),
-    )  # fmt: skip
+        channel=("joint.J1.resultant",),
+        kind=("max",),
+        unit=("N",),
+        parameter=("a.b",),
+        factor=np.array([0.5]),
+        parameter_base=np.array([2.0]),
+        parameter_value=np.array([1.0]),
+        base_value=np.array([1e5]),
+        varied_value=np.array([1.1e5]),
+        relative_change=np.array([0.1]),
+        error=("",),
+    )
     params = [Parameter("a.b", 2.0, "run", "Reibwert µ · Länge [kg·m²]")]
-    verdicts = [Verdict("joint.J1.resultant", "max", "N", 1e5, ("a.b",), ((0.1,),), (), 0.1,
-                        "sensitive: a.b (−10.0 %)")]  # fmt: skip
+    verdicts = [
+        Verdict(
+            "joint.J1.resultant",
+            "max",
+            "N",
+            1e5,
+            ("a.b",),
+            ((0.1,),),
+            (),
+            0.1,
+            "sensitive: a.b (−10.0 %)",
+        )
+    ]
     write_sensitivity(tmp_path, table, params, verdicts, {"run_file": "r.yaml", "threshold": 0.05})
     manifest = json.loads((sweep / "manifest.json").read_text())
     with h5py.File(tmp_path / "sensitivity.h5", "r") as f:

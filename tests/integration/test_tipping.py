@@ -147,9 +147,14 @@ def test_lift_capacity_matches_a_virtual_work_balance(name):
     assert cap.force == min(p.force for p in cap.points)
     lift = m.cylinders[m.tool.lift_cylinder]
     k = model.topology.cylinders.index(m.tool.lift_cylinder)
-    p_rel = min(m.hydraulics.pump.relief_pressure,
-                *(f.port_relief_pressure for f in m.hydraulics.functions.values()
-                  if f.cylinder == m.tool.lift_cylinder))  # fmt: skip
+    p_rel = min(
+        m.hydraulics.pump.relief_pressure,
+        *(
+            f.port_relief_pressure
+            for f in m.hydraulics.functions.values()
+            if f.cylinder == m.tool.lift_cylinder
+        ),
+    )
     a_p = np.pi / 4 * lift.bore**2 * lift.count
     a_r = np.pi / 4 * (lift.bore**2 - lift.rod_diameter**2) * lift.count
     mass, _ = body_mass_properties(model)
@@ -194,8 +199,11 @@ def test_the_tipping_command_prints_what_the_library_solves(name):
     result = CliRunner().invoke(app, ["tipping", str(MACHINES[name])])
     assert result.exit_code == 0, result.output
     assert f"static tipping load: {tip.load:.0f} kg" in result.output
-    cells = [[c.strip() for c in line.split("│")[1:-1]] for line in result.output.splitlines()
-             if line.startswith("│")]  # fmt: skip
+    cells = [
+        [c.strip() for c in line.split("│")[1:-1]]
+        for line in result.output.splitlines()
+        if line.startswith("│")
+    ]
     quantities = {r[0]: r[1] for r in cells if len(r) == 4 and r[0]}
     assert quantities["static tipping load"] == f"{tip.load:.0f}"
     assert quantities["hydraulic lift capacity"] == f"{cap.load:.0f}"

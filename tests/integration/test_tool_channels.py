@@ -105,11 +105,14 @@ def test_tool_peak_rows_carry_the_histories_at_their_sample(boom):
     with h5py.File(out / "results.h5") as f:
         t = f["time"][()]
         hist = {
-            "x": f["tool/position"][:, 0], "y": f["tool/position"][:, 1],
-            "vx": f["tool/velocity"][:, 0], "vy": f["tool/velocity"][:, 1],
-            "dx": f["tool/displacement"][:, 0], "dy": f["tool/displacement"][:, 1],
+            "x": f["tool/position"][:, 0],
+            "y": f["tool/position"][:, 1],
+            "vx": f["tool/velocity"][:, 0],
+            "vy": f["tool/velocity"][:, 1],
+            "dx": f["tool/displacement"][:, 0],
+            "dy": f["tool/displacement"][:, 1],
             "displacement": f["tool/displacement_magnitude"][()],
-        }  # fmt: skip
+        }
         table = f["peaks"][()]
         units = dict(zip(table.dtype.names, f["peaks"].attrs["units"], strict=True))
     assert units["tool.x"] == "m" and units["tool.vy"] == "m/s"
@@ -128,8 +131,9 @@ def test_tool_peak_rows_carry_the_histories_at_their_sample(boom):
         assert rec["unit"].decode() == ("m/s" if name.startswith("v") else "m")
         row = csv_rows[(channel, kind)]
         assert float(row["value"]) == pytest.approx(extreme, rel=1e-8, abs=1e-12)
-        assert float(row[f"tool.{name} [{row['unit']}]"]) == pytest.approx(extreme, rel=1e-8,
-                                                                           abs=1e-12)  # fmt: skip
+        assert float(row[f"tool.{name} [{row['unit']}]"]) == pytest.approx(
+            extreme, rel=1e-8, abs=1e-12
+        )
 
 
 def test_a_sweep_carries_the_tool_rows_and_the_load_studies_do_not(boom):
@@ -180,19 +184,25 @@ def test_compare_reports_a_moved_tip_and_never_fails_on_it(tmp_path):
     """A tip that reaches 50 % further, or swings from −0.1 to +0.1 m (the same magnitude),
     has moved (the signed change over the row's scale): listed, the gate passes; an unchanged
     tool row is the same, a new one new; a load row that grew still fails the gate."""
-    base = _peaks_dir(tmp_path / "base", [
-        ("joint.J1.resultant", "max", 1.0, 1.0e5, "N"),
-        ("tool.x", "max", 2.0, 4.0, "m"),
-        ("tool.dx", "min", 2.0, -0.1, "m"),
-        ("tool.vy", "min", 2.0, -0.5, "m/s"),
-    ])  # fmt: skip
-    cur = _peaks_dir(tmp_path / "cur", [
-        ("joint.J1.resultant", "max", 1.0, 1.0e5, "N"),
-        ("tool.x", "max", 2.0, 6.0, "m"),
-        ("tool.dx", "min", 2.0, 0.1, "m"),
-        ("tool.vy", "min", 2.0, -0.5, "m/s"),
-        ("tool.dy", "max", 2.0, 1.5, "m"),
-    ])  # fmt: skip
+    base = _peaks_dir(
+        tmp_path / "base",
+        [
+            ("joint.J1.resultant", "max", 1.0, 1.0e5, "N"),
+            ("tool.x", "max", 2.0, 4.0, "m"),
+            ("tool.dx", "min", 2.0, -0.1, "m"),
+            ("tool.vy", "min", 2.0, -0.5, "m/s"),
+        ],
+    )
+    cur = _peaks_dir(
+        tmp_path / "cur",
+        [
+            ("joint.J1.resultant", "max", 1.0, 1.0e5, "N"),
+            ("tool.x", "max", 2.0, 6.0, "m"),
+            ("tool.dx", "min", 2.0, 0.1, "m"),
+            ("tool.vy", "min", 2.0, -0.5, "m/s"),
+            ("tool.dy", "max", 2.0, 1.5, "m"),
+        ],
+    )
     changes = {c.key: c for c in compare(base, cur, 0.05)}
     assert changes["tool.x max"].status == MOTION and changes["tool.x max"].relative == 0.5
     assert changes["tool.dx min"].status == MOTION
@@ -202,12 +212,15 @@ def test_compare_reports_a_moved_tip_and_never_fails_on_it(tmp_path):
     res = runner.invoke(app, ["compare", str(base), str(cur), "--tolerance", "5%"])
     assert res.exit_code == 0, res.output
     assert "2 moved" in res.output and "gate passed" in res.output
-    grown = _peaks_dir(tmp_path / "grown", [
-        ("joint.J1.resultant", "max", 1.0, 1.2e5, "N"),
-        ("tool.x", "max", 2.0, 4.0, "m"),
-        ("tool.dx", "min", 2.0, -0.1, "m"),
-        ("tool.vy", "min", 2.0, -0.5, "m/s"),
-    ])  # fmt: skip
+    grown = _peaks_dir(
+        tmp_path / "grown",
+        [
+            ("joint.J1.resultant", "max", 1.0, 1.2e5, "N"),
+            ("tool.x", "max", 2.0, 4.0, "m"),
+            ("tool.dx", "min", 2.0, -0.1, "m"),
+            ("tool.vy", "min", 2.0, -0.5, "m/s"),
+        ],
+    )
     assert [c.key for c in failing(compare(base, grown, 0.05))] == ["joint.J1.resultant max"]
 
 
@@ -233,9 +246,13 @@ def test_tool_rows_set_no_load_floor(tmp_path):
     1 mm that grows by 20 % fails the 5 % gate although a 4 m tip position shares its unit."""
     rows = [("stop.rollback.deflection", "max", 1.0, 0.001, "m"), ("tool.x", "max", 2.0, 4.0, "m")]
     base = _peaks_dir(tmp_path / "base", rows)
-    cur = _peaks_dir(tmp_path / "cur", [
-        ("stop.rollback.deflection", "max", 1.0, 0.0012, "m"), ("tool.x", "max", 2.0, 4.0, "m"),
-    ])  # fmt: skip
+    cur = _peaks_dir(
+        tmp_path / "cur",
+        [
+            ("stop.rollback.deflection", "max", 1.0, 0.0012, "m"),
+            ("tool.x", "max", 2.0, 4.0, "m"),
+        ],
+    )
     changes = {c.key: c for c in compare(base, cur, 0.05)}
     assert changes["stop.rollback.deflection max"].status == "grew"
     assert changes["stop.rollback.deflection max"].relative == pytest.approx(0.2)

@@ -38,10 +38,15 @@ def main(path: str, bulk_only: bool) -> dict:
                 entry["grav"].append([int(c.cid), [float(c.scale) * float(v) for v in c.N]])
             elif c.type == "RFORCE":
                 entry["rforce"].append(
-                    {"nid": int(c.nid), "cid": int(c.cid), "a": float(c.scale),
-                     "r": [float(v) for v in c.r123], "racc": float(c.racc),
-                     "method": int(c.method)}
-                )  # fmt: skip
+                    {
+                        "nid": int(c.nid),
+                        "cid": int(c.cid),
+                        "a": float(c.scale),
+                        "r": [float(v) for v in c.r123],
+                        "racc": float(c.racc),
+                        "method": int(c.method),
+                    }
+                )
             else:
                 raise SystemExit(f"unexpected load card {c.type}")
     for sid, cards in model.load_combinations.items():
@@ -63,8 +68,12 @@ def main(path: str, bulk_only: bool) -> dict:
         out["sol"] = int(model.sol)
     for eid, m in model.masses.items():
         inertia = [float(v) for v in m.I]
-        out["masses"][eid] = {"nid": int(m.nid), "mass": float(m.mass),
-                              "offset": [float(v) for v in m.X], "I": inertia}  # fmt: skip
+        out["masses"][eid] = {
+            "nid": int(m.nid),
+            "mass": float(m.mass),
+            "offset": [float(v) for v in m.X],
+            "I": inertia,
+        }
     return out
 
 

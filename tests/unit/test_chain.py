@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from loadcalc.analysis import chain as ch
-from loadcalc.analysis.kinematics import assemble_path
+from loadcalc.analysis.assembly import assemble_path
 from loadcalc.config.loader import load_machine
 from loadcalc.numeric.model import NumericModel
 from tests.conftest import ROOT

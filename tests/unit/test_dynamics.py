@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from loadcalc.analysis.kinematics import assemble_path
+from loadcalc.analysis.assembly import assemble_path
 from loadcalc.analysis.reactions import body_mass_properties, solve_reactions
 from loadcalc.mechanics.stop_geometry import stop_geometry
 from loadcalc.simulation.initial import holding_forces

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.analysis.kinematics import assemble_path, grid_poses, stroke_grid
+from loadcalc.analysis.assembly import assemble_path
+from loadcalc.analysis.workspace import grid_poses, stroke_grid
 from tests.conftest import random_poses
 
 

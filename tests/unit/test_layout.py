@@ -24,8 +24,10 @@ def _layers() -> list[list[str]]:
     """The layers contract of pyproject.toml, top first, each layer's packages."""
     config = tomllib.loads(PYPROJECT.read_text(encoding="utf-8"))["tool"]["importlinter"]
     (contract,) = [c for c in config["contracts"] if c["type"] == "layers"]
-    return [[name.strip() for name in layer.replace(":", "|").split("|")]
-            for layer in contract["layers"]]  # fmt: skip
+    return [
+        [name.strip() for name in layer.replace(":", "|").split("|")]
+        for layer in contract["layers"]
+    ]
 
 
 def _docstring_field(doc: str, field: str) -> str:
@@ -70,8 +72,9 @@ def test_each_stage_may_import_what_the_layers_contract_allows():
             else:
                 doc = importlib.import_module(f"loadcalc.{name}").__doc__ or ""
             said = _docstring_field(doc, "May import").rstrip(".")
-            listed = set() if said == "nothing of loadcalc" else {
-                s.strip() for s in said.split(",")}  # fmt: skip
+            listed = (
+                set() if said == "nothing of loadcalc" else {s.strip() for s in said.split(",")}
+            )
             assert listed == below, f"loadcalc.{name}: says {sorted(listed)}, layers allow {below}"
 
 

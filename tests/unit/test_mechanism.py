@@ -26,21 +26,33 @@ from tests.conftest import DATA
 
 RELIEF, PUMP = 28.0e6, 24.8e6  # port and pump relief settings [Pa]
 LIMITS = Limits(
-    cylinders=("tilt",), functions=("tilt_valve",), length_min=np.array([1.0]),
-    length_max=np.array([2.0]), cushion=np.array([0.05]), port_relief=np.array([RELIEF]),
-    dead_band=np.array([0.0]), pump_relief=PUMP, stops=("bucket",), gravity=9.81,
-)  # fmt: skip
+    cylinders=("tilt",),
+    functions=("tilt_valve",),
+    length_min=np.array([1.0]),
+    length_max=np.array([2.0]),
+    cushion=np.array([0.05]),
+    port_relief=np.array([RELIEF]),
+    dead_band=np.array([0.0]),
+    pump_relief=PUMP,
+    stops=("bucket",),
+    gravity=9.81,
+)
 
 
 def _channels(n: int, dt: float = 0.01, **cols) -> Channels:
     """One cylinder 'tilt' at mid stroke and at rest, the pump at standby, no stop contact, a
     bucket at rest; ``cols`` overrides any channel ({'cylinder.tilt.length': …})."""
     base = {
-        "cylinder.tilt.length": 1.5, "cylinder.tilt.velocity": 0.0,
-        "cylinder.tilt.pressure_piston": 5e6, "cylinder.tilt.pressure_rod": 1e6,
-        "cylinder.tilt.force": 0.0, "hydraulics.supply_pressure": 2e6,
-        "body.bucket.ax": 0.0, "body.bucket.ay": 0.0, "load.Mz_bucket": 0.0,
-    }  # fmt: skip
+        "cylinder.tilt.length": 1.5,
+        "cylinder.tilt.velocity": 0.0,
+        "cylinder.tilt.pressure_piston": 5e6,
+        "cylinder.tilt.pressure_rod": 1e6,
+        "cylinder.tilt.force": 0.0,
+        "hydraulics.supply_pressure": 2e6,
+        "body.bucket.ax": 0.0,
+        "body.bucket.ay": 0.0,
+        "load.Mz_bucket": 0.0,
+    }
     base.update({k.replace("__", "."): v for k, v in cols.items()})
     names = tuple(base)
     values = np.column_stack([np.broadcast_to(np.asarray(base[k], float), (n,)) for k in names])
@@ -63,9 +75,13 @@ def test_a_stall_at_pump_relief_against_the_stop_reads_as_relief_and_stop():
     supply, stop block loaded: 'pump relief tilt + stop bucket' — and in settle the soil
     channels, even if nonzero, are not a soil load. In filling the soil is listed after them."""
     stall = dict(
-        hydraulics__supply_pressure=PUMP, cylinder__tilt__pressure_rod=PUMP - 0.1e6,
-        load__Mz_bucket=-2.5e5, soil__f_h=8e4, soil__f_v=0.0, soil__moment=0.0,
-    )  # fmt: skip
+        hydraulics__supply_pressure=PUMP,
+        cylinder__tilt__pressure_rod=PUMP - 0.1e6,
+        load__Mz_bucket=-2.5e5,
+        soil__f_h=8e4,
+        soil__f_v=0.0,
+        soil__moment=0.0,
+    )
     ch = _channels(3, **stall)
     assert _labels(ch, throw=-0.8, phase="settle") == ["pump relief tilt + stop bucket"] * 3
     assert _labels(ch, throw=-0.8, phase="filling")[0] == (
@@ -102,17 +118,20 @@ def test_the_stall_pressure_trapped_by_the_closing_valve_still_reads_as_pump_rel
     )
     got = ["pump relief tilt" in _parts(x) for x in _labels(ch, throw=throw)]
     assert got == [True, True, True, True, False, False, False]
-    piston = _channels(7, dt=1.0, hydraulics__supply_pressure=supply,
-                       cylinder__tilt__pressure_piston=p_rod)  # fmt: skip
+    piston = _channels(
+        7, dt=1.0, hydraulics__supply_pressure=supply, cylinder__tilt__pressure_piston=p_rod
+    )
     assert not any("pump relief tilt" in x for x in _labels(piston, throw=throw))
 
 
 def test_port_relief_within_one_percent_names_cylinder_and_port():
     p = np.array([0.98, 0.991, 1.0, 1.05]) * RELIEF
     assert _labels(_channels(4, cylinder__tilt__pressure_piston=p)) == [
-        "static hold", "relief tilt piston port", "relief tilt piston port",
+        "static hold",
         "relief tilt piston port",
-    ]  # fmt: skip
+        "relief tilt piston port",
+        "relief tilt piston port",
+    ]
     both = _channels(1, cylinder__tilt__pressure_rod=RELIEF, load__Mz_bucket=1e5)
     assert _labels(both) == ["relief tilt rod port + stop bucket"]
 
@@ -209,20 +228,34 @@ def test_static_hold_and_motion_only_when_nothing_else_acts():
 def test_every_label_lists_its_mechanisms_in_the_documented_order():
     """All mechanisms at once: the label lists them in ORDER, each once."""
     ch = _channels(
-        1, cylinder__tilt__pressure_piston=PUMP, cylinder__tilt__pressure_rod=RELIEF,
-        hydraulics__supply_pressure=PUMP, load__Mz_bucket=1e5, cylinder__tilt__length=1.02,
-        cylinder__tilt__velocity=-0.1, soil__f_h=1e4, soil__f_v=0.0, soil__moment=0.0,
-    )  # fmt: skip
+        1,
+        cylinder__tilt__pressure_piston=PUMP,
+        cylinder__tilt__pressure_rod=RELIEF,
+        hydraulics__supply_pressure=PUMP,
+        load__Mz_bucket=1e5,
+        cylinder__tilt__length=1.02,
+        cylinder__tilt__velocity=-0.1,
+        soil__f_h=1e4,
+        soil__f_v=0.0,
+        soil__moment=0.0,
+    )
     n = 40
     ch = Channels(np.arange(n) * 0.01, ch.names, np.repeat(ch.values, n, axis=0))
     throw = np.where(np.arange(n) < 20, 0.5, -0.5)
     label = sample_mechanisms(ch, LIMITS, {"tilt": throw}, np.full(n, "filling"), (0.0, 1.0))[-1]
     assert _parts(label) == [
-        "relief tilt rod port", "pump relief tilt", "stop bucket", "cushion tilt retracted",
-        "soil loading", "payload transfer", "valve reversal tilt_valve",
-    ]  # fmt: skip
-    groups = [next(g for g in sorted(ORDER, key=len, reverse=True) if p.startswith(g))
-              for p in _parts(label)]  # fmt: skip
+        "relief tilt rod port",
+        "pump relief tilt",
+        "stop bucket",
+        "cushion tilt retracted",
+        "soil loading",
+        "payload transfer",
+        "valve reversal tilt_valve",
+    ]
+    groups = [
+        next(g for g in sorted(ORDER, key=len, reverse=True) if p.startswith(g))
+        for p in _parts(label)
+    ]
     assert groups == sorted(groups, key=ORDER.index)
 
 
@@ -238,15 +271,19 @@ def test_classify_takes_the_transfer_from_the_end_of_filling():
     t = np.round(np.arange(0.0, 1.0, 0.05), 6)
     codes = np.where(t < 0.4, 2, 3).astype(float)
     soil = SimpleNamespace(
-        values={"phase": codes}, phase_names=names,
+        values={"phase": codes},
+        phase_names=names,
         transitions=(SimpleNamespace(time=0.4, from_phase=2, to_phase=3),),
-    )  # fmt: skip
+    )
     machine = SimpleNamespace(
         hydraulics=None, cylinders={}, stops={}, gravity=9.81
     )  # a linkage without cylinders: only the phases and the transfer window matter
     soil_load = np.where(t < 0.4, 1e4, 0.0)
-    ch = Channels(t, ("hydraulics.supply_pressure", "soil.f_h"),
-                  np.column_stack([np.full(t.size, 2e6), soil_load]))  # fmt: skip
+    ch = Channels(
+        t,
+        ("hydraulics.supply_pressure", "soil.f_h"),
+        np.column_stack([np.full(t.size, 2e6), soil_load]),
+    )
     labels = classify(machine, ch, {}, soil, wedge_transfer_time=0.275)
     assert labels.phase.tolist() == ["filling"] * 8 + ["rollback"] * 12
     expect = ["soil loading"] * 8 + ["payload transfer"] * 6 + ["static hold"] * 6
@@ -266,8 +303,12 @@ def test_machine_limits_read_the_machine_file():
 def test_a_chamber_in_its_cushion_is_not_at_its_port_relief():
     """Above the port-relief setting inside its cushion the pressure is the cushion's (the
     relief sits downstream of the groove): no relief label, the cushion named instead."""
-    ch = _channels(1, cylinder__tilt__pressure_piston=RELIEF * 1.5, cylinder__tilt__length=1.02,
-                   cylinder__tilt__velocity=-0.1)  # fmt: skip
+    ch = _channels(
+        1,
+        cylinder__tilt__pressure_piston=RELIEF * 1.5,
+        cylinder__tilt__length=1.02,
+        cylinder__tilt__velocity=-0.1,
+    )
     assert _parts(_labels(ch)[0]) == ["cushion tilt retracted"]
     mid = _channels(1, cylinder__tilt__pressure_piston=RELIEF * 1.5)
     assert "relief tilt piston port" in _parts(_labels(mid)[0])

@@ -20,13 +20,25 @@ def _arrays(toe=4.5, rimpull=1.0e5):
     lo, hi, table = C.beta_table(PHI, DELTA, THETA)
     sp = np.zeros(C.N_SP)
     sp[[C.SP_GAMMA, C.SP_PHI, C.SP_DELTA, C.SP_C, C.SP_CA, C.SP_Q, C.SP_THETA]] = [
-        1400.0, PHI, DELTA, 1720.0, 800.0, 0.0, THETA,
-    ]  # fmt: skip
+        1400.0,
+        PHI,
+        DELTA,
+        1720.0,
+        800.0,
+        0.0,
+        THETA,
+    ]
     sp[[C.SP_N, C.SP_KC, C.SP_KPHI]] = [0.7, 5270.0, 1515040.0]
     dp = np.zeros(C.N_DP)
     dp[[C.DP_G, C.DP_WIDTH, C.DP_B, C.DP_LBOC, C.DP_TOE, C.DP_VGEAR, C.DP_RIMPULL]] = [
-        9.81, 2.9, 0.0125, 0.2, toe, 2.0, rimpull,
-    ]  # fmt: skip
+        9.81,
+        2.9,
+        0.0125,
+        0.2,
+        toe,
+        2.0,
+        rimpull,
+    ]
     dp[C.DP_RHO_LO], dp[C.DP_RHO_HI] = lo, hi
     dp[C.DP_VMOB] = 0.05
     dp[C.DP_FLOOR] = 1.1
@@ -142,9 +154,20 @@ def test_a_retreating_edge_is_not_pulled_into_the_pile():
     v = full["vehicle_speed"]
     assert v > dp[C.DP_VMOB]
     f = wedge_force(
-        1400.0, 9.81, full["depth"], 2.9, 1720.0, 800.0, 0.0, v, full["beta"], full["rake"],
-        PHI, DELTA, THETA,
-    )  # fmt: skip
+        1400.0,
+        9.81,
+        full["depth"],
+        2.9,
+        1720.0,
+        800.0,
+        0.0,
+        v,
+        full["beta"],
+        full["rake"],
+        PHI,
+        DELTA,
+        THETA,
+    )
     assert full["wedge_force"] == pytest.approx(f, rel=1e-12)
 
 
@@ -176,9 +199,20 @@ def test_the_operator_holds_filling_at_the_top_of_the_speed_band():
     held = _out(C.edge_state(2, 0.3, 0.0, 5.0, 0.05, 0.0, 0.0, 0.0, 0.0, sp, dp, table))
     assert held["vehicle_speed"] == 0.5 and held["cutting_speed"] == pytest.approx(0.5)
     f = wedge_force(
-        1400.0, 9.81, held["depth"], 2.9, 1720.0, 800.0, 0.0, 0.5, held["beta"], held["rake"],
-        PHI, DELTA, THETA,
-    )  # fmt: skip
+        1400.0,
+        9.81,
+        held["depth"],
+        2.9,
+        1720.0,
+        800.0,
+        0.0,
+        0.5,
+        held["beta"],
+        held["rake"],
+        PHI,
+        DELTA,
+        THETA,
+    )
     assert held["wedge_force"] == pytest.approx(f, rel=1e-12)
     crowd = _out(C.edge_state(1, 0.3, 0.0, 5.0, 0.05, 0.0, 0.0, 0.0, 0.0, sp, dp, table))
     assert crowd["vehicle_speed"] > 0.6

@@ -24,9 +24,17 @@ def test_a_crossing_is_located_to_the_integrator_accuracy(method):
     half.direction = -1
     grid = np.arange(0.0, 2.0, 0.01)
     seg = integrate_to_event(
-        _decay, 0.0, np.array([1.0]), 2.0, grid, [half], method=method, rtol=1e-9,
-        atol=np.array([1e-12]), max_step=0.05,
-    )  # fmt: skip
+        _decay,
+        0.0,
+        np.array([1.0]),
+        2.0,
+        grid,
+        [half],
+        method=method,
+        rtol=1e-9,
+        atol=np.array([1e-12]),
+        max_step=0.05,
+    )
     assert seg.event == 0
     assert seg.t_end == pytest.approx(math.log(2.0), abs=1e-7)
     assert seg.y_end[0] == pytest.approx(0.5, abs=1e-7)
@@ -52,17 +60,33 @@ def test_direction_and_the_first_of_several_events():
 
     early.direction = -1
     seg = integrate_to_event(
-        _decay, 0.0, np.array([1.0]), 5.0, np.arange(0.0, 5.0, 0.1), [rising, late, early],
-        method="LSODA", rtol=1e-9, atol=np.array([1e-12]), max_step=0.05,
-    )  # fmt: skip
+        _decay,
+        0.0,
+        np.array([1.0]),
+        5.0,
+        np.arange(0.0, 5.0, 0.1),
+        [rising, late, early],
+        method="LSODA",
+        rtol=1e-9,
+        atol=np.array([1e-12]),
+        max_step=0.05,
+    )
     assert seg.event == 2
     assert seg.t_end == pytest.approx(math.log(1 / 0.7), abs=1e-7)
 
 
 def test_no_event_runs_to_the_end():
     seg = integrate_to_event(
-        _decay, 0.0, np.array([1.0]), 1.0, np.linspace(0.0, 1.0, 11), [], method="LSODA",
-        rtol=1e-9, atol=np.array([1e-12]), max_step=0.05,
-    )  # fmt: skip
+        _decay,
+        0.0,
+        np.array([1.0]),
+        1.0,
+        np.linspace(0.0, 1.0, 11),
+        [],
+        method="LSODA",
+        rtol=1e-9,
+        atol=np.array([1e-12]),
+        max_step=0.05,
+    )
     assert seg.event is None and seg.t_end == 1.0 and seg.t.size == 11
     assert seg.y_end[0] == pytest.approx(math.exp(-1.0), rel=1e-7)

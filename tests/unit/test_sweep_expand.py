@@ -19,8 +19,13 @@ def test_grid_is_the_product_in_order():
     cases = expand(_sweep({"grid": {"a": [1, 2, 3], "b.c": [4, 5]}}), DATA / "x.yaml")
     assert len(cases) == 6
     assert [(c.assignments["a"], c.assignments["b.c"]) for c in cases] == [
-        (1, 4), (1, 5), (2, 4), (2, 5), (3, 4), (3, 5),
-    ]  # fmt: skip
+        (1, 4),
+        (1, 5),
+        (2, 4),
+        (2, 5),
+        (3, 4),
+        (3, 5),
+    ]
 
 
 def test_blocks_multiply_and_zip_pairs():
@@ -30,8 +35,10 @@ def test_blocks_multiply_and_zip_pairs():
     )
     assert len(cases) == 6
     assert {(c.assignments["b"], c.assignments["c"]) for c in cases} == {
-        (10, 0.1), (20, 0.2), (30, 0.3),
-    }  # fmt: skip
+        (10, 0.1),
+        (20, 0.2),
+        (30, 0.3),
+    }
 
 
 def test_zip_length_mismatch_is_a_clear_error():

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from loadcalc.analysis.kinematics import assemble_path, workspace
+from loadcalc.analysis.assembly import assemble_path
+from loadcalc.analysis.workspace import workspace
 
 
 def _hinge_and_edge(model, q):

@@ -28,6 +28,8 @@ from loadcalc.numeric.kernel_results import (
     STATUS_OK,
     STATUS_STEP_TOO_SMALL,
     Integration,
+    Linear,
+    Step,
 )
 from loadcalc.numeric.kernels.case import case_observe, case_rhs
 from loadcalc.numeric.kernels.generated import njit
@@ -105,23 +107,23 @@ def _jacobian(t, y, f, qd, case, atol, rtol):
 
 
 @njit(cache=True)
-def _events(t, y, qd, case, ev_obs, ev_thr, t_event):
-    """Event functions at (t, y): observables minus thresholds, then t − t_event."""
-    g = np.empty(ev_obs.size + 1)
-    if ev_obs.size > 0:
+def _events(t, y, qd, case, ev):
+    """Event functions at (t, y): observables minus thresholds, then t − the time event."""
+    g = np.empty(ev.observable.size + 1)
+    if ev.observable.size > 0:
         obs = case_observe(t, y, qd, case)
-        for i in range(ev_obs.size):
-            g[i] = obs[ev_obs[i]] - ev_thr[i]
-    g[ev_obs.size] = t - t_event
+        for i in range(ev.observable.size):
+            g[i] = obs[ev.observable[i]] - ev.threshold[i]
+    g[ev.observable.size] = t - ev.time
     return g
 
 
 @njit(cache=True)
-def _locate(i, t_old, t_new, h, order, d, qd, case, ev_obs, ev_thr, t_event):
+def _locate(i, t_old, t_new, h, order, d, qd, case, ev):
     """Time of event i's crossing within the step, on the interpolant (Illinois method)."""
     a, b = t_old, t_new
-    ga = _events(a, _dense(a, t_new, h, order, d), qd, case, ev_obs, ev_thr, t_event)[i]
-    gb = _events(b, _dense(b, t_new, h, order, d), qd, case, ev_obs, ev_thr, t_event)[i]
+    ga = _events(a, _dense(a, t_new, h, order, d), qd, case, ev)[i]
+    gb = _events(b, _dense(b, t_new, h, order, d), qd, case, ev)[i]
     if ga == 0.0:
         return t_old
     if ga * gb > 0.0:  # the interpolant does not bracket the crossing: the step's end
@@ -129,7 +131,7 @@ def _locate(i, t_old, t_new, h, order, d, qd, case, ev_obs, ev_thr, t_event):
     side = 0
     for _ in range(200):
         c = b - gb * (b - a) / (gb - ga)
-        gc = _events(c, _dense(c, t_new, h, order, d), qd, case, ev_obs, ev_thr, t_event)[i]
+        gc = _events(c, _dense(c, t_new, h, order, d), qd, case, ev)[i]
         if gc == 0.0 or abs(b - a) < 1e-10:
             return c
         if gc * gb < 0.0:
@@ -198,12 +200,18 @@ def _newton(t_new, y_pred, psi, c, lu, piv, scale, newton_tol, eta, qd, case, co
 
 
 @njit(cache=True)
-def _solve_step(t_new, y_pred, psi, c, jac, current_jac, lu, piv, lu_ok, scale, newton_tol,
-                eta, qd, case, atol, rtol, count):  # fmt: skip
+def _stale(lin):
+    """``lin`` with its factorisation marked out of date (the step size or order changed)."""
+    return Linear(lin.jac, lin.lu, lin.piv, False, lin.current, lin.eta)
+
+
+@njit(cache=True)
+def _solve_step(t_new, y_pred, psi, c, scale, newton_tol, lin, qd, case, atol, rtol, count):
     """Newton at t_new, refactorising I − c·J when needed and, when Newton fails with a
-    Jacobian from an earlier step (``current_jac`` False), once more with a new one. Returns
-    (converged, y_new, dd, iterations, eta, jac, current_jac, lu, piv, lu_ok)."""
+    Jacobian from an earlier step (``lin.current`` False), once more with a new one. Returns
+    (converged, y_new, dd, iterations, the updated Linear)."""
     n = y_pred.size
+    jac, lu, piv, lu_ok, current, eta = lin.jac, lin.lu, lin.piv, lin.lu_ok, lin.current, lin.eta
     while True:
         if not lu_ok:
             lu, piv = lu_factor(np.eye(n) - c * jac)
@@ -213,19 +221,19 @@ def _solve_step(t_new, y_pred, psi, c, jac, current_jac, lu, piv, lu_ok, scale, 
             t_new, y_pred, psi, c, lu, piv, scale, newton_tol, eta, qd, case, count
         )
         if converged:
-            return True, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok
+            return True, y_new, dd, n_iter, Linear(jac, lu, piv, lu_ok, current, eta)
         eta = 1.0
-        if current_jac:
-            return False, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok
+        if current:
+            return False, y_new, dd, n_iter, Linear(jac, lu, piv, lu_ok, current, eta)
         fp = case_rhs(t_new, y_pred, qd, case)
         count[0] += 1
         if not np.all(np.isfinite(fp)):
-            return False, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok
+            return False, y_new, dd, n_iter, Linear(jac, lu, piv, lu_ok, current, eta)
         jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
         count[0] += n
         count[1] += 1
         lu_ok = False
-        current_jac = True
+        current = True
 
 
 @njit(cache=True)
@@ -272,15 +280,14 @@ def _new_order(d, order, max_order, error_norm, scale, safety):
 
 
 @njit(cache=True)
-def _first_event(g_old, g_new, ev_dir, t_old, t, h, order, d, qd, case, ev_obs, ev_thr,
-                 t_event):  # fmt: skip
+def _first_event(g_old, g_new, t_old, t, h, order, d, qd, case, ev):
     """(index, time) of the earliest event crossed in the step from t_old to t, located on
     the step's interpolant; (−1, t) when none was."""
     hit, t_stop = -1, t
     for i in range(g_new.size):
-        direction = ev_dir[i] if i < ev_obs.size else 1
+        direction = ev.direction[i] if i < ev.observable.size else 1
         if crossed(g_old[i], g_new[i], direction):
-            ti = _locate(i, t_old, t, h, order, d, qd, case, ev_obs, ev_thr, t_event)
+            ti = _locate(i, t_old, t, h, order, d, qd, case, ev)
             if hit < 0 or ti < t_stop:
                 hit, t_stop = i, ti
     return hit, t_stop
@@ -296,73 +303,67 @@ def _fill(out, k_out, t_eval, t_until, t, h, order, d):
 
 
 @njit(cache=True)
-def _accepted_step(t, t_end, y, h_abs, min_step, d, order, n_equal, atol, rtol, jac, lu, piv,
-                   lu_ok, newton_tol, eta, qd, case, count):  # fmt: skip
-    """Steps from t, the step size shrunk after each rejection (Newton failing, or the error
-    estimate above 1), until one is accepted: (True, t_new, y_new, dd, h_abs, n_equal,
-    Newton iterations, error norm, scale, safety, jac, lu, piv, lu_ok, eta), or False first
-    when the step size fell below ``min_step``."""
-    n = y.size
-    current_jac = False
-    accepted = False
+def _accepted_step(
+    t, y, h_abs, n_equal, d, order, lin, t_end, min_step, newton_tol, opts, qd, case, count
+):
+    """Steps from (t, y), the step size shrunk after each rejection (Newton failing, or the
+    error estimate above 1), until one is accepted (a :class:`Step`; ``ok`` False when the
+    step size fell below ``min_step`` first). ``d`` (the backward differences) is rescaled in
+    place."""
+    atol, rtol = opts.atol, opts.rtol
+    lin = Linear(lin.jac, lin.lu, lin.piv, lin.lu_ok, False, lin.eta)
     y_new = y
-    dd = np.zeros(n)
+    dd = np.zeros(y.size)
     n_iter = 0
     t_new = t
     scale = atol.copy()
     error_norm, safety = 0.0, 0.0
-    while not accepted:
+    while True:
         if h_abs < min_step:
-            return (False, t, y, dd, h_abs, n_equal, n_iter, 0.0, scale, 0.0, jac, lu, piv,
-                    lu_ok, eta)  # fmt: skip
+            return Step(False, t, y, dd, h_abs, n_equal, n_iter, 0.0, scale, 0.0, lin)
         t_new = t + h_abs
         if t_new > t_end:
             t_new = t_end
             _change_d(d, order, (t_new - t) / h_abs)
             n_equal = 0
-            lu_ok = False
+            lin = _stale(lin)
         h = t_new - t
         h_abs = h
         y_pred, psi = _predict(d, order)
         scale = atol + rtol * np.abs(y_pred)
         c = h / ALPHA[order]
-        converged, y_new, dd, n_iter, eta, jac, current_jac, lu, piv, lu_ok = _solve_step(
-            t_new, y_pred, psi, c, jac, current_jac, lu, piv, lu_ok, scale, newton_tol, eta,
-            qd, case, atol, rtol, count,
-        )  # fmt: skip
+        converged, y_new, dd, n_iter, lin = _solve_step(
+            t_new, y_pred, psi, c, scale, newton_tol, lin, qd, case, atol, rtol, count
+        )
         if not converged:
             h_abs *= 0.5
             _change_d(d, order, 0.5)
             n_equal = 0
-            lu_ok = False
+            lin = _stale(lin)
             count[4] += 1
             continue
         safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
         scale = atol + rtol * np.abs(y_new)
         error_norm = _rms(ERROR_CONST[order] * dd / scale)
-        if error_norm > 1.0:
-            factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
-            h_abs *= factor
-            _change_d(d, order, factor)
-            n_equal = 0
-            count[4] += 1
-        else:
-            accepted = True
-    return (True, t_new, y_new, dd, h_abs, n_equal, n_iter, error_norm, scale, safety, jac, lu,
-            piv, lu_ok, eta)  # fmt: skip
+        if not error_norm > 1.0:  # accepted (as a NaN estimate was before: the caller checks y)
+            return Step(
+                True, t_new, y_new, dd, h_abs, n_equal, n_iter, error_norm, scale, safety, lin
+            )
+        factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
+        h_abs *= factor
+        _change_d(d, order, factor)
+        n_equal = 0
+        count[4] += 1
 
 
 @njit(cache=True)
-def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, case, ev_obs,
-                   ev_thr, ev_dir, t_event):  # fmt: skip
+def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
     """Integrate case_rhs from (t0, y0) to t_end or the first terminal event.
 
-    t_eval: sample times (ascending; those in [t0, stop] are filled); atol per state;
-    ev_obs, ev_thr, ev_dir: observable index (loadcalc.numeric.dig_layout OBS_NAMES),
-    threshold and direction (+1 rising, −1 falling, 0 either) of each event; t_event: a time
-    event (inf: none), reported as event index ev_obs.size. qd is the warm start of the
-    position solve (updated in place). Returns an
-    :class:`~loadcalc.numeric.kernel_results.Integration`.
+    t_eval: sample times (ascending; those in [t0, stop] are filled); ``opts`` a
+    :class:`~loadcalc.numeric.kernel_results.Settings`, ``ev`` the terminal
+    :class:`~loadcalc.numeric.kernel_results.Events`. qd is the warm start of the position
+    solve (updated in place). Returns an :class:`~loadcalc.numeric.kernel_results.Integration`.
     """
     n = y0.size
     count = np.zeros(5, dtype=np.int64)
@@ -377,61 +378,55 @@ def integrate_case(t0, y0, t_end, t_eval, rtol, atol, max_step, max_order, qd, c
     count[0] += 1
     if not np.all(np.isfinite(f)):
         return Integration(out, k_out, STATUS_NOT_FINITE, -1, t, y, count)
-    g_old = _events(t, y, qd, case, ev_obs, ev_thr, t_event)
-    h_abs = _initial_step(t, y, f, qd, case, atol, rtol, t_end - t0, max_step, count)
-    newton_tol = max(10.0 * EPS / rtol, min(0.03, rtol**0.5))
+    g_old = _events(t, y, qd, case, ev)
+    h_abs = _initial_step(t, y, f, qd, case, opts.atol, opts.rtol, t_end - t0, opts.max_step, count)
+    newton_tol = max(10.0 * EPS / opts.rtol, min(0.03, opts.rtol**0.5))
     d = np.zeros((MAX_ORDER + 3, n))
     d[0] = y
     d[1] = f * h_abs
     order = 1
     n_equal = 0
-    jac = _jacobian(t, y, f, qd, case, atol, rtol)
+    jac = _jacobian(t, y, f, qd, case, opts.atol, opts.rtol)
     count[0] += n
     count[1] += 1
-    lu = np.empty((n, n))
-    piv = np.arange(n)
-    lu_ok = False
-    eta = 1.0  # rate / (1 − rate) of the last Newton solve's contraction
+    # eta: rate / (1 − rate) of the last Newton solve's contraction
+    lin = Linear(jac, np.empty((n, n)), np.arange(n), False, False, 1.0)
     h_step, order_step, d_step = h_abs, order, d[: order + 1].copy()
     while t < t_end:
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
         if t_end - t <= min_step:  # a last sliver below the time resolution: done
             break
+        max_step = opts.max_step
         h_clamped = max_step if h_abs > max_step else (min_step if h_abs < min_step else h_abs)
         if h_clamped != h_abs:
             _change_d(d, order, h_clamped / h_abs)
             h_abs = h_clamped
             n_equal = 0
-        (ok, t_new, y_new, dd, h_abs, n_equal, n_iter, error_norm, scale, safety, jac, lu, piv,
-         lu_ok, eta) = _accepted_step(
-                t, t_end, y, h_abs, min_step, d, order, n_equal, atol, rtol, jac, lu, piv,
-                lu_ok, newton_tol, eta, qd, case, count,
-            )  # fmt: skip
-        if not ok:
+        step = _accepted_step(
+            t, y, h_abs, n_equal, d, order, lin, t_end, min_step, newton_tol, opts, qd, case, count
+        )
+        if not step.ok:
             return Integration(out, k_out, STATUS_STEP_TOO_SMALL, -1, t, y, count)
+        h_abs, n_equal, lin = step.h_abs, step.n_equal + 1, step.linear
         count[3] += 1
-        n_equal += 1
-        t_old = t
-        t = t_new
-        y = y_new
-        _update_differences(d, dd, order)
+        t_old, t, y = t, step.t, step.y
+        _update_differences(d, step.dd, order)
         h_step, order_step = h_abs, order
         d_step = d[: order + 1].copy()
         if n_equal >= order + 1:
-            delta, factor = _new_order(d, order, max_order, error_norm, scale, safety)
+            delta, factor = _new_order(
+                d, order, opts.max_order, step.error_norm, step.scale, step.safety
+            )
             order += delta
             h_abs *= factor
             _change_d(d, order, factor)
             n_equal = 0
-            lu_ok = False
+            lin = _stale(lin)
             h_step, order_step = h_abs, order
             d_step = d[: order + 1].copy()
         # events on the accepted states, located on the interpolant
-        g_new = _events(t, y, qd, case, ev_obs, ev_thr, t_event)
-        hit, t_stop = _first_event(
-            g_old, g_new, ev_dir, t_old, t, h_step, order_step, d_step, qd, case, ev_obs,
-            ev_thr, t_event,
-        )  # fmt: skip
+        g_new = _events(t, y, qd, case, ev)
+        hit, t_stop = _first_event(g_old, g_new, t_old, t, h_step, order_step, d_step, qd, case, ev)
         g_old = g_new
         k_out = _fill(out, k_out, t_eval, t_stop, t, h_step, order_step, d_step)
         if not np.all(np.isfinite(y)):

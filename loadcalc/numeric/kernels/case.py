@@ -28,7 +28,7 @@ from loadcalc.numeric.dig_layout import (
     OB_SPEED,
     OB_VOLUME,
     OB_WEDGE,
-)  # fmt: skip
+)
 from loadcalc.numeric.kernel_results import DigSamples, Samples
 from loadcalc.numeric.kernels.circuit import chamber_rates, lever_throws, load_channels
 from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, geometry_at, payload_parameters
@@ -42,14 +42,14 @@ from loadcalc.numeric.kernels.generated import (
     body_kinematics,
     mass_forcing,
     njit,
-)  # fmt: skip
+)
 from loadcalc.numeric.kernels.linkage import (
     accelerations,
     dependent_speeds,
     forcing,
     positions_speeds,
     solve_positions,
-)  # fmt: skip
+)
 from loadcalc.numeric.kernels.loads import prescribed_loads
 from loadcalc.numeric.kernels.servo import servo_forces
 from loadcalc.numeric.state_layout import (
@@ -70,7 +70,7 @@ from loadcalc.physics.soil.cutting import (
     O_PAYLOAD_RATE,
     O_VEHICLE_SPEED,
     SP_GAMMA,
-)  # fmt: skip
+)
 from loadcalc.physics.soil.phases import DIGGING, SUPPORTED
 
 
@@ -88,9 +88,13 @@ def case_rhs(t, y, qd_guess, case):
     link = case.linkage
     prm = link.prm
     q, u, x, ok = positions_speeds(
-        block(y, LENGTH, n), block(y, RATE, n), qd_guess, prm, link.newton_tol,
+        block(y, LENGTH, n),
+        block(y, RATE, n),
+        qd_guess,
+        prm,
+        link.newton_tol,
         link.newton_max_iter,
-    )  # fmt: skip
+    )
     dig = case.dig
     phase = dig.phase
     if DIGGING[phase]:
@@ -140,9 +144,13 @@ def case_observe(t, y, qd_guess, case):
     if not DIGGING[dig.phase]:
         return obs
     q, u, x, ok = positions_speeds(
-        block(y, LENGTH, n), block(y, RATE, n), qd_guess, link.prm, link.newton_tol,
+        block(y, LENGTH, n),
+        block(y, RATE, n),
+        qd_guess,
+        link.prm,
+        link.newton_tol,
         link.newton_max_iter,
-    )  # fmt: skip
+    )
     depth, rake, rho, wedge, engaged = geometry_at(y, q, u, link.prm, dig, dig.dp)
     if SUPPORTED[dig.phase]:  # the vehicle's speed (its root of [W] 33) ends crowding only
         obs[OB_SPEED] = edge_at(y, q, u, link.prm, dig.phase, dig, dig.dp)[O_VEHICLE_SPEED]
@@ -207,9 +215,13 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     for s in range(ns):
         y = ys[s]
         q, u, x, ok = positions_speeds(
-            block(y, LENGTH, n), block(y, RATE, n), qd, prm, link.newton_tol,
+            block(y, LENGTH, n),
+            block(y, RATE, n),
+            qd,
+            prm,
+            link.newton_tol,
             link.newton_max_iter,
-        )  # fmt: skip
+        )
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
         ext = exts[s]
@@ -229,8 +241,27 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         cm_p[s], cm_v[s], cm_a[s] = k[0], k[1], k[2]
         ang[s], om[s], al[s] = k[3], k[4], k[5]
         jp[s], tp[s], tv[s] = k[6], k[7], k[8]
-    return Samples(out_q, out_u, out_du, out_lam, out_throw, out_ps, out_qvp, out_qvr, out_f,
-                   cm_p, cm_v, cm_a, ang, om, al, jp, tp, tv, ok_all)  # fmt: skip
+    return Samples(
+        out_q,
+        out_u,
+        out_du,
+        out_lam,
+        out_throw,
+        out_ps,
+        out_qvp,
+        out_qvr,
+        out_f,
+        cm_p,
+        cm_v,
+        cm_a,
+        ang,
+        om,
+        al,
+        jp,
+        tp,
+        tv,
+        ok_all,
+    )
 
 
 @njit(cache=True)

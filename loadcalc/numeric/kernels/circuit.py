@@ -47,7 +47,7 @@ from loadcalc.numeric.circuit_layout import (
     SP_R,
     SP_REF,
     SP_SIGN,
-)  # fmt: skip
+)
 from loadcalc.numeric.kernels.generated import N_IND, N_LOAD, njit
 from loadcalc.numeric.state_layout import LENGTH, P_PISTON, P_ROD, RATE, block, start
 from loadcalc.physics.contact import cylinder_stop_force, hunt_crossley_force, pad_penetration
@@ -127,9 +127,21 @@ def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
             fpar[i, FP_LMAX] - length, fpar[i, FP_LCU], fpar[i, FP_ECU], fpar[i, FP_GCR]
         )
         qv_pis[i], qv_rod[i] = valve_flows(
-            throw[i], area[i], ps, p_tank, p_pis[i], p_rod[i], fpar[i, FP_C1I], fpar[i, FP_C1O],
-            fpar[i, FP_C2I], fpar[i, FP_C2O], gpar[GP_RHO], gpar[GP_PLAM], g_pis[i], g_rod[i],
-        )  # fmt: skip
+            throw[i],
+            area[i],
+            ps,
+            p_tank,
+            p_pis[i],
+            p_rod[i],
+            fpar[i, FP_C1I],
+            fpar[i, FP_C1O],
+            fpar[i, FP_C2I],
+            fpar[i, FP_C2O],
+            gpar[GP_RHO],
+            gpar[GP_PLAM],
+            g_pis[i],
+            g_rod[i],
+        )
     demand = 0.0
     for i in range(n):
         demand += pump_demand(throw[i], qv_pis[i], qv_rod[i])
@@ -156,19 +168,33 @@ def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar
         q_pis[i] = (
             qv_pis[i]
             - throttled_relief_flow(
-                p_pis[i], down_pis, area[i], g_pis[i], crack, k_rel, fpar[i, FP_C1O],
-                gpar[GP_RHO], gpar[GP_PLAM],
+                p_pis[i],
+                down_pis,
+                area[i],
+                g_pis[i],
+                crack,
+                k_rel,
+                fpar[i, FP_C1O],
+                gpar[GP_RHO],
+                gpar[GP_PLAM],
             )
             + makeup_flow(p_pis[i], p_tank, fpar[i, FP_KMU])
-        )  # fmt: skip
+        )
         q_rod[i] = (
             qv_rod[i]
             + throttled_relief_flow(
-                p_rod[i], down_rod, area[i], g_rod[i], crack, k_rel, fpar[i, FP_C2O],
-                gpar[GP_RHO], gpar[GP_PLAM],
+                p_rod[i],
+                down_rod,
+                area[i],
+                g_rod[i],
+                crack,
+                k_rel,
+                fpar[i, FP_C2O],
+                gpar[GP_RHO],
+                gpar[GP_PLAM],
             )
             - makeup_flow(p_rod[i], p_tank, fpar[i, FP_KMU])
-        )  # fmt: skip
+        )
     return q_pis, q_rod
 
 
@@ -187,10 +213,15 @@ def _forces(lengths, rates, p_pis, p_rod, fpar):
                 vel, f_hyd, fpar[i, FP_FC], fpar[i, FP_MUS], fpar[i, FP_FV], fpar[i, FP_VS]
             )
             + cylinder_stop_force(
-                length, vel, fpar[i, FP_LMIN], fpar[i, FP_LMAX], fpar[i, FP_KS],
-                fpar[i, FP_NS], fpar[i, FP_AS],
+                length,
+                vel,
+                fpar[i, FP_LMIN],
+                fpar[i, FP_LMAX],
+                fpar[i, FP_KS],
+                fpar[i, FP_NS],
+                fpar[i, FP_AS],
             )
-        )  # fmt: skip
+        )
     return force
 
 
@@ -209,8 +240,9 @@ def circuit_state(throw, y, circuit):
     p_pis, p_rod = block(y, P_PISTON, n), block(y, P_ROD, n)
     area, ps = _supply(throw, p_pis, p_rod, circuit)
     qv_pis, qv_rod, g_pis, g_rod = _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar)
-    q_pis, q_rod = _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar,
-                              gpar)  # fmt: skip
+    q_pis, q_rod = _net_flows(
+        throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar
+    )
     return throw, ps, qv_pis, qv_rod, q_pis, q_rod, _forces(lengths, rates, p_pis, p_rod, fpar)
 
 

@@ -28,7 +28,7 @@ from loadcalc.numeric.dig_layout import (
     DI_INERTIA,
     DI_MASS,
     DI_MZ,
-)  # fmt: skip
+)
 from loadcalc.numeric.kernels.circuit import lever_throws
 from loadcalc.numeric.kernels.generated import N_IND, njit, tool_motion
 from loadcalc.numeric.state_layout import payload_index, travel_index
@@ -44,7 +44,7 @@ from loadcalc.physics.soil.cutting import (
     edge_geometry,
     edge_state,
     wedge_transfer,
-)  # fmt: skip
+)
 from loadcalc.physics.soil.phases import FILLING_PAYLOAD, HOLDING_PAYLOAD
 
 
@@ -78,9 +78,19 @@ def edge_at(y, q, u, prm, phase, dig, dp):
     tp, tv = tool_motion(q, u, prm)
     alpha = q[digi[DI_BUCKET]] + digf[DF_ALPHA0]
     return edge_state(
-        phase, y[travel_index(n)], y[payload_index(n)], tp[0, 0], tp[0, 1], tv[0, 0], tv[0, 1],
-        alpha, u[digi[DI_BUCKET]], dig.sp, dp, dig.table,
-    )  # fmt: skip
+        phase,
+        y[travel_index(n)],
+        y[payload_index(n)],
+        tp[0, 0],
+        tp[0, 1],
+        tv[0, 0],
+        tv[0, 1],
+        alpha,
+        u[digi[DI_BUCKET]],
+        dig.sp,
+        dp,
+        dig.table,
+    )
 
 
 @njit(cache=True)

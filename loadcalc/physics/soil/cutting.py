@@ -117,15 +117,48 @@ OUT_NAMES = (
 N_OUT = len(OUT_NAMES)
 # their positions in edge_state's output vector (one definition with OUT_NAMES)
 (
-    O_PHASE, O_DEPTH, O_RAKE, O_BETA, O_CONTACT_LENGTH, O_WEDGE_FORCE, O_PENETRATION, O_F_V,
-    O_F_H, O_MOMENT, O_FORCE_X, O_FORCE_Y, O_HORIZONTAL_LOAD, O_VEHICLE_SPEED, O_CUTTING_SPEED,
-    O_PAYLOAD_RATE, O_WEDGE_AREA, O_PAYLOAD_AREA, O_ENGAGED_LENGTH,
-) = range(N_OUT)  # fmt: skip
+    O_PHASE,
+    O_DEPTH,
+    O_RAKE,
+    O_BETA,
+    O_CONTACT_LENGTH,
+    O_WEDGE_FORCE,
+    O_PENETRATION,
+    O_F_V,
+    O_F_H,
+    O_MOMENT,
+    O_FORCE_X,
+    O_FORCE_Y,
+    O_HORIZONTAL_LOAD,
+    O_VEHICLE_SPEED,
+    O_CUTTING_SPEED,
+    O_PAYLOAD_RATE,
+    O_WEDGE_AREA,
+    O_PAYLOAD_AREA,
+    O_ENGAGED_LENGTH,
+) = range(N_OUT)
 RAKE_MIN = math.radians(10.0)  # lowest rake the wedge factors are evaluated at [rad]
 OUT_UNITS = (
-    "1", "m", "rad", "rad", "m", "N", "N", "N", "N", "N*m", "N", "N", "N", "m/s", "m/s",
-    "m^2/s", "m^2", "m^2", "m",
-)  # fmt: skip
+    "1",
+    "m",
+    "rad",
+    "rad",
+    "m",
+    "N",
+    "N",
+    "N",
+    "N",
+    "N*m",
+    "N",
+    "N",
+    "N",
+    "m/s",
+    "m/s",
+    "m^2/s",
+    "m^2",
+    "m^2",
+    "m",
+)
 OUT_MEANING = {
     "phase": "1 crowding, 2 filling, 3 rollback, 4 settle",
     "depth": "cutting depth d normal to the pile surface",
@@ -186,9 +219,20 @@ def _edge_loads(phase, v_fwd, depth, rho, beta, vx, vy, ca, sa, sp, dp):
     d_w = wedge_depth(depth, rho, dp[DP_FLOOR])
     l_t = d_w / math.sin(rho)
     force = mob * wedge_force(
-        sp[SP_GAMMA], dp[DP_G], d_w, width, sp[SP_C], sp[SP_CA], sp[SP_Q],
-        v_cut, beta, rho, sp[SP_PHI], sp[SP_DELTA], sp[SP_THETA],
-    )  # fmt: skip
+        sp[SP_GAMMA],
+        dp[DP_G],
+        d_w,
+        width,
+        sp[SP_C],
+        sp[SP_CA],
+        sp[SP_Q],
+        v_cut,
+        beta,
+        rho,
+        sp[SP_PHI],
+        sp[SP_DELTA],
+        sp[SP_THETA],
+    )
     pen = mob * penetration_force(sp[SP_KC], sp[SP_KPHI], sp[SP_N], dp[DP_B], depth, width)
     adhesion = mob * sp[SP_CA]
     if SUPPORTED[phase]:
