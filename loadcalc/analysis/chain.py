@@ -21,6 +21,7 @@ of the body frame from the file's coordinates) and the line angle differ by a co
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -188,33 +189,51 @@ class Chain:
         return 1.0 if self.theta_design[1] >= 0.0 else -1.0
 
 
-def _rigid_path(machine: Machine, target: str) -> list[tuple[str, str, str, str]]:
+class _Link(NamedTuple):
+    """One joint of the chain from ground: the joint, the parent body, the joint's point on
+    the parent and on the child."""
+
+    joint: str
+    parent: str
+    parent_point: str
+    child_point: str
+
+
+class _Partner(NamedTuple):
+    """A joint of a body seen from it: the other body, its point, this body's point, the joint."""
+
+    body: str
+    point: str
+    own_point: str
+    joint: str
+
+
+def _rigid_path(machine: Machine, target: str) -> list[_Link]:
     """Shortest path of revolute joints from ground to ``target``: (joint, parent, parent
     point, child point) per step."""
     edges = []
     for jname, j in machine.joints.items():
         (b0, p0), (b1, p1) = (ref.split(".") for ref in j.between)
-        edges.append((jname, b0, p0, b1, p1))
-    previous: dict[str, tuple[str, str, str, str]] = {}
+        edges.append((jname, (b0, p0), (b1, p1)))
+    previous: dict[str, _Link] = {}
     frontier, seen = [GROUND], {GROUND}
     while frontier and target not in seen:
         nxt = []
         for node in frontier:
-            for jname, b0, p0, b1, p1 in edges:
-                for child, cp, parent, pp in ((b0, p0, b1, p1), (b1, p1, b0, p0)):
+            for jname, end0, end1 in edges:
+                for (child, cp), (parent, pp) in ((end0, end1), (end1, end0)):
                     if parent == node and child not in seen:
                         seen.add(child)
-                        previous[child] = (jname, parent, pp, cp)
+                        previous[child] = _Link(jname, parent, pp, cp)
                         nxt.append(child)
         frontier = nxt
     if target not in seen:
         raise ChainError(f"no chain of revolute joints from ground to '{target}'")
     path, node = [], target
     while node != GROUND:
-        jname, parent, pp, cp = previous[node]
-        path.append((jname, parent, pp, cp, node))
-        node = parent
-    return [(j, par, pp, cp) for j, par, pp, cp, _ in reversed(path)]
+        path.append(previous[node])
+        node = previous[node].parent
+    return path[::-1]
 
 
 def build_chain(machine: Machine) -> Chain:
@@ -227,21 +246,21 @@ def build_chain(machine: Machine) -> Chain:
     if tool is None:
         raise ChainError("the machine has no tool section (the chain ends at the tool body)")
     steps = _rigid_path(machine, tool.body)
-    bodies = [step[1] for step in steps[1:]] + [tool.body]
+    bodies = [step.parent for step in steps[1:]] + [tool.body]
 
     def pt(body: str, point: str) -> np.ndarray:
         if body == GROUND:
             return np.asarray(machine.ground.points[point], float)
         return np.asarray(machine.bodies[body].points[point], float)
 
-    starts = [cp for _, _, _, cp in steps]  # joint point on each link
-    ends = [pp for _, _, pp, _ in steps[1:]] + [tool.cutting_edge]
+    starts = [step.child_point for step in steps]  # joint point on each link
+    ends = [step.parent_point for step in steps[1:]] + [tool.cutting_edge]
     a, offset = [], []
     for body, s, e in zip(bodies, starts, ends, strict=True):
         d = pt(body, e) - pt(body, s)
         a.append(float(np.hypot(*d)))
         offset.append(_angle(d))
-    base = pt(GROUND, steps[0][2])
+    base = pt(GROUND, steps[0].parent_point)
     line = [machine.bodies[b].angle_guess + o for b, o in zip(bodies, offset, strict=True)]
     theta_design = _wrap(np.diff(np.concatenate([[0.0], line])))
 
@@ -253,7 +272,8 @@ def build_chain(machine: Machine) -> Chain:
         return _rot(-offset[link]) @ (point_xy - pt(body, origin_point))
 
     drives = []
-    for i, (_, parent, ppoint, cpoint) in enumerate(steps):
+    for i, step in enumerate(steps):
+        parent, ppoint, cpoint = step.parent, step.parent_point, step.child_point
         child = bodies[i]
         drives.append(
             _triangle(machine, i, parent, ppoint, child, cpoint, local, pt, theta_design)
@@ -261,7 +281,7 @@ def build_chain(machine: Machine) -> Chain:
         )
     return Chain(
         bodies=tuple(bodies),
-        joints=tuple(j for j, _, _, _ in steps),
+        joints=tuple(step.joint for step in steps),
         tool_point=tool.cutting_edge,
         base=base,
         a=np.array(a),
@@ -302,14 +322,14 @@ def _four_bar(machine, i, parent, ppoint, child, cpoint, local, pt, theta_design
         return None
     joints = [(jn, *(r.split(".") for r in j.between)) for jn, j in machine.joints.items()]
 
-    def partners(body: str) -> list[tuple[str, str, str, str]]:
-        """(other body, its point, this body's point, joint) for each joint of ``body``."""
+    def partners(body: str) -> list[_Partner]:
+        """Each joint of ``body`` seen from it."""
         out = []
         for jn, (b0, p0), (b1, p1) in joints:
             if b0 == body:
-                out.append((b1, p1, p0, jn))
+                out.append(_Partner(b1, p1, p0, jn))
             elif b1 == body:
-                out.append((b0, p0, p1, jn))
+                out.append(_Partner(b0, p0, p1, jn))
         return out
 
     for cname, cyl in machine.cylinders.items():
@@ -318,15 +338,16 @@ def _four_bar(machine, i, parent, ppoint, child, cpoint, local, pt, theta_design
         if len(on_parent) != 1:
             continue
         rocker, rocker_cyl_pt = next(e for e in ends if e[0] != parent)
-        pivots = [p for p in partners(rocker) if p[0] == parent]
-        links = [p for p in partners(rocker) if p[0] not in (parent, GROUND)]
-        for hlink, h_at_rocker, rocker_h_pt, _ in links:
+        pivots = [p for p in partners(rocker) if p.body == parent]
+        links = [p for p in partners(rocker) if p.body not in (parent, GROUND)]
+        for link in links:
+            hlink, h_at_rocker, rocker_h_pt = link.body, link.point, link.own_point
             h_joints = partners(hlink)
-            to_child = [p for p in h_joints if p[0] == child]
+            to_child = [p for p in h_joints if p.body == child]
             if len(h_joints) != 2 or not to_child or not pivots:
                 continue
-            _, parent_pivot_pt, rocker_pivot_pt, _ = pivots[0]
-            _, child_k_pt, h_at_child, _ = to_child[0]
+            parent_pivot_pt, rocker_pivot_pt = pivots[0].point, pivots[0].own_point
+            child_k_pt, h_at_child = to_child[0].point, to_child[0].own_point
             rp = pt(rocker, rocker_pivot_pt)
             r_vec = pt(rocker, rocker_h_pt) - rp
             c_vec = pt(rocker, rocker_cyl_pt) - rp

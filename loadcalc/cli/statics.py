@@ -182,8 +182,10 @@ def loadcases(
     table = Table(title=escape(f"{catalogue_file.name}: load cases (results before the factor)"))
     for col in ("case", "result", "unit", "what sets it"):
         table.add_column(col, justify="right" if col == "result" else "left")
-    for name, value, unit, note in summary.results:
-        table.add_row(name, "–" if value != value else f"{value:.6g}", unit, escape(note))
+    for r in summary.results:
+        table.add_row(
+            r.case, "–" if r.result != r.result else f"{r.result:.6g}", r.unit, escape(r.note)
+        )
     out.print(table)
     for name, error in summary.failed:
         err.print(f"{catalogue_file}: case {name} failed: {error}", markup=False, highlight=False)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -133,6 +134,15 @@ def reversed_lever(t: np.ndarray, throw: np.ndarray, window: float = REVERSAL_WI
     )
 
 
+class _CylinderFlags(NamedTuple):
+    """(label, mask) pairs of the cylinders' mechanisms, by kind."""
+
+    relief: list
+    pump: list
+    ends: list
+    cushions: list
+
+
 def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
     """(label, mask) of the relief, pump-relief, end-stop and cushion mechanisms."""
     n = ch.t.size
@@ -169,7 +179,7 @@ def _cylinder_flags(ch: Channels, lim: Limits, throw: Mapping[str, np.ndarray]):
             (f"cushion {c} retracted", near_min & ~at_min),
             (f"cushion {c} extended", near_max & ~at_max),
         ]
-    return relief, pump, ends, cushions
+    return _CylinderFlags(relief, pump, ends, cushions)
 
 
 def _held(stall: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -211,9 +221,9 @@ def sample_mechanisms(
     is :func:`sample_phases`, ``transfer`` the (start, end) times [s] over which the last
     wedge joins the payload (dig cycles)."""
     n = ch.t.size
-    relief, pump, ends, cushions = _cylinder_flags(ch, lim, throw)
-    flags = relief + pump + [(f"stop {s}", stop_contact(ch, s)) for s in lim.stops]
-    flags += ends + cushions
+    cyl = _cylinder_flags(ch, lim, throw)
+    flags = cyl.relief + cyl.pump + [(f"stop {s}", stop_contact(ch, s)) for s in lim.stops]
+    flags += cyl.ends + cyl.cushions
     soil = np.zeros(n, dtype=bool)
     for key in ("soil.f_v", "soil.f_h", "soil.moment"):
         if key in ch.names:

@@ -4,10 +4,41 @@ the sweep store, produced by the sweep worker)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 from loadcalc.loads.peaks import PeakTable
+
+
+class DelRow(NamedTuple):
+    """One row of a sweep's fatigue table: a channel's damage-equivalent load at one Wöhler
+    exponent, over the weighted case mix and in its worst case."""
+
+    channel: str
+    m: float  # Wöhler exponent [-]
+    weighted: float  # DEL over the weighted sweep [the channel's unit]
+    worst: float  # DEL of the worst single case
+    case: str  # that case
+
+
+class Headline(NamedTuple):
+    """A load-case catalogue case's headline result (before its design factor)."""
+
+    case: str
+    result: float  # nan: the case failed
+    unit: str
+    note: str  # what sets it (or the error)
+
+
+class PosePeaks(NamedTuple):
+    """Where in the workspace each pin is loaded most: per pose of a catalogue case, every
+    cylinder's length and every joint's largest force magnitude over the case's states."""
+
+    cylinders: tuple[str, ...]
+    lengths: np.ndarray  # (n_pose, n_cylinder) [m]
+    joints: tuple[str, ...]
+    peaks: np.ndarray  # (n_pose, n_joint) [N]
 
 
 @dataclass(frozen=True)

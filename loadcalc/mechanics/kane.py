@@ -17,6 +17,7 @@ generalised force is a column of ``B``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import sympy as sm
 import sympy.physics.mechanics as me
@@ -188,9 +189,22 @@ def _material_point(bld: _Builder, N, name: str, r: Expr2) -> me.Point:
     return p
 
 
-def _rigid_bodies(bld: _Builder, topo: Topology, N, g):
-    """Every body as a sympy RigidBody with its frame, and its weight: (bodies, forces,
-    mass-centre positions, frames by body name)."""
+class _RigidBodies(NamedTuple):
+    bodies: list  # sympy RigidBody of every body
+    forces: list  # (point, force) of every body's weight
+    cm_pos: list  # the mass centres' positions
+    frames: dict  # each body's frame, by name
+
+
+class _PlainSymbols(NamedTuple):
+    q: list
+    u: list
+    udot: list
+    plain: dict  # the functions of time and their derivatives → the plain symbols
+
+
+def _rigid_bodies(bld: _Builder, topo: Topology, N, g) -> _RigidBodies:
+    """Every body as a sympy RigidBody with its frame, and its weight."""
     bodies, forces = [], []
     cm_pos, frames = [], {}
     for b in topo.bodies:
@@ -207,7 +221,7 @@ def _rigid_bodies(bld: _Builder, topo: Topology, N, g):
         )
         forces.append((cm, -m * g * N.y))
         cm_pos.append(pos)
-    return bodies, forces, cm_pos, frames
+    return _RigidBodies(bodies, forces, cm_pos, frames)
 
 
 def _cylinder_forces(bld: _Builder, topo: Topology, N, f_cyl) -> list:
@@ -276,8 +290,8 @@ def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces):
     return km.mass_matrix, km.forcing, X
 
 
-def _plain_symbols(bld: _Builder):
-    """(q, u, u' as plain symbols, the substitution of the functions of time by them)."""
+def _plain_symbols(bld: _Builder) -> _PlainSymbols:
+    """q, u, u' as plain symbols, and the substitution of the functions of time by them."""
     t = bld.t
     qs = [sm.Symbol(str(f.func)) for f in bld.q]
     us = [sm.Symbol(str(f.func)) for f in bld.u]
@@ -285,7 +299,7 @@ def _plain_symbols(bld: _Builder):
     plain = dict(zip([f.diff(t) for f in bld.u], uds, strict=True))
     plain.update(zip(bld.u, us, strict=True))
     plain.update(zip(bld.q, qs, strict=True))
-    return qs, us, uds, plain
+    return _PlainSymbols(qs, us, uds, plain)
 
 
 def _accelerations(bld: _Builder, velocities) -> list:
@@ -314,14 +328,16 @@ def derive(topo: Topology) -> SymbolicModel:
     f_ext = [sm.Symbol(f"lam_{e.name}") for e in topo.external_loads]
     loads = [g, *f_cyl, *f_ext]
 
-    bodies, forces, cm_pos, frames = _rigid_bodies(bld, topo, N, g)
-    forces += _cylinder_forces(bld, topo, N, f_cyl)
-    ext_forces, tool_pos = _external_forces(bld, topo, N, f_ext, frames)
+    rigid = _rigid_bodies(bld, topo, N, g)
+    cm_pos = rigid.cm_pos
+    forces = rigid.forces + _cylinder_forces(bld, topo, N, f_cyl)
+    ext_forces, tool_pos = _external_forces(bld, topo, N, f_ext, rigid.frames)
     forces += ext_forces
     closure = _loop_closures(bld, topo)
-    mass_matrix, forcing, X = _kane(bld, N, closure, bodies, forces)
+    mass_matrix, forcing, X = _kane(bld, N, closure, rigid.bodies, forces)
     n_ind = len(bld.qi)
-    qs, us, uds, plain = _plain_symbols(bld)
+    sym = _plain_symbols(bld)
+    qs, us, uds, plain = sym.q, sym.u, sym.udot, sym.plain
 
     def p(expr):
         return sm.sympify(expr).xreplace(plain)

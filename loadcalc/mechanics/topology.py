@@ -152,12 +152,13 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
 
     # graph edges between tree nodes: rigid bodies, cylinders (as one node) and ground
     edges = [
-        (jn, *j.between[0].split("."), *j.between[1].split(".")) for jn, j in machine.joints.items()
+        (jn, tuple(j.between[0].split(".")), tuple(j.between[1].split(".")))
+        for jn, j in machine.joints.items()
     ]
     for cname, (barrel_pin, rod_pin) in cylinder_joint_names(machine).items():
         cyl = machine.cylinders[cname]
-        edges.append((barrel_pin, cname, "barrel", *cyl.barrel_end.split(".")))
-        edges.append((rod_pin, cname, "rod", *cyl.rod_end.split(".")))
+        edges.append((barrel_pin, (cname, "barrel"), tuple(cyl.barrel_end.split("."))))
+        edges.append((rod_pin, (cname, "rod"), tuple(cyl.rod_end.split("."))))
 
     placed = {GROUND}
     tree: list[TreeEdge] = []
@@ -166,10 +167,10 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
     while frontier:
         nxt = []
         for parent in frontier:
-            for jname, a, a_pt, b, b_pt in edges:
+            for jname, end_a, end_b in edges:
                 if jname in used:
                     continue
-                for node, node_pt, par, par_pt in ((a, a_pt, b, b_pt), (b, b_pt, a, a_pt)):
+                for (node, node_pt), (par, par_pt) in ((end_a, end_b), (end_b, end_a)):
                     if par == parent and node not in placed:
                         tree.append(TreeEdge(node, jname, node_pt, par, par_pt))
                         placed.add(node)

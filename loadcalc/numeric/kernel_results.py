@@ -24,6 +24,15 @@ STATUS_STEP_TOO_SMALL, STATUS_NOT_FINITE = int(Status.STEP_TOO_SMALL), int(Statu
 """The codes as plain integers, for the compiled integrator."""
 
 
+class PositionSolve(NamedTuple):
+    """The linkage assembled at given cylinder lengths (Newton on the loop closures)."""
+
+    q: np.ndarray  # (n_q,) every coordinate: the lengths, then the dependent angles
+    converged: bool
+    iterations: int
+    step: float  # the last Newton step [m, rad]
+
+
 class Settings(NamedTuple):
     """The compiled integrator's settings (:func:`integrate_case`)."""
 

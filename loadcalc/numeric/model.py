@@ -127,9 +127,8 @@ class NumericModel:
         qi = np.asarray(lengths, dtype=float)
         qd0 = self._guess if guess is None else np.asarray(guess, dtype=float)
         try:
-            q, ok, _, step = self.k.solve_positions(
-                qi, qd0, self.prm, self.newton_tol, self.newton_max_iter
-            )
+            pos = self.k.solve_positions(qi, qd0, self.prm, self.newton_tol, self.newton_max_iter)
+            q, ok = pos.q, pos.converged
         except (np.linalg.LinAlgError, ZeroDivisionError):
             ok, q = False, None
         if not ok or not np.all(np.isfinite(q)):

@@ -19,6 +19,7 @@ import datetime as dt
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import h5py
 import numpy as np
@@ -462,7 +463,12 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
         found = pose_peaks(results, r["case"]) if done else None
         if found is None:
             continue
-        cylinders, lengths, joints, peaks = found
+        cylinders, lengths, joints, peaks = (
+            found.cylinders,
+            found.lengths,
+            found.joints,
+            found.peaks,
+        )
         png = figures / f"workspace_{r['case']}.png"
         _save(workspace_peaks_figure(cylinders, lengths, joints, peaks, r["case"]), png)
         k = int(np.argmax(peaks.max(axis=0)))
@@ -476,10 +482,20 @@ def _catalogue_blocks(results: Path, figures: Path) -> list[Block]:
     return blocks
 
 
-def stall_rows(table: TableRows, stall: Path):
-    """(joints, forces (n_row, n_joint, 2) [N], hulls, stall cases, margins) of the extreme
-    rows' pin forces against the relief-stall sets of the catalogue results ``stall``
-    (loadcalc.loads.stall_margin); ConfigError naming ``--stall`` when they do not fit."""
+class StallRows(NamedTuple):
+    """The extreme rows' pin forces against a catalogue's relief-stall sets."""
+
+    joints: tuple[str, ...]
+    forces: np.ndarray  # (n_row, n_joint, 2) [N], each joint's 'on' body frame
+    hulls: list  # each joint's stall set (loadcalc.loads.stall_margin.force_hull)
+    cases: object  # the stall cases of the catalogue
+    margins: object  # loadcalc.loads.stall_margin.stall_margins
+
+
+def stall_rows(table: TableRows, stall: Path) -> StallRows:
+    """The extreme rows' pin forces against the relief-stall sets of the catalogue results
+    ``stall`` (loadcalc.loads.stall_margin); ConfigError naming ``--stall`` when they do not
+    fit."""
     stall_joints, hulls, cases = stall_hulls(stall)
     col = {n: i for i, n in enumerate(table.names)}
     joints = tuple(
@@ -494,14 +510,16 @@ def stall_rows(table: TableRows, stall: Path):
     except ValueError as exc:
         raise ConfigError([Issue(str(stall), "--stall", str(exc))]) from None
     ordered = [hulls[stall_joints.index(j)] for j in joints]
-    return joints, forces, ordered, cases, margins
+    return StallRows(joints, forces, ordered, cases, margins)
 
 
 def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> list[Block]:
     """Per pin: whether the extreme rows' pin forces lie inside the relief-stall set of the
     catalogue results ``stall`` (``found``: :func:`stall_rows`, computed if not given), and by
     what margin; a figure of each pin's set and forces."""
-    joints, forces, hulls, cases, margins = found or stall_rows(table, stall)
+    found = found or stall_rows(table, stall)
+    joints, forces, hulls, margins = found.joints, found.forces, found.hulls, found.margins
+    cases = found.cases
 
     def pct(x: float) -> str:
         return f"{100 * x:.1f}" if np.isfinite(x) else "a direction no stall state loads"

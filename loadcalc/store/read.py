@@ -14,6 +14,7 @@ import yaml
 from loadcalc.config.loader import machine_from_data
 from loadcalc.config.machine import Machine
 from loadcalc.core.errors import ConfigError, Issue
+from loadcalc.loads.outcome import PosePeaks
 from loadcalc.store.output_dir import check_complete
 
 _HEAD = ("channel", "kind", "case", "time", "value", "unit", "phase", "mechanism")
@@ -153,4 +154,4 @@ def pose_peaks(results: Path, case: str):
         g = f["pose_peaks"]
         cylinders = tuple(str(c) for c in g["lengths"].attrs["cylinders"])
         joints = tuple(str(j) for j in g["peaks"].attrs["joints"])
-        return cylinders, g["lengths"][()], joints, g["peaks"][()]
+        return PosePeaks(cylinders, g["lengths"][()], joints, g["peaks"][()])

@@ -110,7 +110,8 @@ def save_outcome(
                 for joint, vertices in hulls.items():
                     h[joint] = vertices
             if pose_peaks is not None:
-                cylinders, lengths, joints, peaks = pose_peaks
+                cylinders, lengths = pose_peaks.cylinders, pose_peaks.lengths
+                joints, peaks = pose_peaks.joints, pose_peaks.peaks
                 p = f.create_group("pose_peaks")
                 p.attrs["meaning"] = (
                     "per pose of the case: every cylinder's length and every joint's largest "
@@ -256,9 +257,16 @@ def write_tables(
         with open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(["channel", "unit", "m", "DEL (weighted)", "DEL (worst case)", "case"])
-            for channel, m, weighted, worst, case in fatigue:
+            for r in fatigue:
                 w.writerow(
-                    [channel, units(channel), f"{m:g}", f"{weighted:.6g}", f"{worst:.6g}", case]
+                    [
+                        r.channel,
+                        units(r.channel),
+                        f"{r.m:g}",
+                        f"{r.weighted:.6g}",
+                        f"{r.worst:.6g}",
+                        r.case,
+                    ]
                 )
 
     def cases_csv(path: Path) -> None:
@@ -287,16 +295,24 @@ def write_tables(
 def write_case_table(out_dir: Path, name: str, catalogue, results) -> None:
     """``loadcases.csv`` of a load-case catalogue: per case its kind, standard, design factor
     and headline result (before the design factor) with its unit and what sets it."""
-    by_name = {r[0]: r for r in results}
+    by_name = {r.case: r for r in results}
 
     def write(path: Path) -> None:
         with open(path, "w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)
             w.writerow(["case", "kind", "standard", "design factor", "result", "unit", "note"])
             for c in catalogue.cases:
-                _, value, unit, note = by_name[c.name]
+                r = by_name[c.name]
                 w.writerow(
-                    [c.name, c.kind, c.standard, f"{c.design_factor:g}", f"{value:.9g}", unit, note]
+                    [
+                        c.name,
+                        c.kind,
+                        c.standard,
+                        f"{c.design_factor:g}",
+                        f"{r.result:.9g}",
+                        r.unit,
+                        r.note,
+                    ]
                 )
 
     atomic_write(out_dir / name, write)

@@ -32,7 +32,7 @@ from loadcalc.loads.extremes import (
     sweep_extremes,
 )
 from loadcalc.loads.mechanism import SampleLabels
-from loadcalc.loads.outcome import Outcome
+from loadcalc.loads.outcome import Headline, Outcome, PosePeaks
 from loadcalc.loads.stall_margin import force_hull
 from loadcalc.store import sweep_store as store
 from loadcalc.store.output_dir import claim, complete, release
@@ -97,7 +97,7 @@ def _run_case(model, cat, case, data, index: int, start: float, out_dir: Path):
         mag = np.hypot(force[..., 0], force[..., 1])
         per_pose = np.zeros((len(s.poses), len(names_j)))
         np.maximum.at(per_pose, s.pose, mag)
-        peaks = (model.topology.cylinders, s.poses[:, : model.n_ind], names_j, per_pose)
+        peaks = PosePeaks(model.topology.cylinders, s.poses[:, : model.n_ind], names_j, per_pose)
     store.save_outcome(out_dir, o, hulls, peaks)
     result, unit, note = cs.result, cs.unit, cs.note
     if case.kind in ("relief_stall", "static"):  # headline: the largest pin force
@@ -107,7 +107,7 @@ def _run_case(model, cat, case, data, index: int, start: float, out_dir: Path):
         note = f"{note}: the largest pin force, at {names_j[j]}"
         if len(s) > 1:
             note += f" ({s.mechanism[i]}; {len(s)} states)"
-    return o, (result, unit, note)
+    return o, Headline(case.name, result, unit, note)
 
 
 def run_catalogue(
@@ -154,12 +154,12 @@ def run_catalogue(
             try:
                 o, headline = _run_case(model, cat, case, data, index, start, out_dir)
                 outcomes.append(o)
-                results.append((case.name, *headline))
+                results.append(headline)
                 entry |= {"status": "done", "error": ""}
             except LoadcalcError as exc:
                 message = str(exc).replace("\n", "; ")
                 failed.append((case.name, message))
-                results.append((case.name, float("nan"), "", message))
+                results.append(Headline(case.name, float("nan"), "", message))
                 entry |= {"status": "failed", "error": message}
             entry["wall"] = time.perf_counter() - start
             manifest["cases"][case.name] = entry

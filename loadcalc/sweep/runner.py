@@ -24,7 +24,7 @@ from loadcalc.core.errors import ConfigError, Issue
 from loadcalc.loads.channels import channel_unit
 from loadcalc.loads.extremes import SweepExtremes, sweep_envelope, sweep_extremes
 from loadcalc.loads.fatigue import damage_equivalent_load, weighted_sums
-from loadcalc.loads.outcome import Outcome
+from loadcalc.loads.outcome import DelRow, Outcome
 from loadcalc.store import sweep_store as store
 from loadcalc.store.output_dir import claim, complete
 from loadcalc.sweep.expand import Case, describe, expand
@@ -273,7 +273,7 @@ def _del_rows(fat: Fatigue, ok: list[Case], outcomes: list[Outcome]):
         for k, mk in enumerate(m):
             worst = int(np.argmax(per_case[:, k]))
             rows.append(
-                (
+                DelRow(
                     channel,
                     float(mk),
                     float(weighted[k]),

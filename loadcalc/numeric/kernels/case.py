@@ -284,9 +284,10 @@ def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_en
     ok_all = True
     for s in range(ns):
         y = np.ascontiguousarray(ys[s])
-        q, ok, it, step = solve_positions(
+        pos = solve_positions(
             block(y, LENGTH, n), qd, link.prm, link.newton_tol, link.newton_max_iter
         )
+        q, ok = pos.q, pos.converged
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
         u, x = dependent_speeds(q, np.ascontiguousarray(block(y, RATE, n)), link.prm)

@@ -4,6 +4,7 @@ accelerations ([W] 11–14 and the Kane equations of the generated module)."""
 import numpy as np
 
 from loadcalc.core.dense import lu_factor, lu_solve, lu_solve_matrix, solve
+from loadcalc.numeric.kernel_results import PositionSolve
 from loadcalc.numeric.kernels.generated import N_IND, N_Q, closure, mass_forcing, njit
 
 
@@ -38,9 +39,9 @@ def newton_closure(q_ind, qd_guess, prm, tol, max_iter):
 
 @njit(cache=True)
 def solve_positions(q_ind, qd_guess, prm, tol, max_iter):
-    """The assembled pose at q_ind: (q, converged, iterations, last step size)."""
+    """The assembled pose at q_ind (a :class:`~loadcalc.numeric.kernel_results.PositionSolve`)."""
     q, ok, it, step, lu, piv, ji = newton_closure(q_ind, qd_guess, prm, tol, max_iter)
-    return q, ok, it, step
+    return PositionSolve(q, ok, it, step)
 
 
 @njit(cache=True)
@@ -94,6 +95,6 @@ def accelerations(q, u_ind, prm, lam):
 @njit(cache=True)
 def mechanics_rhs(q_ind, u_ind, qd_guess, prm, lam, tol, max_iter):
     """Position solve, dependent speeds, mass matrix and forcing: one right-hand-side call."""
-    q, ok, it, step = solve_positions(q_ind, qd_guess, prm, tol, max_iter)
-    du, u = accelerations(q, u_ind, prm, lam)
-    return du, q, u, ok
+    pos = solve_positions(q_ind, qd_guess, prm, tol, max_iter)
+    du, u = accelerations(pos.q, u_ind, prm, lam)
+    return du, pos.q, u, pos.converged
