@@ -140,11 +140,10 @@ def simulate(
 
 
 @dataclass(frozen=True)
-class Sweep:
-    """A sweep's result store and what its run reported."""
+class _ResultStore:
+    """A sweep's result store (a load-case catalogue writes one too), read as frames."""
 
     out_dir: Path
-    summary: SweepSummary
 
     @property
     def extremes(self) -> pd.DataFrame:
@@ -155,6 +154,13 @@ class Sweep:
     def envelopes(self) -> pd.DataFrame:
         """Each pin's largest force per 10° sector of its direction over every case [N]."""
         return frames.read_envelopes(self.out_dir)
+
+
+@dataclass(frozen=True)
+class Sweep(_ResultStore):
+    """A sweep's result store and what its run reported (cases, failures)."""
+
+    summary: SweepSummary
 
 
 def sweep(
@@ -190,19 +196,10 @@ def sweep(
 
 
 @dataclass(frozen=True)
-class Catalogue:
-    """A load-case catalogue's result store (read as a sweep's) and its cases' results."""
+class Catalogue(_ResultStore):
+    """A load-case catalogue's result store and each case's headline result."""
 
-    out_dir: Path
     summary: CatalogueSummary
-
-    @property
-    def extremes(self) -> pd.DataFrame:
-        return frames.read_extremes(self.out_dir)
-
-    @property
-    def envelopes(self) -> pd.DataFrame:
-        return frames.read_envelopes(self.out_dir)
 
 
 def catalogue(

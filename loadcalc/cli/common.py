@@ -159,6 +159,19 @@ def status(message: str):
     detail(f"{message}: {_since(start)}")
 
 
+def case_progress(label: str, last: bool = True):
+    """A progress bar of cases on stderr, on a terminal only: ``label``, the bar, done/total,
+    (with ``last``) the case that finished last, the time elapsed. Its task takes a ``last``
+    field."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    columns = [TextColumn(label), BarColumn(), MofNCompleteColumn()]
+    columns += [TextColumn("{task.fields[last]}")] if last else []
+    return Progress(
+        *columns, TimeElapsedColumn(), console=err, transient=True, disable=not err.is_terminal
+    )
+
+
 def fail(message: str) -> None:
     """Print each line of ``message`` on stderr and exit with code 2."""
     for line in message.splitlines():

@@ -11,7 +11,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from loadcalc.cli.common import err, fail, out
+from loadcalc.cli.common import case_progress, err, fail, out
 from loadcalc.core.errors import ConfigError, Issue, LoadcalcError
 
 _SCALE = {"N": (1e3, "kN"), "N*m": (1e3, "kN·m"), "Pa": (1e6, "MPa")}
@@ -159,17 +159,7 @@ def _check_sweep_dir(sweep_file: Path, resumed: dict | None) -> None:
 
 
 def _run(run_sweep, spec, sweep_file: Path, workers: int, resume: bool):
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-    with Progress(
-        TextColumn("cases"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=err,
-        transient=True,
-        disable=not err.is_terminal,
-    ) as bar:
+    with case_progress("cases", last=False) as bar:
         task = bar.add_task("sensitivity", total=None)
         return run_sweep(
             spec,

@@ -152,22 +152,11 @@ def loadcases(
     lift capacity, relief stall, static poses, each with its standard and design factor) and
     write the tables, HDF5, case files and loadcases.csv a sweep writes: compare, report and
     export read them as a sweep's."""
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
     from loadcalc import api
-    from loadcalc.cli.common import err
+    from loadcalc.cli.common import case_progress, err
 
     try:
-        with Progress(
-            TextColumn("load cases"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[last]}"),
-            TimeElapsedColumn(),
-            console=err,
-            transient=True,
-            disable=not err.is_terminal,
-        ) as bar:
+        with case_progress("load cases") as bar:
             task = bar.add_task("loadcases", total=None, last="")
 
             def on_case(name, ok, done, total):

@@ -11,7 +11,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from loadcalc.cli.common import err, fail, out, status
+from loadcalc.cli.common import case_progress, err, fail, out, status
 from loadcalc.core.atomic import atomic_text
 from loadcalc.core.errors import LoadcalcError
 
@@ -37,8 +37,6 @@ def sweep(
     """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
     import signal
 
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
     from loadcalc import api
 
     def stop(signum, frame):  # SIGTERM as Ctrl-C: stop between cases, the manifest intact
@@ -46,16 +44,7 @@ def sweep(
 
     signal.signal(signal.SIGTERM, stop)
     try:
-        with Progress(
-            TextColumn("cases"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[last]}"),
-            TimeElapsedColumn(),
-            console=err,
-            transient=True,
-            disable=not err.is_terminal,
-        ) as bar:
+        with case_progress("cases") as bar:
             task = bar.add_task("sweep", total=None, last="")
 
             def on_case(outcome, done, total):

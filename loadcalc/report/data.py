@@ -160,6 +160,13 @@ def _instant(t: TableRows, i: int, static: bool) -> tuple[str, ...]:
     return (f"{int(t.time[i])}", ", ".join(f"{c} {v:.4f}" for c, v in lengths))
 
 
+def _row_cells(t: TableRows, i: int, static: bool) -> tuple[str, ...]:
+    """Row i of an extreme table as a report shows it: channel, kind, value and unit scaled,
+    case, its instant (time, or state and pose), phase."""
+    value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
+    return (t.channel[i], t.kind[i], value, unit, t.case[i], *_instant(t, i, static), t.phase[i])
+
+
 def _instant_header(static: bool) -> tuple[str, ...]:
     return ("state", "pose: cylinder lengths [m]") if static else ("time [s]",)
 
@@ -184,20 +191,7 @@ def _by_mechanism(t: TableRows, top: int, static: bool = False) -> list[Block]:
     header = ("channel", "kind", "value", "unit", "case", *_instant_header(static), "phase")
     blocks: list[Block] = [("table", _mechanism_summary(t))]
     for mechanism, rows in groups.items():
-        cells = []
-        for i in rows:
-            value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-            cells.append(
-                (
-                    t.channel[i],
-                    t.kind[i],
-                    value,
-                    unit,
-                    t.case[i],
-                    *_instant(t, i, static),
-                    t.phase[i],
-                )
-            )
+        cells = [_row_cells(t, i, static) for i in rows]
         caption = f"The largest pin and cylinder rows governed by {mechanism}"
         blocks += [("h3", f"Governed by: {mechanism}"), ("table", Table(header, cells, caption))]
     return blocks
@@ -242,21 +236,9 @@ def _every_row(t: TableRows, source: str, static: bool = False) -> Table:
         "phase",
         "mechanism",
     )
-    cells = []
-    for i in range(len(t.channel)):
-        value, unit = _scaled(t.value[i], channel_unit(t.channel[i]))
-        cells.append(
-            (
-                t.channel[i],
-                t.kind[i],
-                value,
-                unit,
-                t.case[i],
-                *_instant(t, i, static),
-                t.phase[i],
-                t.mechanism[i] or UNCLASSIFIED,
-            )
-        )
+    cells = [
+        (*_row_cells(t, i, static), t.mechanism[i] or UNCLASSIFIED) for i in range(len(t.channel))
+    ]
     return Table(header, cells, f"Every row of {source} ({len(cells)} rows), in its order")
 
 
