@@ -4,7 +4,7 @@ add the console, the progress bars and the one-line errors.
 
     import loadcalc.api as lc
 
-    sim = lc.simulate("configs/runs/dig_table1.yaml", set=["soil.c=5000"])
+    sim = lc.simulate("configs/runs/dig_table1.yaml", set=["soil.cohesion=5000"])
     sim.peaks                      # the peak table (pandas), concurrent values in its columns
     sim.histories("joints")        # pin forces over time, indexed by time [s]
     sim.save("out/dig")            # results.h5 and peaks.csv, as `loadcalc run` writes them

@@ -2,6 +2,8 @@
 
 ``kernel`` is ``numba.njit(cache=True)`` when numba is installed and ``LOADCALC_JIT`` is not
 ``0``; otherwise it returns the function unchanged, so the same physics code runs either way.
+``inline_kernel`` also inlines the function into its callers (numba's ``inline="always"``),
+for the small accessors of the hot loops, where a call would cost more than the body.
 Physics functions decorated with it take and return scalars (floats) or arrays.
 
 numba keys a cached function by its own source file only: a kernel compiled with a callee
@@ -72,7 +74,13 @@ if JIT:
 
     def kernel(func):
         return njit(cache=True)(func)
+
+    def inline_kernel(func):
+        return njit(cache=True, inline="always")(func)
 else:
 
     def kernel(func):
+        return func
+
+    def inline_kernel(func):
         return func

@@ -53,33 +53,6 @@ class Events(NamedTuple):
     time: float  # [s], inf: none
 
 
-class Linear(NamedTuple):
-    """The simplified Newton iteration's linear algebra, carried from step to step."""
-
-    jac: np.ndarray  # (n_y, n_y) Jacobian of the right-hand side
-    lu: np.ndarray  # (n_y, n_y) LU factors of I − c·jac
-    piv: np.ndarray  # (n_y,) int: their pivots
-    lu_ok: bool  # lu factorises I − c·jac for the step's current c
-    current: bool  # jac was evaluated in the step being attempted
-    eta: float  # the contraction estimate of the last Newton solve
-
-
-class Step(NamedTuple):
-    """The outcome of attempting steps from one state until one is accepted."""
-
-    ok: bool  # False: the step size fell below the time resolution first
-    t: float  # [s] the accepted state's time
-    y: np.ndarray  # the accepted state
-    dd: np.ndarray  # its Newton correction (the next backward difference)
-    h_abs: float  # [s] the accepted step size
-    n_equal: int  # steps taken at this size and order
-    n_iter: int  # Newton iterations of the accepted step
-    error_norm: float  # its error estimate (≤ 1)
-    scale: np.ndarray  # atol + rtol·|y|
-    safety: float  # the step-size safety factor
-    linear: Linear
-
-
 class Integration(NamedTuple):
     """One call of the compiled integrator (:func:`integrate_case`)."""
 

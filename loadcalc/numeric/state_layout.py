@@ -16,7 +16,7 @@ The kernels take a block with :func:`block` (a view) or one cylinder's value at
 :func:`columns`.
 """
 
-from loadcalc.core.jit import kernel
+from loadcalc.core.jit import inline_kernel
 
 LENGTH, RATE, P_PISTON, P_ROD = 0, 1, 2, 3
 """The blocks of ``y``, each ``n`` values long (one per cylinder)."""
@@ -25,25 +25,25 @@ N_DIG = 2
 """States a dig cycle adds after the blocks: the travel, then the payload area."""
 
 
-@kernel
+@inline_kernel
 def start(k, n):
     """Index of cylinder 0's value in block ``k``."""
     return k * n
 
 
-@kernel
+@inline_kernel
 def block(y, k, n):
     """Block ``k`` of ``y`` (a view: writing into it writes ``y``)."""
     return y[k * n : (k + 1) * n]
 
 
-@kernel
+@inline_kernel
 def travel_index(n):
     """Index of the vehicle's travel s [m] (dig cycles)."""
     return N_BLOCKS * n
 
 
-@kernel
+@inline_kernel
 def payload_index(n):
     """Index of the payload area P [m²] (dig cycles)."""
     return N_BLOCKS * n + 1

@@ -28,8 +28,6 @@ from loadcalc.numeric.kernel_results import (
     STATUS_OK,
     STATUS_STEP_TOO_SMALL,
     Integration,
-    Linear,
-    Step,
 )
 from loadcalc.numeric.kernels.case import case_observe, case_rhs
 from loadcalc.numeric.kernels.generated import njit
@@ -145,7 +143,7 @@ def _locate(i, t_old, t_new, h, order, d, qd, case, ev):
     return b if ga * gb != 0.0 else c
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _initial_step(t, y, f, qd, case, atol, rtol, interval, max_step, count):
     """First step size (Hairer, Nørsett & Wanner, as scipy's select_initial_step, order 1)."""
     scale = atol + rtol * np.abs(y)
@@ -162,81 +160,7 @@ def _initial_step(t, y, f, qd, case, atol, rtol, interval, max_step, count):
     return min(100.0 * h0, h1, interval, max_step)
 
 
-@njit(cache=True)
-def _newton(t_new, y_pred, psi, c, lu, piv, scale, newton_tol, eta, qd, case, count):
-    """Simplified Newton on the NDF equations at t_new from the predictor y_pred: returns
-    (converged, y_new, the correction dd, iterations, the contraction estimate eta)."""
-    n = y_pred.size
-    y_new = y_pred.copy()
-    dd = np.zeros(n)
-    norm_old = -1.0
-    n_iter = 0
-    for it in range(NEWTON_MAXITER):
-        n_iter = it + 1
-        fk = case_rhs(t_new, y_new, qd, case)
-        count[0] += 1
-        if not np.all(np.isfinite(fk)):
-            break
-        dy = lu_solve(lu, piv, c * fk - psi - dd)
-        norm = _rms(dy / scale)
-        rate = norm / norm_old if norm_old > 0.0 else -1.0
-        if rate >= 0.0 and (
-            rate >= 1.0 or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * norm > newton_tol
-        ):
-            break
-        y_new += dy
-        dd += dy
-        # the contraction rate of the last Newton solve stands in for the first iteration's
-        # (Hairer & Wanner, RADAU5's FACCON): a step whose first correction is already small
-        # needs no second right-hand side
-        if rate < 0.0 and eta * norm < newton_tol:
-            return True, y_new, dd, n_iter, max(eta, EPS) ** 0.8
-        if norm == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * norm < newton_tol):
-            if rate > 0.0:
-                eta = rate / (1.0 - rate)
-            return True, y_new, dd, n_iter, eta
-        norm_old = norm
-    return False, y_new, dd, n_iter, eta
-
-
-@njit(cache=True)
-def _stale(lin):
-    """``lin`` with its factorisation marked out of date (the step size or order changed)."""
-    return Linear(lin.jac, lin.lu, lin.piv, False, lin.current, lin.eta)
-
-
-@njit(cache=True)
-def _solve_step(t_new, y_pred, psi, c, scale, newton_tol, lin, qd, case, atol, rtol, count):
-    """Newton at t_new, refactorising I − c·J when needed and, when Newton fails with a
-    Jacobian from an earlier step (``lin.current`` False), once more with a new one. Returns
-    (converged, y_new, dd, iterations, the updated Linear)."""
-    n = y_pred.size
-    jac, lu, piv, lu_ok, current, eta = lin.jac, lin.lu, lin.piv, lin.lu_ok, lin.current, lin.eta
-    while True:
-        if not lu_ok:
-            lu, piv = lu_factor(np.eye(n) - c * jac)
-            count[2] += 1
-            lu_ok = True
-        converged, y_new, dd, n_iter, eta = _newton(
-            t_new, y_pred, psi, c, lu, piv, scale, newton_tol, eta, qd, case, count
-        )
-        if converged:
-            return True, y_new, dd, n_iter, Linear(jac, lu, piv, lu_ok, current, eta)
-        eta = 1.0
-        if current:
-            return False, y_new, dd, n_iter, Linear(jac, lu, piv, lu_ok, current, eta)
-        fp = case_rhs(t_new, y_pred, qd, case)
-        count[0] += 1
-        if not np.all(np.isfinite(fp)):
-            return False, y_new, dd, n_iter, Linear(jac, lu, piv, lu_ok, current, eta)
-        jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
-        count[0] += n
-        count[1] += 1
-        lu_ok = False
-        current = True
-
-
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _predict(d, order):
     """The predictor Σ d_j (j ≤ order) and ψ = Σ γ_j·d_j / α_order (j ≥ 1) of the NDF step."""
     n = d.shape[1]
@@ -250,7 +174,7 @@ def _predict(d, order):
     return y_pred, psi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _update_differences(d, dd, order):
     """The backward differences after an accepted step with correction dd (in place):
     d^{j+1} y_n = d^j y_n − d^j y_{n−1}."""
@@ -260,7 +184,7 @@ def _update_differences(d, dd, order):
         d[j] += d[j + 1]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _new_order(d, order, max_order, error_norm, scale, safety):
     """(order change −1, 0 or +1, step factor) from the error estimates of the orders around
     the current one, after order + 1 steps of equal size."""
@@ -279,7 +203,7 @@ def _new_order(d, order, max_order, error_norm, scale, safety):
     return delta, min(MAX_FACTOR, safety * best)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _first_event(g_old, g_new, t_old, t, h, order, d, qd, case, ev):
     """(index, time) of the earliest event crossed in the step from t_old to t, located on
     the step's interpolant; (−1, t) when none was."""
@@ -293,67 +217,13 @@ def _first_event(g_old, g_new, t_old, t, h, order, d, qd, case, ev):
     return hit, t_stop
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _fill(out, k_out, t_eval, t_until, t, h, order, d):
     """Samples of the interpolant at every t_eval up to t_until; returns the rows filled."""
     while k_out < t_eval.size and t_eval[k_out] <= t_until:
         out[k_out] = _dense(t_eval[k_out], t, h, order, d)
         k_out += 1
     return k_out
-
-
-@njit(cache=True)
-def _accepted_step(
-    t, y, h_abs, n_equal, d, order, lin, t_end, min_step, newton_tol, opts, qd, case, count
-):
-    """Steps from (t, y), the step size shrunk after each rejection (Newton failing, or the
-    error estimate above 1), until one is accepted (a :class:`Step`; ``ok`` False when the
-    step size fell below ``min_step`` first). ``d`` (the backward differences) is rescaled in
-    place."""
-    atol, rtol = opts.atol, opts.rtol
-    lin = Linear(lin.jac, lin.lu, lin.piv, lin.lu_ok, False, lin.eta)
-    y_new = y
-    dd = np.zeros(y.size)
-    n_iter = 0
-    t_new = t
-    scale = atol.copy()
-    error_norm, safety = 0.0, 0.0
-    while True:
-        if h_abs < min_step:
-            return Step(False, t, y, dd, h_abs, n_equal, n_iter, 0.0, scale, 0.0, lin)
-        t_new = t + h_abs
-        if t_new > t_end:
-            t_new = t_end
-            _change_d(d, order, (t_new - t) / h_abs)
-            n_equal = 0
-            lin = _stale(lin)
-        h = t_new - t
-        h_abs = h
-        y_pred, psi = _predict(d, order)
-        scale = atol + rtol * np.abs(y_pred)
-        c = h / ALPHA[order]
-        converged, y_new, dd, n_iter, lin = _solve_step(
-            t_new, y_pred, psi, c, scale, newton_tol, lin, qd, case, atol, rtol, count
-        )
-        if not converged:
-            h_abs *= 0.5
-            _change_d(d, order, 0.5)
-            n_equal = 0
-            lin = _stale(lin)
-            count[4] += 1
-            continue
-        safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
-        scale = atol + rtol * np.abs(y_new)
-        error_norm = _rms(ERROR_CONST[order] * dd / scale)
-        if not error_norm > 1.0:  # accepted (as a NaN estimate was before: the caller checks y)
-            return Step(
-                True, t_new, y_new, dd, h_abs, n_equal, n_iter, error_norm, scale, safety, lin
-            )
-        factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
-        h_abs *= factor
-        _change_d(d, order, factor)
-        n_equal = 0
-        count[4] += 1
 
 
 @njit(cache=True)
@@ -364,7 +234,12 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
     :class:`~loadcalc.numeric.kernel_results.Settings`, ``ev`` the terminal
     :class:`~loadcalc.numeric.kernel_results.Events`. qd is the warm start of the position
     solve (updated in place). Returns an :class:`~loadcalc.numeric.kernel_results.Integration`.
+
+    The step attempts and their simplified Newton iteration stay in this one loop: as
+    functions of their own (even inlined) they cost 5 % of a run's integration time, in the
+    reference counting of the arrays they pass (docs/solver.md).
     """
+    atol, rtol, max_step = opts.atol, opts.rtol, opts.max_step
     n = y0.size
     count = np.zeros(5, dtype=np.int64)
     out = np.empty((t_eval.size, n))
@@ -379,49 +254,136 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
     if not np.all(np.isfinite(f)):
         return Integration(out, k_out, STATUS_NOT_FINITE, -1, t, y, count)
     g_old = _events(t, y, qd, case, ev)
-    h_abs = _initial_step(t, y, f, qd, case, opts.atol, opts.rtol, t_end - t0, opts.max_step, count)
-    newton_tol = max(10.0 * EPS / opts.rtol, min(0.03, opts.rtol**0.5))
+    h_abs = _initial_step(t, y, f, qd, case, atol, rtol, t_end - t0, max_step, count)
+    newton_tol = max(10.0 * EPS / rtol, min(0.03, rtol**0.5))
     d = np.zeros((MAX_ORDER + 3, n))
     d[0] = y
     d[1] = f * h_abs
     order = 1
     n_equal = 0
-    jac = _jacobian(t, y, f, qd, case, opts.atol, opts.rtol)
+    jac = _jacobian(t, y, f, qd, case, atol, rtol)
     count[0] += n
     count[1] += 1
-    # eta: rate / (1 − rate) of the last Newton solve's contraction
-    lin = Linear(jac, np.empty((n, n)), np.arange(n), False, False, 1.0)
+    lu = np.empty((n, n))
+    piv = np.arange(n)
+    lu_ok = False
+    eta = 1.0  # rate / (1 − rate) of the last Newton solve's contraction
     h_step, order_step, d_step = h_abs, order, d[: order + 1].copy()
     while t < t_end:
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
         if t_end - t <= min_step:  # a last sliver below the time resolution: done
             break
-        max_step = opts.max_step
         h_clamped = max_step if h_abs > max_step else (min_step if h_abs < min_step else h_abs)
         if h_clamped != h_abs:
             _change_d(d, order, h_clamped / h_abs)
             h_abs = h_clamped
             n_equal = 0
-        step = _accepted_step(
-            t, y, h_abs, n_equal, d, order, lin, t_end, min_step, newton_tol, opts, qd, case, count
-        )
-        if not step.ok:
-            return Integration(out, k_out, STATUS_STEP_TOO_SMALL, -1, t, y, count)
-        h_abs, n_equal, lin = step.h_abs, step.n_equal + 1, step.linear
+        current_jac = False
+        accepted = False
+        y_new = y
+        dd = np.zeros(n)
+        n_iter = 0
+        t_new = t
+        scale = atol.copy()
+        error_norm, safety = 0.0, 0.0
+        while not accepted:
+            if h_abs < min_step:
+                return Integration(out, k_out, STATUS_STEP_TOO_SMALL, -1, t, y, count)
+            t_new = t + h_abs
+            if t_new > t_end:
+                t_new = t_end
+                _change_d(d, order, (t_new - t) / h_abs)
+                n_equal = 0
+                lu_ok = False
+            h = t_new - t
+            h_abs = h
+            y_pred, psi = _predict(d, order)
+            scale = atol + rtol * np.abs(y_pred)
+            c = h / ALPHA[order]
+            converged = False
+            while not converged:
+                if not lu_ok:
+                    lu, piv = lu_factor(np.eye(n) - c * jac)
+                    count[2] += 1
+                    lu_ok = True
+                # simplified Newton on the NDF equations
+                y_new = y_pred.copy()
+                dd = np.zeros(n)
+                norm_old = -1.0
+                n_iter = 0
+                for it in range(NEWTON_MAXITER):
+                    n_iter = it + 1
+                    fk = case_rhs(t_new, y_new, qd, case)
+                    count[0] += 1
+                    if not np.all(np.isfinite(fk)):
+                        break
+                    dy = lu_solve(lu, piv, c * fk - psi - dd)
+                    norm = _rms(dy / scale)
+                    rate = norm / norm_old if norm_old > 0.0 else -1.0
+                    if rate >= 0.0 and (
+                        rate >= 1.0
+                        or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * norm > newton_tol
+                    ):
+                        break
+                    y_new += dy
+                    dd += dy
+                    # the contraction rate of the last Newton solve stands in for the first
+                    # iteration's (Hairer & Wanner, RADAU5's FACCON): a step whose first
+                    # correction is already small needs no second right-hand side
+                    if rate < 0.0 and eta * norm < newton_tol:
+                        converged = True
+                        eta = max(eta, EPS) ** 0.8
+                        break
+                    if norm == 0.0 or (rate >= 0.0 and rate / (1.0 - rate) * norm < newton_tol):
+                        converged = True
+                        if rate > 0.0:
+                            eta = rate / (1.0 - rate)
+                        break
+                    norm_old = norm
+                if not converged:
+                    eta = 1.0
+                    if current_jac:
+                        break
+                    fp = case_rhs(t_new, y_pred, qd, case)
+                    count[0] += 1
+                    if not np.all(np.isfinite(fp)):
+                        break
+                    jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
+                    count[0] += n
+                    count[1] += 1
+                    lu_ok = False
+                    current_jac = True
+            if not converged:
+                h_abs *= 0.5
+                _change_d(d, order, 0.5)
+                n_equal = 0
+                lu_ok = False
+                count[4] += 1
+                continue
+            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+            scale = atol + rtol * np.abs(y_new)
+            error_norm = _rms(ERROR_CONST[order] * dd / scale)
+            if error_norm > 1.0:
+                factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
+                h_abs *= factor
+                _change_d(d, order, factor)
+                n_equal = 0
+                count[4] += 1
+            else:
+                accepted = True
         count[3] += 1
-        t_old, t, y = t, step.t, step.y
-        _update_differences(d, step.dd, order)
+        n_equal += 1
+        t_old, t, y = t, t_new, y_new
+        _update_differences(d, dd, order)
         h_step, order_step = h_abs, order
         d_step = d[: order + 1].copy()
         if n_equal >= order + 1:
-            delta, factor = _new_order(
-                d, order, opts.max_order, step.error_norm, step.scale, step.safety
-            )
+            delta, factor = _new_order(d, order, opts.max_order, error_norm, scale, safety)
             order += delta
             h_abs *= factor
             _change_d(d, order, factor)
             n_equal = 0
-            lin = _stale(lin)
+            lu_ok = False
             h_step, order_step = h_abs, order
             d_step = d[: order + 1].copy()
         # events on the accepted states, located on the interpolant

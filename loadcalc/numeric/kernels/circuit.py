@@ -91,7 +91,7 @@ def lever_table(ts, levers):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _supply(throw, p_pis, p_rod, circuit):
     """(open area of every valve [m²], leakage included; the load-sensing supply pressure
     [Pa]) at the lever throws."""
@@ -107,7 +107,7 @@ def _supply(throw, p_pis, p_rod, circuit):
     return area, supply_pressure(highest, gpar[GP_MARGIN], gpar[GP_RELIEF], gpar[GP_STANDBY])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
     """The valves' flows of every cylinder ([W] 15–16, through its cushion throttles g_pis,
     g_rod), the pump's flow shared when the functions draw more than it delivers: (q_pis into
@@ -152,7 +152,7 @@ def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
     return qv_pis, qv_rod, g_pis, g_rod
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar):
     """The chambers' net flows: the valves' plus the port reliefs (through the cushion
     throttle, to what the valve connects the chamber to) and the make-up valves (q_pis into
@@ -198,7 +198,7 @@ def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar
     return q_pis, q_rod
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _forces(lengths, rates, p_pis, p_rod, fpar):
     """Axial force of every cylinder [N]: A_pis·P_pis − A_rod·P_rod ([W] 19) minus seal
     friction ([H] 16) plus the stroke-end contact."""
