@@ -141,6 +141,19 @@ def compare(baseline: Path, current: Path, tolerance: float | Tolerances) -> lis
                 raise ConfigError([Issue(str(where), name, "missing (the other side has it)")])
         found = True
         base, cur = _rows(b), _rows(c)
+        for empty, full, other in ((base, cur, c), (cur, base, b)):
+            if not empty and full:  # cut off, or only a header: nothing would be compared
+                path = b if empty is base else c
+                raise ConfigError(
+                    [
+                        Issue(
+                            str(path),
+                            "",
+                            f"no rows, while {other} has {len(full)}: a table "
+                            "cut off or emptied, not a result to compare",
+                        )
+                    ]
+                )
         floors: dict[tuple[str, bool], float] = {}
         for key, (value, unit) in base.items():
             group = _floor_group(key, unit)

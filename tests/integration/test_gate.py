@@ -269,6 +269,40 @@ def test_unreadable_results_are_bad_input(tmp_path, edit, words):
     assert not junit.exists()
 
 
+@pytest.mark.parametrize("side", ["baseline", "current"])
+@pytest.mark.parametrize(
+    "cut",
+    [
+        lambda t: t.splitlines()[0] + "\n",  # the header only
+        lambda t: t.splitlines()[0][: t.splitlines()[0].index(",phase") + 4],  # mid-header
+    ],
+)
+def test_a_table_cut_off_or_emptied_fails_the_gate(tmp_path, side, cut):
+    """An extremes.csv with no rows against one with rows compares nothing: a one-line error
+    naming the emptied file, exit 2, no JUnit file (the gate used to pass, every row new)."""
+    base, cur = _copy(tmp_path / "base"), _copy(tmp_path / "cur")
+    table = (base if side == "baseline" else cur) / "extremes.csv"
+    table.write_text(cut(table.read_text()))
+    res, junit, js = _gate(base, cur, tmp_path, "--tolerance", "5%")
+    assert res.exit_code == 2, res.output
+    lines = [x for x in res.output.strip().splitlines() if x]
+    assert (
+        len(lines) == 1
+        and lines[0].startswith(f"{table}: no rows, while ")
+        and (f"has {N_EXT}" in lines[0])
+    ), lines
+    assert not junit.exists() and not js.exists()
+
+
+def test_empty_tables_on_both_sides_are_not_a_cut(tmp_path):
+    """A table empty on both sides (a catalogue's fatigue.csv has no rows) passes."""
+    base, cur = _copy(tmp_path / "base"), _copy(tmp_path / "cur")
+    for d in (base, cur):
+        (d / "fatigue.csv").write_text((d / "fatigue.csv").read_text().splitlines()[0] + "\n")
+    res, _, _ = _gate(base, cur, tmp_path, "--tolerance", "5%")
+    assert res.exit_code == 0, res.output
+
+
 def test_a_bare_number_tolerance_is_bad_input(tmp_path):
     res, junit, _ = _gate(BASELINE, BASELINE, tmp_path, "--tolerance", "5")
     assert res.exit_code == 2 and "ambiguous" in res.output and not junit.exists()
