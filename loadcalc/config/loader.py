@@ -130,35 +130,40 @@ def _dotted(loc: tuple[Any, ...]) -> str:
     return "".join(parts)
 
 
-def _field_names(model: type[BaseModel], seen: set | None = None) -> set[str]:
-    """Every field name of ``model`` and of the models nested in it (for suggestions)."""
-    seen = set() if seen is None else seen
-    names = set()
-    for name, info in model.model_fields.items():
-        names.add(name)
-        for arg in _nested_models(info.annotation):
-            if arg not in seen:
-                seen.add(arg)
-                names |= _field_names(arg, seen)
-    return names
-
-
 def _nested_models(annotation: Any) -> list[type[BaseModel]]:
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return [annotation]
     return [m for arg in get_args(annotation) for m in _nested_models(arg)]
 
 
+def _fields_at(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
+    """The field names valid where ``loc`` points: those of the model (or models) reached by
+    following ``loc`` from ``model``; a dict key or list index on the way leaves the models as
+    they are."""
+    current = [model]
+    for part in loc:
+        nested = [
+            m
+            for c in current
+            if str(part) in c.model_fields
+            for m in _nested_models(c.model_fields[str(part)].annotation)
+        ]
+        if nested:
+            current = nested
+    return sorted({name for m in current for name in m.model_fields})
+
+
 def pydantic_issues(file: str, error: ValidationError, model=None) -> list[Issue]:
     """One Issue per pydantic error, with the dotted field path and a short reason; a misspelt
-    key gets a close-match suggestion from the schema's field names."""
-    known = sorted(_field_names(model)) if model is not None else []
+    key gets a close-match suggestion from the field names valid at its place."""
     issues = []
     for err in error.errors(include_url=False):
         loc = tuple(x for x in err["loc"] if not str(x).startswith("function-after"))
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
-            close = get_close_matches(str(loc[-1]), known, n=1, cutoff=0.6)
+            known = _fields_at(model, loc[:-1]) if model is not None else []
+            candidates = [k for k in known if k != str(loc[-1])]
+            close = get_close_matches(str(loc[-1]), candidates, n=1, cutoff=0.6)
             msg = "unknown field" + (f" (did you mean '{close[0]}'?)" if close else "")
         issues.append(Issue(file, _dotted(loc), msg))
     return issues

@@ -125,6 +125,7 @@ class Limits(Strict):
 class Run(Strict):
     """A resolved run: machine and operator inlined."""
 
+    description: str = Field(default="", description="free text")
     machine: Machine
     operator: Operator
     duration: PositiveFloat = Field(

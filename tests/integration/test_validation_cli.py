@@ -88,3 +88,42 @@ def test_a_dig_operator_with_a_reversed_band_is_a_clear_error(tmp_path):
     assert result.exit_code == 2
     lines = result.output.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"{bad}: dig: speed_band")
+
+
+def _run_file(tmp_path, first_line: str):
+    """The shipped boom-cycle run file with ``first_line`` on top, beside the shipped files."""
+    runs = ROOT / "configs" / "runs"
+    text = (runs / "boom_cycle.yaml").read_text()
+    text = text.replace("../machines/", f"{ROOT}/configs/machines/")
+    text = text.replace("../operators/", f"{ROOT}/configs/operators/")
+    path = tmp_path / "run.yaml"
+    path.write_text(first_line + "\n" + text.replace("../../out/", f"{tmp_path}/out/"))
+    return path
+
+
+def test_a_run_file_may_carry_a_description(tmp_path):
+    """Every input file takes a free-text description; a run file too (it used to be refused
+    as an unknown field 'description' with the advice to write 'description')."""
+    path = _run_file(tmp_path, 'description: "the boom cycle, annotated"')
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 0, result.output
+
+
+@pytest.mark.parametrize(
+    ("line", "field", "reason"),
+    [
+        ("descripton: x", "descripton", "unknown field (did you mean 'description'?)"),
+        ("duraton: 3.0", "duraton", "unknown field (did you mean 'duration'?)"),
+        ("bore: 0.1", "bore", "unknown field"),  # a cylinder's field, not a run's
+    ],
+)
+def test_a_misspelt_key_is_matched_against_the_fields_of_its_own_place(
+    tmp_path, line, field, reason
+):
+    """The suggestion comes from the fields valid where the key stands, never the key itself
+    and never a field of another section."""
+    path = _run_file(tmp_path, line)
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert lines == [f"{path}: {field}: {reason}"], lines
