@@ -32,7 +32,13 @@ from loadcalc.physics.soil.phases import (
     Filling,
     Rollback,
 )
-from loadcalc.simulation.integrate import SimulationError, Solution, failure_message, tolerances
+from loadcalc.simulation.integrate import (
+    SimulationError,
+    Solution,
+    counted_rhs,
+    failure_message,
+    tolerances,
+)
 from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
 from loadcalc.simulation.prepare import PreparedCase
 from loadcalc.simulation.stepping import integrate_to_event
@@ -228,15 +234,7 @@ class _PhaseSamples:
 def _callbacks(k, case, qd, count, now, last, progress, duration):
     """The right-hand side and the event observables of one phase as functions of (t, y), for
     the scipy methods; the right-hand side counts its calls and reports progress."""
-
-    def fun(tt, yy):
-        count[0] += 1
-        now[0] = tt
-        if progress is not None and tt - last[0] > 0.01 * duration:
-            last[0] = tt
-            progress(tt)
-        return k.case_rhs(tt, np.ascontiguousarray(yy), qd, case)
-
+    fun = counted_rhs(k, case, qd, count, now, progress, duration, last)
     memo: dict = {}
 
     def observe(tt, yy):

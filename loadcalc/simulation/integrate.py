@@ -57,6 +57,24 @@ def tolerances(n_cyl: int, solver: Solver) -> np.ndarray:
     )
 
 
+def counted_rhs(k, case, qd, count: list, now: list, progress, duration: float, last=None):
+    """The compiled right-hand side as a function of (t, y) for scipy's methods: it counts its
+    calls in ``count[0]``, keeps the last time asked in ``now[0]`` (for a failure's message)
+    and reports ``progress(t)`` every 1 % of ``duration`` after ``last[0]`` (shared by the
+    phases of a dig cycle)."""
+    last = [0.0] if last is None else last
+
+    def fun(t, y):
+        count[0] += 1
+        now[0] = t
+        if progress is not None and t - last[0] > 0.01 * duration:
+            last[0] = t
+            progress(t)
+        return k.case_rhs(t, np.ascontiguousarray(y), qd, case)
+
+    return fun
+
+
 def simulate(
     prepared: PreparedCase,
     external: np.ndarray | None = None,
@@ -80,18 +98,8 @@ def simulate(
         arrays.loads,
         arrays.servo_args,
     )
-    count = [0]
-    last = [0.0]
-
-    now = [0.0]
-
-    def fun(t, y):
-        count[0] += 1
-        now[0] = t
-        if progress is not None and t - last[0] > 0.01 * duration:
-            last[0] = t
-            progress(t)
-        return k.case_rhs(t, y, qd, case)
+    count, now = [0], [0.0]
+    fun = counted_rhs(k, case, qd, count, now, progress, duration)
 
     t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
     t_eval = t_eval[t_eval <= duration]
