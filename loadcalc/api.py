@@ -37,7 +37,7 @@ from loadcalc.numeric.model import NumericModel
 from loadcalc.pipeline.case import CaseResult, run_case
 from loadcalc.simulation.prepare import run_model
 from loadcalc.store import frames
-from loadcalc.store.output_dir import claim, complete
+from loadcalc.store.output_dir import claim, complete, release
 from loadcalc.store.run_store import PEAKS, RESULTS, results_in_memory, table_in_memory, write_run
 
 if TYPE_CHECKING:
@@ -114,9 +114,13 @@ class Simulation:
         """Write results.h5 and peaks.csv into ``out_dir`` (new, empty or loadcalc's;
         ``overwrite``: any directory, loadcalc replacing only its own files); returns it."""
         out_dir = Path(out_dir)
-        claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
-        write_run(out_dir, self.result, self.config_yaml)
-        complete(out_dir, "run", [RESULTS, PEAKS])
+        work = claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
+        try:
+            write_run(work, self.result, self.config_yaml)
+        except BaseException:
+            release(out_dir)
+            raise
+        complete(out_dir, "run", [RESULTS, PEAKS], work)
         return out_dir
 
 

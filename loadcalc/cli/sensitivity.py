@@ -46,7 +46,7 @@ def sensitivity(
     change is tabulated, plotted as a tornado per peak and judged robust or sensitive."""
     from loadcalc.config.loader import load_run, load_sweep, parse_override
     from loadcalc.store import sensitivity_store as store
-    from loadcalc.store.output_dir import claim, complete
+    from loadcalc.store.output_dir import claim, complete, working_dir
     from loadcalc.sweep import sensitivity as sens
     from loadcalc.sweep.runner import run_sweep
 
@@ -59,18 +59,20 @@ def sensitivity(
         doc = sens.sweep_document(
             f"sensitivity-{run_file.stem}", str(run_file.resolve()), [c[2] for c in cases], about
         )
-        _check_sweep_dir(output / store.SWEEP, doc if resume else None)
+        _check_sweep_dir((working_dir(output) if resume else output) / store.SWEEP, doc, resume)
         own = [store.CSV, store.HDF5]
-        claim(output, "sensitivity", own, overwrite=overwrite, fresh=not resume, field="--output")
-        claim(output / store.SWEEP.parent, "sweep", [], overwrite=True, fresh=not resume)
-        sweep_file = store.write_sweep_file(output, doc)
+        work = claim(
+            output, "sensitivity", own, overwrite=overwrite, fresh=not resume, field="--output"
+        )
+        claim(work / store.SWEEP.parent, "sweep", [], overwrite=True, fresh=not resume)
+        sweep_file = store.write_sweep_file(work, doc)
         spec = load_sweep(sweep_file)
         summary = _run(run_sweep, spec, sweep_file, workers, resume)
         base, variations = _outcomes(spec, sweep_file, cases)
         table = sens.sensitivity_table(base, variations)
         verdicts = sens.verdicts(table, limit)
-        figures = _write(output, table, params, verdicts, limit, factors, run_file)
-        complete(output, "sensitivity", own + figures)
+        figures = _write(work, table, params, verdicts, limit, factors, run_file)
+        complete(output, "sensitivity", own + figures, work)
     except LoadcalcError as exc:
         fail(str(exc))
     except OSError as exc:
@@ -126,7 +128,7 @@ def _inputs(loaded, run_file: Path, param, factor: str, threshold: str):
     return params, factors, limit
 
 
-def _check_sweep_dir(sweep_file: Path, resumed: dict | None) -> None:
+def _check_sweep_dir(sweep_file: Path, document: dict, resume: bool) -> None:
     """OUTPUT/sweep is rewritten by the sweep: refuse one this command did not write, and on
     ``--resume`` one that holds other cases (parameters, factors or overrides changed)."""
     import json
@@ -153,7 +155,7 @@ def _check_sweep_dir(sweep_file: Path, resumed: dict | None) -> None:
         raise ConfigError(
             [Issue(str(sweep_dir), "", "exists and was not written by loadcalc sensitivity")]
         )
-    if resumed is not None and yaml.safe_load(yaml.safe_dump(resumed)) != previous:
+    if resume and yaml.safe_load(yaml.safe_dump(document)) != previous:
         reason = "holds other cases (parameters, factors or --set changed): run without --resume"
         raise ConfigError([Issue(str(sweep_dir), "--resume", reason)])
 

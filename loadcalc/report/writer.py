@@ -19,7 +19,7 @@ from functools import cache
 from pathlib import Path
 from urllib.parse import quote
 
-from loadcalc.core.atomic import atomic_text
+from loadcalc.core.atomic import atomic_text, files_under, move_files, remove_empty_dirs
 from loadcalc.core.errors import ConfigError, Issue
 from loadcalc.report.data import (
     UNCLASSIFIED,
@@ -109,7 +109,9 @@ def write_report(
     them); one whose inputs hash is not its case's is not plotted. ``stall``: a load-case
     catalogue's results, to set a sweep's pin envelopes against its relief stall."""
     results, output = Path(results), Path(output)
-    figures = output.parent / f"{output.stem}_files"
+    stage = output.parent / f".{output.name}.next"
+    _finish_or_clear(stage, output.parent)
+    figures = stage / f"{output.stem}_files"
     if (results / "extremes.h5").exists():
         blocks = sweep_blocks(results, figures, histories, top, stall)
     elif (results / "results.h5").exists():
@@ -117,7 +119,34 @@ def write_report(
     else:
         raise ConfigError([Issue(str(results), "", "no extremes.h5 (sweep) or results.h5 (run)")])
     html = output.suffix.lower() in (".html", ".htm")
+    stage.mkdir(parents=True, exist_ok=True)
     atomic_text(
-        output,
-        render_html(blocks, output.parent) if html else render_markdown(blocks, output.parent),
+        stage / output.name,
+        render_html(blocks, stage) if html else render_markdown(blocks, stage),
     )
+    # the figures first, the report last; the journal lets the next report finish a kill
+    names = files_under(stage, (_JOURNAL,))
+    names.sort(key=lambda n: n == output.name)
+    atomic_text(stage / _JOURNAL, "\n".join(names) + "\n")
+    _finish_or_clear(stage, output.parent)
+
+
+_JOURNAL = ".commit"
+
+
+def _finish_or_clear(stage: Path, dest: Path) -> None:
+    """A report is made in a hidden folder beside it (``.<report>.next/``) and its files are
+    renamed into place, figures first, once all are written: the previous report and its
+    figures stay whole until then. A folder with its journal is moved into place (a previous
+    report killed during its renames is finished); one without is deleted (it was killed
+    while writing)."""
+    if not stage.is_dir():
+        return
+    journal = stage / _JOURNAL
+    if journal.is_file():
+        names = [n for n in journal.read_text(encoding="utf-8").splitlines() if n]
+        move_files(stage, dest, names)
+        journal.unlink()
+    for name in files_under(stage):
+        (stage / name).unlink()
+    remove_empty_dirs(stage)

@@ -135,7 +135,7 @@ def run_catalogue(
         CASE_TABLE,
     ] + [f"cases/{n}.h5" for n in names]
     owned = overwrite or store.read_manifest(out_dir) is not None
-    claim(out_dir, KIND, files, overwrite=owned, fresh=True, field="--output")
+    work = claim(out_dir, KIND, files, overwrite=owned, fresh=True, field="--output")
     try:
         model = NumericModel(machine)
         manifest = {
@@ -144,7 +144,7 @@ def run_catalogue(
             "sessions": 1,
             "cases": {},
             "inputs": catalogue_hash([catalogue_file, catalogue_file.parent / cat.machine]),
-            "sweep_file": os.path.relpath(catalogue_file.resolve(), out_dir.resolve()),
+            "sweep_file": os.path.relpath(catalogue_file.resolve(), Path(out_dir).resolve()),
         }
         outcomes, failed, results = [], [], []
         for index, case in enumerate(cat.cases):
@@ -152,7 +152,7 @@ def run_catalogue(
             what = f"{case.kind}; {case.standard}; design factor {case.design_factor:g}"
             entry = {"index": index, "weight": 1.0, "session": 1, "parameters": what}
             try:
-                o, headline = _run_case(model, cat, case, data, index, start, out_dir)
+                o, headline = _run_case(model, cat, case, data, index, start, work)
                 outcomes.append(o)
                 results.append(headline)
                 entry |= {"status": "done", "error": ""}
@@ -163,20 +163,20 @@ def run_catalogue(
                 entry |= {"status": "failed", "error": message}
             entry["wall"] = time.perf_counter() - start
             manifest["cases"][case.name] = entry
-            store.write_manifest(out_dir, manifest)
+            store.write_manifest(work, manifest)
             if on_case is not None:
                 on_case(case.name, entry["status"] == "done", index + 1, len(cat.cases))
         rows = [{"name": n, **manifest["cases"][n]} for n in names]
-        store.write_case_table(out_dir, CASE_TABLE, cat, results)
+        store.write_case_table(work, CASE_TABLE, cat, results)
         if not outcomes:  # nothing to tabulate: the marker stays incomplete for the readers
             return CatalogueSummary(len(names), tuple(failed), None, tuple(results))
         extremes = sweep_extremes([(o.name, o.extremes) for o in outcomes])
         envelope = sweep_envelope([o.envelope for o in outcomes])
         store.write_tables(
-            out_dir, extremes, channel_unit, outcomes[0].envelope_joints, envelope, [], rows
+            work, extremes, channel_unit, outcomes[0].envelope_joints, envelope, [], rows
         )
     except BaseException:
         release(out_dir)
         raise
-    complete(out_dir, KIND, files)
+    complete(out_dir, KIND, files, work)
     return CatalogueSummary(len(names), tuple(failed), extremes, tuple(results))

@@ -26,7 +26,7 @@ from loadcalc.loads.extremes import SweepExtremes, sweep_envelope, sweep_extreme
 from loadcalc.loads.fatigue import damage_equivalent_load, weighted_sums
 from loadcalc.loads.outcome import DelRow, Outcome
 from loadcalc.store import sweep_store as store
-from loadcalc.store.output_dir import claim, complete
+from loadcalc.store.output_dir import claim, complete, working_dir
 from loadcalc.sweep.expand import Case, describe, expand
 from loadcalc.sweep.worker import Task, run_task, watch_parent
 
@@ -164,7 +164,7 @@ def run_sweep(
         raise ConfigError([Issue(str(sweep_file), "base", f"file not found: {sweep.base}")])
     cases = expand(sweep, sweep_file)
     key = inputs_hash(sweep_file, base, cases)
-    manifest = store.read_manifest(out_dir) if resume else None
+    manifest = store.read_manifest(working_dir(out_dir)) if resume else None
     if manifest is not None and manifest.get("inputs") != key:
         raise ConfigError(
             [
@@ -181,7 +181,7 @@ def run_sweep(
         files += [f"cases/{c.name}/{n}" for c in cases for n in ("results.h5", "peaks.csv")]
     # a directory with a sweep manifest is loadcalc's (sweeps written before the marker too)
     owned = overwrite or store.read_manifest(out_dir) is not None
-    claim(out_dir, "sweep", files, overwrite=owned, fresh=manifest is None, field="--output")
+    work = claim(out_dir, "sweep", files, overwrite=owned, fresh=manifest is None, field="--output")
     if manifest is None:
         manifest = {"sweep": sweep.name, "inputs": key, "sessions": 0, "cases": {}}
     # relative to the results folder, so that a folder moved with its inputs still finds them
@@ -193,20 +193,20 @@ def run_sweep(
         name
         for name, e in entries.items()
         if e["status"] == "failed"
-        or (e["status"] == "done" and (out_dir / "cases" / f"{name}.h5").exists())
+        or (e["status"] == "done" and (work / "cases" / f"{name}.h5").exists())
     }
     for c in cases:
         if c.name not in finished:
             entries[c.name] = _entry(c, "pending", session)
-    store.write_manifest(out_dir, manifest)
-    hist = str(out_dir / "cases") if sweep.histories else None
+    store.write_manifest(work, manifest)
+    hist = str(work / "cases") if sweep.histories else None
     tasks = [Task(str(base), c, sweep.fatigue, hist) for c in cases if c.name not in finished]
     use_pool = workers > 1 if pool is None else pool
     runner = _dask(tasks, scheduler) if scheduler else _local(tasks, workers, use_pool)
     done = len(finished)
     for outcome in runner:
         if outcome.ok:
-            store.save_outcome(out_dir, outcome)
+            store.save_outcome(work, outcome)
         e = entries[outcome.name]
         e.update(
             status="done" if outcome.ok else "failed",
@@ -214,12 +214,12 @@ def run_sweep(
             wall=outcome.wall,
             peak_rss_mb=outcome.peak_rss_mb,
         )
-        store.write_manifest(out_dir, manifest)
+        store.write_manifest(work, manifest)
         done += 1
         if on_case is not None:
             on_case(outcome, done, len(cases))
-    summary = _tables(out_dir, cases, manifest, len(tasks), sweep.fatigue)
-    complete(out_dir, "sweep", files)
+    summary = _tables(work, cases, manifest, len(tasks), sweep.fatigue)
+    complete(out_dir, "sweep", files, work)
     return summary
 
 

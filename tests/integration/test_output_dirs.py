@@ -123,3 +123,143 @@ def test_markdown_tables_survive_a_pipe_in_an_input_string(tmp_path):
     html = MarkdownIt().enable("table").render(render_markdown([("table", table)], tmp_path))
     assert html.count("<tr>") == 3 and html.count("<td>") == 4
     assert "soil a|b next" in html
+
+
+_KILLER = """
+import os, signal, sys
+from loadcalc.cli import app
+
+kill_at, calls, real = int(sys.argv[1]), [0], os.replace
+
+
+def replace(src, dst):  # every rename of the process: markers, temporaries, the commit
+    if calls[0] == kill_at:
+        os.kill(os.getpid(), signal.SIGKILL)
+    calls[0] += 1
+    real(src, dst)
+
+
+os.replace = replace
+try:
+    app(sys.argv[2:])
+finally:
+    print("renames", calls[0], file=sys.stderr)
+"""
+
+
+def _killed_run(tmp_path, out, duration: str, kill_at: int):
+    import subprocess
+    import sys
+
+    script = tmp_path / "killer.py"
+    script.write_text(_KILLER)
+    args = ["run", str(RUN), "-o", str(out), "--set", f"duration={duration}"]
+    return subprocess.run(
+        [sys.executable, str(script), str(kill_at), *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        check=False,
+    )
+
+
+def _pair(out):
+    """(duration in results.h5, peaks.csv text) as loadcalc's readers see the directory."""
+    import h5py
+
+    from loadcalc.store.output_dir import check_complete
+
+    check_complete(out)  # finishes a commit whose renames were killed
+    with h5py.File(out / "results.h5", "r") as f:
+        end = float(f["time"][-1])
+    return round(end, 6), (out / "peaks.csv").read_text()
+
+
+def test_a_killed_rerun_leaves_the_old_pair_or_the_new_one(tmp_path):
+    """A re-run into a finished run directory, SIGKILLed at every rename it makes (each marker
+    write, each temporary, each step of the commit): afterwards the directory holds the old
+    results.h5 and peaks.csv or the new pair, never one of each and never neither, and the next
+    run leaves no staging folder or temporary behind (loadcalc.store.output_dir)."""
+    old_dir, new_dir = tmp_path / "old", tmp_path / "new"
+    assert _killed_run(tmp_path, old_dir, "0.5", -1).returncode == 0
+    done = _killed_run(tmp_path, new_dir, "0.4", -1)
+    assert done.returncode == 0, done.stderr
+    old, new = _pair(old_dir), _pair(new_dir)
+    assert old != new
+    renames = int(done.stderr.split("renames")[-1])
+    assert renames >= 4  # the run's marker, the two results and the commit's markers
+    for kill_at in range(renames):
+        out = tmp_path / f"k{kill_at}"
+        assert _killed_run(tmp_path, out, "0.5", -1).returncode == 0
+        killed = _killed_run(tmp_path, out, "0.4", kill_at)
+        assert killed.returncode == -9, killed.stderr
+        assert _pair(out) in (old, new), kill_at
+        assert _killed_run(tmp_path, out, "0.4", -1).returncode == 0
+        assert _pair(out) == new
+        left = sorted(p.name for p in out.iterdir())
+        assert left == [MARKER, "peaks.csv", "results.h5"], left
+
+
+def test_a_killed_fresh_sweep_keeps_the_finished_one(tmp_path):
+    """A fresh sweep into the directory of a finished one, SIGKILLed after its first case: the
+    previous sweep's tables and cases are still there, complete and comparable (exit 0 against
+    themselves); the next fresh sweep replaces them whole and leaves no staging folder."""
+    from loadcalc.config.loader import read_yaml
+
+    doc = read_yaml(DATA / "sweep_small.yaml")
+    doc["base"] = str(ROOT / "configs" / "runs" / "dig_table1.yaml")
+    doc["parameters"] = [{"zip": {"operator.dig.band_gain.lift": [2.0, 4.0]}}]
+    sweep = tmp_path / "two.yaml"
+    sweep.write_text(json.dumps(doc))
+    out = tmp_path / "o"
+    assert runner.invoke(app, ["sweep", str(sweep), "-o", str(out)]).exit_code == 0
+    before = (out / "extremes.csv").read_text()
+    doc["parameters"] = [{"zip": {"operator.dig.band_gain.lift": [3.0, 5.0]}}]
+    sweep.write_text(json.dumps(doc))
+    script = tmp_path / "killer.py"
+    script.write_text(_KILLER)
+    import subprocess
+    import sys
+
+    args = ["sweep", str(sweep), "-o", str(out)]
+    # a sweep's renames: markers, the manifest after each case, the case files, the tables
+    killed = subprocess.run(
+        [sys.executable, str(script), "6", *args], capture_output=True, text=True, check=False
+    )
+    assert killed.returncode == -9, killed.stderr
+    assert (out / ".next").is_dir()
+    assert (out / "extremes.csv").read_text() == before
+    assert runner.invoke(app, ["compare", str(out), str(out)]).exit_code == 0
+    assert runner.invoke(app, ["sweep", str(sweep), "-o", str(out)]).exit_code == 0
+    assert (out / "extremes.csv").read_text() != before
+    assert not (out / ".next").exists()
+    assert runner.invoke(app, ["compare", str(out), str(out)]).exit_code == 0
+
+
+def test_a_killed_report_leaves_the_previous_report_whole(tmp_path):
+    """A report written over an earlier one, SIGKILLed while its figures are being written: the
+    earlier report and its figures are unchanged; the next report finishes cleanly and leaves
+    no staging folder beside it (loadcalc.report.writer)."""
+    import subprocess
+    import sys
+
+    assert _run(tmp_path / "r").exit_code == 0
+    report = tmp_path / "rep" / "report.html"
+    args = ["report", str(tmp_path / "r"), "-o", str(report)]
+    assert runner.invoke(app, args).exit_code == 0
+    figures = report.parent / "report_files"
+    before = {p.name: p.read_bytes() for p in figures.iterdir()}
+    html = report.read_text()
+    assert before and all(f"report_files/{n}" in html for n in before)
+    (tmp_path / "killer.py").write_text(_KILLER)
+    killed = subprocess.run(
+        [sys.executable, str(tmp_path / "killer.py"), "0", *args],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert killed.returncode == -9, killed.stderr
+    assert report.read_text() == html
+    assert {p.name: p.read_bytes() for p in figures.iterdir()} == before
+    assert runner.invoke(app, args).exit_code == 0
+    assert sorted(p.name for p in report.parent.iterdir()) == ["report.html", "report_files"]
