@@ -66,14 +66,25 @@ def load(run_file: str | Path, set: Iterable[str] = ()) -> LoadedRun:  # noqa: A
     return load_run(Path(run_file), tuple(set))
 
 
-def check_assembly(where: str | Path, model: NumericModel, grid: int = 9) -> None:
+def check_assembly(
+    where: str | Path, model: NumericModel, grid: int = 9, machine_file: str = ""
+) -> None:
     """The machine assembles, well conditioned, over its stroke grid (as ``validate`` checks a
-    machine file); raises ConfigError naming ``where``."""
+    machine file); raises ConfigError naming ``where`` and, when given, the machine file it
+    includes (``run.yaml → machine x.yaml: cylinders: …``)."""
     from loadcalc.analysis.workspace import check_workspace
 
     problems = check_workspace(model, n=grid)
+    place, field = (
+        (f"{where} → machine {machine_file}", "cylinders")
+        if machine_file
+        else (
+            str(where),
+            "machine.cylinders",
+        )
+    )
     if problems:
-        raise ConfigError([Issue(str(where), "machine.cylinders", p) for p in problems])
+        raise ConfigError([Issue(place, field, p) for p in problems])
 
 
 @dataclass(frozen=True)
@@ -139,7 +150,7 @@ def simulate(
     loaded = run if isinstance(run, LoadedRun) else load(run, set)
     model = model or run_model(loaded.run)
     if check:
-        check_assembly(loaded.run_file, model)
+        check_assembly(loaded.run_file, model, machine_file=loaded.files.get("machine", ""))
     return Simulation(loaded, run_case(loaded.run, model, progress=progress))
 
 

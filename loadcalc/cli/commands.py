@@ -335,7 +335,8 @@ def run(
         detail(f"output directory: {Path(out_dir).resolve()}")
         with status("loading equations of motion (derived once per topology, then cached)"):
             model = run_model(loaded.run)
-        api.check_assembly(run_file, model)
+        machine = loaded.files.get("machine", "")
+        api.check_assembly(run_file, model, machine_file=machine)
         # claimed before the run: a directory that is not loadcalc's fails before any work
         claim(out_dir, "run", [RESULTS, PEAKS], overwrite=overwrite, field="output_dir")
         duration = loaded.run.duration
@@ -359,13 +360,13 @@ def run(
         result = sim.result
         detail(f"wrote the results in {time.perf_counter() - start:.2f} s")
     except InitialStateError as exc:
-        _failed_run(out_dir, f"{run_file}: {exc}")
+        _failed_run(out_dir, f"{run_file}: {exc}{_of_machine(loaded)}")
     except UnreachableError as exc:  # the servo's tool path, before anything is integrated
         _failed_run(out_dir, f"{loaded.files.get('operator', run_file)}: {exc}")
     except SimulationError as exc:
         _failed_run(out_dir, f"{run_file}: solver: {exc}")
     except AssemblyError as exc:
-        _failed_run(out_dir, f"{run_file}: initial_pose: {exc}")
+        _failed_run(out_dir, f"{run_file}: initial_pose: {exc}{_of_machine(loaded)}")
     except LoadcalcError as exc:
         _failed_run(out_dir, str(exc))
     except OSError as exc:
@@ -395,10 +396,11 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     try:
         initial_state(model, run)
     except AssemblyError as exc:
-        raise ConfigError([Issue(str(run_file), "initial_pose", str(exc))]) from None
+        reason = f"{exc}{_of_machine(loaded)}"
+        raise ConfigError([Issue(str(run_file), "initial_pose", reason)]) from None
     except InitialStateError as exc:
-        raise ConfigError([Issue(str(run_file), "", str(exc))]) from None
-    api.check_assembly(run_file, model, grid)
+        raise ConfigError([Issue(str(run_file), "", f"{exc}{_of_machine(loaded)}")]) from None
+    api.check_assembly(run_file, model, grid, loaded.files.get("machine", ""))
     return loaded.plausibility()
 
 
@@ -412,6 +414,7 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
     from loadcalc.numeric.model import NumericModel
     from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
     from loadcalc.sweep.expand import expand
+    from loadcalc.sweep.runner import case_sources
 
     spec = load_sweep(sweep_file)
     base = (sweep_file.resolve().parent / spec.base).resolve()
@@ -424,7 +427,10 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
         where = f"{sweep_file}: case {case.name}"
         try:
             loaded = load_run(
-                base, references=case.references, assignments=case.assignments, source=where
+                base,
+                references=case.references,
+                assignments=case.assignments,
+                source=case_sources(spec, sweep_file, case),
             )
             for w in loaded.plausibility():
                 warnings.setdefault(f"{w.file}{w.field}{w.reason}", w)
@@ -432,16 +438,26 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
             digest = run.machine.model_dump_json() + repr(run.load_points())
             model = models.get(digest) or models.setdefault(digest, run_model(run))
             initial_state(model, run)
-            api.check_assembly(Path(where), model, grid)
+            api.check_assembly(Path(where), model, grid, loaded.files.get("machine", ""))
         except ConfigError as exc:
-            issues += [Issue(f"{where} ({i.file})", i.field, i.reason) for i in exc.issues]
+            issues += [
+                i if i.file.startswith(where) else Issue(f"{where} ({i.file})", i.field, i.reason)
+                for i in exc.issues
+            ]
         except (AssemblyError, InitialStateError) as exc:
-            issues.append(Issue(where, "initial_pose", str(exc)))
+            reason = str(exc).removeprefix("initial_pose: ") + _of_machine(loaded)
+            issues.append(Issue(where, "initial_pose", reason))
         if len(issues) >= 20:
             break
     if issues:
         raise ConfigError(issues)
     return list(warnings.values())
+
+
+def _of_machine(loaded) -> str:
+    """`` (machine FILE)``: the machine file a pose problem of the run also comes from."""
+    machine = loaded.files.get("machine") if loaded is not None else None
+    return f" (machine {machine})" if machine else ""
 
 
 def _failed_run(out_dir: Path | None, message: str) -> None:

@@ -122,6 +122,38 @@ def check_machine(data: dict, file: str) -> list[Issue]:
     issues += _check_circuit(_dict(data.get("hydraulics")), cylinders, file)
     for sname, stop in _dict(data.get("stops")).items():
         issues += _check_stop(sname, _dict(stop), bodies, joints, joint_edges, points_of, file)
+    issues += _check_stop_overlap(_dict(data.get("stops")), file)
+    return issues
+
+
+def _check_stop_overlap(stops: dict, file: str) -> list[Issue]:
+    """Two blocks on the same hinge, one closing as the relative rotation increases (met at
+    angle a), one as it decreases (met at b), leave the free range b < rotation < a; with
+    b ≥ a the blocks overlap and the hinge has no position clear of both."""
+    issues: list[Issue] = []
+    by_hinge: dict[tuple, dict[str, list]] = {}
+    for name, stop in stops.items():
+        stop = _dict(stop)
+        angle, closes = stop.get("contact_angle_deg"), stop.get("closes")
+        if not isinstance(angle, int | float) or isinstance(angle, bool):
+            continue
+        hinge = (stop.get("body"), stop.get("relative_to"))
+        if closes in ("increasing", "decreasing"):
+            by_hinge.setdefault(hinge, {}).setdefault(closes, []).append((name, float(angle)))
+    for (body, carrier), sides in by_hinge.items():
+        for up_name, up in sides.get("increasing", []):
+            for down_name, down in sides.get("decreasing", []):
+                if down >= up:
+                    issues.append(
+                        Issue(
+                            file,
+                            f"stops.{down_name}.contact_angle_deg",
+                            f"{down:g}° (closing as the rotation decreases) is at or above "
+                            f"{up:g}° of stop '{up_name}' (closing as it increases) on the same "
+                            f"hinge of '{body}' on '{carrier}': the blocks overlap, no free range "
+                            "between them",
+                        )
+                    )
     return issues
 
 

@@ -22,6 +22,8 @@ from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.config.run import Run
 from loadcalc.config.soil import Soil
+from loadcalc.config.strict import NOT_A_NUMBER
+from loadcalc.core.bounded import read_bounded
 from loadcalc.core.errors import ConfigError, Issue
 
 M = TypeVar("M", bound=BaseModel)
@@ -93,16 +95,10 @@ def _yaml_problem(exc: yaml.YAMLError) -> tuple[str, str]:
 
 def read_yaml(path: str | Path) -> Any:
     """Parse a YAML file, turning a missing or unreadable file, text that is not UTF-8, a
-    syntax error, a duplicated key or an oversized document into a ConfigError."""
+    syntax error, a duplicated key or an oversized document into a ConfigError; a device, a
+    FIFO or a file over 1 MiB is refused before it is read (loadcalc.core.bounded)."""
     path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ConfigError([Issue(str(path), "", "file not found")]) from None
-    except IsADirectoryError:
-        raise ConfigError([Issue(str(path), "", "is a directory, not a file")]) from None
-    except OSError as exc:
-        raise ConfigError([Issue(str(path), "", f"cannot read: {exc.strerror}")]) from None
+    raw = read_bounded(path)  # a regular file of at most 1 MiB, checked before it is read
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -160,6 +156,10 @@ def pydantic_issues(file: str, error: ValidationError, model=None) -> list[Issue
     for err in error.errors(include_url=False):
         loc = tuple(x for x in err["loc"] if not str(x).startswith("function-after"))
         msg = err["msg"].removeprefix("Value error, ")
+        if err["type"] == NOT_A_NUMBER:  # one issue per field, at its own place
+            for below, why in err["ctx"]["problems"]:
+                issues.append(Issue(file, _dotted(loc + tuple(below)), why))
+            continue
         if err["type"] == "extra_forbidden":
             known = _fields_at(model, loc[:-1]) if model is not None else []
             candidates = [k for k in known if k != str(loc[-1])]
@@ -283,61 +283,37 @@ def _via(run_file: Path, key: str, issues: list[Issue]) -> list[Issue]:
     return [Issue(f"{run_file} → {key} {i.file}", i.field, i.reason) for i in issues]
 
 
-def load_run(
-    path: str | Path,
-    overrides: tuple[str, ...] = (),
-    *,
-    references: dict[str, str] | None = None,
-    assignments: dict[str, Any] | None = None,
-    source: str = "--set",
-) -> LoadedRun:
-    """Read a run file, inline its machine, operator and soil files, apply ``--set`` overrides
-    (dotted paths into the resolved document) and validate everything, reporting all problems.
+FILE_KEYS = ("machine", "operator", "soil")  # the run file's references to other files
 
-    ``references`` replace the run file's machine/operator/soil paths (a sweep's soil list);
-    ``assignments`` are overrides given as {dotted path: value}, reported under ``source``.
-    """
-    run_file = Path(path)
-    data = read_yaml(run_file)
-    if not isinstance(data, dict):
-        raise ConfigError([Issue(str(run_file), "", "expected a mapping at the top level")])
-    data = {**data, **(references or {})}
+
+def _blamed(issues: list[Issue], run_file: Path, files: dict[str, str], blame: dict[str, str]):
+    """Issues re-attributed to the override that caused them: an issue at (or inside) a path
+    that ``--set`` or a sweep case assigned names that source and the whole dotted path
+    (``--set: machine.bodies.boom.mass: …``) instead of the file the value replaced."""
+    prefixes = {str(run_file): ""} | {
+        f"{run_file} → {k} {f}": f"{k}." for k, f in files.items() if k != "run"
+    }
+    out = []
+    for issue in issues:
+        full = prefixes.get(issue.file, None)
+        path = None if full is None else (full + issue.field).rstrip(".")
+        source = next(
+            (
+                src
+                for p, src in blame.items()
+                if path is not None and (path == p or path.startswith((p + ".", p + "[")))
+            ),
+            None,
+        )
+        out.append(issue if source is None else Issue(source, path, issue.reason))
+    return out
+
+
+def _validated_run(doc: dict, run_file: Path, files: dict[str, str], blame: dict[str, str]):
+    """The Run of a resolved document: every schema and cross-reference problem of the run, its
+    machine, operator and soil (each named through the file chain, or by the override that
+    caused it), raised together as one ConfigError."""
     issues: list[Issue] = []
-    files = {"run": str(run_file)}
-    doc = dict(data)
-    for key in ("machine", "operator", "soil"):
-        ref = data.get(key)
-        if key == "soil" and ref is None:
-            continue
-        if not isinstance(ref, str):
-            issues.append(Issue(str(run_file), key, "must be the path of a file"))
-            continue
-        sub = (run_file.parent / ref).resolve()
-        if not sub.exists():
-            issues.append(Issue(str(run_file), key, f"file not found: {ref}"))
-            continue
-        try:
-            doc[key] = read_yaml(sub)
-        except ConfigError as exc:
-            issues += _via(run_file, key, exc.issues)
-            continue
-        files[key] = str(sub)
-    if issues:
-        raise ConfigError(issues)
-    for text in overrides:
-        try:
-            keys, value = parse_override(text)
-            _apply_override(doc, keys, value, text)
-        except ValueError as exc:
-            issues.append(Issue("--set", text.split("=", 1)[0], str(exc)))
-    for dotted, value in (assignments or {}).items():
-        try:
-            _apply_override(doc, dotted.split("."), value, dotted)
-        except ValueError as exc:
-            issues.append(Issue(source, dotted, str(exc)))
-    if issues:
-        raise ConfigError(issues)
-
     try:
         machine_from_data(doc["machine"], files["machine"])
     except ConfigError as exc:
@@ -352,13 +328,88 @@ def load_run(
         except ConfigError as exc:
             issues += _via(run_file, "soil", exc.issues)
     if issues:
-        raise ConfigError(issues)
+        raise ConfigError(_blamed(issues, run_file, files, blame))
     try:
         run = Run.model_validate(doc)
     except ValidationError as exc:
-        raise ConfigError(pydantic_issues(str(run_file), exc, Run)) from None
+        found = pydantic_issues(str(run_file), exc, Run)
+        raise ConfigError(_blamed(found, run_file, files, blame)) from None
     issues += check_run(run, files)
     if issues:
+        raise ConfigError(_blamed(issues, run_file, files, blame))
+    return run
+
+
+def load_run(
+    path: str | Path,
+    overrides: tuple[str, ...] = (),
+    *,
+    references: dict[str, str] | None = None,
+    assignments: dict[str, Any] | None = None,
+    source: str | dict[str, str] = "--set",
+) -> LoadedRun:
+    """Read a run file, inline its machine, operator and soil files, apply ``--set`` overrides
+    (dotted paths into the resolved document) and validate everything, reporting all problems.
+
+    ``references`` replace the run file's machine/operator/soil paths (a sweep's soil list);
+    ``assignments`` are overrides given as {dotted path: value}, reported under ``source`` (or
+    ``source[path]``, as a sweep names the parameter block each comes from). A problem at a path
+    that an override set names the override, not the file whose value it replaced.
+    """
+    run_file = Path(path)
+    data = read_yaml(run_file)
+    if not isinstance(data, dict):
+        raise ConfigError([Issue(str(run_file), "", "expected a mapping at the top level")])
+    issues: list[Issue] = []
+    parsed: list[tuple[list[str], Any, str]] = []
+    for text in overrides:
+        try:
+            keys, value = parse_override(text)
+            parsed.append((keys, value, text))
+        except ValueError as exc:
+            issues.append(Issue("--set", text.split("=", 1)[0], str(exc)))
+    # --set machine=PATH (or operator, soil) replaces the run file's reference, relative to it
+    swapped = {k[0]: v for k, v, _ in parsed if len(k) == 1 and k[0] in FILE_KEYS}
+    data = {**data, **(references or {}), **swapped}
+    sources = source if isinstance(source, dict) else dict.fromkeys(assignments or {}, source)
+    blame = {".".join(k): "--set" for k, _, _ in parsed if ".".join(k) not in swapped} | {
+        k: sources.get(k, "--set") for k in assignments or {} if k not in FILE_KEYS
+    }
+    files = {"run": str(run_file)}
+    doc = dict(data)
+    for key in FILE_KEYS:
+        ref = data.get(key)
+        if key == "soil" and ref is None:
+            continue
+        where = "--set" if key in swapped else str(run_file)
+        if not isinstance(ref, str):
+            issues.append(Issue(where, key, "must be the path of a file"))
+            continue
+        sub = (run_file.parent / ref).resolve()
+        if not sub.exists():
+            issues.append(Issue(where, key, f"file not found: {ref}"))
+            continue
+        try:
+            doc[key] = read_yaml(sub)
+        except ConfigError as exc:
+            issues += _via(run_file, key, exc.issues)
+            continue
+        files[key] = str(sub)
+    if issues:
         raise ConfigError(issues)
+    for keys, value, text in parsed:
+        if not (len(keys) == 1 and keys[0] in FILE_KEYS):
+            try:
+                _apply_override(doc, keys, value, text)
+            except ValueError as exc:
+                issues.append(Issue("--set", text.split("=", 1)[0], str(exc)))
+    for dotted, value in (assignments or {}).items():
+        try:
+            _apply_override(doc, dotted.split("."), value, dotted)
+        except ValueError as exc:
+            issues.append(Issue(blame[dotted], dotted, str(exc)))
+    if issues:
+        raise ConfigError(issues)
+    run = _validated_run(doc, run_file, files, blame)
     out_dir = (run_file.parent / run.output_dir).resolve()
     return LoadedRun(run, doc, run_file, out_dir, files)

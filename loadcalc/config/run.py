@@ -106,6 +106,19 @@ class PrescribedLoad(Strict):
         return values if values is not None else (0.0,) * len(self.time)
 
 
+BYTES_PER_SAMPLE = 2048  # a run's histories and channels per output sample, about (in memory)
+
+
+def physical_memory() -> float:
+    """This machine's physical memory [bytes] (inf where the system does not say)."""
+    import os
+
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return float("inf")
+
+
 class Limits(Strict):
     """Resource bounds checked before anything is allocated or integrated (docs/errors.md);
     raise one here to run beyond it on purpose."""
@@ -119,6 +132,18 @@ class Limits(Strict):
     max_duration: PositiveFloat = Field(default=3600.0, description="longest run [s]")
     min_step: PositiveFloat = Field(
         default=1.0e-6, description="smallest solver.max_step allowed [s]"
+    )
+    max_rhs_calls: int = Field(
+        default=20_000_000,
+        gt=0,
+        description="right-hand-side evaluations of one run before it ends as making no "
+        "progress [-] (a Table 1 dig cycle takes about 9,000; 20 million take about 7 "
+        "minutes at its pace)",
+    )
+    max_wall_time: PositiveFloat = Field(
+        default=600.0,
+        description="wall-clock bound of one run's integration by a scipy method [s]; a run "
+        "whose pace after a tenth of it would take ten times longer ends then",
     )
 
 
@@ -170,6 +195,12 @@ class Run(Strict):
             problems.append(
                 f"output_interval: {samples:.3g} samples over {self.duration:g} s exceed "
                 f"limits.max_samples ({lim.max_samples:,}; raise it, or the interval)"
+            )
+        need = samples * BYTES_PER_SAMPLE
+        if samples <= lim.max_samples and need > 0.5 * physical_memory():
+            problems.append(
+                f"output_interval: {samples:.3g} samples need about {need / 2**30:.3g} GiB, "
+                f"more than half of this machine's {physical_memory() / 2**30:.3g} GiB"
             )
         if self.solver.max_step < lim.min_step:
             problems.append(

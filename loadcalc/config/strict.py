@@ -11,6 +11,7 @@ import typing
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, model_validator
+from pydantic_core import PydanticCustomError
 
 _NUMBERS = (int, float)
 LARGEST = 1.0e15  # no input quantity in SI units comes near it (stiffnesses reach ~1e12 N/m)
@@ -28,9 +29,13 @@ def _wants_number(annotation: Any) -> bool:
     return annotation in _NUMBERS
 
 
-def not_a_number(annotation: Any, value: Any) -> str | None:
-    """Why ``value`` is not acceptable as a number for ``annotation`` (None: it is, or the
-    field does not take numbers). Looks into lists, tuples and the values of dicts."""
+Problem = tuple[tuple[Any, ...], str]  # (where below the field: list index, dict key; reason)
+
+
+def not_a_number(annotation: Any, value: Any) -> Problem | None:
+    """Why ``value`` is not acceptable as a number for ``annotation``, with the place below the
+    field where it is (None: it is, or the field does not take numbers). Looks into lists,
+    tuples and the values of dicts."""
     origin = typing.get_origin(annotation)
     args = typing.get_args(annotation)
     if origin is typing.Annotated:
@@ -42,35 +47,45 @@ def not_a_number(annotation: Any, value: Any) -> str | None:
         if len(kinds) == 1:
             return not_a_number(kinds[0], value)
     if _wants_number(annotation):
-        if isinstance(value, bool):
-            return f"expected a number, got {str(value).lower()}"
-        if isinstance(value, str):
-            return f"expected a number, got the text {value!r}"
-        if isinstance(value, float) and not math.isfinite(value):
-            return f"expected a finite number, got {value}"
-        if isinstance(value, (int, float)) and abs(value) > LARGEST:
-            return f"{value:g} is beyond ±{LARGEST:g}: not a physical value in SI units"
-        return None
+        why = _number_problem(value)
+        return ((), why) if why else None
     if origin in (list, tuple) and isinstance(value, (list, tuple)):
         for i, item in enumerate(value):
             arg = args[0] if origin is list or (len(args) == 2 and args[1] is Ellipsis) else None
             if arg is None and i < len(args):
                 arg = args[i]
             if arg is not None:
-                why = not_a_number(arg, item)
-                if why:
-                    return f"[{i}]: {why}"
+                found = not_a_number(arg, item)
+                if found:
+                    return (i, *found[0]), found[1]
     if origin is dict and isinstance(value, dict) and len(args) == 2:
         for key, item in value.items():
-            why = not_a_number(args[1], item)
-            if why:
-                return f"{key}: {why}"
+            found = not_a_number(args[1], item)
+            if found:
+                return (key, *found[0]), found[1]
     return None
+
+
+def _number_problem(value: Any) -> str | None:
+    if isinstance(value, bool):
+        return f"expected a number, got {str(value).lower()}"
+    if isinstance(value, str):
+        return f"expected a number, got the text {value!r}"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"expected a finite number, got {value}"
+    if isinstance(value, (int, float)) and abs(value) > LARGEST:
+        return f"{value:g} is beyond ±{LARGEST:g}: not a physical value in SI units"
+    return None
+
+
+NOT_A_NUMBER = "not_a_number"  # the pydantic error type; ctx["problems"]: [(loc, reason)]
 
 
 class Strict(BaseModel):
     """A config section: extra keys rejected (with a close-match suggestion from the loader),
-    frozen after validation, floats finite, no bool or text where a number belongs."""
+    frozen after validation, floats finite, no bool or text where a number belongs (a
+    ``not_a_number`` error whose context lists each field's place below the section and why,
+    so the loader names ``bodies.boom.mass``, not ``bodies.boom``)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
@@ -81,9 +96,10 @@ class Strict(BaseModel):
             problems = []
             for name, info in cls.model_fields.items():
                 if name in data:
-                    why = not_a_number(info.annotation, data[name])
-                    if why:
-                        problems.append(f"{name}: {why}")
+                    found = not_a_number(info.annotation, data[name])
+                    if found:
+                        problems.append(((name, *found[0]), found[1]))
             if problems:
-                raise ValueError("; ".join(problems))
+                text = "; ".join(f"{'.'.join(map(str, loc))}: {why}" for loc, why in problems)
+                raise PydanticCustomError(NOT_A_NUMBER, text, {"problems": problems})
         return data

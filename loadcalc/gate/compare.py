@@ -19,16 +19,19 @@ raise the floor of the stop deflections, also in m); missing, new and skipped as
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from loadcalc.core.bounded import read_bounded
 from loadcalc.core.errors import ConfigError, Issue
 from loadcalc.gate.tolerances import DEFAULT, Tolerances
 from loadcalc.loads.channels import TOOL, channel_unit
 from loadcalc.store.output_dir import check_complete
 
 FILES = ("extremes.csv", "peaks.csv", "fatigue.csv")
+MAX_TABLE_BYTES = 64 << 20  # one row per channel and kind: a shipped table is under 200 kB
 FAILING = ("grew", "missing")  # the statuses that fail the gate
 MOTION = "moved"  # the status of a tool row that changed beyond its tolerance: passes
 
@@ -87,9 +90,9 @@ def _number(text: str | None, path: Path, key: str, column: str) -> float:
 def _rows(path: Path) -> dict[str, tuple[float, str]]:
     """The rows of one result table by key; a table that is not one of loadcalc's (unreadable,
     a column missing, a value not a finite number, a key twice) is a ConfigError."""
+    text = read_bounded(path, MAX_TABLE_BYTES)
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            return _read_rows(csv.DictReader(fh), path)
+        return _read_rows(csv.DictReader(io.StringIO(text.decode("utf-8"), newline="")), path)
     except UnicodeDecodeError:
         raise ConfigError([Issue(str(path), "", "not UTF-8 text")]) from None
     except csv.Error as exc:

@@ -17,10 +17,12 @@ class Status(IntEnum):
     EVENT = 1  # a terminal event fired (``Integration.event``)
     STEP_TOO_SMALL = -1  # the step size fell below the time resolution
     NOT_FINITE = -2  # the state or its derivative became NaN or infinite
+    NO_PROGRESS = -3  # the right-hand-side budget (Settings.max_rhs) ran out first
 
 
 STATUS_OK, STATUS_EVENT = int(Status.OK), int(Status.EVENT)
 STATUS_STEP_TOO_SMALL, STATUS_NOT_FINITE = int(Status.STEP_TOO_SMALL), int(Status.NOT_FINITE)
+STATUS_NO_PROGRESS = int(Status.NO_PROGRESS)
 """The codes as plain integers, for the compiled integrator."""
 
 
@@ -40,6 +42,7 @@ class Settings(NamedTuple):
     atol: np.ndarray  # (n_y,) absolute tolerance per state
     max_step: float  # [s]
     max_order: int  # of the NDF formulas, 1–5
+    max_rhs: int  # right-hand-side evaluations allowed before the call gives up (NO_PROGRESS)
 
 
 class Events(NamedTuple):

@@ -33,6 +33,7 @@ from loadcalc.physics.soil.phases import (
     Rollback,
 )
 from loadcalc.simulation.integrate import (
+    Budget,
     SimulationError,
     Solution,
     counted_rhs,
@@ -132,6 +133,7 @@ def simulate_dig(
     wedge_end, t_filled = 0.0, 0.0
     end_reason = "duration"
     start_wall = time.perf_counter()
+    budget = Budget.of(run.limits)
     while True:
         case = Case(
             model.linkage,
@@ -142,7 +144,7 @@ def simulate_dig(
             arrays.loads,
             arrays.servo_args,
         )
-        fun, observe = _callbacks(k, case, qd, count, now, last, progress, duration)
+        fun, observe = _callbacks(k, case, qd, count, now, last, progress, duration, budget)
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]
         names = [spec[0] for spec in exits[phase]]
         if FILLING_PAYLOAD[phase]:
@@ -172,6 +174,7 @@ def simulate_dig(
                     events,
                     count,
                     progress,
+                    budget.max_rhs - count[0],
                 )
             except IntegrationFailure as exc:
                 raise SimulationError(f"{PHASE_NAMES[phase]}: {exc}") from None
@@ -231,10 +234,10 @@ class _PhaseSamples:
         )
 
 
-def _callbacks(k, case, qd, count, now, last, progress, duration):
+def _callbacks(k, case, qd, count, now, last, progress, duration, budget):
     """The right-hand side and the event observables of one phase as functions of (t, y), for
     the scipy methods; the right-hand side counts its calls and reports progress."""
-    fun = counted_rhs(k, case, qd, count, now, progress, duration, last)
+    fun = counted_rhs(k, case, qd, count, now, progress, duration, last, budget)
     memo: dict = {}
 
     def observe(tt, yy):
@@ -249,7 +252,22 @@ def _callbacks(k, case, qd, count, now, last, progress, duration):
 
 
 def _phase_segment(
-    model, case, qd, solver, atol, t, y, t_end, t_eval, ev, t_event, fun, events, count, progress
+    model,
+    case,
+    qd,
+    solver,
+    atol,
+    t,
+    y,
+    t_end,
+    t_eval,
+    ev,
+    t_event,
+    fun,
+    events,
+    count,
+    progress,
+    max_rhs,
 ):
     """One phase's integration from (t, y) to t_end or its first exit: by the compiled NDF
     (the exits ``ev`` as (observable, threshold, direction), and the time event), or by a
@@ -267,6 +285,7 @@ def _phase_segment(
             atol=atol,
             max_step=solver.max_step,
             max_order=solver.max_order,
+            max_rhs=max_rhs,
             events=ev,
             t_event=t_event,
         )

@@ -9,6 +9,7 @@ solved by Newton inside every right-hand-side call (warm-started, see
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -57,11 +58,45 @@ def tolerances(n_cyl: int, solver: Solver) -> np.ndarray:
     )
 
 
-def counted_rhs(k, case, qd, count: list, now: list, progress, duration: float, last=None):
+@dataclass
+class Budget:
+    """How much work one run may take before it is ended as making no progress
+    (``limits.max_rhs_calls`` and ``limits.max_wall_time``; docs/errors.md)."""
+
+    max_rhs: int  # right-hand-side evaluations, every phase together
+    max_wall: float  # wall-clock seconds of integration by a scipy method
+    start: float = 0.0  # perf_counter at the start of the integration
+
+    @classmethod
+    def of(cls, limits) -> Budget:
+        return cls(int(limits.max_rhs_calls), float(limits.max_wall_time), time.perf_counter())
+
+    def check(self, calls: int, t: float, duration: float) -> None:
+        """Raise SimulationError when the calls are spent, the wall-clock bound is passed, or
+        (after a tenth of it) the pace so far would take more than ten times the bound."""
+        if calls >= self.max_rhs:
+            raise SimulationError(
+                f"no progress: {calls:,} right-hand-side evaluations (limits.max_rhs_calls) "
+                f"reached only t = {t:.4g} s of {duration:g} s"
+            )
+        wall = time.perf_counter() - self.start
+        pace = wall * duration / t if t > 0.0 else math.inf
+        if wall > self.max_wall or (wall > 0.1 * self.max_wall and pace > 10.0 * self.max_wall):
+            raise SimulationError(
+                f"no progress: t = {t:.4g} s of {duration:g} s after {wall:.0f} s of wall "
+                f"time (limits.max_wall_time {self.max_wall:g} s; at this pace the run would "
+                f"take {pace / 3600.0:.3g} h): the steps are far smaller than normal, a stiffness "
+                "the method cannot follow (the compiled NDF can) or a load without bound"
+            )
+
+
+def counted_rhs(
+    k, case, qd, count: list, now: list, progress, duration: float, last=None, budget=None
+):
     """The compiled right-hand side as a function of (t, y) for scipy's methods: it counts its
-    calls in ``count[0]``, keeps the last time asked in ``now[0]`` (for a failure's message)
-    and reports ``progress(t)`` every 1 % of ``duration`` after ``last[0]`` (shared by the
-    phases of a dig cycle)."""
+    calls in ``count[0]``, keeps the last time asked in ``now[0]`` (for a failure's message),
+    reports ``progress(t)`` every 1 % of ``duration`` after ``last[0]`` (shared by the phases
+    of a dig cycle) and, every 200 calls, holds the run to its :class:`Budget`."""
     last = [0.0] if last is None else last
 
     def fun(t, y):
@@ -70,6 +105,8 @@ def counted_rhs(k, case, qd, count: list, now: list, progress, duration: float, 
         if progress is not None and t - last[0] > 0.01 * duration:
             last[0] = t
             progress(t)
+        if budget is not None and count[0] % 200 == 0:
+            budget.check(count[0], t, duration)
         return k.case_rhs(t, np.ascontiguousarray(y), qd, case)
 
     return fun
@@ -99,7 +136,8 @@ def simulate(
         arrays.servo_args,
     )
     count, now = [0], [0.0]
-    fun = counted_rhs(k, case, qd, count, now, progress, duration)
+    budget = Budget.of(run.limits)
+    fun = counted_rhs(k, case, qd, count, now, progress, duration, budget=budget)
 
     t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
     t_eval = t_eval[t_eval <= duration]
@@ -119,6 +157,7 @@ def simulate(
                 atol=atol,
                 max_step=solver.max_step,
                 max_order=solver.max_order,
+                max_rhs=budget.max_rhs,
             )
         except IntegrationFailure as exc:
             raise SimulationError(str(exc)) from None

@@ -18,6 +18,9 @@ FAILURES = {
     "bound or the linkage left its assembly)",
     Status.NOT_FINITE: "the state became NaN (the linkage left its assembly or a load grew "
     "without bound)",
+    Status.NO_PROGRESS: "the run's limits.max_rhs_calls right-hand-side evaluations were "
+    "spent before the end (steps far smaller than normal: a stiffness or a load the model cannot "
+    "follow; raise the limit to go on)",
 }
 """What a failed call of the compiled integrator means, by its status."""
 
@@ -85,12 +88,14 @@ def integrate_segment(
     atol: np.ndarray,
     max_step: float,
     max_order: int = 5,
+    max_rhs: int = 2**62,
     events: tuple[tuple[int, float, int], ...] = (),
     t_event: float = np.inf,
 ) -> tuple[Segment, Counters]:
     """Integrate from (t0, y0) to t_end or the first event: ``events`` are (observable index
     of dig_layout.OBS_NAMES, threshold, direction); ``t_event`` a time event, reported as
-    index ``len(events)``. ``qd`` (the warm start of the position solve) is updated.
+    index ``len(events)``; ``max_rhs`` bounds the right-hand-side evaluations (NO_PROGRESS
+    beyond). ``qd`` (the warm start of the position solve) is updated.
 
     Raises IntegrationFailure when the integrator stops early.
     """
@@ -100,7 +105,9 @@ def integrate_segment(
         np.array([e[2] for e in events], dtype=np.int64),
         float(t_event),
     )
-    opts = Settings(float(rtol), np.asarray(atol, float), float(max_step), int(max_order))
+    opts = Settings(
+        float(rtol), np.asarray(atol, float), float(max_step), int(max_order), int(max_rhs)
+    )
     y0 = np.ascontiguousarray(y0, dtype=float)
     t_eval = np.ascontiguousarray(t_eval, dtype=float)
     try:
@@ -117,8 +124,9 @@ def integrate_segment(
         y_stop = np.asarray(res.y_stop)
         where = out_of_range(model, case.circuit.fpar, case.circuit.gpar, y_stop)
         where = f"; first out of range: {where}" if where else ""
+        what = "no progress" if status is Status.NO_PROGRESS else "diverged"
         raise IntegrationFailure(
-            f"diverged near t = {res.t_stop:.4f} s: {FAILURES[status]}{where}", y_stop
+            f"{what} near t = {res.t_stop:.4f} s: {FAILURES[status]}{where}", y_stop
         )
     k = res.n_samples
     event = int(res.event) if status is Status.EVENT else None

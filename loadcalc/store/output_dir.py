@@ -55,7 +55,12 @@ def read_marker(out_dir: Path) -> dict | None:
 
 
 def _write_marker(
-    out_dir: Path, kind: str, complete: bool, files: list[str], committing: dict | None = None
+    out_dir: Path,
+    kind: str,
+    complete: bool,
+    files: list[str],
+    committing: dict | None = None,
+    created: bool = False,
 ) -> None:
     doc = {
         "written_by": "loadcalc",
@@ -66,6 +71,8 @@ def _write_marker(
     }
     if committing is not None:
         doc["committing"] = committing
+    if created:
+        doc["created"] = True  # loadcalc made the directory: a failed first write removes it
     atomic_text(Path(out_dir) / MARKER, json.dumps(doc, indent=1) + "\n")
 
 
@@ -117,6 +124,7 @@ def claim(
                 )
             ]
         )
+    created = not out_dir.exists() or bool(marker and marker.get("created"))
     out_dir.mkdir(parents=True, exist_ok=True)
     old = [str(f) for f in marker.get("files", [])] if marker else []
     _remove_temporaries(out_dir, old + files)
@@ -133,7 +141,7 @@ def claim(
     if fresh:
         remove_own(out_dir, old + files)
     if not finished:
-        _write_marker(out_dir, kind, False, old + files)
+        _write_marker(out_dir, kind, False, old + files, created=created)
     return out_dir
 
 
@@ -236,16 +244,19 @@ def remove_own(out_dir: Path, files: list[str]) -> None:
 
 def release(out_dir: Path) -> None:
     """After a failed write: delete its staging folder, and remove the marker when it is all
-    the directory holds, so a directory that was new or empty is left empty (and one holding a
-    finished write is left holding it)."""
+    the directory holds, so a directory that was empty is left empty and one that loadcalc
+    made for the write is removed (and one holding a finished write is left holding it)."""
     out_dir = Path(out_dir)
     clear_staging(out_dir)
+    marker = read_marker(out_dir)
     try:
         left = [p.name for p in out_dir.iterdir()]
     except OSError:
         return
     if left == [MARKER]:
         (out_dir / MARKER).unlink(missing_ok=True)
+        if marker is not None and marker.get("created"):
+            out_dir.rmdir()  # loadcalc made it for this write
 
 
 def check_complete(out_dir: Path, field: str = "") -> None:

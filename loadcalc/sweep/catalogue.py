@@ -22,6 +22,7 @@ import numpy as np
 import yaml
 
 from loadcalc.config.catalogue import load_catalogue
+from loadcalc.core.bounded import read_bounded
 from loadcalc.core.errors import LoadcalcError
 from loadcalc.loads.channels import channel_unit, channels
 from loadcalc.loads.extremes import (
@@ -53,7 +54,7 @@ def catalogue_hash(files: list[Path]) -> str:
     """SHA-256 of the catalogue file and its machine file (path and bytes)."""
     digest = hashlib.sha256()
     for path in sorted(p.resolve() for p in files):
-        digest.update(str(path).encode() + b"\0" + path.read_bytes())
+        digest.update(str(path).encode() + b"\0" + read_bounded(path))
     return digest.hexdigest()
 
 

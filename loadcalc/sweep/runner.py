@@ -43,6 +43,7 @@ def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
     """Hash of every input file: the sweep, its base run, the files the base run names and the
     files the cases name (what --resume must find unchanged)."""
     from loadcalc.config.loader import read_yaml
+    from loadcalc.core.bounded import read_bounded
 
     files = {sweep_file.resolve(), base}
     doc = read_yaml(base)
@@ -53,7 +54,7 @@ def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
         files.update(Path(p).resolve() for p in case.references.values())
     digest = hashlib.sha256()
     for path in sorted(files):
-        digest.update(str(path).encode() + b"\0" + (path.read_bytes() if path.exists() else b""))
+        digest.update(str(path).encode() + b"\0" + (read_bounded(path) if path.exists() else b""))
     return digest.hexdigest()
 
 
@@ -179,6 +180,7 @@ def run_sweep(
     files = tables + ["cases.csv"] + [f"cases/{c.name}.h5" for c in cases]
     if sweep.histories:
         files += [f"cases/{c.name}/{n}" for c in cases for n in ("results.h5", "peaks.csv")]
+    check_cases(sweep, sweep_file, base, [c for c in cases if c.name not in _done(manifest)])
     # a directory with a sweep manifest is loadcalc's (sweeps written before the marker too)
     owned = overwrite or store.read_manifest(out_dir) is not None
     work = claim(out_dir, "sweep", files, overwrite=owned, fresh=manifest is None, field="--output")
@@ -221,6 +223,55 @@ def run_sweep(
     summary = _tables(work, cases, manifest, len(tasks), sweep.fatigue)
     complete(out_dir, "sweep", files, work)
     return summary
+
+
+def _done(manifest: dict | None) -> set[str]:
+    entries = (manifest or {}).get("cases", {})
+    return {n for n, e in entries.items() if e.get("status") in ("done", "failed")}
+
+
+def _blocks(sweep: Sweep) -> dict[str, str]:
+    """Each swept key's place in the sweep file: ``parameters[1].zip.soil``."""
+    out: dict[str, str] = {}
+    for k, block in enumerate(sweep.parameters):
+        for kind in ("grid", "zip"):
+            for key in getattr(block, kind) or {}:
+                out.setdefault(key, f"parameters[{k}].{kind}")
+        for key in block.latin_hypercube.ranges if block.latin_hypercube else {}:
+            out.setdefault(key, f"parameters[{k}].latin_hypercube.ranges")
+        for case in block.cases or []:
+            for key in case:
+                out.setdefault(key, f"parameters[{k}].cases")
+    return out
+
+
+def case_sources(sweep: Sweep, sweep_file: Path, case: Case) -> dict[str, str]:
+    """What a problem with each value a case sets is blamed on: the sweep file, the case and
+    the parameter block (``sweep.yaml: case c0001-…: parameters[1].zip``)."""
+    places = _blocks(sweep)
+    at = f"{sweep_file}: case {case.name}"
+    return {k: f"{at}: {places.get(k, 'parameters')}" for k in case.assignments}
+
+
+def check_cases(sweep: Sweep, sweep_file: Path, base: Path, cases: list[Case]) -> None:
+    """Every case's resolved run validated (schema, ranges, cross-references; about 3 ms a
+    case) before any case runs: a value a case sets that the run refuses is one ConfigError
+    naming the sweep file, the case and the parameter block; a problem of the base file
+    itself is named once. At most 20 are listed."""
+    from loadcalc.config.loader import load_run
+
+    issues: dict[str, Issue] = {}
+    for case in cases:
+        where = case_sources(sweep, sweep_file, case)
+        try:
+            load_run(base, references=case.references, assignments=case.assignments, source=where)
+        except ConfigError as exc:
+            for i in exc.issues:
+                issues.setdefault(str(i), i)
+        if len(issues) >= 20:
+            break
+    if issues:
+        raise ConfigError(list(issues.values()))
 
 
 def _entry(case: Case, status: str, session: int) -> dict:

@@ -112,14 +112,17 @@ def test_a_killed_sweep_resumes_with_only_the_rest(swept, tmp_path):
 
 
 def test_a_failed_case_is_recorded_and_the_sweep_goes_on(tmp_path):
-    text = SWEEP.read_text().replace("[2.0, 4.0]", "[2.0, -4.0]")
-    text = text.replace("operator.dig.band_gain.lift", "dig.pile_distance")
+    """A case that fails while it runs (here its solver's work bound is spent, a valid input)
+    is recorded with its error; the others finish (a case the schema refuses is refused with
+    the sweep before any case runs: test_hostile_inputs)."""
+    text = SWEEP.read_text().replace("[2.0, 4.0]", "[20000000, 2000]")
+    text = text.replace("operator.dig.band_gain.lift", "limits.max_rhs_calls")
     bad = tmp_path / "bad_sweep.yaml"
     bad.write_text(text.replace("../../configs", str(DATA.parent.parent / "configs")))
     summary = run_sweep(load_sweep(bad), bad, tmp_path / "out")
     assert len(summary.failed) == 2 and summary.extremes is not None
     for _, error in summary.failed:
-        assert "dig.pile_distance" in error and "greater than or equal to 0" in error
+        assert "no progress" in error and "limits.max_rhs_calls" in error
     cases = (tmp_path / "out" / "cases.csv").read_text()
     assert cases.count(",failed,") == 2 and cases.count(",done,") == 2
     # the command says so and exits 3, so a CI gate cannot pass on a partial envelope

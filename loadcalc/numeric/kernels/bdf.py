@@ -24,6 +24,7 @@ from loadcalc.core.dense import lu_factor, lu_solve
 from loadcalc.numeric.events import crossed
 from loadcalc.numeric.kernel_results import (
     STATUS_EVENT,
+    STATUS_NO_PROGRESS,
     STATUS_NOT_FINITE,
     STATUS_OK,
     STATUS_STEP_TOO_SMALL,
@@ -270,6 +271,8 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
     eta = 1.0  # rate / (1 − rate) of the last Newton solve's contraction
     h_step, order_step, d_step = h_abs, order, d[: order + 1].copy()
     while t < t_end:
+        if count[0] >= opts.max_rhs:  # a bound on the work, which a compiled loop can count
+            return Integration(out, k_out, STATUS_NO_PROGRESS, -1, t, y, count)
         min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
         if t_end - t <= min_step:  # a last sliver below the time resolution: done
             break
