@@ -33,6 +33,7 @@ import yaml
 from loadcalc.config.loader import LoadedRun, load_run, load_sweep
 from loadcalc.core.errors import ConfigError, Issue, LoadcalcError
 from loadcalc.loads.extremes import case_extremes
+from loadcalc.loads.suspect import Suspect, suspects
 from loadcalc.numeric.model import NumericModel
 from loadcalc.pipeline.case import CaseResult, run_case
 from loadcalc.simulation.prepare import run_model
@@ -108,6 +109,12 @@ class Simulation:
         """The peak table: one row per channel's max and min, with its time, phase, mechanism
         and every channel's concurrent value (``/peaks`` of results.h5)."""
         return frames.read_peaks(self._file)
+
+    @property
+    def suspects(self) -> list[Suspect]:
+        """The channels whose extreme no relief setting or stall force allows (results.h5's
+        ``suspect``): not design loads (:mod:`loadcalc.loads.suspect`)."""
+        return suspects(self.result.model.machine, self.result.channels)
 
     @property
     def extremes(self) -> pd.DataFrame:

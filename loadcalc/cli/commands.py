@@ -53,7 +53,8 @@ def validate(
             loader.load_soil(machine_file)
             plausibility(plausible.soil_warnings(data, str(machine_file)), strict)
         elif kind == "operator":
-            loader.parse_model(loader.Operator, loader.read_yaml(machine_file), str(machine_file))
+            loader.parse_model(loader.Operator, data, str(machine_file))
+            plausibility(plausible.operator_warnings(data, str(machine_file)), strict)
         elif kind == "run":  # what `run` checks before it integrates: also the assembly
             plausibility(_check_run_file(machine_file, grid), strict)
         elif kind == "sweep":
@@ -375,7 +376,15 @@ def run(
         )
     _print_phases(result)
     _print_peaks(result, top)
-    out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}")
+    flagged = sim.suspects
+    for s in flagged:
+        err.print(f"suspect: {s}", markup=False, highlight=False, soft_wrap=True)
+    note = (
+        f" ({len(flagged)} suspect: beyond every relief or stall force, not design loads)"
+        if flagged
+        else ""
+    )
+    out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}{note}")
     if plot is not None:
         from loadcalc.report.plotting import dig_cycle_figure
 

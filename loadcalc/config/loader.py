@@ -241,12 +241,16 @@ class LoadedRun:
     files: dict[str, str] = field(default_factory=dict)  # run, machine, operator, soil paths
 
     def plausibility(self) -> list[Issue]:
-        """Values of the inlined machine and soil outside their plausible ranges."""
-        from loadcalc.config.plausible import machine_warnings, soil_warnings
+        """Values of the run, its machine, operator and soil outside their plausible ranges."""
+        from loadcalc.config import plausible
 
-        out = machine_warnings(self.resolved["machine"], self.files.get("machine", ""))
+        out = plausible.run_warnings(self.resolved, str(self.run_file))
+        out += plausible.machine_warnings(self.resolved["machine"], self.files.get("machine", ""))
+        out += plausible.operator_warnings(
+            self.resolved["operator"], self.files.get("operator", "")
+        )
         if self.resolved.get("soil") is not None:
-            out += soil_warnings(self.resolved["soil"], self.files.get("soil", ""))
+            out += plausible.soil_warnings(self.resolved["soil"], self.files.get("soil", ""))
         return out
 
 

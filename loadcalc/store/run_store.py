@@ -17,7 +17,8 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
     /peaks (compound table: channel, kind, time, value, unit, phase, mechanism, then every
             concurrent channel; attr units: one entry per field)
     root attrs (:func:`write_root_attrs`): loadcalc_version, created_utc, inputs_sha256,
-            machine, config (the resolved run, YAML)
+            machine, config (the resolved run, YAML), suspect (the channels whose extreme no
+            relief or stall force allows, one line each: loadcalc.loads.suspect; empty when none)
 
 Every string, in attributes and in tables, is variable-length UTF-8 (:data:`TEXT`).
 
@@ -45,6 +46,7 @@ from loadcalc import __version__
 from loadcalc.analysis.reactions import body_mass_properties
 from loadcalc.loads.channels import Channels, channel_unit, tool_point
 from loadcalc.loads.peaks import PeakTable
+from loadcalc.loads.suspect import suspects
 from loadcalc.physics.soil.cutting import OUT_MEANING, OUT_NAMES, OUT_UNITS
 from loadcalc.pipeline.case import CaseResult
 from loadcalc.simulation.histories import TimeHistories
@@ -136,7 +138,13 @@ def table_in_memory(name: str, peaks: PeakTable, ch: Channels):
 def fill_results(f: h5py.File, result: CaseResult, config_yaml: str) -> None:
     """Every group, dataset and attribute of results.h5 (module docstring) into ``f``."""
     model, th, ch, peaks = result.model, result.histories, result.channels, result.peaks
-    write_root_attrs(f, run_inputs_sha256(config_yaml), model.machine.name, config=config_yaml)
+    write_root_attrs(
+        f,
+        run_inputs_sha256(config_yaml),
+        model.machine.name,
+        config=config_yaml,
+        suspect=[str(s) for s in suspects(model.machine, ch)],
+    )
     _ds(f, "time", th.t, "s")
     _write_bodies(f, model, th)
     _write_joints(f, model, th)

@@ -161,3 +161,50 @@ def test_overlapping_stop_blocks_are_refused_by_validate():
     finally:
         path.unlink(missing_ok=True)
     _one_line(result, "stops.dump.contact_angle_deg", "'rollback'", "overlap")
+
+
+def test_a_pressure_no_relief_allows_is_flagged_suspect(tmp_path):
+    """A 1 m² valve on the boom cycle drives the lift chamber to 11.7× the relief setting and
+    the pins to 8 MN: the run says so (stderr, one line per channel, and on its result line),
+    results.h5 records it; the shipped cycle has none (loadcalc.loads.suspect)."""
+    import h5py
+
+    run = str(ROOT / "configs" / "runs" / "boom_cycle.yaml")
+    big = "machine.hydraulics.functions.lift.valve_area=[0.0, 1.0, 1.0, 1.0]"
+    result = runner.invoke(app, ["run", run, "--set", big, "-o", str(tmp_path / "big")])
+    assert result.exit_code == 0, result.output
+    lines = [x for x in result.output.splitlines() if x.startswith("suspect: ")]
+    pressure = next(x for x in lines if "cylinder.lift.pressure_piston" in x)
+    assert "× the highest relief setting (28 MPa)" in pressure
+    assert any("joint.J3.resultant" in x for x in lines)
+    assert "suspect: beyond every" in result.output
+    with h5py.File(tmp_path / "big" / "results.h5", "r") as f:
+        recorded = [s.decode() if isinstance(s, bytes) else s for s in f.attrs["suspect"]]
+    assert [f"suspect: {s}" for s in recorded] == lines
+    result = runner.invoke(app, ["run", run, "-o", str(tmp_path / "nominal")])
+    assert result.exit_code == 0 and "suspect" not in result.output
+    with h5py.File(tmp_path / "nominal" / "results.h5", "r") as f:
+        assert len(f.attrs["suspect"]) == 0
+
+
+def test_the_suspect_bounds_against_the_circuit():
+    """The bounds come from the circuit: the highest relief setting (pump or port), the stall
+    force count·p·πD²/4 and the annulus intensification D²/(D² − d²), here against hand
+    values of the Powerllel loader's file."""
+    import math
+
+    from loadcalc.config.loader import load_machine, read_yaml
+    from loadcalc.loads.suspect import highest_relief, intensification, stall_forces
+
+    m = load_machine(ROOT / "configs" / "machines" / "powerllel_loader.yaml")
+    doc = read_yaml(ROOT / "configs" / "machines" / "powerllel_loader.yaml")  # YAML 1.2 floats
+    h = doc["hydraulics"]
+    settings = [h["pump"]["relief_pressure"]] + [
+        f["port_relief_pressure"] for f in h["functions"].values() if "port_relief_pressure" in f
+    ]
+    assert highest_relief(m) == max(settings)
+    for name, c in doc["cylinders"].items():
+        area = math.pi * c["bore"] ** 2 / 4.0
+        assert math.isclose(stall_forces(m)[name], c["count"] * max(settings) * area)
+        ratio = c["bore"] ** 2 / (c["bore"] ** 2 - c["rod_diameter"] ** 2)
+        assert math.isclose(intensification(m, name), ratio)

@@ -221,11 +221,83 @@ def test_an_implausible_value_is_said_and_strict_refuses_it(copied):
 
 
 def test_every_plausible_range_is_documented():
-    from loadcalc.config.plausible import MACHINE, SOIL
+    """docs/errors.md lists every range with its bounds, and every field without one with the
+    reason."""
+    from loadcalc.config import plausible as p
 
     text = (ROOT / "docs" / "errors.md").read_text()
-    for r in MACHINE + SOIL:
-        assert f"`{r.pattern}`" in text, r.pattern
+    for r in p.MACHINE + p.OPERATOR + p.SOIL + p.RUN:
+        assert f"`{r.pattern}` | {r.low:g} – {r.high:g} {r.unit} |" in text, r.pattern
+    for pattern, why in p.MACHINE_NO_RANGE + p.OPERATOR_NO_RANGE + p.RUN_NO_RANGE:
+        assert f"`{pattern}` | {why} |" in text, pattern
+
+
+def _number_fields(model, prefix=()):
+    """Every number field of a schema, as a dotted pattern ("*" for a name, key or index)."""
+    import types
+    import typing
+
+    from pydantic import BaseModel
+
+    def walk(ann, path):
+        origin, args = typing.get_origin(ann), typing.get_args(ann)
+        if origin is typing.Annotated:
+            yield from walk(args[0], path)
+        elif origin in (typing.Union, types.UnionType):
+            for a in args:
+                yield from walk(a, path)
+        elif isinstance(ann, type) and issubclass(ann, BaseModel):
+            for name, f in ann.model_fields.items():
+                yield from walk(f.annotation, (*path, name))
+        elif origin is dict:
+            yield from walk(args[1], (*path, "*"))
+        elif origin in (list, tuple):
+            for a in set(args) - {Ellipsis}:
+                yield from walk(a, (*path, "*"))
+        elif ann in (int, float):
+            yield ".".join(path)
+
+    return set(walk(model, prefix))
+
+
+def test_every_number_field_has_a_plausible_range_or_a_reason_for_none():
+    """Walk the schemas: each number field of the machine, operator, soil and run files is in
+    exactly one of its file's range table or no-range table (a new field without either fails
+    here)."""
+    from loadcalc.config import plausible as p
+    from loadcalc.config.machine import Machine
+    from loadcalc.config.operator import Operator
+    from loadcalc.config.run import Run
+    from loadcalc.config.soil import Soil
+
+    tables = [
+        (Machine, p.MACHINE, p.MACHINE_NO_RANGE),
+        (Operator, p.OPERATOR, p.OPERATOR_NO_RANGE),
+        (Soil, p.SOIL, ()),
+        (Run, p.RUN, p.RUN_NO_RANGE),
+    ]
+    for model, ranges, none in tables:
+        fields = _number_fields(model)
+        if model is Run:  # its machine, operator and soil are checked as their own files
+            fields = {f for f in fields if f.split(".")[0] not in ("machine", "operator", "soil")}
+        covered = [r.pattern for r in ranges] + [pattern for pattern, _ in none]
+        assert sorted(fields) == sorted(covered), (model.__name__, set(fields) ^ set(covered))
+
+
+def test_an_operator_and_a_run_value_out_of_range_are_said(copied):
+    """The run's own fields are checked too (the operator's as well, by the same table walk):
+    an rtol of 0.5 is a warning naming the run file and the field; --strict refuses it."""
+    run = copied / "pendulum_run.yaml"
+    result = runner.invoke(app, ["validate", str(run)])
+    assert result.exit_code == 0 and "warning" not in result.output, result.output
+    run.write_text(run.read_text() + "solver: {rtol: 0.5}\n")
+    result = runner.invoke(app, ["validate", str(run)])
+    warnings = [line for line in result.output.splitlines() if line.startswith("warning:")]
+    assert warnings == [
+        f"warning: {run}: solver.rtol: 0.5 - is outside the plausible range "
+        "1e-10–0.01 - for an integrator's relative tolerance"
+    ], result.output
+    _one_line_error(runner.invoke(app, ["validate", "--strict", str(run)]), "solver.rtol")
 
 
 def test_validate_checks_every_case_of_a_sweep(tmp_path):
