@@ -18,7 +18,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from loadcalc.cli.common import detail, err, fail, out, plausibility, status
+from loadcalc.cli.common import case_progress, detail, err, fail, out, plausibility, status
 from loadcalc.core.atomic import atomic_write
 from loadcalc.core.errors import AssemblyError, ConfigError, Issue, LoadcalcError
 
@@ -46,7 +46,8 @@ def validate(
     from loadcalc.config import loader, plausible
 
     try:
-        data = loader.read_yaml(machine_file)
+        with status(f"reading {machine_file}"):
+            data = loader.read_yaml(machine_file)
         kind = loader.file_kind(data)
         detail(f"{machine_file}: a {kind} file")
         if kind == "soil":
@@ -67,7 +68,8 @@ def validate(
             out.print("ok")
             return
         model = _model(machine_file)
-        problems = check_workspace(model, n=grid)
+        with status(f"checking the assembly over a {grid}-point grid of every stroke"):
+            problems = check_workspace(model, n=grid)
         plausibility(plausible.machine_warnings(data, str(machine_file)), strict)
     except AssemblyError as exc:
         fail(f"{machine_file}: {exc}")
@@ -399,9 +401,11 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     from loadcalc import api
     from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
 
-    loaded = api.load(run_file)
+    with status(f"reading {run_file} and the files it names"):
+        loaded = api.load(run_file)
     run = loaded.run
-    model = run_model(run)
+    with status("loading equations of motion (derived once per topology, then cached)"):
+        model = run_model(run)
     try:
         initial_state(model, run)
     except AssemblyError as exc:
@@ -409,7 +413,8 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
         raise ConfigError([Issue(str(run_file), "initial_pose", reason)]) from None
     except InitialStateError as exc:
         raise ConfigError([Issue(str(run_file), "", f"{exc}{_of_machine(loaded)}")]) from None
-    api.check_assembly(run_file, model, grid, loaded.files.get("machine", ""))
+    with status(f"checking the assembly over a {grid}-point grid of every stroke"):
+        api.check_assembly(run_file, model, grid, loaded.files.get("machine", ""))
     return loaded.plausibility()
 
 
@@ -418,12 +423,9 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
     values (types, ranges, cross-references), its machine's assembly over the strokes and its
     initial state; each problem names the sweep file and the case. Raises ConfigError with all
     of them; returns the plausibility warnings (each once)."""
-    from loadcalc import api
-    from loadcalc.config.loader import load_run, load_sweep
+    from loadcalc.config.loader import load_sweep
     from loadcalc.numeric.model import NumericModel
-    from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
     from loadcalc.sweep.expand import expand
-    from loadcalc.sweep.runner import case_sources
 
     spec = load_sweep(sweep_file)
     base = (sweep_file.resolve().parent / spec.base).resolve()
@@ -432,35 +434,51 @@ def _check_sweep_file(sweep_file: Path, grid: int = 9) -> list[Issue]:
     issues: list[Issue] = []
     warnings: dict[str, Issue] = {}
     models: dict[str, NumericModel] = {}
-    for case in expand(spec, sweep_file):
-        where = f"{sweep_file}: case {case.name}"
-        try:
-            loaded = load_run(
-                base,
-                references=case.references,
-                assignments=case.assignments,
-                source=case_sources(spec, sweep_file, case),
-            )
-            for w in loaded.plausibility():
-                warnings.setdefault(f"{w.file}{w.field}{w.reason}", w)
-            run = loaded.run
-            digest = run.machine.model_dump_json() + repr(run.load_points())
-            model = models.get(digest) or models.setdefault(digest, run_model(run))
-            initial_state(model, run)
-            api.check_assembly(Path(where), model, grid, loaded.files.get("machine", ""))
-        except ConfigError as exc:
-            issues += [
-                i if i.file.startswith(where) else Issue(f"{where} ({i.file})", i.field, i.reason)
-                for i in exc.issues
-            ]
-        except (AssemblyError, InitialStateError) as exc:
-            reason = str(exc).removeprefix("initial_pose: ") + _of_machine(loaded)
-            issues.append(Issue(where, "initial_pose", reason))
-        if len(issues) >= 20:
-            break
+    cases = expand(spec, sweep_file)
+    with case_progress("validating") as bar:
+        task = bar.add_task("validate", total=len(cases), last="")
+        for case in cases:
+            _check_case(spec, sweep_file, base, case, grid, models, issues, warnings)
+            bar.update(task, advance=1, last=case.name)
+            if len(issues) >= 20:
+                break
     if issues:
         raise ConfigError(issues)
     return list(warnings.values())
+
+
+def _check_case(spec, sweep_file: Path, base: Path, case, grid: int, models, issues, warnings):
+    """One sweep case as its worker would load it; its problems added to ``issues`` (named
+    through the sweep file and the case), its plausibility warnings to ``warnings``."""
+    from loadcalc import api
+    from loadcalc.config.loader import load_run
+    from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
+    from loadcalc.sweep.runner import case_sources
+
+    loaded = None
+    where = f"{sweep_file}: case {case.name}"
+    try:
+        loaded = load_run(
+            base,
+            references=case.references,
+            assignments=case.assignments,
+            source=case_sources(spec, sweep_file, case),
+        )
+        for w in loaded.plausibility():
+            warnings.setdefault(f"{w.file}{w.field}{w.reason}", w)
+        run = loaded.run
+        digest = run.machine.model_dump_json() + repr(run.load_points())
+        model = models.get(digest) or models.setdefault(digest, run_model(run))
+        initial_state(model, run)
+        api.check_assembly(Path(where), model, grid, loaded.files.get("machine", ""))
+    except ConfigError as exc:
+        issues += [
+            i if i.file.startswith(where) else Issue(f"{where} ({i.file})", i.field, i.reason)
+            for i in exc.issues
+        ]
+    except (AssemblyError, InitialStateError) as exc:
+        reason = str(exc).removeprefix("initial_pose: ") + _of_machine(loaded)
+        issues.append(Issue(where, "initial_pose", reason))
 
 
 def _of_machine(loaded) -> str:

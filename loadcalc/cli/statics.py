@@ -152,9 +152,15 @@ def loadcases(
     lift capacity, relief stall, static poses, each with its standard and design factor) and
     write the tables, HDF5, case files and loadcases.csv a sweep writes: compare, report and
     export read them as a sweep's."""
+    import signal
+
     from loadcalc import api
     from loadcalc.cli.common import case_progress, err
 
+    def stop(signum, frame):  # SIGTERM as Ctrl-C
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, stop)
     try:
         with case_progress("load cases") as bar:
             task = bar.add_task("loadcases", total=None, last="")
@@ -168,6 +174,13 @@ def loadcases(
         fail(str(exc))
     except OSError as exc:
         fail(f"{exc.filename or output}: cannot write results: {exc.strerror or exc}")
+    except KeyboardInterrupt:
+        message = (
+            f"{catalogue_file}: interrupted; the previous finished results in {output}, if "
+            "any, are kept: run it again"
+        )
+        err.print(message, markup=False, highlight=False, soft_wrap=True)
+        raise typer.Exit(130) from None
     table = Table(title=escape(f"{catalogue_file.name}: load cases (results before the factor)"))
     for col in ("case", "result", "unit", "what sets it"):
         table.add_column(col, justify="right" if col == "result" else "left")

@@ -18,7 +18,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from loadcalc.config.checks import check_machine, check_run
-from loadcalc.config.machine import Machine
+from loadcalc.config.machine import Machine, too_large
 from loadcalc.config.operator import Operator
 from loadcalc.config.run import Run
 from loadcalc.config.soil import Soil
@@ -188,6 +188,10 @@ def machine_from_data(data: Any, file: str) -> Machine:
     """Validate machine-file data (schema and cross-references), naming ``file`` in errors."""
     if not isinstance(data, dict):
         raise ConfigError([Issue(file, "", "expected a mapping at the top level")])
+    why = too_large(data)
+    if why:  # before its connectivity is walked
+        field, reason = why.split(": ", 1)
+        raise ConfigError([Issue(file, field, reason)])
     issues = []
     try:
         machine = Machine.model_validate(data)

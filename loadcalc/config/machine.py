@@ -279,6 +279,26 @@ class StopBlock(Strict):
         return 1.0 / (1.0 / column + 2.0 / plate)
 
 
+MAX_BODIES = 24  # four times the largest shipped linkage (6 bodies)
+MAX_CYLINDERS = 12
+
+
+def too_large(data) -> str | None:
+    """Why machine-file data is beyond the size a machine may have (None: it is not), checked
+    before anything else: the equations of motion grow about as the cube of the bodies (a
+    6-body loader with 2 cylinders derives in 3 s), so a machine beyond the bound would be
+    silent for many minutes and then of no use."""
+    if isinstance(data, dict):
+        for key, limit in (("bodies", MAX_BODIES), ("cylinders", MAX_CYLINDERS)):
+            given = data.get(key)
+            if isinstance(given, dict) and len(given) > limit:
+                return (
+                    f"{key}: {len(given)} {key}, more than the {limit} a machine may have "
+                    "(its equations of motion would take hours to derive)"
+                )
+    return None
+
+
 class Machine(Strict):
     """A planar linkage machine: the whole machine file."""
 
@@ -302,6 +322,14 @@ class Machine(Strict):
         description="named poses, each the pin-to-pin length of every cylinder [m] "
         "(`loadcalc kinematics --pose`, the figures); none: derived from the strokes",
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _size(cls, data):
+        why = too_large(data)
+        if why:
+            raise ValueError(why)
+        return data
 
     @model_validator(mode="after")
     def _poses(self) -> Machine:

@@ -208,3 +208,22 @@ def test_the_suspect_bounds_against_the_circuit():
         assert math.isclose(stall_forces(m)[name], c["count"] * max(settings) * area)
         ratio = c["bore"] ** 2 / (c["bore"] ** 2 - c["rod_diameter"] ** 2)
         assert math.isclose(intensification(m, name), ratio)
+
+
+def test_a_machine_too_large_to_derive_is_refused_at_once(tmp_path):
+    """206 bodies: refused by its size before its connectivity is walked or its equations
+    derived (which would take hours), naming the file and the field."""
+    machine = yaml.safe_load((ROOT / "configs" / "machines" / "powerllel_loader.yaml").read_text())
+    for i in range(200):
+        machine["bodies"][f"extra{i}"] = {
+            "mass": 10.0,
+            "inertia": 1.0,
+            "mass_centre": [0.0, 0.0],
+            "points": {"a": [0.0, 0.0]},
+        }
+    path = tmp_path / "big.yaml"
+    path.write_text(yaml.safe_dump(machine))
+    start = time.perf_counter()
+    result = runner.invoke(app, ["validate", str(path)])
+    _one_line(result, f"{path}: bodies: 206 bodies, more than the 24")
+    assert time.perf_counter() - start < 10.0

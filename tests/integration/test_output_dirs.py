@@ -263,3 +263,33 @@ def test_a_killed_report_leaves_the_previous_report_whole(tmp_path):
     assert {p.name: p.read_bytes() for p in figures.iterdir()} == before
     assert runner.invoke(app, args).exit_code == 0
     assert sorted(p.name for p in report.parent.iterdir()) == ["report.html", "report_files"]
+
+
+def test_an_interrupted_catalogue_says_so_and_keeps_the_finished_results(tmp_path):
+    """SIGINT to `loadcases` re-run into a finished catalogue: exit 130 with one line naming
+    the catalogue and saying the previous results are kept; they are, complete and readable."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    catalogue = ROOT / "configs" / "loadcases" / "zbar_loader.yaml"
+    out = tmp_path / "lc"
+    assert runner.invoke(app, ["loadcases", str(catalogue), "-o", str(out)]).exit_code == 0
+    before = (out / "extremes.csv").read_text()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "loadcalc", "loadcases", str(catalogue), "-o", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 120
+    while not (out / ".next" / "manifest.json").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)  # the first case is finished and recorded
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 130, stderr
+    assert f"{catalogue}: interrupted; the previous finished results" in stderr
+    assert "Traceback" not in stderr
+    assert (out / "extremes.csv").read_text() == before and not (out / ".next").exists()
+    assert runner.invoke(app, ["compare", str(out), str(out)]).exit_code == 0
