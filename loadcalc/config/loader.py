@@ -22,7 +22,7 @@ from loadcalc.config.machine import Machine, too_large
 from loadcalc.config.operator import Operator
 from loadcalc.config.run import Run
 from loadcalc.config.soil import Soil
-from loadcalc.config.strict import NOT_A_NUMBER
+from loadcalc.config.strict import PLACED
 from loadcalc.core.bounded import read_bounded
 from loadcalc.core.errors import ConfigError, Issue
 
@@ -156,7 +156,7 @@ def pydantic_issues(file: str, error: ValidationError, model=None) -> list[Issue
     for err in error.errors(include_url=False):
         loc = tuple(x for x in err["loc"] if not str(x).startswith("function-after"))
         msg = err["msg"].removeprefix("Value error, ")
-        if err["type"] == NOT_A_NUMBER:  # one issue per field, at its own place
+        if err["type"] == PLACED:  # one issue per field, at its own place
             for below, why in err["ctx"]["problems"]:
                 issues.append(Issue(file, _dotted(loc + tuple(below)), why))
             continue

@@ -22,7 +22,7 @@ from pydantic import (
 )
 
 from loadcalc.config.circuit import EndStop, Friction, Hydraulics
-from loadcalc.config.strict import Strict
+from loadcalc.config.strict import Strict, field_problems
 
 Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
 PointRef = Annotated[
@@ -348,5 +348,5 @@ class Machine(Strict):
                         f"{cyl.length_min}…{cyl.length_max} m"
                     )
         if problems:
-            raise ValueError("; ".join(problems))
+            raise field_problems(problems)
         return self

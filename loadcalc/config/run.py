@@ -10,7 +10,7 @@ from pydantic import Field, PositiveFloat, model_validator
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.config.soil import Soil
-from loadcalc.config.strict import Strict
+from loadcalc.config.strict import Strict, field_problems
 
 
 class Solver(Strict):
@@ -196,6 +196,13 @@ class Run(Strict):
                 f"output_interval: {samples:.3g} samples over {self.duration:g} s exceed "
                 f"limits.max_samples ({lim.max_samples:,}; raise it, or the interval)"
             )
+        servo = self.operator.servo
+        if servo is not None and self.duration / servo.sample_interval + 1.0 > lim.max_samples:
+            problems.append(
+                f"operator.servo.sample_interval: {servo.sample_interval:g} s makes "
+                f"{self.duration / servo.sample_interval + 1.0:.3g} reference samples over "
+                f"{self.duration:g} s, more than limits.max_samples ({lim.max_samples:,})"
+            )
         need = samples * BYTES_PER_SAMPLE
         if samples <= lim.max_samples and need > 0.5 * physical_memory():
             problems.append(
@@ -222,7 +229,7 @@ class Run(Strict):
                     f"({', '.join(body.points)})"
                 )
         if problems:
-            raise ValueError("; ".join(problems))
+            raise field_problems(problems)
         return self
 
     def load_points(self) -> tuple[tuple[str, str, str], ...]:

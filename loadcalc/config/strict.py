@@ -78,13 +78,24 @@ def _number_problem(value: Any) -> str | None:
     return None
 
 
-NOT_A_NUMBER = "not_a_number"  # the pydantic error type; ctx["problems"]: [(loc, reason)]
+PLACED = "placed_problems"  # the pydantic error type; ctx["problems"]: [(loc, reason)]
+
+
+def field_problems(problems: list[str]) -> PydanticCustomError:
+    """A section's cross-field problems, each ``"dotted.field: reason"``, as one error whose
+    context places each at its field (the loader names ``output_interval``, or ``--set`` when
+    an override set it, instead of the section)."""
+    located = []
+    for text in problems:
+        field, _, reason = text.partition(": ")
+        located.append((tuple(field.split(".")), reason) if reason else ((), text))
+    return PydanticCustomError(PLACED, "; ".join(problems), {"problems": located})
 
 
 class Strict(BaseModel):
     """A config section: extra keys rejected (with a close-match suggestion from the loader),
     frozen after validation, floats finite, no bool or text where a number belongs (a
-    ``not_a_number`` error whose context lists each field's place below the section and why,
+    ``placed_problems`` error whose context lists each field's place below the section and why,
     so the loader names ``bodies.boom.mass``, not ``bodies.boom``)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
@@ -101,5 +112,5 @@ class Strict(BaseModel):
                         problems.append(((name, *found[0]), found[1]))
             if problems:
                 text = "; ".join(f"{'.'.join(map(str, loc))}: {why}" for loc, why in problems)
-                raise PydanticCustomError(NOT_A_NUMBER, text, {"problems": problems})
+                raise PydanticCustomError(PLACED, text, {"problems": problems})
         return data

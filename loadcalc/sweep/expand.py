@@ -45,7 +45,9 @@ def _files(value: Any, root: Path, where: str, file: str) -> list[str]:
     return out
 
 
-def _block_cases(block: Block, k: int, root: Path, file: str) -> list[dict[str, Any]]:
+def _block_cases(
+    block: Block, k: int, root: Path, file: str, max_cases: int
+) -> list[dict[str, Any]]:
     where = f"parameters[{k}]"
     if block.grid:
         keys = list(block.grid)
@@ -74,6 +76,17 @@ def _block_cases(block: Block, k: int, root: Path, file: str) -> list[dict[str, 
         return [{key: values[key][i] for key in keys} for i in range(n)]
     if block.latin_hypercube:
         lhs = block.latin_hypercube
+        if lhs.samples > max_cases:  # before the samples are drawn
+            raise ConfigError(
+                [
+                    Issue(
+                        file,
+                        f"{where}.latin_hypercube.samples",
+                        f"{lhs.samples:,} samples, more than max_cases ({max_cases:,}; raise "
+                        "it on purpose)",
+                    )
+                ]
+            )
         keys = list(lhs.ranges)
         unit = qmc.LatinHypercube(d=len(keys), seed=lhs.seed).random(lhs.samples)
         lo = np.array([lhs.ranges[key][0] for key in keys])
@@ -113,7 +126,9 @@ def expand(sweep: Sweep, sweep_file: str | Path) -> list[Case]:
     """The sweep's cases in a fixed order (blocks multiplied in file order)."""
     root = Path(sweep_file).resolve().parent
     file = str(sweep_file)
-    blocks = [_block_cases(b, k, root, file) for k, b in enumerate(sweep.parameters)] or [[{}]]
+    blocks = [
+        _block_cases(b, k, root, file, sweep.max_cases) for k, b in enumerate(sweep.parameters)
+    ] or [[{}]]
     issues = [
         Issue(file, f"parameters[{k}]", "has no cases (an empty list of values?)")
         for k, b in enumerate(blocks)

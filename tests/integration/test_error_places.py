@@ -227,3 +227,42 @@ def test_a_machine_too_large_to_derive_is_refused_at_once(tmp_path):
     result = runner.invoke(app, ["validate", str(path)])
     _one_line(result, f"{path}: bodies: 206 bodies, more than the 24")
     assert time.perf_counter() - start < 10.0
+
+
+def test_a_latin_hypercube_beyond_max_cases_is_refused_before_it_is_drawn(tmp_path):
+    """10^12 samples would allocate terabytes before the case count is checked: refused from
+    the sample count, at once, naming the block."""
+    doc = {
+        "name": "huge",
+        "base": str(ROOT / "configs" / "runs" / "dig_table1.yaml"),
+        "parameters": [
+            {
+                "latin_hypercube": {
+                    "samples": 10**12,
+                    "seed": 1,
+                    "ranges": {"dig.pile_distance": [0.1, 0.3]},
+                }
+            }
+        ],
+    }
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(yaml.safe_dump(doc))
+    start = time.perf_counter()
+    result = runner.invoke(app, ["sweep", str(sweep), "-o", str(tmp_path / "out")])
+    _one_line(result, str(sweep), "parameters[0].latin_hypercube.samples", "max_cases")
+    assert time.perf_counter() - start < 10.0 and not (tmp_path / "out").exists()
+
+
+def test_a_servo_reference_table_beyond_max_samples_is_refused():
+    """A servo's reference tables are sized by duration / sample_interval: bounded by
+    limits.max_samples before they are made."""
+    run = ROOT / "configs" / "runs" / "backhoe_case3_servo.yaml"
+    result = runner.invoke(app, ["validate", str(run)], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    from loadcalc.config.loader import load_run
+    from loadcalc.core.errors import ConfigError
+
+    with pytest.raises(ConfigError) as caught:
+        load_run(run, ("operator.servo.sample_interval=1e-9",))
+    assert "operator.servo.sample_interval" in str(caught.value)
+    assert "limits.max_samples" in str(caught.value)
