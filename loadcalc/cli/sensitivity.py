@@ -169,6 +169,7 @@ def _run(run_sweep, spec, sweep_file: Path, workers: int, resume: bool):
             sweep_file.parent,
             workers=workers,
             resume=resume,
+            check_first=False,  # a variation the schema refuses is that variation's result
             on_case=lambda outcome, done, total: bar.update(task, completed=done, total=total),
         )
 

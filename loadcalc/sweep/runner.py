@@ -153,8 +153,13 @@ def run_sweep(
     on_case: Callable[[Outcome, int, int], None] | None = None,
     pool: bool | None = None,
     overwrite: bool = False,
+    check_first: bool = True,
 ) -> SweepSummary:
     """Run every pending case of ``sweep`` and write the sweep tables into ``out_dir``.
+
+    With ``check_first`` every pending case's inputs are validated before any runs
+    (:func:`check_cases`); without (a sensitivity study, whose variations loadcalc made), a
+    case the schema refuses is recorded as failed like any other.
 
     Local cases run in ``workers`` processes, or in this process when ``pool`` is False
     (default: a pool only for more than one worker). ``out_dir`` must be new, empty or
@@ -180,7 +185,8 @@ def run_sweep(
     files = tables + ["cases.csv"] + [f"cases/{c.name}.h5" for c in cases]
     if sweep.histories:
         files += [f"cases/{c.name}/{n}" for c in cases for n in ("results.h5", "peaks.csv")]
-    check_cases(sweep, sweep_file, base, [c for c in cases if c.name not in _done(manifest)])
+    if check_first:
+        check_cases(sweep, sweep_file, base, [c for c in cases if c.name not in _done(manifest)])
     # a directory with a sweep manifest is loadcalc's (sweeps written before the marker too)
     owned = overwrite or store.read_manifest(out_dir) is not None
     work = claim(out_dir, "sweep", files, overwrite=owned, fresh=manifest is None, field="--output")
