@@ -191,20 +191,22 @@ class Run(Strict):
                 f"({self.duration:g} s): one sample, every peak at t = 0"
             )
         samples = self.duration / self.output_interval + 1.0
-        if samples > lim.max_samples:
+        too_long = self.duration > lim.max_duration  # the sample counts follow from it
+        if samples > lim.max_samples and not too_long:
             problems.append(
                 f"output_interval: {samples:.3g} samples over {self.duration:g} s exceed "
                 f"limits.max_samples ({lim.max_samples:,}; raise it, or the interval)"
             )
         servo = self.operator.servo
-        if servo is not None and self.duration / servo.sample_interval + 1.0 > lim.max_samples:
+        servo_samples = self.duration / servo.sample_interval + 1.0 if servo else 0.0
+        if servo_samples > lim.max_samples and not too_long:
             problems.append(
                 f"operator.servo.sample_interval: {servo.sample_interval:g} s makes "
-                f"{self.duration / servo.sample_interval + 1.0:.3g} reference samples over "
+                f"{servo_samples:.3g} reference samples over "
                 f"{self.duration:g} s, more than limits.max_samples ({lim.max_samples:,})"
             )
         need = samples * BYTES_PER_SAMPLE
-        if samples <= lim.max_samples and need > 0.5 * physical_memory():
+        if samples <= lim.max_samples and not too_long and need > 0.5 * physical_memory():
             problems.append(
                 f"output_interval: {samples:.3g} samples need about {need / 2**30:.3g} GiB, "
                 f"more than half of this machine's {physical_memory() / 2**30:.3g} GiB"
