@@ -1,0 +1,232 @@
+"""A flexible member reduced to a few elastic coordinates: an Euler–Bernoulli beam model
+assembled in-house and reduced by Craig–Bampton, clamped at its root (docs/flexible.md).
+
+The member lies along its chord from its root point A (x = 0) to its tip point B (x = L) in
+the body frame; its sections follow one another from the root (bending stiffness EI [N·m²],
+axial stiffness EA [N], mass per length μ [kg/m]). The beam model has Hermite cubic elements
+in bending and linear ones in extension (3 dofs a node: u along the chord, w across it [m],
+θ [rad]); the element matrices are the textbook ones (Przemieniecki, *Theory of Matrix
+Structural Analysis*, 1968, §5 and §11):
+
+    bending  k = EI/l³ [[12, 6l, −12, 6l], [6l, 4l², −6l, 2l²], …],
+             m = μl/420 [[156, 22l, 54, −13l], [22l, 4l², 13l, −3l²], …]
+    axial    k = EA/l [[1, −1], [−1, 1]],  m = μl/6 [[2, 1], [1, 2]].
+
+The root node is clamped: the body's frame carries the member's rigid motion (a floating frame
+of reference with clamped modes, as Adams' flexible bodies and Exudyn's
+``ObjectFFRFreducedOrder`` do). The interface points (the pins on the member: the tip, a
+cylinder's eye) keep their u and w as coordinates; Craig–Bampton's constraint modes are the
+static shapes for a unit displacement of each (the others held), so a static pin load is
+represented exactly, and a few fixed-interface normal modes carry the member's own vibration:
+
+    x = [Ψ Φ] q,   Ψ = −K_ii⁻¹ K_ib,   K_ii Φ = M_ii Φ Ω².
+
+The reduced mass and stiffness are M = Tᵀ M T and K = Tᵀ K T, T = [Ψ Φ] on every node's dofs.
+
+Pure: sections and points in, the reduced model out (no I/O, no symbols).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Section:
+    """A stretch of the member with one cross-section."""
+
+    length: float  # [m]
+    bending_stiffness: float  # EI [N·m²]
+    axial_stiffness: float  # EA [N]
+    mass_per_length: float  # μ [kg/m]
+
+
+@dataclass(frozen=True)
+class ReducedMember:
+    """The member's beam model and its Craig–Bampton reduction (clamped at the root)."""
+
+    nodes: np.ndarray  # (n_nodes,) positions along the chord [m], the root first
+    interfaces: tuple[int, ...]  # node index of each interface point
+    shapes: np.ndarray  # (3·n_nodes, n_q): [u, w, θ] of every node per elastic coordinate
+    mass: np.ndarray  # (n_q, n_q) reduced mass [kg, kg·m, …]
+    stiffness: np.ndarray  # (n_q, n_q) reduced stiffness [N/m, …]
+    beam_mass: np.ndarray  # (3·n_nodes, 3·n_nodes) the beam model's mass, root included
+    beam_stiffness: np.ndarray  # (3·n_nodes, 3·n_nodes) its stiffness
+    element_mass_per_length: np.ndarray  # (n_nodes − 1,) μ of every element [kg/m]
+
+    @property
+    def n_q(self) -> int:
+        return self.shapes.shape[1]
+
+    def displacement(self, node: int) -> np.ndarray:
+        """(2, n_q): the (u, w) displacement of ``node`` per elastic coordinate [m per unit]."""
+        return self.shapes[3 * node : 3 * node + 2]
+
+
+def _element(ln: float, s: Section) -> tuple[np.ndarray, np.ndarray]:
+    """The 6×6 stiffness and consistent mass of one element, dofs (u1, w1, θ1, u2, w2, θ2)."""
+    k, m = np.zeros((6, 6)), np.zeros((6, 6))
+    ax = [0, 3]
+    k[np.ix_(ax, ax)] = s.axial_stiffness / ln * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    m[np.ix_(ax, ax)] = s.mass_per_length * ln / 6.0 * np.array([[2.0, 1.0], [1.0, 2.0]])
+    bend = [1, 2, 4, 5]
+    k[np.ix_(bend, bend)] = (
+        s.bending_stiffness
+        / ln**3
+        * np.array(
+            [
+                [12.0, 6 * ln, -12.0, 6 * ln],
+                [6 * ln, 4 * ln * ln, -6 * ln, 2 * ln * ln],
+                [-12.0, -6 * ln, 12.0, -6 * ln],
+                [6 * ln, 2 * ln * ln, -6 * ln, 4 * ln * ln],
+            ]
+        )
+    )
+    m[np.ix_(bend, bend)] = (
+        s.mass_per_length
+        * ln
+        / 420.0
+        * np.array(
+            [
+                [156.0, 22 * ln, 54.0, -13 * ln],
+                [22 * ln, 4 * ln * ln, 13 * ln, -3 * ln * ln],
+                [54.0, 13 * ln, 156.0, -22 * ln],
+                [-13 * ln, -3 * ln * ln, -22 * ln, 4 * ln * ln],
+            ]
+        )
+    )
+    return k, m
+
+
+def mesh(sections: tuple[Section, ...], points: tuple[float, ...], per_metre: float = 2.0):
+    """Node positions [m] and the section of every element: a node at each section boundary
+    and each interface point, elements no longer than 1/per_metre between them."""
+    edges = np.concatenate([[0.0], np.cumsum([s.length for s in sections])])
+    length = float(edges[-1])
+    for x in points:
+        if not 0.0 < x <= length * (1.0 + 1e-12):
+            raise ValueError(f"point at {x:g} m is not on the member (0 < x ≤ {length:g} m)")
+    fixed = np.unique(np.concatenate([edges, np.clip(points, 0.0, length)]))
+    nodes = [0.0]
+    for a, b in zip(fixed[:-1], fixed[1:], strict=True):
+        n = max(1, int(np.ceil((b - a) * per_metre)))
+        nodes += list(np.linspace(a, b, n + 1)[1:])
+    nodes = np.array(nodes)
+    mids = 0.5 * (nodes[:-1] + nodes[1:])
+    which = np.searchsorted(edges[1:], mids)
+    return nodes, [sections[min(i, len(sections) - 1)] for i in which]
+
+
+def assemble(nodes: np.ndarray, element_sections) -> tuple[np.ndarray, np.ndarray]:
+    """The beam model's stiffness and mass over every node's (u, w, θ)."""
+    n = 3 * len(nodes)
+    k, m = np.zeros((n, n)), np.zeros((n, n))
+    for e, s in enumerate(element_sections):
+        ke, me = _element(float(nodes[e + 1] - nodes[e]), s)
+        dofs = slice(3 * e, 3 * e + 6)
+        k[dofs, dofs] += ke
+        m[dofs, dofs] += me
+    return k, m
+
+
+def reduce(
+    sections: tuple[Section, ...],
+    interface_points: tuple[float, ...],
+    n_modes: int = 2,
+    per_metre: float = 2.0,
+) -> ReducedMember:
+    """The Craig–Bampton model of the member clamped at its root: the (u, w) of each interface
+    point (positions along the chord [m]; the tip among them, as a rule) and ``n_modes``
+    fixed-interface normal modes as its elastic coordinates."""
+    from scipy.linalg import eigh
+
+    nodes, secs = mesh(sections, interface_points, per_metre)
+    k, m = assemble(nodes, secs)
+    at = [int(np.argmin(np.abs(nodes - x))) for x in interface_points]
+    boundary = [d for i in at for d in (3 * i, 3 * i + 1)]
+    inner = [d for d in range(3, 3 * len(nodes)) if d not in boundary]
+    kii, kib = k[np.ix_(inner, inner)], k[np.ix_(inner, boundary)]
+    psi = -np.linalg.solve(kii, kib)
+    _, phi = eigh(kii, m[np.ix_(inner, inner)], subset_by_index=[0, max(0, n_modes - 1)])
+    phi = phi[:, :n_modes]
+    t = np.zeros((3 * len(nodes), len(boundary) + n_modes))
+    t[boundary, : len(boundary)] = np.eye(len(boundary))
+    t[np.ix_(inner, range(len(boundary)))] = psi
+    t[np.ix_(inner, range(len(boundary), len(boundary) + n_modes))] = phi
+    mu = np.array([sec.mass_per_length for sec in secs])
+    return ReducedMember(nodes, tuple(at), t, t.T @ m @ t, t.T @ k @ t, m, k, mu)
+
+
+def fields(member: ReducedMember, x: np.ndarray) -> np.ndarray:
+    """The local position z = (x + u) + i·w of the material points at ``x`` [m] per column of
+    [1; q] (the chord, then each elastic coordinate): (len(x), 1 + n_q) complex, from the
+    element interpolation (linear in u, Hermite cubic in w)."""
+    nodes = member.nodes
+    full = np.hstack([np.zeros((member.shapes.shape[0], 1)), member.shapes])
+    full[0::3, 0] = nodes  # the chord: u = x, exactly linear
+    e = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, len(nodes) - 2)
+    ln = nodes[e + 1] - nodes[e]
+    xi = (x - nodes[e]) / ln
+    h = np.stack(
+        [1 - 3 * xi**2 + 2 * xi**3, xi - 2 * xi**2 + xi**3, 3 * xi**2 - 2 * xi**3, xi**3 - xi**2]
+    )
+    u = (1 - xi)[:, None] * full[3 * e] + xi[:, None] * full[3 * e + 3]
+    w = (
+        h[0][:, None] * full[3 * e + 1]
+        + (h[1] * ln)[:, None] * full[3 * e + 2]
+        + h[2][:, None] * full[3 * e + 4]
+        + (h[3] * ln)[:, None] * full[3 * e + 5]
+    )
+    return u + 1j * w
+
+
+def local_moments(member: ReducedMember) -> tuple[float, np.ndarray, np.ndarray]:
+    """The inertia of the member in its frame as functions of the elastic coordinates q: a
+    material point's local position is z(x) = Z(x)·[1; q] (:func:`fields`), and the member's
+    kinetic energy and gravity in any motion depend only on
+
+        m = ∫μ dx,   F = ∫μ Z dx  (1 + n_q,),   C = ∫μ Z̄ᵀ Z dx  (Hermitian),
+
+    C's real part being ∫μ PᵀP and its imaginary part the gyroscopic ∫μ PᵀJP of the real
+    2 × (1 + n_q) form P. Four-point Gauss
+    on every element: exact for the interpolation (degree ≤ 6)."""
+    g, wg = np.polynomial.legendre.leggauss(4)
+    nodes = member.nodes
+    total, first = 0.0, 0.0
+    second = 0.0
+    for e in range(len(nodes) - 1):
+        a, b = nodes[e], nodes[e + 1]
+        x = 0.5 * (a + b) + 0.5 * (b - a) * g
+        wts = 0.5 * (b - a) * wg * member.element_mass_per_length[e]
+        z = fields(member, x)
+        total += float(wts.sum())
+        first = first + wts @ z
+        second = second + (z.conj().T * wts) @ z
+    return total, np.asarray(first), np.asarray(second)
+
+
+def equivalent_particles(
+    total: float, first: np.ndarray, second: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Point masses with the member's mass, first and second moments (:func:`local_moments`)
+    exactly, so its kinetic energy and gravity in every motion are the member's: the mean
+    position μ = F/m and the covariance Σ = C/m − μ̄μᵀ (Hermitian, positive semi-definite)
+    give 2r points μ ± √r·√λ_j·v_j (r = rank Σ), each of mass m/(2r) (a sigma-point set).
+    Returns (masses (2r,), local position rows (2r, 2, 1 + n_q)): point k's local position is
+    rows[k] @ [1; q]."""
+    mu = first / total
+    cov = second / total - np.outer(mu.conj(), mu)
+    cov = 0.5 * (cov + cov.conj().T)
+    lam, vec = np.linalg.eigh(cov)
+    keep = lam > 1e-12 * max(lam.max(), 1e-300)
+    lam, vec = lam[keep], vec[:, keep]
+    r = len(lam)
+    points = []
+    for j in range(r):
+        d = np.sqrt(r * lam[j]) * vec[:, j].conj()
+        points += [mu + d, mu - d]
+    z = np.array(points)
+    rows = np.stack([z.real, z.imag], axis=1)
+    return np.full(2 * r, total / (2 * r)), rows
