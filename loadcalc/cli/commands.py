@@ -25,11 +25,45 @@ from loadcalc.core.errors import AssemblyError, ConfigError, Issue, LoadcalcErro
 
 def _model(path: Path):
     from loadcalc.config.loader import load_machine
+
+    return _model_of(load_machine(path))
+
+
+def _model_of(machine):
     from loadcalc.numeric.model import NumericModel
 
-    machine = load_machine(path)
     with status("loading equations of motion (derived once per topology, then cached)"):
         return NumericModel(machine)
+
+
+def _as_rigid(machine):
+    """The machine with its flexible members taken as rigid (for its assembly check)."""
+    bodies = {n: b.model_copy(update={"flexible": None}) for n, b in machine.bodies.items()}
+    return machine.model_copy(update={"bodies": bodies})
+
+
+def _print_members(machine, names) -> None:
+    """One line per flexible member: its elastic coordinates, its clamped-root frequencies, its
+    damping and its tip's static compliance."""
+    import numpy as np
+
+    from loadcalc.mechanics.flexible_member import machine_member
+
+    for name in names:
+        m = machine_member(machine, name)
+        tip = m.point_shapes[machine.bodies[name].flexible.tip]
+        across = np.array([-m.axis[1], m.axis[0]]) @ tip
+        compliance = float(across @ np.linalg.solve(m.reduced.stiffness, across))
+        bend = ", ".join(f"{f:.3g}" for f in m.bending_frequencies())
+        axial = ", ".join(f"{f:.3g}" for f in m.axial_frequencies())
+        out.print(
+            f"bodies.{name}: flexible member, {m.reduced.n_q} elastic coordinates; bending "
+            f"{bend} Hz, axial {axial} Hz (root clamped); damping β = {m.damping:.3g} s; tip "
+            f"compliance across the chord {compliance:.3g} m/N",
+            markup=False,
+            highlight=False,
+            soft_wrap=True,
+        )
 
 
 def validate(
@@ -67,7 +101,12 @@ def validate(
         if kind in ("soil", "operator", "run", "sweep", "catalogue"):
             out.print("ok")
             return
-        model = _model(machine_file)
+        machine = loader.load_machine(machine_file)
+        flexible = [n for n, b in machine.bodies.items() if b.flexible is not None]
+        if flexible:  # the member models; the linkage's assembly as rigid
+            _print_members(machine, flexible)
+            machine = _as_rigid(machine)
+        model = _model_of(machine)
         with status(f"checking the assembly over a {grid}-point grid of every stroke"):
             problems = check_workspace(model, n=grid)
         plausibility(plausible.machine_warnings(data, str(machine_file)), strict)

@@ -133,7 +133,7 @@ def load_catalogue(path: str | Path) -> tuple[Catalogue, Machine, dict]:
     """(catalogue, its machine, the machine file's data) from a catalogue file; ConfigError
     naming the file and the field on bad input (a static case's pose checked against the
     machine's cylinders and poses)."""
-    from loadcalc.config.loader import machine_from_data, parse_model, read_yaml
+    from loadcalc.config.loader import machine_from_data, parse_model, read_yaml, rigid_only
 
     path = Path(path)
     cat = parse_model(Catalogue, read_yaml(path), str(path))
@@ -142,6 +142,8 @@ def load_catalogue(path: str | Path) -> tuple[Catalogue, Machine, dict]:
         raise ConfigError([Issue(str(path), "machine", f"file not found: {cat.machine}")])
     data = read_yaml(machine_file)
     machine = machine_from_data(data, str(machine_file))
+    if rigid_only(machine, str(machine_file)):
+        raise ConfigError(rigid_only(machine, str(machine_file)))
     issues = []
     for k, case in enumerate(cat.cases):
         if isinstance(case.pose, str) and case.pose not in machine.poses:

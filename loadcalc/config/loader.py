@@ -203,6 +203,23 @@ def machine_from_data(data: Any, file: str) -> Machine:
     return machine
 
 
+RIGID_ONLY = (
+    "the equations of motion do not include flexible members yet (docs/flexible.md: the "
+    "member model is checked, its coupling to the linkage is the next step); remove the "
+    "section to analyse the machine as rigid"
+)
+
+
+def rigid_only(machine: Machine, file: str) -> list[Issue]:
+    """A problem for each flexible body of a machine that is to be simulated or solved
+    (``validate`` of a machine file reports the members instead)."""
+    return [
+        Issue(file, f"bodies.{name}.flexible", RIGID_ONLY)
+        for name, body in machine.bodies.items()
+        if body.flexible is not None
+    ]
+
+
 def load_sweep(path: str | Path):
     """Load and check a sweep file (schema; its cases are expanded by loadcalc.sweep)."""
     from loadcalc.config.sweep import Sweep
@@ -343,6 +360,7 @@ def _validated_run(doc: dict, run_file: Path, files: dict[str, str], blame: dict
         found = pydantic_issues(str(run_file), exc, Run)
         raise ConfigError(_blamed(found, run_file, files, blame)) from None
     issues += check_run(run, files)
+    issues += _via(run_file, "machine", rigid_only(run.machine, files["machine"]))
     if issues:
         raise ConfigError(_blamed(issues, run_file, files, blame))
     return run

@@ -12,6 +12,7 @@ gathers every problem before reporting.
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Literal
 
 from pydantic import (
@@ -45,8 +46,39 @@ class Ground(Strict):
     )
 
 
+class MemberSection(Strict):
+    """A stretch of a flexible member with one cross-section (docs/flexible.md)."""
+
+    length: PositiveFloat = Field(description="length along the member's chord [m]")
+    bending_stiffness: PositiveFloat = Field(description="E·I in the working plane [N·m²]")
+    axial_stiffness: PositiveFloat = Field(description="E·A [N]")
+    mass_per_length: PositiveFloat = Field(description="structural mass per length μ [kg/m]")
+
+
+class FlexibleMember(Strict):
+    """The body's member as an Euler–Bernoulli beam along its chord from ``root`` (clamped to
+    the body's frame) to ``tip``, reduced by Craig–Bampton to the (u, w) of every jointed point
+    on it and ``modes`` fixed-interface modes (docs/flexible.md). The member's structural mass
+    (∫μ) is part of the body's ``mass``; the rest moves with the body's frame."""
+
+    root: Name = Field(description="point of the body where the member is clamped")
+    tip: Name = Field(description="point of the body at the member's far end")
+    sections: list[MemberSection] = Field(
+        min_length=1, description="the member's sections from the root; lengths sum to the chord"
+    )
+    modes: int = Field(default=2, ge=0, le=6, description="fixed-interface normal modes [-]")
+    damping_ratio: float = Field(
+        default=0.01,
+        ge=0.0,
+        le=0.2,
+        description="structural damping: D = β·K, stiffness-proportional, with β = 2ζ/ω₁ so "
+        "that the first bending mode has this damping ratio ζ [-] ([H]: ≤ 1 %)",
+    )
+
+
 class Body(Strict):
-    """A rigid body of the linkage; its frame is fixed to it, points given in that frame."""
+    """A body of the linkage; its frame is fixed to it, points given in that frame. A body with
+    ``flexible`` bends along its member (docs/flexible.md)."""
 
     mass: PositiveFloat = Field(description="mass [kg]")
     inertia: PositiveFloat = Field(
@@ -59,6 +91,38 @@ class Body(Strict):
         description="orientation of the body frame in the ground frame at the design pose, "
         "where assembly starts [rad]",
     )
+    flexible: FlexibleMember | None = Field(
+        default=None, description="the body's member bends (none: rigid)"
+    )
+
+    @model_validator(mode="after")
+    def _member(self) -> Body:
+        f = self.flexible
+        if f is None:
+            return self
+        problems = [
+            f"flexible.{key}: '{name}' is not a point of the body ({', '.join(self.points)})"
+            for key, name in (("root", f.root), ("tip", f.tip))
+            if name not in self.points
+        ]
+        if problems:
+            raise field_problems(problems)
+        chord = math.dist(self.points[f.root], self.points[f.tip])
+        given = sum(s.length for s in f.sections)
+        if abs(given - chord) > 1e-3 * max(chord, 1.0):
+            problems.append(
+                f"flexible.sections: lengths sum to {given:g} m, the chord from {f.root} to "
+                f"{f.tip} is {chord:.6g} m"
+            )
+        structural = sum(s.length * s.mass_per_length for s in f.sections)
+        if structural > self.mass * (1.0 + 1e-9):
+            problems.append(
+                f"flexible.sections: the member's mass ∫μ = {structural:.6g} kg exceeds the "
+                f"body's mass {self.mass:g} kg (the member is part of the body)"
+            )
+        if problems:
+            raise field_problems(problems)
+        return self
 
 
 class Joint(Strict):

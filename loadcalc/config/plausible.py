@@ -109,6 +109,14 @@ MACHINE = (
     Range(
         "hydraulics.functions.*.makeup_conductance", 1.0e-12, 1.0e-7, "m³/(s·Pa)", "a make-up valve"
     ),
+    Range("bodies.*.flexible.sections.*.length", 0.05, 20.0, "m", "a member's section"),
+    Range(
+        "bodies.*.flexible.sections.*.bending_stiffness", 1.0e5, 1.0e12, "N·m²", "a steel member"
+    ),
+    Range("bodies.*.flexible.sections.*.axial_stiffness", 1.0e7, 1.0e12, "N", "a steel member"),
+    Range("bodies.*.flexible.sections.*.mass_per_length", 5.0, 5000.0, "kg/m", "a steel member"),
+    Range("bodies.*.flexible.modes", 0, 6, "-", "fixed-interface modes kept"),
+    Range("bodies.*.flexible.damping_ratio", 0.0, 0.05, "-", "steel structural damping"),
     Range("vehicle.operating_mass", 2000.0, 7.0e4, "kg", "a 2–60 t loader"),
     # a 2–60 t loader less its linkage (the chassis: about 70 % of the operating mass)
     Range("vehicle.mass", 1000.0, 5.0e4, "kg", "a vehicle without its linkage"),

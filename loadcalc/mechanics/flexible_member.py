@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+MERGE = 1e-3  # [m]: points and section boundaries closer than this share a node
+
 
 @dataclass(frozen=True)
 class Section:
@@ -102,13 +104,19 @@ def _element(ln: float, s: Section) -> tuple[np.ndarray, np.ndarray]:
 
 def mesh(sections: tuple[Section, ...], points: tuple[float, ...], per_metre: float = 2.0):
     """Node positions [m] and the section of every element: a node at each section boundary
-    and each interface point, elements no longer than 1/per_metre between them."""
+    and each of ``points`` (positions along the chord), elements no longer than 1/per_metre
+    between them."""
     edges = np.concatenate([[0.0], np.cumsum([s.length for s in sections])])
     length = float(edges[-1])
     for x in points:
-        if not 0.0 < x <= length * (1.0 + 1e-12):
-            raise ValueError(f"point at {x:g} m is not on the member (0 < x ≤ {length:g} m)")
-    fixed = np.unique(np.concatenate([edges, np.clip(points, 0.0, length)]))
+        if not 0.0 <= x <= length * (1.0 + 1e-12):
+            raise ValueError(f"point at {x:g} m is not on the member (0 ≤ x ≤ {length:g} m)")
+    fixed = []
+    for x in np.unique(np.concatenate([edges, np.clip(points, 0.0, length)])):
+        if not fixed or x - fixed[-1] > MERGE:  # points closer than MERGE share a node
+            fixed.append(float(x))
+    fixed[-1] = length
+    fixed = np.array(fixed)
     nodes = [0.0]
     for a, b in zip(fixed[:-1], fixed[1:], strict=True):
         n = max(1, int(np.ceil((b - a) * per_metre)))
@@ -136,13 +144,17 @@ def reduce(
     interface_points: tuple[float, ...],
     n_modes: int = 2,
     per_metre: float = 2.0,
+    other_points: tuple[float, ...] = (),
 ) -> ReducedMember:
     """The Craig–Bampton model of the member clamped at its root: the (u, w) of each interface
-    point (positions along the chord [m]; the tip among them, as a rule) and ``n_modes``
-    fixed-interface normal modes as its elastic coordinates."""
+    point (positions along the chord [m], 0 < x ≤ L; the tip among them, as a rule) and
+    ``n_modes`` fixed-interface normal modes as its elastic coordinates; ``other_points`` get
+    nodes too (points that follow the member without being interfaces)."""
     from scipy.linalg import eigh
 
-    nodes, secs = mesh(sections, interface_points, per_metre)
+    if any(x <= 0.0 for x in interface_points):
+        raise ValueError("an interface point must lie beyond the clamped root (x > 0)")
+    nodes, secs = mesh(sections, tuple(interface_points) + tuple(other_points), per_metre)
     k, m = assemble(nodes, secs)
     at = [int(np.argmin(np.abs(nodes - x))) for x in interface_points]
     boundary = [d for i in at for d in (3 * i, 3 * i + 1)]
@@ -230,3 +242,89 @@ def equivalent_particles(
     z = np.array(points)
     rows = np.stack([z.real, z.imag], axis=1)
     return np.full(2 * r, total / (2 * r)), rows
+
+
+@dataclass(frozen=True)
+class BodyMember:
+    """A flexible body's member in the body's frame: its reduced model, where its points are
+    on it and how they move with its elastic coordinates."""
+
+    reduced: ReducedMember
+    root: np.ndarray  # (2,) the root point, body frame [m]
+    axis: np.ndarray  # (2,) unit vector along the chord, body frame
+    point_shapes: dict[str, np.ndarray]  # point → (2, n_q) displacement per coordinate, body frame
+    damping: float  # β of D = β·K [s]
+
+    def bending_frequencies(self) -> np.ndarray:
+        """Clamped-root frequencies [Hz] of the modes that are mostly transverse, ascending."""
+        return self._frequencies(transverse=True)
+
+    def axial_frequencies(self) -> np.ndarray:
+        """Clamped-root frequencies [Hz] of the modes that are mostly axial, ascending."""
+        return self._frequencies(transverse=False)
+
+    def _frequencies(self, transverse: bool) -> np.ndarray:
+        from scipy.linalg import eigh
+
+        w2, vec = eigh(self.reduced.stiffness, self.reduced.mass)
+        out = []
+        for k in range(len(w2)):
+            x = self.reduced.shapes @ vec[:, k]
+            bending = np.linalg.norm(x[1::3]) > np.linalg.norm(x[0::3])
+            if bending == transverse:
+                out.append(np.sqrt(max(w2[k], 0.0)) / (2.0 * np.pi))
+        return np.array(out)
+
+
+def body_member(
+    points: dict[str, tuple[float, float]],
+    root: str,
+    tip: str,
+    sections: tuple[Section, ...],
+    jointed: tuple[str, ...],
+    n_modes: int,
+    damping_ratio: float,
+) -> BodyMember:
+    """The member of a flexible body from its points (body frame [m]): the chord from ``root``
+    to ``tip``; every point projected on it (station s along, offset d across) moves with the
+    cross-section at s, by (u − θ·d, w) in the chord's axes; the ``jointed`` points (pins and
+    cylinder eyes) beyond the root are the interfaces. A point behind the root moves with the
+    frame; one beyond the tip with the tip's section. β = 2ζ/ω₁ of the first bending mode."""
+    a, b = np.asarray(points[root], float), np.asarray(points[tip], float)
+    length = float(np.linalg.norm(b - a))
+    e = (b - a) / length
+    n = np.array([-e[1], e[0]])
+    station = {p: float(np.clip((np.asarray(xy) - a) @ e, 0.0, length)) for p, xy in points.items()}
+    offset = {p: float((np.asarray(xy) - a) @ n) for p, xy in points.items()}
+    interfaces = sorted({round(station[p], 9) for p in jointed if p != root and station[p] > 1e-9})
+    others = sorted({round(station[p], 9) for p in points} - set(interfaces) - {0.0})
+    reduced = reduce(sections, tuple(interfaces), n_modes, other_points=tuple(others))
+    shapes = {}
+    for p in points:
+        node = int(np.argmin(np.abs(reduced.nodes - station[p])))
+        u, w, th = reduced.shapes[3 * node : 3 * node + 3]
+        along, across = u - th * offset[p], w
+        shapes[p] = np.outer(e, along) + np.outer(n, across)
+    member = BodyMember(reduced, a, e, shapes, 0.0)
+    first = member.bending_frequencies()
+    beta = 2.0 * damping_ratio / (2.0 * np.pi * first[0]) if len(first) else 0.0
+    return BodyMember(reduced, a, e, shapes, float(beta))
+
+
+def machine_member(machine, name: str) -> BodyMember:
+    """The member of the flexible body ``name`` of a machine (config.machine.Machine): its
+    interfaces are the body's points that joints, cylinder ends and stop pads load."""
+    body = machine.bodies[name]
+    f = body.flexible
+    refs = [r for j in machine.joints.values() for r in j.between]
+    refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
+    jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
+    jointed |= {s.pad for s in machine.stops.values() if s.body == name}
+    sections = tuple(
+        Section(s.length, s.bending_stiffness, s.axial_stiffness, s.mass_per_length)
+        for s in f.sections
+    )
+    points = {p: tuple(xy) for p, xy in body.points.items()}
+    return body_member(
+        points, f.root, f.tip, sections, tuple(sorted(jointed)), f.modes, f.damping_ratio
+    )

@@ -1,0 +1,111 @@
+"""A flexible member in a machine file: its schema and checks, the member model `validate`
+reports (against beam theory), and the clear refusal of every command that would simulate it
+before the equations of motion include it (docs/flexible.md)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from loadcalc.cli import app
+from tests.conftest import ROOT
+
+runner = CliRunner()
+DREDGE = ROOT / "configs" / "machines" / "backhoe_dredge.yaml"
+EI, EA, MU = 3.7e9, 1.8e10, 1100.0  # a prismatic 12 m boom: [N·m²], [N], [kg/m]
+
+
+def _flexible_dredge(tmp_path, **member):
+    doc = yaml.safe_load(DREDGE.read_text())
+    doc["bodies"]["boom"]["flexible"] = {
+        "root": "J1",
+        "tip": "J2",
+        "sections": [
+            {"length": 12.0, "bending_stiffness": EI, "axial_stiffness": EA, "mass_per_length": MU}
+        ],
+        **member,
+    }
+    path = tmp_path / "dredge.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+def test_validate_reports_the_member_against_beam_theory(tmp_path):
+    """The boom clamped at J1: its first bending frequency is within 1 % of Euler–Bernoulli's
+    clamped–free (1.8751)²·√(EI/μL⁴)/2π, and its tip compliance across the chord is L³/3EI
+    (a jointed point mid-span, J8, J9, makes no difference to either: it is an interface, not a
+    support)."""
+    result = runner.invoke(app, ["validate", str(_flexible_dredge(tmp_path))])
+    assert result.exit_code == 0, result.output
+    line = next(x for x in result.output.splitlines() if x.startswith("bodies.boom: flexible"))
+    first = float(line.split("bending ")[1].split(",")[0])
+    exact = 1.875104**2 * math.sqrt(EI / (MU * 12.0**4)) / (2 * math.pi)
+    assert first == pytest.approx(exact, rel=0.01)
+    compliance = float(line.split("across the chord ")[1].split(" m/N")[0])
+    assert compliance == pytest.approx(12.0**3 / (3 * EI), rel=0.01)  # printed to 3 digits
+    beta = float(line.split("β = ")[1].split(" s")[0])
+    assert beta == pytest.approx(2 * 0.01 / (2 * math.pi * exact), rel=0.01)
+
+
+@pytest.mark.parametrize(
+    ("member", "field", "reason"),
+    [
+        ({"root": "J7"}, "bodies.boom.flexible.root", "is not a point of the body"),
+        (
+            {
+                "sections": [
+                    {
+                        "length": 11.0,
+                        "bending_stiffness": EI,
+                        "axial_stiffness": EA,
+                        "mass_per_length": MU,
+                    }
+                ]
+            },
+            "bodies.boom.flexible.sections",
+            "lengths sum to 11 m, the chord from J1 to J2 is 12",
+        ),
+        (
+            {
+                "sections": [
+                    {
+                        "length": 12.0,
+                        "bending_stiffness": EI,
+                        "axial_stiffness": EA,
+                        "mass_per_length": 5000.0,
+                    }
+                ]
+            },
+            "bodies.boom.flexible.sections",
+            "exceeds the body's mass",
+        ),
+        ({"modes": 9}, "bodies.boom.flexible.modes", "less than or equal to 6"),
+    ],
+)
+def test_a_bad_member_is_one_line_naming_its_field(tmp_path, member, field, reason):
+    result = runner.invoke(app, ["validate", str(_flexible_dredge(tmp_path, **member))])
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and field in lines[0] and reason in lines[0], lines
+
+
+def test_a_run_of_a_flexible_machine_is_refused_until_the_equations_include_it(tmp_path):
+    """Not simulated as rigid without a word: `run` (and `validate` of the run file) refuse it
+    through the file chain, naming the body's flexible section; nothing is written."""
+    machine = _flexible_dredge(tmp_path)
+    run = yaml.safe_load((ROOT / "configs" / "runs" / "backhoe_case1_dig.yaml").read_text())
+    run["machine"] = str(machine)
+    run["operator"] = str(ROOT / "configs" / "runs" / run["operator"])
+    path = tmp_path / "run.yaml"
+    path.write_text(yaml.safe_dump(run))
+    out = tmp_path / "out"
+    for args in (["run", str(path), "-o", str(out)], ["validate", str(path)]):
+        result = runner.invoke(app, args)
+        assert result.exit_code == 2, result.output
+        line = result.output.strip().splitlines()[0]
+        assert line.startswith(f"{path} → machine {machine}: bodies.boom.flexible: ")
+        assert "do not include flexible members yet" in line
+    assert not out.exists()
