@@ -68,7 +68,7 @@ def _print_members(machine, names) -> None:
 
 def validate(
     machine_file: Path,
-    grid: Annotated[int, typer.Option(help="grid points per stroke")] = 9,
+    grid: Annotated[int, typer.Option(min=2, max=101, help="grid points per stroke (2–101)")] = 9,
     strict: Annotated[
         bool, typer.Option("--strict", help="values outside their plausible ranges are errors")
     ] = False,
@@ -121,7 +121,7 @@ def validate(
 
 def kinematics(
     machine_file: Path,
-    grid: Annotated[int, typer.Option(help="grid points per stroke")] = 5,
+    grid: Annotated[int, typer.Option(min=2, max=101, help="grid points per stroke (2–101)")] = 5,
     png: Annotated[
         Path | None, typer.Option(help="save a PNG of the linkage at the machine's poses")
     ] = None,
@@ -340,7 +340,7 @@ def run(
         list[str] | None,
         typer.Option("--set", help="override a field of the resolved run: dotted.path=value"),
     ] = None,
-    top: Annotated[int, typer.Option(help="peaks shown on the console")] = 12,
+    top: Annotated[int, typer.Option(min=0, help="peaks shown on the console")] = 12,
     plot: Annotated[
         Path | None,
         typer.Option("--plot", help="also draw the dig cycle (pressures, soil, pins) to a PNG"),

@@ -32,7 +32,7 @@ def sensitivity(
         list[str] | None,
         typer.Option("--set", help="override a field of the resolved run: dotted.path=value"),
     ] = None,
-    workers: Annotated[int, typer.Option(min=1, help="local worker processes")] = 1,
+    workers: Annotated[int, typer.Option(min=1, max=256, help="local worker processes")] = 1,
     resume: Annotated[bool, typer.Option(help="continue an interrupted run in OUTPUT")] = False,
     overwrite: Annotated[
         bool,

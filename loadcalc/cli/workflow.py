@@ -19,7 +19,7 @@ from loadcalc.core.errors import LoadcalcError
 def sweep(
     sweep_file: Path,
     output: Annotated[Path, typer.Option("-o", "--output", help="output directory")],
-    workers: Annotated[int, typer.Option(help="local worker processes")] = 1,
+    workers: Annotated[int, typer.Option(min=1, max=256, help="local worker processes")] = 1,
     scheduler: Annotated[
         str | None, typer.Option(help="Dask scheduler address (instead of local workers)")
     ] = None,
@@ -99,7 +99,7 @@ def compare(
     json_file: Annotated[
         Path | None, typer.Option("--json", help="write every row and its verdict as JSON")
     ] = None,
-    show: Annotated[int, typer.Option(help="largest changes listed")] = 20,
+    show: Annotated[int, typer.Option(min=0, help="largest changes listed")] = 20,
 ):
     """Compare peak/extreme/fatigue tables of two results (the CI gate): exit 1 if a load grew
     beyond its tolerance or a baseline row is missing, 0 if not, 2 on bad input."""
@@ -233,7 +233,9 @@ def report(
     output: Annotated[Path, typer.Option("-o", "--output", help="report.md or report.html")] = Path(
         "report.md"
     ),
-    governing: Annotated[int, typer.Option(help="governing cases plotted over time")] = 3,
+    governing: Annotated[
+        int, typer.Option(min=0, max=50, help="governing cases plotted over time")
+    ] = 3,
     stall: Annotated[
         Path | None,
         typer.Option(

@@ -266,3 +266,17 @@ def test_a_servo_reference_table_beyond_max_samples_is_refused():
         load_run(run, ("operator.servo.sample_interval=1e-9",))
     assert "operator.servo.sample_interval" in str(caught.value)
     assert "limits.max_samples" in str(caught.value)
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["validate", str(ROOT / "configs" / "machines" / "zbar_loader.yaml"), "--grid", "100000"],
+        ["sweep", str(ROOT / "configs" / "sweeps" / "ci_small.yaml"), "-o", "x", "--workers", "0"],
+    ],
+)
+def test_an_option_sized_beyond_its_bound_is_refused(args):
+    """A stroke grid of 10^5 points per stroke would allocate 10^10 poses: option bounds."""
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "Invalid value for '--" in result.output
