@@ -367,7 +367,8 @@ def run(
 
     out_dir, loaded = None, None
     try:
-        loaded = api.load(run_file, set_ or ())
+        with status(f"reading {run_file} and the files it names"):
+            loaded = api.load(run_file, set_ or ())
         if plot is not None and loaded.run.soil is None:  # before anything runs
             fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
         plausibility(loaded.plausibility(), strict)
