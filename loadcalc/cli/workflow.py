@@ -71,10 +71,14 @@ def sweep(
         raise typer.Exit(130) from None
     for name, error in summary.failed:
         err.print(f"case {name} failed: {error}")
+    for name, line in summary.suspect:
+        err.print(f"case {name} suspect: {line}", markup=False, highlight=False, soft_wrap=True)
     ok = summary.cases - len(summary.failed)
+    flagged = len({name for name, _ in summary.suspect})
+    note = f", {flagged} with suspect peaks (not design loads)" if flagged else ""
     out.print(
         f"{summary.cases} cases ({summary.ran} run now), {ok} finished, "
-        f"{len(summary.failed)} failed; tables in {output}"
+        f"{len(summary.failed)} failed{note}; tables in {output}"
     )
     if summary.extremes is None:
         raise typer.Exit(2)

@@ -57,3 +57,4 @@ class Outcome:
     damage: np.ndarray | None  # (n_channel, n_exponent) damage sums
     config: str = ""  # the resolved run (YAML): machine geometry for the FEA export
     peak_rss_mb: float = 0.0  # the worker process's peak resident memory so far [MB]
+    suspect: tuple[str, ...] = ()  # channels no relief or stall force allows (loads.suspect)

@@ -37,6 +37,7 @@ class SweepSummary:
     ran: int  # cases run by this call (the rest were already finished)
     failed: tuple[tuple[str, str], ...]  # (case, error)
     extremes: SweepExtremes | None
+    suspect: tuple[tuple[str, str], ...] = ()  # (case, channel beyond every relief or stall)
 
 
 def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
@@ -222,6 +223,10 @@ def run_sweep(
             wall=outcome.wall,
             peak_rss_mb=outcome.peak_rss_mb,
         )
+        if outcome.suspect:
+            e["suspect"] = list(outcome.suspect)
+        else:
+            e.pop("suspect", None)
         store.write_manifest(work, manifest)
         done += 1
         if on_case is not None:
@@ -301,6 +306,7 @@ def _tables(
         (c.name, entries[c.name]["error"]) for c in cases if entries[c.name]["status"] == "failed"
     )
     rows = [{"name": c.name, **entries[c.name]} for c in cases]
+    suspect = tuple((c.name, s) for c in ok for s in entries[c.name].get("suspect", []))
     if not ok:
         return SweepSummary(len(cases), ran, failed, None)
     outcomes = [store.load_outcome(out_dir, c.name) for c in ok]
@@ -309,7 +315,7 @@ def _tables(
     envelope = sweep_envelope([o.envelope for o in outcomes])
     fatigue = _del_rows(fat, ok, outcomes)
     store.write_tables(out_dir, extremes, channel_unit, joints, envelope, fatigue, rows)
-    return SweepSummary(len(cases), ran, failed, extremes)
+    return SweepSummary(len(cases), ran, failed, extremes, suspect)
 
 
 def _del_rows(fat: Fatigue, ok: list[Case], outcomes: list[Outcome]):

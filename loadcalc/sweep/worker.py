@@ -69,6 +69,7 @@ def run_task(task: Task) -> Outcome:
     from loadcalc.config.loader import load_run
     from loadcalc.loads.extremes import case_extremes, pin_envelope
     from loadcalc.loads.fatigue import case_damage
+    from loadcalc.loads.suspect import suspects
     from loadcalc.pipeline.case import run_case
 
     start = time.perf_counter()
@@ -106,6 +107,7 @@ def run_task(task: Task) -> Outcome:
             damage,
             config,
             _peak_rss(),
+            tuple(str(s) for s in suspects(loaded.run.machine, ch)),
         )
     except LoadcalcError as exc:
         message = str(exc).replace("\n", "; ")

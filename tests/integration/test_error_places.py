@@ -280,3 +280,35 @@ def test_an_option_sized_beyond_its_bound_is_refused(args):
     result = runner.invoke(app, args)
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert "Invalid value for '--" in result.output
+
+
+def test_a_sweep_says_which_cases_are_suspect(tmp_path):
+    """A sweep case whose pressure no relief allows (a 1 m² lift valve on the boom cycle) is
+    named on stderr and counted on the summary line, and its manifest entry records why; the
+    nominal case has none."""
+    import json
+
+    doc = {
+        "name": "valves",
+        "base": str(ROOT / "configs" / "runs" / "boom_cycle.yaml"),
+        "parameters": [
+            {
+                "cases": [
+                    {},
+                    {"machine.hydraulics.functions.lift.valve_area": [0.0, 1.0, 1.0, 1.0]},
+                ]
+            }
+        ],
+    }
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(yaml.safe_dump(doc))
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["sweep", str(sweep), "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "1 with suspect peaks (not design loads)" in result.output
+    entries = json.loads((out / "manifest.json").read_text())["cases"]
+    flagged = {n: e.get("suspect", []) for n, e in entries.items()}
+    assert sorted(len(v) > 0 for v in flagged.values()) == [False, True]
+    name = next(n for n, v in flagged.items() if v)
+    assert any("cylinder.lift.pressure_piston reaches" in s for s in flagged[name])
+    assert f"case {name} suspect: cylinder.lift.pressure_piston" in result.output
