@@ -204,9 +204,14 @@ def check_workspace(model: NumericModel, n: int = 9, cond_limit: float = COND_LI
     def at(lengths) -> str:
         return ", ".join(f"{n} = {x:.3f} m" for n, x in zip(names, lengths, strict=True))
 
-    problems = [f"does not assemble at {at(f)}" for f in failures[:3]]
-    if len(failures) > 3:
-        problems.append(f"... and at {len(failures) - 3} more grid points")
+    problems = []
+    if failures:  # one line: the first three poses that do not, and how many in all
+        listed = "; ".join(at(f) for f in failures[:3])
+        more = " …" if len(failures) > 3 else ""
+        total = len(poses) + len(failures)
+        problems.append(
+            f"does not assemble at {listed}{more} ({len(failures)} of the {total} grid points)"
+        )
     worst, where = 0.0, None
     signs = {}
     for idx, q in poses.items():

@@ -25,7 +25,7 @@ BAD = {
     "bad_mobility.yaml": [
         ("joints", "mobility (Gruebler) is -1 but the machine has 1 cylinder(s)")
     ],
-    "bad_assembly.yaml": [("cylinders", "does not assemble at lift = 2.300 m")],
+    "bad_assembly.yaml": [("cylinders", "lift = 2.300 m (2 of the 9 grid points)")],
     "bad_near_singular.yaml": [("cylinders", "constraint Jacobian near singular")],
     "bad_malformed.yaml": [("line 7, column 7", "malformed YAML")],
     "bad_several.yaml": [
