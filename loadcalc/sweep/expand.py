@@ -14,10 +14,9 @@ from typing import Any
 import numpy as np
 from scipy.stats import qmc
 
+from loadcalc.config.loader import FILE_KEYS  # the run file's references, swept as files
 from loadcalc.config.sweep import Block, Sweep
 from loadcalc.core.errors import ConfigError, Issue
-
-FILE_KEYS = ("machine", "operator", "soil")
 
 
 @dataclass(frozen=True)
