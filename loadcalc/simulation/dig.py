@@ -40,7 +40,7 @@ from loadcalc.simulation.integrate import (
     failure_message,
     tolerances,
 )
-from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
+from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment, settings
 from loadcalc.simulation.prepare import PreparedCase
 from loadcalc.simulation.stepping import integrate_to_event
 
@@ -281,11 +281,7 @@ def _phase_segment(
             y,
             t_end,
             t_eval,
-            rtol=solver.rtol,
-            atol=atol,
-            max_step=solver.max_step,
-            max_order=solver.max_order,
-            max_rhs=max_rhs,
+            settings(solver, atol, max_rhs),
             events=ev,
             t_event=t_event,
         )

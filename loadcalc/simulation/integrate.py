@@ -19,7 +19,7 @@ import numpy as np
 from loadcalc.config.run import Solver
 from loadcalc.core.errors import LoadcalcError
 from loadcalc.numeric.kernel_args import Case, no_dig
-from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment
+from loadcalc.simulation.ndf import IntegrationFailure, integrate_segment, settings
 from loadcalc.simulation.prepare import PreparedCase
 
 
@@ -153,11 +153,7 @@ def simulate(
                 y0,
                 duration,
                 t_eval,
-                rtol=solver.rtol,
-                atol=atol,
-                max_step=solver.max_step,
-                max_order=solver.max_order,
-                max_rhs=budget.max_rhs,
+                settings(solver, atol, budget.max_rhs),
             )
         except IntegrationFailure as exc:
             raise SimulationError(str(exc)) from None

@@ -75,6 +75,18 @@ def out_of_range(model: NumericModel, fpar: np.ndarray, gpar: np.ndarray, y: np.
     return ""
 
 
+def settings(solver, atol: np.ndarray, max_rhs: int) -> Settings:
+    """The compiled integrator's settings from a run's ``solver`` section, the absolute
+    tolerance of every state and the right-hand-side evaluations left in the run's budget."""
+    return Settings(
+        float(solver.rtol),
+        np.asarray(atol, float),
+        float(solver.max_step),
+        int(solver.max_order),
+        int(max_rhs),
+    )
+
+
 def integrate_segment(
     model: NumericModel,
     case: Case,
@@ -83,19 +95,15 @@ def integrate_segment(
     y0: np.ndarray,
     t_end: float,
     t_eval: np.ndarray,
+    opts: Settings,
     *,
-    rtol: float,
-    atol: np.ndarray,
-    max_step: float,
-    max_order: int = 5,
-    max_rhs: int = 2**62,
     events: tuple[tuple[int, float, int], ...] = (),
     t_event: float = np.inf,
 ) -> tuple[Segment, Counters]:
     """Integrate from (t0, y0) to t_end or the first event: ``events`` are (observable index
     of dig_layout.OBS_NAMES, threshold, direction); ``t_event`` a time event, reported as
-    index ``len(events)``; ``max_rhs`` bounds the right-hand-side evaluations (NO_PROGRESS
-    beyond). ``qd`` (the warm start of the position solve) is updated.
+    index ``len(events)``; ``opts`` (:func:`settings`) bounds the right-hand-side evaluations
+    too (NO_PROGRESS beyond). ``qd`` (the warm start of the position solve) is updated.
 
     Raises IntegrationFailure when the integrator stops early.
     """
@@ -104,9 +112,6 @@ def integrate_segment(
         np.array([e[1] for e in events], dtype=float),
         np.array([e[2] for e in events], dtype=np.int64),
         float(t_event),
-    )
-    opts = Settings(
-        float(rtol), np.asarray(atol, float), float(max_step), int(max_order), int(max_rhs)
     )
     y0 = np.ascontiguousarray(y0, dtype=float)
     t_eval = np.ascontiguousarray(t_eval, dtype=float)
