@@ -110,7 +110,7 @@ class Simulation:
         and every channel's concurrent value (``/peaks`` of results.h5)."""
         return frames.read_peaks(self._file)
 
-    @property
+    @functools.cached_property
     def suspects(self) -> list[Suspect]:
         """The channels whose extreme no relief setting or stall force allows (results.h5's
         ``suspect``): not design loads (:mod:`loadcalc.loads.suspect`)."""

@@ -54,8 +54,6 @@ class ReducedMember:
     shapes: np.ndarray  # (3·n_nodes, n_q): [u, w, θ] of every node per elastic coordinate
     mass: np.ndarray  # (n_q, n_q) reduced mass [kg, kg·m, …]
     stiffness: np.ndarray  # (n_q, n_q) reduced stiffness [N/m, …]
-    beam_mass: np.ndarray  # (3·n_nodes, 3·n_nodes) the beam model's mass, root included
-    beam_stiffness: np.ndarray  # (3·n_nodes, 3·n_nodes) its stiffness
     element_mass_per_length: np.ndarray  # (n_nodes − 1,) μ of every element [kg/m]
 
     @property
@@ -168,7 +166,7 @@ def reduce(
     t[np.ix_(inner, range(len(boundary)))] = psi
     t[np.ix_(inner, range(len(boundary), len(boundary) + n_modes))] = phi
     mu = np.array([sec.mass_per_length for sec in secs])
-    return ReducedMember(nodes, tuple(at), t, t.T @ m @ t, t.T @ k @ t, m, k, mu)
+    return ReducedMember(nodes, tuple(at), t, t.T @ m @ t, t.T @ k @ t, mu)
 
 
 def fields(member: ReducedMember, x: np.ndarray) -> np.ndarray:
