@@ -159,6 +159,41 @@ def status(message: str):
     detail(f"{message}: {_since(start)}")
 
 
+class Interrupts:
+    """SIGINT and SIGTERM during a long command, raised as ``KeyboardInterrupt`` and also
+    remembered: Python drops an exception raised while a finaliser or weak-reference callback
+    runs ("Exception ignored in ..."), so a signal that lands there would otherwise be lost and
+    the command would go on to the end. ``check()`` at each case boundary raises it again."""
+
+    def __init__(self) -> None:
+        self.received: int | None = None
+
+    def _handle(self, signum, frame) -> None:
+        self.received = signum
+        raise KeyboardInterrupt
+
+    def check(self) -> None:
+        """Raise ``KeyboardInterrupt`` if a signal came since the guard was set."""
+        if self.received is not None:
+            raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def interrupts():
+    """Install :class:`Interrupts` for SIGINT and SIGTERM; the previous handlers come back
+    after the block. A signal swallowed after the last case boundary lets the command finish:
+    its results are complete by then."""
+    import signal
+
+    guard = Interrupts()
+    previous = {sig: signal.signal(sig, guard._handle) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield guard
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def case_progress(label: str, last: bool = True):
     """A progress bar of cases on stderr, on a terminal only: ``label``, the bar, done/total,
     (with ``last``) the case that finished last, the time elapsed. Its task takes a ``last``

@@ -152,20 +152,15 @@ def loadcases(
     lift capacity, relief stall, static poses, each with its standard and design factor) and
     write the tables, HDF5, case files and loadcases.csv a sweep writes: compare, report and
     export read them as a sweep's."""
-    import signal
-
     from loadcalc import api
-    from loadcalc.cli.common import case_progress, err
+    from loadcalc.cli.common import case_progress, err, interrupts
 
-    def stop(signum, frame):  # SIGTERM as Ctrl-C
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, stop)
     try:
-        with case_progress("load cases") as bar:
+        with interrupts() as guard, case_progress("load cases") as bar:
             task = bar.add_task("loadcases", total=None, last="")
 
             def on_case(name, ok, done, total):
+                guard.check()  # before the catalogue's tables are committed
                 bar.update(task, completed=done, total=total, last=name + ("" if ok else " FAILED"))
 
             summary = api.catalogue(catalogue_file, output, overwrite=overwrite, on_case=on_case)

@@ -11,7 +11,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from loadcalc.cli.common import case_progress, err, fail, out, status
+from loadcalc.cli.common import case_progress, err, fail, interrupts, out, status
 from loadcalc.core.atomic import atomic_text
 from loadcalc.core.errors import LoadcalcError
 
@@ -35,19 +35,14 @@ def sweep(
     ] = False,
 ):
     """Run a sweep of load cases; write the extreme, envelope and fatigue tables."""
-    import signal
-
     from loadcalc import api
 
-    def stop(signum, frame):  # SIGTERM as Ctrl-C: stop between cases, the manifest intact
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, stop)
-    try:
-        with case_progress("cases") as bar:
+    try:  # SIGINT or SIGTERM: stop between cases, the manifest intact
+        with interrupts() as guard, case_progress("cases") as bar:
             task = bar.add_task("sweep", total=None, last="")
 
             def on_case(outcome, done, total):
+                guard.check()
                 mark = "" if outcome.ok else " FAILED"
                 bar.update(task, completed=done, total=total, last=f"{outcome.name}{mark}")
 
