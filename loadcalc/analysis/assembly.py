@@ -34,12 +34,13 @@ def start_pose(model: NumericModel, q_start):
         q0 = model.design_pose()
     else:
         q0 = np.asarray(q_start, float)
-    return q0[: model.n_ind], q0[model.n_ind :]
+    return q0[: model.n_cyl], q0[model.n_ind :]
 
 
 def reach_lengths(model: NumericModel, q: np.ndarray, target: np.ndarray, max_halvings: int):
-    """Continuation from pose q to cylinder lengths ``target`` (steps ≤ 2 cm, halved on failure)."""
-    start = q[: model.n_ind].copy()
+    """Continuation from pose q to cylinder lengths ``target`` (steps ≤ 2 cm, halved on
+    failure); a flexible machine's members undeformed (η = 0) along it."""
+    start = q[: model.n_cyl].copy()
     n_steps = max(1, int(np.ceil(np.max(np.abs(target - start)) / 0.02)))
     s, ds = 0.0, 1.0 / n_steps
     halvings = 0

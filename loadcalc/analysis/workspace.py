@@ -219,7 +219,7 @@ def check_workspace(model: NumericModel, n: int = 9, cond_limit: float = COND_LI
         c = float(np.linalg.cond(jd))
         signs[idx] = np.sign(np.linalg.det(jd))
         if c > worst:
-            worst, where = c, q[: model.n_ind]
+            worst, where = c, q[: model.n_cyl]
     if worst > cond_limit:
         problems.append(
             f"constraint Jacobian near singular: condition number {worst:.0f} > {cond_limit:.0f} "

@@ -204,20 +204,46 @@ def machine_from_data(data: Any, file: str) -> Machine:
 
 
 RIGID_ONLY = (
-    "the equations of motion do not include flexible members yet (docs/flexible.md: the "
-    "member model is checked, its coupling to the linkage is the next step); remove the "
-    "section to analyse the machine as rigid"
+    "the load-case catalogue's static solves take the members as rigid (docs/flexible.md); "
+    "use the machine without its flexible sections, or simulate it with `loadcalc run`"
 )
 
 
 def rigid_only(machine: Machine, file: str) -> list[Issue]:
-    """A problem for each flexible body of a machine that is to be simulated or solved
-    (``validate`` of a machine file reports the members instead)."""
+    """A problem for each flexible body of a machine that is to be solved statically (the
+    load-case catalogue; ``validate`` of a machine file reports the members instead)."""
     return [
         Issue(file, f"bodies.{name}.flexible", RIGID_ONLY)
         for name, body in machine.bodies.items()
         if body.flexible is not None
     ]
+
+
+def flexible_limits(machine: Machine, file: str) -> list[Issue]:
+    """What a simulation cannot do with flexible bodies yet (docs/flexible.md, "Limits"): a
+    stop block carried by a flexible body (its pad force's reaction on the carrier would take
+    the frame's motion, not the member's), and a flexible tool body (its payload is added to the
+    rigid body's inertia)."""
+    flexible = {name for name, body in machine.bodies.items() if body.flexible is not None}
+    issues = [
+        Issue(
+            file,
+            f"stops.{name}.relative_to",
+            f"'{s.relative_to}' is flexible: a stop "
+            "block must be carried by ground or a rigid body (docs/flexible.md)",
+        )
+        for name, s in machine.stops.items()
+        if s.relative_to in flexible
+    ]
+    if machine.tool is not None and machine.tool.body in flexible:
+        issues.append(
+            Issue(
+                file,
+                f"bodies.{machine.tool.body}.flexible",
+                "the tool's body carries the payload and must be rigid",
+            )
+        )
+    return issues
 
 
 def load_sweep(path: str | Path):
@@ -360,7 +386,7 @@ def _validated_run(doc: dict, run_file: Path, files: dict[str, str], blame: dict
         found = pydantic_issues(str(run_file), exc, Run)
         raise ConfigError(_blamed(found, run_file, files, blame)) from None
     issues += check_run(run, files)
-    issues += _via(run_file, "machine", rigid_only(run.machine, files["machine"]))
+    issues += _via(run_file, "machine", flexible_limits(run.machine, files["machine"]))
     if issues:
         raise ConfigError(_blamed(issues, run_file, files, blame))
     return run

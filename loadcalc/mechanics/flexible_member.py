@@ -223,15 +223,15 @@ def equivalent_particles(
     """Point masses with the member's mass, first and second moments (:func:`local_moments`)
     exactly, so its kinetic energy and gravity in every motion are the member's: the mean
     position μ = F/m and the covariance Σ = C/m − μ̄μᵀ (Hermitian, positive semi-definite)
-    give 2r points μ ± √r·√λ_j·v_j (r = rank Σ), each of mass m/(2r) (a sigma-point set).
+    give 2r points μ ± √r·√λ_j·v_j (r = 1 + n_q, its size: the count is structure, the same
+    for any numbers), each of mass m/(2r) (a sigma-point set).
     Returns (masses (2r,), local position rows (2r, 2, 1 + n_q)): point k's local position is
     rows[k] @ [1; q]."""
     mu = first / total
     cov = second / total - np.outer(mu.conj(), mu)
     cov = 0.5 * (cov + cov.conj().T)
     lam, vec = np.linalg.eigh(cov)
-    keep = lam > 1e-12 * max(lam.max(), 1e-300)
-    lam, vec = lam[keep], vec[:, keep]
+    lam = np.maximum(lam, 0.0)  # round-off below zero; a null direction puts two at the mean
     r = len(lam)
     points = []
     for j in range(r):
@@ -279,24 +279,26 @@ def body_member(
     root: str,
     tip: str,
     sections: tuple[Section, ...],
-    jointed: tuple[str, ...],
+    interfaces: tuple[str, ...],
     n_modes: int,
     damping_ratio: float,
 ) -> BodyMember:
     """The member of a flexible body from its points (body frame [m]): the chord from ``root``
     to ``tip``; every point projected on it (station s along, offset d across) moves with the
-    cross-section at s, by (u − θ·d, w) in the chord's axes; the ``jointed`` points (pins and
-    cylinder eyes) beyond the root are the interfaces. A point behind the root moves with the
-    frame; one beyond the tip with the tip's section. β = 2ζ/ω₁ of the first bending mode."""
+    cross-section at s, by (u − θ·d, w) in the chord's axes; the ``interfaces`` (pins and
+    cylinder eyes beyond the root, at distinct stations:
+    :func:`loadcalc.mechanics.topology.member_interfaces`) keep their (u, w) as coordinates. A
+    point behind the root moves with the frame; one beyond the tip with the tip's section.
+    β = 2ζ/ω₁ of the first bending mode."""
     a, b = np.asarray(points[root], float), np.asarray(points[tip], float)
     length = float(np.linalg.norm(b - a))
     e = (b - a) / length
     n = np.array([-e[1], e[0]])
     station = {p: float(np.clip((np.asarray(xy) - a) @ e, 0.0, length)) for p, xy in points.items()}
     offset = {p: float((np.asarray(xy) - a) @ n) for p, xy in points.items()}
-    interfaces = sorted({round(station[p], 9) for p in jointed if p != root and station[p] > 1e-9})
-    others = sorted({round(station[p], 9) for p in points} - set(interfaces) - {0.0})
-    reduced = reduce(sections, tuple(interfaces), n_modes, other_points=tuple(others))
+    at = tuple(station[p] for p in interfaces)
+    others = tuple(sorted({station[p] for p in points} - set(at) - {0.0}))
+    reduced = reduce(sections, at, n_modes, other_points=others)
     shapes = {}
     for p in points:
         node = int(np.argmin(np.abs(reduced.nodes - station[p])))
@@ -312,17 +314,53 @@ def body_member(
 def machine_member(machine, name: str) -> BodyMember:
     """The member of the flexible body ``name`` of a machine (config.machine.Machine): its
     interfaces are the body's points that joints, cylinder ends and stop pads load."""
-    body = machine.bodies[name]
-    f = body.flexible
-    refs = [r for j in machine.joints.values() for r in j.between]
-    refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
-    jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
-    jointed |= {s.pad for s in machine.stops.values() if s.body == name}
+    from loadcalc.mechanics.topology import member_interfaces
+
+    f = machine.bodies[name].flexible
     sections = tuple(
         Section(s.length, s.bending_stiffness, s.axial_stiffness, s.mass_per_length)
         for s in f.sections
     )
-    points = {p: tuple(xy) for p, xy in body.points.items()}
-    return body_member(
-        points, f.root, f.tip, sections, tuple(sorted(jointed)), f.modes, f.damping_ratio
-    )
+    points = {p: tuple(xy) for p, xy in machine.bodies[name].points.items()}
+    interfaces = member_interfaces(machine, name)
+    return body_member(points, f.root, f.tip, sections, interfaces, f.modes, f.damping_ratio)
+
+
+@dataclass(frozen=True)
+class MemberInertia:
+    """A flexible body's inertia split between its member's particles and the rest of the
+    body (fittings, pins, the part ``mass`` has beyond ∫μ), body frame."""
+
+    particle_mass: float  # [kg] each
+    particles: np.ndarray  # (n, 2, 1 + n_q): particle k at particles[k] @ [1; η] [m]
+    rest_mass: float  # [kg]
+    rest_centre: np.ndarray  # (2,) [m]
+    rest_inertia: float  # about the rest's own centre [kg·m²]
+
+
+def member_inertia(
+    member: BodyMember, mass: float, centre: tuple[float, float], inertia: float
+) -> MemberInertia:
+    """The member's equivalent particles in the body frame and the rest of a body of ``mass``
+    [kg], mass centre ``centre`` [m] and central ``inertia`` [kg·m²] (the whole body, as the
+    machine file states it): the rest has the body's mass, first and second moments minus the
+    member's. Raises ValueError when the member alone has more rotational inertia about the
+    body's origin than the body."""
+    masses, rows = equivalent_particles(*local_moments(member.reduced))
+    e, n = member.axis, np.array([-member.axis[1], member.axis[0]])
+    body_rows = e[None, :, None] * rows[:, 0:1, :] + n[None, :, None] * rows[:, 1:2, :]
+    body_rows[:, :, 0] += member.root
+    at_rest = body_rows[:, :, 0]
+    m_mem = float(masses.sum())
+    rest = mass - m_mem
+    c = np.asarray(centre, float)
+    first = mass * c - masses @ at_rest
+    polar = inertia + mass * float(c @ c) - float(masses @ np.sum(at_rest**2, axis=1))
+    rest_c = first / rest if rest > 1e-9 * mass else np.zeros(2)
+    rest_i = polar - rest * float(rest_c @ rest_c)
+    if rest_i < -1e-9 * max(inertia, 1.0):
+        raise ValueError(
+            f"the member's inertia about the body's origin exceeds the body's by "
+            f"{-rest_i:.4g} kg·m²: inertia is too small for the sections' mass_per_length"
+        )
+    return MemberInertia(float(masses[0]), body_rows, max(rest, 0.0), rest_c, max(rest_i, 0.0))

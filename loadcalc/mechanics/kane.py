@@ -93,6 +93,14 @@ class _Builder:
             key = f"th_{b.name}" if b.kind == "rigid" else f"psi_{b.cylinder}"
             self.angle_of[b.name] = qd_by_name[key]
             self.speed_of[b.name] = ud_by_name[key]
+        qi_by_name = dict(zip(topo.q_ind, self.qi, strict=True))
+        ui_by_name = dict(zip(topo.q_ind, self.ui, strict=True))
+        self.eta_of: dict[str, list] = {}  # a flexible body's elastic coordinates
+        self.eta_speed_of: dict[str, list] = {}
+        for f in topo.flexible:
+            names = [f"eta_{f.body}_{k}" for k in range(f.n_q)]
+            self.eta_of[f.body] = [qi_by_name[n] for n in names]
+            self.eta_speed_of[f.body] = [ui_by_name[n] for n in names]
 
     def sym(self, *key: str) -> sm.Symbol:
         s = sm.Symbol("p_" + "_".join(key))
@@ -117,6 +125,8 @@ class _Builder:
                         self.sym("point", b.name, pt, "x"),
                         self.sym("point", b.name, pt, "y"),
                     )
+                    if b.name in self.eta_of:  # the point moves with the member's sections
+                        local[(b.name, pt)] = self.deflected(b.name, pt, local[(b.name, pt)])
         cyl_index = {c: i for i, c in enumerate(topo.cylinders)}
         for edge in topo.tree:
             parent_pos = self.point(edge.parent, edge.parent_point)
@@ -141,9 +151,51 @@ class _Builder:
                 for pt in topo.points[name]:
                     self.point_pos[(name, pt)] = _add(origin, _rot(th, local[(name, pt)]))
 
+    def deflected(self, body: str, pt: str, rest: Expr2) -> Expr2:
+        """A flexible body's point in its frame: rest position + S·η, S (2 × n_q) the point's
+        displacement per elastic coordinate (parameters ``shape``; docs/flexible.md eq F3)."""
+        eta = self.eta_of[body]
+        return tuple(
+            rest[a] + sum(self.sym("shape", body, pt, axis, str(k)) * e for k, e in enumerate(eta))
+            for a, axis in enumerate(("x", "y"))
+        )
+
+    def particles(self, body: str, n: int) -> tuple[list[Expr2], sm.Symbol]:
+        """The positions of the ``n`` particles carrying a flexible body's member inertia, each
+        R(θ)·P_k·[1; η] from the body's origin (parameters ``particle``), and their common
+        mass (docs/flexible.md eq F5)."""
+        eta = [sm.S.One, *self.eta_of[body]]
+        th, origin = self.angle_of[body], self.origin[body]
+        out = []
+        for k in range(n):
+            local = tuple(
+                sum(self.sym("particle", body, str(k), axis, str(j)) * e for j, e in enumerate(eta))
+                for axis in ("x", "y")
+            )
+            out.append(_add(origin, _rot(th, local)))
+        return out, self.sym("particle_mass", body)
+
+    def elastic_forces(self, body: str) -> list[sm.Expr]:
+        """−K·(η + β·η') on a flexible body's elastic coordinates [N or N·m]: the reduced
+        stiffness K (symmetric, parameters ``stiffness``) and stiffness-proportional damping
+        β [s] (parameter ``damping``; docs/flexible.md eqs F4, F6)."""
+        eta, rate = self.eta_of[body], self.eta_speed_of[body]
+        n = len(eta)
+        k = [[None] * n for _ in range(n)]
+        for i in range(n):
+            for j in range(i, n):
+                k[i][j] = k[j][i] = self.sym("stiffness", body, str(i), str(j))
+        beta = self.sym("damping", body)
+        return [-sum(k[i][j] * (eta[j] + beta * rate[j]) for j in range(n)) for i in range(n)]
+
     def mass_centre(self, body) -> tuple[Expr2, sm.Symbol, sm.Symbol]:
-        """Mass-centre position, mass and central inertia symbols of one body."""
-        if body.kind == "rigid":
+        """Mass-centre position, mass and central inertia symbols of one body (of a flexible
+        body: of the part its member's particles do not carry, parameters ``rest``)."""
+        if body.name in self.eta_of:
+            m, inertia = self.sym("rest_mass", body.name), self.sym("rest_inertia", body.name)
+            cm = (self.sym("rest_cm", body.name, "x"), self.sym("rest_cm", body.name, "y"))
+            pos = _add(self.origin[body.name], _rot(self.angle_of[body.name], cm))
+        elif body.kind == "rigid":
             m, inertia = self.sym("mass", body.name), self.sym("inertia", body.name)
             cm = (self.sym("cm", body.name, "x"), self.sym("cm", body.name, "y"))
             pos = _add(self.origin[body.name], _rot(self.angle_of[body.name], cm))
@@ -190,9 +242,9 @@ def _material_point(bld: _Builder, N, name: str, r: Expr2) -> me.Point:
 
 
 class _RigidBodies(NamedTuple):
-    bodies: list  # sympy RigidBody of every body
-    forces: list  # (point, force) of every body's weight
-    cm_pos: list  # the mass centres' positions
+    bodies: list  # sympy RigidBody of every body, then the particles of flexible members
+    forces: list  # (point, force) of every body's and particle's weight
+    cm_pos: list  # the mass centres' positions (a flexible body's: of it all, with η)
     frames: dict  # each body's frame, by name
 
 
@@ -220,6 +272,15 @@ def _rigid_bodies(bld: _Builder, topo: Topology, N, g) -> _RigidBodies:
             me.RigidBody(b.name, cm, frame, m, (me.outer(frame.z, frame.z) * inertia, cm))
         )
         forces.append((cm, -m * g * N.y))
+        info = topo.flexible_body(b.name)
+        if info is not None:
+            pts, m_p = bld.particles(b.name, info.n_particles)
+            for k, r in enumerate(pts):
+                point = _material_point(bld, N, f"pm_{b.name}_{k}", r)
+                bodies.append(me.Particle(f"pm_{b.name}_{k}", point, m_p))
+                forces.append((point, -m_p * g * N.y))
+            total = m + info.n_particles * m_p
+            pos = tuple((m * pos[a] + m_p * sum(r[a] for r in pts)) / total for a in range(2))
         cm_pos.append(pos)
     return _RigidBodies(bodies, forces, cm_pos, frames)
 
@@ -287,7 +348,12 @@ def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces):
         constraint_solver=lambda _a, _b: X,
     )
     km.kanes_equations(bodies, forces)
-    return km.mass_matrix, km.forcing, X
+    forcing = km.forcing
+    for body, eta in bld.eta_of.items():  # generalised forces acting on η alone
+        for e, q_el in zip(bld.elastic_forces(body), eta, strict=True):
+            row = bld.qi.index(q_el)
+            forcing[row] = forcing[row] + e
+    return km.mass_matrix, forcing, X
 
 
 def _plain_symbols(bld: _Builder) -> _PlainSymbols:

@@ -1,7 +1,8 @@
 """Topology of a planar linkage: bodies, pin joints, spanning tree, cut joints and coordinates.
 
 Coordinates (see docs/nomenclature.md):
-- independent ``q_ind``: every cylinder's pin-to-pin length ``L_<cyl>`` [m];
+- independent ``q_ind``: every cylinder's pin-to-pin length ``L_<cyl>`` [m], then the elastic
+  coordinates ``eta_<body>_<k>`` of every flexible body (docs/flexible.md; m or rad);
 - dependent ``q_dep``: every rigid body's absolute angle ``th_<body>`` [rad], then every
   cylinder's axis angle ``psi_<cyl>`` [rad] (barrel and rod share it).
 
@@ -66,6 +67,16 @@ class ExternalLoad:
 
 
 @dataclass(frozen=True)
+class FlexibleInfo:
+    """A flexible body's structure: how many elastic coordinates, and how many particles carry
+    its member's inertia (:func:`loadcalc.mechanics.flexible_member.equivalent_particles`)."""
+
+    body: str
+    n_q: int
+    n_particles: int
+
+
+@dataclass(frozen=True)
 class Topology:
     """Structure of the linkage; no numbers."""
 
@@ -78,10 +89,19 @@ class Topology:
     points: dict[str, tuple[str, ...]] = field(hash=False)  # referenced points per body
     ground_points: tuple[str, ...] = ()
     external_loads: tuple[ExternalLoad, ...] = ()
+    flexible: tuple[FlexibleInfo, ...] = ()
 
     @property
     def q_ind(self) -> tuple[str, ...]:
-        return tuple(f"L_{c}" for c in self.cylinders)
+        return tuple(f"L_{c}" for c in self.cylinders) + self.q_elastic
+
+    @property
+    def q_elastic(self) -> tuple[str, ...]:
+        """The elastic coordinates, flexible body by flexible body."""
+        return tuple(f"eta_{f.body}_{k}" for f in self.flexible for k in range(f.n_q))
+
+    def flexible_body(self, name: str) -> FlexibleInfo | None:
+        return next((f for f in self.flexible if f.body == name), None)
 
     @property
     def q_dep(self) -> tuple[str, ...]:
@@ -107,6 +127,8 @@ class Topology:
         """sha256 of the structure: the key of the derived-model cache."""
         structure = asdict(self)
         structure.pop("machine")
+        if not structure["flexible"]:  # a rigid machine keeps the key it always had
+            structure.pop("flexible")
         payload = json.dumps(structure, sort_keys=True, default=str)
         return hashlib.sha256(payload.encode()).hexdigest()
 
@@ -207,6 +229,9 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
         points[stop.body].add(stop.pad)
         external.append(ExternalLoad(f"Fn_{sname}", "pad", stop.body, stop.pad, other))
 
+    flexible = tuple(
+        _flexible_info(machine, name) for name, b in machine.bodies.items() if b.flexible
+    )
     return Topology(
         machine=machine.name,
         bodies=tuple(bodies),
@@ -217,4 +242,40 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
         points={b: tuple(sorted(p)) for b, p in points.items()},
         ground_points=tuple(sorted(ground_points)),
         external_loads=tuple(external),
+        flexible=flexible,
     )
+
+
+def _flexible_info(machine: Machine, name: str) -> FlexibleInfo:
+    """The elastic coordinates of a flexible body: two per interface point beyond the root
+    (its pins, cylinder eyes and stop pads, :func:`member_interfaces`) and its modes; two
+    particles per coordinate and two for the chord (docs/flexible.md)."""
+    n_q = 2 * len(member_interfaces(machine, name)) + machine.bodies[name].flexible.modes
+    return FlexibleInfo(name, n_q, 2 * (1 + n_q))
+
+
+def member_interfaces(machine: Machine, name: str) -> tuple[str, ...]:
+    """The points of flexible body ``name`` that are loaded through joints, cylinder ends and
+    stop pads and lie beyond its root along the chord (the root itself is clamped), in the
+    order of their station; of points closer than MERGE along the chord the first by name
+    (they share a node of the beam model)."""
+    import math
+
+    from loadcalc.mechanics.flexible_member import MERGE
+
+    body = machine.bodies[name]
+    f = body.flexible
+    refs = [r for j in machine.joints.values() for r in j.between]
+    refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
+    jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
+    jointed |= {s.pad for s in machine.stops.values() if s.body == name}
+    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
+    length = math.hypot(bx - ax, by - ay)
+    ex, ey = (bx - ax) / length, (by - ay) / length
+    out: dict[float, str] = {}
+    for p in sorted(jointed):
+        px, py = body.points[p]
+        s = min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
+        if p != f.root and s > MERGE and all(abs(s - t) > MERGE for t in out):
+            out[s] = p
+    return tuple(out[s] for s in sorted(out))

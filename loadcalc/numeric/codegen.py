@@ -32,6 +32,8 @@ if not globals().get("_LOADCALC_JIT", True):
         return lambda f: f
 
 N_IND = {n_ind}
+N_CYL = {n_cyl}
+N_EL = {n_el}
 N_DEP = {n_dep}
 N_Q = {n_q}
 N_BODY = {n_body}
@@ -111,6 +113,8 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
         version=version,
         digest=digest,
         n_ind=len(model.q_ind),
+        n_cyl=len(model.topology.cylinders),
+        n_el=len(model.q_ind) - len(model.topology.cylinders),
         n_dep=len(model.q_dep),
         n_q=len(q),
         n_body=len(topo.bodies),

@@ -11,7 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
-from loadcalc.core.errors import AssemblyError
+from loadcalc.core.errors import AssemblyError, ConfigError, Issue
+from loadcalc.mechanics.flexible_member import (
+    BodyMember,
+    MemberInertia,
+    machine_member,
+    member_inertia,
+)
 from loadcalc.mechanics.stop_geometry import StopGeometry, stop_geometry
 from loadcalc.mechanics.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
@@ -19,10 +25,16 @@ from loadcalc.numeric.kernel_args import Linkage
 
 
 def parameter_vector(
-    keys: tuple[tuple[str, ...], ...], machine: Machine, stops: dict[str, StopGeometry]
+    keys: tuple[tuple[str, ...], ...],
+    machine: Machine,
+    stops: dict[str, StopGeometry],
+    members: dict[str, BodyMember] | None = None,
+    inertia: dict[str, MemberInertia] | None = None,
 ) -> np.ndarray:
     """Numbers for the model's parameter symbols, in their order (cylinder parts × count);
-    ``stops``: the geometry of the machine's stop blocks."""
+    ``stops``: the geometry of the machine's stop blocks; ``members`` and ``inertia``: the
+    reduced member of every flexible body and its split inertia (docs/flexible.md)."""
+    members, inertia = members or {}, inertia or {}
     parts = {}
     for cname, cyl in machine.cylinders.items():
         parts[f"{cname}_barrel"] = (cyl.barrel, cyl.count)
@@ -46,9 +58,44 @@ def parameter_vector(
             values.append(parts[key[1]][0].cg_distance)
         elif kind == "stop":  # contact normal in the carrier frame
             values.append(stops[key[1]].normal[0 if key[2] == "nx" else 1])
+        elif kind in _MEMBER_KEYS:
+            values.append(_member_value(key, members[key[1]], inertia[key[1]]))
         else:  # pragma: no cover - keys come from symbolic.py
             raise KeyError(key)
     return np.array(values, dtype=float)
+
+
+_MEMBER_KEYS = frozenset(
+    {"shape", "particle", "particle_mass", "stiffness", "damping", "rest_mass", "rest_cm"}
+    | {"rest_inertia"}
+)
+
+
+def _member_value(key: tuple[str, ...], member: BodyMember, inertia: MemberInertia) -> float:
+    """The number of one flexible-member parameter (mechanics.kane._Builder's keys)."""
+    kind, xy = key[0], {"x": 0, "y": 1}
+    if kind == "shape":  # ("shape", body, point, axis, k)
+        return float(member.point_shapes[key[2]][xy[key[3]], int(key[4])])
+    if kind == "particle":  # ("particle", body, k, axis, j)
+        return float(inertia.particles[int(key[2]), xy[key[3]], int(key[4])])
+    if kind == "stiffness":
+        return float(member.reduced.stiffness[int(key[2]), int(key[3])])
+    if kind == "damping":
+        return member.damping
+    if kind == "rest_cm":
+        return float(inertia.rest_centre[xy[key[2]]])
+    return {"particle_mass": inertia.particle_mass, "rest_mass": inertia.rest_mass}.get(
+        kind, inertia.rest_inertia
+    )
+
+
+def _split(machine: Machine, name: str, member: BodyMember) -> MemberInertia:
+    """A flexible body's inertia split (member_inertia), its failure naming the field."""
+    b = machine.bodies[name]
+    try:
+        return member_inertia(member, b.mass, b.mass_centre, b.inertia)
+    except ValueError as exc:
+        raise ConfigError([Issue(machine.name, f"bodies.{name}.inertia", str(exc))]) from None
 
 
 @dataclass(frozen=True)
@@ -83,12 +130,19 @@ class NumericModel:
         self.k = self.compiled.module
         self.stops = {name: stop_geometry(machine, name) for name in machine.stops}
         """Every stop block's geometry, by name (derived once, here)."""
-        self.prm = parameter_vector(self.compiled.param_keys, machine, self.stops)
+        self.members = {f.body: machine_member(machine, f.body) for f in self.topology.flexible}
+        """The reduced member of every flexible body, by name (docs/flexible.md)."""
+        self.member_inertia = {name: _split(machine, name, m) for name, m in self.members.items()}
+        keys = self.compiled.param_keys
+        self.prm = parameter_vector(keys, machine, self.stops, self.members, self.member_inertia)
         self.n_ind = len(self.topology.q_ind)
+        """Independent coordinates: the cylinder lengths, then the elastic coordinates."""
+        self.n_cyl = len(self.topology.cylinders)
+        self.n_el = self.n_ind - self.n_cyl
         self.n_dep = len(self.topology.q_dep)
         self.load_names = self.topology.load_names
-        # the load channels are [gravity, F_<cylinder> (n_ind), external loads (n_ext)]
-        self.n_ext = len(self.load_names) - 1 - self.n_ind
+        # the load channels are [gravity, F_<cylinder> (n_cyl), external loads (n_ext)]
+        self.n_ext = len(self.load_names) - 1 - self.n_cyl
         self.newton_tol = 1e-12
         self.newton_max_iter = 25
         self._guess = self.design_pose()[self.n_ind :]
@@ -100,7 +154,8 @@ class NumericModel:
 
     # ---- poses ------------------------------------------------------------------------
     def design_pose(self) -> np.ndarray:
-        """q at the design pose: body angles = angle_guess, cylinder axes through their pins."""
+        """q at the design pose: body angles = angle_guess, cylinder axes through their pins,
+        the members undeformed (η = 0)."""
         m = self.machine
         world = {}
         for name, body in m.bodies.items():
@@ -117,14 +172,17 @@ class NumericModel:
             lengths.append(np.hypot(*d))
             psis.append(np.arctan2(d[1], d[0]))
         angles = [b.angle_guess for b in m.bodies.values()]
-        return np.array(lengths + angles + psis)
+        return np.array(lengths + [0.0] * self.n_el + angles + psis)
 
     def assemble(self, lengths, guess=None) -> np.ndarray:
-        """Solve the loop closures at cylinder ``lengths`` [m] by Newton from ``guess``.
+        """Solve the loop closures at cylinder ``lengths`` [m] by Newton from ``guess``; of a
+        flexible machine ``lengths`` may end with the elastic coordinates (else η = 0).
 
         Raises AssemblyError if Newton does not converge.
         """
         qi = np.asarray(lengths, dtype=float)
+        if qi.size == self.n_cyl and self.n_el:
+            qi = np.concatenate([qi, np.zeros(self.n_el)])
         qd0 = self._guess if guess is None else np.asarray(guess, dtype=float)
         try:
             pos = self.k.solve_positions(qi, qd0, self.prm, self.newton_tol, self.newton_max_iter)
@@ -138,7 +196,9 @@ class NumericModel:
     def _why_open(self, lengths: np.ndarray, q: np.ndarray | None) -> str:
         """One line on a failed assembly: the pose, and the loop left most open."""
         topo = self.topology
-        pose = ", ".join(f"{c} {x:.4g} m" for c, x in zip(topo.cylinders, lengths, strict=True))
+        pose = ", ".join(
+            f"{c} {x:.4g} m" for c, x in zip(topo.cylinders, lengths[: self.n_cyl], strict=True)
+        )
         text = f"linkage does not assemble at lengths {pose}"
         if q is None or not np.all(np.isfinite(q)):
             return text + " (the position solve diverged)"

@@ -11,10 +11,15 @@ dig cycle two more states after them ([W] §2.2–2.3):
     travel_index(n)  the vehicle's travel s              [m]    (dig cycles)
     payload_index(n) the payload area P                  [m²]   (dig cycles)
 
+and, last, the ``n_el`` elastic coordinates η of the flexible bodies (m or rad) and their
+rates η' (:func:`elastic_start`; none for a rigid machine, whose layout is unchanged).
+
 The kernels take a block with :func:`block` (a view) or one cylinder's value at
 ``start(block, n) + i``; code outside them takes columns of sampled states with
 :func:`columns`.
 """
+
+import numpy as np
 
 from loadcalc.core.jit import inline_kernel
 
@@ -49,12 +54,37 @@ def payload_index(n):
     return N_BLOCKS * n + 1
 
 
+@inline_kernel
+def elastic_start(y, n_el):
+    """Index of the first elastic coordinate: the η block, then the η' block, end ``y``."""
+    return y.shape[0] - 2 * n_el
+
+
+@inline_kernel
+def independent(y, k, n, n_el):
+    """The independent coordinates (``k`` = LENGTH) or speeds (``k`` = RATE) as a new array:
+    block ``k`` of the cylinders, then the elastic block (η or η')."""
+    out = np.empty(n + n_el)
+    out[:n] = y[k * n : (k + 1) * n]
+    e = y.shape[0] - 2 * n_el + (n_el if k == RATE else 0)
+    out[n:] = y[e : e + n_el]
+    return out
+
+
+def elastic_columns(size_y: int, n_el: int, rates: bool = False) -> slice:
+    """The slice of the elastic coordinates (or, ``rates``, their rates) in a state of
+    ``size_y`` values."""
+    e = size_y - 2 * n_el + (n_el if rates else 0)
+    return slice(e, e + n_el)
+
+
 def columns(k: int, n: int) -> slice:
     """The slice of block ``k`` (``ys[:, columns(P_ROD, n)]``: the rod pressures of every
     sample)."""
     return slice(k * n, (k + 1) * n)
 
 
-def size(n: int, dig: bool) -> int:
-    """Length of ``y`` for ``n`` cylinders, with or without the dig states."""
-    return N_BLOCKS * n + (N_DIG if dig else 0)
+def size(n: int, dig: bool, n_el: int = 0) -> int:
+    """Length of ``y`` for ``n`` cylinders, with or without the dig states, and ``n_el``
+    elastic coordinates."""
+    return N_BLOCKS * n + (N_DIG if dig else 0) + 2 * n_el

@@ -115,11 +115,11 @@ def simulate_dig(
     (or the run's duration, whichever comes first) and sample every ``run.output_interval``."""
     model, arrays, dig, run = prepared.model, prepared.arrays, prepared.dig, prepared.run
     y0 = prepared.y0
-    k, n, solver = model.k, model.n_ind, run.solver
+    k, n, solver = model.k, model.n_cyl, run.solver
     duration, dt = run.duration, run.output_interval
-    qd = prepared.q0[n:].copy()
+    qd = prepared.q0[model.n_ind :].copy()
     ext = np.zeros(model.n_ext)
-    atol = np.concatenate([tolerances(n, solver), [solver.atol_length, solver.atol_length]])
+    atol = tolerances(n, solver, model.n_el, dig=True)
     grid = np.arange(0.0, duration + 0.5 * dt, dt)
     grid = grid[grid <= duration]
     exits = _exits(run)

@@ -125,11 +125,11 @@ def dig_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> D
     dp[C.DP_VMAX] = ops.speed_band[1]
 
     keys = list(model.compiled.param_keys)
-    n = model.n_ind
+    n = model.n_cyl
     q_dep = list(model.topology.q_dep)
     ext_names = list(model.load_names[1 + n :])
     digi = np.zeros(L.N_DI, dtype=np.int64)
-    digi[L.DI_BUCKET] = n + q_dep.index(f"th_{tool.body}")
+    digi[L.DI_BUCKET] = model.n_ind + q_dep.index(f"th_{tool.body}")
     digi[L.DI_MASS] = keys.index(("mass", tool.body))
     digi[L.DI_INERTIA] = keys.index(("inertia", tool.body))
     digi[L.DI_CX] = keys.index(("cm", tool.body, "x"))

@@ -65,10 +65,10 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
     histories.
     """
     model, arrays, dig = prepared.model, prepared.arrays, prepared.dig
-    n = model.n_ind
+    n = model.n_cyl
     ns = sol.t.size
     n_ext = model.n_ext
-    qd0 = prepared.q0[n:].copy()
+    qd0 = prepared.q0[model.n_ind :].copy()
     k = model.k
     soil = None
     if dig is None:

@@ -47,15 +47,22 @@ def failure_message(exc: Exception, t: float) -> str:
     return f"failed near t = {t:.4f} s: {exc}"
 
 
-def tolerances(n_cyl: int, solver: Solver) -> np.ndarray:
-    """Absolute tolerance per state: lengths, rates, pressures."""
-    return np.concatenate(
-        [
-            np.full(n_cyl, solver.atol_length),
-            np.full(n_cyl, solver.atol_velocity),
-            np.full(2 * n_cyl, solver.atol_pressure),
-        ]
-    )
+def tolerances(n_cyl: int, solver: Solver, n_el: int = 0, dig: bool = False) -> np.ndarray:
+    """Absolute tolerance per state: lengths, rates, pressures, (``dig``) the travel and the
+    payload area, then the elastic coordinates and their rates (``n_el`` each): a thousandth
+    of the length and velocity tolerances, since a member's elastic coordinates are its
+    deflections at its pins, millimetres where the lengths move metres."""
+    parts = [
+        np.full(n_cyl, solver.atol_length),
+        np.full(n_cyl, solver.atol_velocity),
+        np.full(2 * n_cyl, solver.atol_pressure),
+    ]
+    if dig:
+        parts.append(np.full(2, solver.atol_length))
+    if n_el:
+        parts += [np.full(n_el, 1e-3 * solver.atol_length)]
+        parts += [np.full(n_el, 1e-3 * solver.atol_velocity)]
+    return np.concatenate(parts)
 
 
 @dataclass
@@ -122,8 +129,8 @@ def simulate(
     model, arrays, y0, run = prepared.model, prepared.arrays, prepared.y0, prepared.run
     duration, solver, output_interval = run.duration, run.solver, run.output_interval
     k = model.k
-    n = model.n_ind
-    qd = prepared.q0[n:].copy()
+    n = model.n_cyl
+    qd = prepared.q0[model.n_ind :].copy()
     ext = np.zeros(model.n_ext) if external is None else external
     ext = np.asarray(ext, float)
     case = Case(
@@ -141,7 +148,7 @@ def simulate(
 
     t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
     t_eval = t_eval[t_eval <= duration]
-    atol = tolerances(n, solver)
+    atol = tolerances(n, solver, model.n_el)
     start = time.perf_counter()
     if solver.method == "NDF":
         try:

@@ -17,7 +17,7 @@ def prescribed_arrays(model: NumericModel, loads: dict[str, PrescribedLoad]) -> 
     if not loads:
         return no_loads()
     topo = model.topology
-    n = model.n_ind
+    n = model.n_cyl
     q_names = (*topo.q_ind, *topo.q_dep)
     ext0 = 1 + n  # the external-load vector follows gravity and the cylinder forces
     time, n_rows = pad_rows([ld.time for ld in loads.values()])

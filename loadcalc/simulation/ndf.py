@@ -56,7 +56,7 @@ def out_of_range(model: NumericModel, fpar: np.ndarray, gpar: np.ndarray, y: np.
     times the relief."""
     from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, GP_RELIEF
 
-    n = model.n_ind
+    n = model.n_cyl
     names = model.topology.cylinders
     relief = gpar[GP_RELIEF]
     lengths, rates = y[columns(LENGTH, n)], y[columns(RATE, n)]

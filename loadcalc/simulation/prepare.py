@@ -16,7 +16,7 @@ from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.state_layout import LENGTH, N_DIG, P_PISTON, P_ROD, RATE, columns, size
 from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays
 from loadcalc.simulation.dig_arrays import DigArrays, dig_arrays
-from loadcalc.simulation.initial import holding_forces, static_pressures
+from loadcalc.simulation.initial import elastic_equilibrium, holding_forces, static_pressures
 from loadcalc.simulation.load_arrays import prescribed_arrays
 from loadcalc.simulation.servo_arrays import PathReference, servo_arrays
 
@@ -44,8 +44,13 @@ def run_model(run: Run) -> NumericModel:
 
 
 def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
-    """q at the run's initial cylinder lengths."""
-    return model.assemble([run.initial_pose[c] for c in model.topology.cylinders])
+    """q at the run's initial cylinder lengths (of a flexible machine, with its members at rest
+    under gravity and the loads at t = 0: elastic_equilibrium)."""
+    lengths = [run.initial_pose[c] for c in model.topology.cylinders]
+    q = model.assemble(lengths)
+    if model.n_el:
+        q = elastic_equilibrium(model, lengths, initial_loads(model, run, q))
+    return q
 
 
 def initial_loads(model: NumericModel, run: Run, q0: np.ndarray) -> np.ndarray | None:
@@ -80,13 +85,21 @@ def initial_state(model: NumericModel, run: Run, q0: np.ndarray | None = None) -
     forces = holding_forces(model, q0, initial_loads(model, run, q0))
     p_tank = run.machine.hydraulics.tank_pressure
     p_pis, p_rod = static_pressures(run.machine, forces, run.initial_rod_pressure, p_tank)
-    n = model.n_ind
+    n = model.n_cyl
     y0 = np.empty(size(n, dig=False))
     y0[columns(LENGTH, n)] = q0[:n]
     y0[columns(RATE, n)] = 0.0
     y0[columns(P_PISTON, n)] = p_pis
     y0[columns(P_ROD, n)] = p_rod
     return y0
+
+
+def with_elastic(model: NumericModel, y0: np.ndarray, q0: np.ndarray) -> np.ndarray:
+    """y0 with the elastic block last: η of the pose q0, at rest (state_layout)."""
+    if not model.n_el:
+        return y0
+    eta = q0[model.n_cyl : model.n_ind]
+    return np.concatenate([y0, eta, np.zeros(model.n_el)])
 
 
 def run_arrays(model: NumericModel, run: Run, q0: np.ndarray) -> tuple[CircuitArrays, object]:
@@ -113,4 +126,5 @@ def prepare(run: Run, model: NumericModel | None = None) -> PreparedCase:
     if run.soil is not None:
         dig = dig_arrays(model, run, q0)
         y0 = np.concatenate([y0, np.zeros(N_DIG)])  # travel and payload area start at 0
+    y0 = with_elastic(model, y0, q0)
     return PreparedCase(run, model, q0, arrays, path, y0, dig)

@@ -34,6 +34,8 @@ from loadcalc.numeric.kernels.circuit import chamber_rates, lever_throws, load_c
 from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, geometry_at, payload_parameters
 from loadcalc.numeric.kernels.generated import (
     N_BODY,
+    N_CYL,
+    N_EL,
     N_IND,
     N_JOINT,
     N_LOAD,
@@ -58,6 +60,8 @@ from loadcalc.numeric.state_layout import (
     P_ROD,
     RATE,
     block,
+    elastic_start,
+    independent,
     payload_index,
     start,
     travel_index,
@@ -84,12 +88,12 @@ def case_rhs(t, y, qd_guess, case):
     so wild trial states of implicit solvers do not move the warm start to another branch.
     NaN everywhere when the linkage does not assemble at y.
     """
-    n = N_IND
+    n = N_CYL
     link = case.linkage
     prm = link.prm
     q, u, x, ok = positions_speeds(
-        block(y, LENGTH, n),
-        block(y, RATE, n),
+        independent(y, LENGTH, n, N_EL),
+        independent(y, RATE, n, N_EL),
         qd_guess,
         prm,
         link.newton_tol,
@@ -128,6 +132,10 @@ def case_rhs(t, y, qd_guess, case):
     if DIGGING[phase]:
         dy[travel_index(n)] = o[O_VEHICLE_SPEED]
         dy[payload_index(n)] = o[O_PAYLOAD_RATE]
+    e = elastic_start(y, N_EL)
+    for j in range(N_EL):  # η' and η'' of the flexible bodies
+        dy[e + j] = y[e + N_EL + j]
+        dy[e + N_EL + j] = du[n + j]
     if not ok:
         dy[:] = np.nan
     return dy
@@ -138,14 +146,14 @@ def case_observe(t, y, qd_guess, case):
     """Observables of the phase events (loadcalc.numeric.dig_layout OBS_NAMES); qd_guess
     is not changed. The vehicle speed is only evaluated in crowding, the one phase it ends
     (0 in the others); the rest is the edge's geometry."""
-    n = N_IND
+    n = N_CYL
     link, dig, circuit = case.linkage, case.dig, case.circuit
     obs = np.zeros(N_OBS)
     if not DIGGING[dig.phase]:
         return obs
     q, u, x, ok = positions_speeds(
-        block(y, LENGTH, n),
-        block(y, RATE, n),
+        independent(y, LENGTH, n, N_EL),
+        independent(y, RATE, n, N_EL),
         qd_guess,
         link.prm,
         link.newton_tol,
@@ -189,7 +197,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     payload (ns,) the payload mass carried by the tool [kg] (dig cycles, else zeros): the
     accelerations include it, the body kinematics are those of the bare bodies."""
     ns = ts.shape[0]
-    n = N_IND
+    n = N_CYL
     link, digi, digf = case.linkage, case.dig.digi, case.dig.digf
     prm = link.prm
     out_q = np.empty((ns, N_Q))
@@ -215,8 +223,8 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     for s in range(ns):
         y = ys[s]
         q, u, x, ok = positions_speeds(
-            block(y, LENGTH, n),
-            block(y, RATE, n),
+            independent(y, LENGTH, n, N_EL),
+            independent(y, RATE, n, N_EL),
             qd,
             prm,
             link.newton_tol,
@@ -234,7 +242,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
             force = servo_forces(ts[s], y, case.servo, case.circuit.fpar)
             lam[1 : 1 + n] = force
         prm_s = payload_parameters(prm, payload[s], digi, digf)
-        du, u = accelerations(q, block(y, RATE, n), prm_s, lam)
+        du, u = accelerations(q, independent(y, RATE, n, N_EL), prm_s, lam)
         k = body_kinematics(q, u, du, prm)
         out_q[s], out_u[s], out_du[s], out_lam[s] = q, u, du, lam
         out_throw[s], out_ps[s], out_qvp[s], out_qvr[s], out_f[s] = throw, ps, qvp, qvr, force
@@ -271,7 +279,7 @@ def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_en
     the Levers of every phase code (a tuple); phases, t0s, wedge_ends and t_ends give each
     sample's phase, its start time, the wedge at the end of filling and when filling ended."""
     ns = ts.shape[0]
-    n = N_IND
+    n = N_CYL
     n_ext = N_LOAD - 1 - n
     link = case.linkage
     soil = np.empty((ns, N_OUT))
@@ -285,12 +293,12 @@ def dig_sample_inputs(ts, ys, qd0, case, by_phase, phases, t0s, wedge_ends, t_en
     for s in range(ns):
         y = np.ascontiguousarray(ys[s])
         pos = solve_positions(
-            block(y, LENGTH, n), qd, link.prm, link.newton_tol, link.newton_max_iter
+            independent(y, LENGTH, n, N_EL), qd, link.prm, link.newton_tol, link.newton_max_iter
         )
         q, ok = pos.q, pos.converged
         ok_all = ok_all and ok
         qd = q[N_IND:].copy()
-        u, x = dependent_speeds(q, np.ascontiguousarray(block(y, RATE, n)), link.prm)
+        u, x = dependent_speeds(q, independent(y, RATE, n, N_EL), link.prm)
         dps[DP_WEDGE_END] = wedge_ends[s]
         dps[DP_T_END] = t_ends[s]
         dfs[DF_T0] = t0s[s]

@@ -1,7 +1,7 @@
 """The hydraulic circuit at one state: lever throws, valve and relief flows, cylinder forces,
 load channels and chamber pressure rates ([W] 15–19 through loadcalc.physics.hydraulics, the stop
 law of loadcalc.physics.contact). The state y is laid out by loadcalc.numeric.state_layout (n =
-N_IND cylinders in topology order); the structures are those of loadcalc.numeric.kernel_args."""
+N_CYL cylinders in topology order); the structures are those of loadcalc.numeric.kernel_args."""
 
 import numpy as np
 
@@ -48,7 +48,7 @@ from loadcalc.numeric.circuit_layout import (
     SP_REF,
     SP_SIGN,
 )
-from loadcalc.numeric.kernels.generated import N_IND, N_LOAD, njit
+from loadcalc.numeric.kernels.generated import N_CYL, N_LOAD, njit
 from loadcalc.numeric.state_layout import LENGTH, P_PISTON, P_ROD, RATE, block, start
 from loadcalc.physics.contact import cylinder_stop_force, hunt_crossley_force, pad_penetration
 from loadcalc.physics.hydraulics.chamber import (
@@ -74,8 +74,8 @@ from loadcalc.physics.hydraulics.valves import (
 @njit(cache=True)
 def lever_throws(t, levers):
     """Lever throw of every cylinder's function at time t [s] (piecewise linear tables)."""
-    throw = np.zeros(N_IND)
-    for i in range(N_IND):
+    throw = np.zeros(N_CYL)
+    for i in range(N_CYL):
         k = levers.n[i]
         if k > 0:
             throw[i] = np.interp(t, levers.time[i, :k], levers.throw[i, :k])
@@ -84,8 +84,8 @@ def lever_throws(t, levers):
 
 @njit(cache=True)
 def lever_table(ts, levers):
-    """Lever throws at every sample time (ns, N_IND)."""
-    out = np.empty((ts.shape[0], N_IND))
+    """Lever throws at every sample time (ns, N_CYL)."""
+    out = np.empty((ts.shape[0], N_CYL))
     for s in range(ts.shape[0]):
         out[s] = lever_throws(ts[s], levers)
     return out
@@ -95,7 +95,7 @@ def lever_table(ts, levers):
 def _supply(throw, p_pis, p_rod, circuit):
     """(open area of every valve [m²], leakage included; the load-sensing supply pressure
     [Pa]) at the lever throws."""
-    n = N_IND
+    n = N_CYL
     fpar, gpar = circuit.fpar, circuit.gpar
     vt, va, nv = circuit.valve_throw, circuit.valve_area, circuit.valve_n
     area = np.zeros(n)
@@ -112,7 +112,7 @@ def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
     """The valves' flows of every cylinder ([W] 15–16, through its cushion throttles g_pis,
     g_rod), the pump's flow shared when the functions draw more than it delivers: (q_pis into
     the piston chambers, q_rod out of the rod chambers, g_pis, g_rod)."""
-    n = N_IND
+    n = N_CYL
     p_tank = gpar[GP_PT]
     qv_pis = np.zeros(n)
     qv_rod = np.zeros(n)
@@ -157,7 +157,7 @@ def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar
     """The chambers' net flows: the valves' plus the port reliefs (through the cushion
     throttle, to what the valve connects the chamber to) and the make-up valves (q_pis into
     the piston chambers, q_rod out of the rod chambers) [m³/s]."""
-    n = N_IND
+    n = N_CYL
     p_tank = gpar[GP_PT]
     q_pis = np.zeros(n)
     q_rod = np.zeros(n)
@@ -202,7 +202,7 @@ def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar
 def _forces(lengths, rates, p_pis, p_rod, fpar):
     """Axial force of every cylinder [N]: A_pis·P_pis − A_rod·P_rod ([W] 19) minus seal
     friction ([H] 16) plus the stroke-end contact."""
-    n = N_IND
+    n = N_CYL
     force = np.zeros(n)
     for i in range(n):
         length, vel = lengths[i], rates[i]
@@ -234,7 +234,7 @@ def circuit_state(throw, y, circuit):
     the piston chamber, q_rod out of the rod chamber), and force is A_pis·P_pis − A_rod·P_rod
     ([W] 19) minus seal friction plus the end-stop contact force, all cylinders of a function.
     """
-    n = N_IND
+    n = N_CYL
     fpar, gpar = circuit.fpar, circuit.gpar
     lengths, rates = block(y, LENGTH, n), block(y, RATE, n)
     p_pis, p_rod = block(y, P_PISTON, n), block(y, P_ROD, n)
@@ -249,7 +249,7 @@ def circuit_state(throw, y, circuit):
 @njit(cache=True)
 def chamber_volumes(y, fpar):
     """Piston and rod chamber volumes [m³] of every cylinder (loadcalc/hydraulics/chamber.py)."""
-    n = N_IND
+    n = N_CYL
     v_pis = np.empty(n)
     v_rod = np.empty(n)
     for i in range(n):
@@ -265,7 +265,7 @@ def load_channels(throw, y, q, u, circuit, ext):
     """Load-channel vector: gravity, cylinder forces, external loads, then the stop blocks'
     pad forces (loadcalc/mechanics/stop_geometry.py: relative rotation of body sidx[k, 0] to its
     carrier sidx[k, 1] (-1: ground) past contact, penetration r·sin, Hunt-Crossley law)."""
-    n = N_IND
+    n = N_CYL
     throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(throw, y, circuit)
     sidx, spar = circuit.stop_index, circuit.stop_par
     lam = np.zeros(N_LOAD)
@@ -293,7 +293,7 @@ def load_channels(throw, y, q, u, circuit, ext):
 def chamber_rates(y, du, q_pis, q_rod, fpar, gpar, dy):
     """Fill the four blocks of dy (loadcalc.numeric.state_layout): dL/dt, d²L/dt² (from Kane)
     and the chamber pressure rates ([W] 17-18)."""
-    n = N_IND
+    n = N_CYL
     v_pis, v_rod = chamber_volumes(y, fpar)
     beta = gpar[GP_BETA]
     rates = block(y, RATE, n)

@@ -30,7 +30,7 @@ from loadcalc.numeric.dig_layout import (
     DI_MZ,
 )
 from loadcalc.numeric.kernels.circuit import lever_throws
-from loadcalc.numeric.kernels.generated import N_IND, njit, tool_motion
+from loadcalc.numeric.kernels.generated import N_CYL, njit, tool_motion
 from loadcalc.numeric.state_layout import payload_index, travel_index
 from loadcalc.physics.soil.cutting import (
     DP_WEDGE_END,
@@ -73,7 +73,7 @@ def payload_parameters(prm, payload, digi, digf):
 @njit(cache=True)
 def edge_at(y, q, u, prm, phase, dig, dp):
     """Soil state (loadcalc.physics.soil.cutting OUT_NAMES) at the linkage state (q, u)."""
-    n = N_IND
+    n = N_CYL
     digi, digf = dig.digi, dig.digf
     tp, tv = tool_motion(q, u, prm)
     alpha = q[digi[DI_BUCKET]] + digf[DF_ALPHA0]
@@ -97,7 +97,7 @@ def edge_at(y, q, u, prm, phase, dig, dp):
 def geometry_at(y, q, u, prm, dig, dp):
     """(depth, rake, ρ_w, wedge area, engaged length) of the edge at the linkage state
     (loadcalc.physics.soil.cutting.edge_geometry: no loads, no vehicle-speed root)."""
-    n = N_IND
+    n = N_CYL
     tp, tv = tool_motion(q, u, prm)
     alpha = q[dig.digi[DI_BUCKET]] + dig.digf[DF_ALPHA0]
     return edge_geometry(y[travel_index(n)], tp[0, 0], tp[0, 1], alpha, dig.sp, dp)
@@ -109,7 +109,7 @@ def dig_inputs(t, y, q, u, case, levers, phase, dp, digf, n_ext):
 
     ``levers``, ``phase``, ``dp`` and ``digf`` are the phase's (those of ``case`` in a
     right-hand side; per sample when histories are rebuilt)."""
-    n = N_IND
+    n = N_CYL
     dig, prm = case.dig, case.linkage.prm
     o = edge_at(y, q, u, prm, phase, dig, dp)
     if HOLDING_PAYLOAD[phase]:  # the last wedge joins the payload gradually

@@ -9,7 +9,9 @@ the names are defined above them. Nothing here is ever called: the constants are
 and the functions only document what the generated ones take and return.
 """
 
-N_IND = 0  # independent coordinates: the cylinder lengths [m]
+N_IND = 0  # independent coordinates: the cylinder lengths [m], then the elastic ones
+N_CYL = 0  # cylinders
+N_EL = 0  # elastic coordinates of the flexible bodies (N_IND − N_CYL)
 N_DEP = 0  # dependent coordinates: body angles, cylinder axis angles [rad]
 N_Q = 0  # N_IND + N_DEP
 N_BODY = 0  # moving bodies (rigid bodies, cylinder barrels and rods)
