@@ -59,6 +59,26 @@ def body_mass_properties(model: NumericModel) -> tuple[np.ndarray, np.ndarray]:
     return np.array(masses), np.array(inertias)
 
 
+def spin_rates(model: NumericModel, q, u, du, alpha, omega) -> np.ndarray:
+    """Every body's rate of angular momentum about its mass centre [N·m] at n samples (q, u,
+    du: (n, n_q); alpha, omega: (n, n_body)): I·α of a rigid body, and of a flexible body its
+    members' elastic motion included (mechanics.flexible_member.spin_rate)."""
+    from loadcalc.mechanics.flexible_member import spin_rate
+
+    _, inertia = body_mass_properties(model)
+    out = inertia[None, :] * alpha
+    names = [b.name for b in model.topology.bodies]
+    start = model.n_cyl
+    for info in model.topology.flexible:
+        el = slice(start, start + info.n_q)
+        i = names.index(info.body)
+        out[:, i] = spin_rate(
+            model.member_inertia[info.body], alpha[:, i], omega[:, i], q[:, el], u[:, el], du[:, el]
+        )
+        start += info.n_q
+    return out
+
+
 def _cross(r: np.ndarray, f: np.ndarray) -> np.ndarray:
     return r[..., 0] * f[..., 1] - r[..., 1] * f[..., 0]
 
@@ -77,11 +97,12 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
     )
 
 
-def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam) -> Reactions:
+def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam, spin=None) -> Reactions:
     """Reactions at n samples from the sampled body kinematics (arrays with the sample axis
     first: mass centres and their accelerations (n, n_body, 2), angular accelerations and
     angles (n, n_body), joint positions (n, n_joint, 2), tool points (n, n_tool, 2)) and the
-    load channels lam (n, n_load)."""
+    load channels lam (n, n_load). ``spin`` (n, n_body): every body's rate of angular momentum
+    about its mass centre [N·m], I·α unless given (a flexible body's: :func:`spin_rates`)."""
     topo = model.topology
     lam = np.atleast_2d(lam)
     n = lam.shape[0]
@@ -93,7 +114,7 @@ def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam) -> Re
     # right-hand side: inertial minus applied loads
     force = mass[None, :, None] * acc
     force[:, :, 1] += mass[None, :] * lam[:, 0:1]  # gravity: applied −m·g·ŷ
-    moment = inertia[None, :] * alpha
+    moment = inertia[None, :] * alpha if spin is None else np.array(spin, float)
     scale = np.max(np.abs(force), axis=(1, 2))
     for cname in topo.cylinders:
         f = lam[:, topo.load_names.index(f"F_{cname}")]

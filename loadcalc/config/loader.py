@@ -221,19 +221,20 @@ def rigid_only(machine: Machine, file: str) -> list[Issue]:
 
 def flexible_limits(machine: Machine, file: str) -> list[Issue]:
     """What a simulation cannot do with flexible bodies yet (docs/flexible.md, "Limits"): a
-    stop block carried by a flexible body (its pad force's reaction on the carrier would take
-    the frame's motion, not the member's), and a flexible tool body (its payload is added to the
-    rigid body's inertia)."""
+    stop block on or carried by a flexible body (its pad and its reaction are placed with the
+    frame, not the member), and a flexible tool body (its payload is added to the rigid body's
+    inertia)."""
     flexible = {name for name, body in machine.bodies.items() if body.flexible is not None}
     issues = [
         Issue(
             file,
-            f"stops.{name}.relative_to",
-            f"'{s.relative_to}' is flexible: a stop "
-            "block must be carried by ground or a rigid body (docs/flexible.md)",
+            f"stops.{name}.{key}",
+            f"'{getattr(s, key)}' is flexible: a stop block must be on and carried by ground or "
+            "rigid bodies (docs/flexible.md)",
         )
         for name, s in machine.stops.items()
-        if s.relative_to in flexible
+        for key in ("body", "relative_to")
+        if getattr(s, key) in flexible
     ]
     if machine.tool is not None and machine.tool.body in flexible:
         issues.append(

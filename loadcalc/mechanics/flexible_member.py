@@ -311,9 +311,10 @@ def body_member(
     return BodyMember(reduced, a, e, shapes, float(beta))
 
 
-def machine_member(machine, name: str) -> BodyMember:
+def machine_member(machine, name: str, loads=()) -> BodyMember:
     """The member of the flexible body ``name`` of a machine (config.machine.Machine): its
-    interfaces are the body's points that joints, cylinder ends and stop pads load."""
+    interfaces are the body's points that joints, cylinder ends, stop pads and a run's
+    prescribed ``loads`` ((name, body, point)) load."""
     from loadcalc.mechanics.topology import member_interfaces
 
     f = machine.bodies[name].flexible
@@ -322,7 +323,7 @@ def machine_member(machine, name: str) -> BodyMember:
         for s in f.sections
     )
     points = {p: tuple(xy) for p, xy in machine.bodies[name].points.items()}
-    interfaces = member_interfaces(machine, name)
+    interfaces = member_interfaces(machine, name, loads)
     return body_member(points, f.root, f.tip, sections, interfaces, f.modes, f.damping_ratio)
 
 
@@ -364,3 +365,47 @@ def member_inertia(
             f"{-rest_i:.4g} kg·m²: inertia is too small for the sections' mass_per_length"
         )
     return MemberInertia(float(masses[0]), body_rows, max(rest, 0.0), rest_c, max(rest_i, 0.0))
+
+
+def spin_rate(
+    inertia: MemberInertia,
+    alpha: np.ndarray,
+    omega: np.ndarray,
+    eta: np.ndarray,
+    deta: np.ndarray,
+    ddeta: np.ndarray,
+) -> np.ndarray:
+    """The rate of angular momentum [N·m] of a flexible body about its (moving) mass centre at
+    n samples: the I·α of a rigid body's moment balance, with the elastic motion (docs/flexible.md
+    eq F8). With every mass point's position p in the body frame (the particles' P_k·[1; η], the
+    rest's centre) and c their mass centre,
+
+        Ḣ_c = Σ m (p − c) × (p'' + 2ω·J·p' + α·J·p − ω²·p) + I_rest·α,
+
+    J the quarter turn (cross products are the same in the body frame as in the ground frame,
+    and the origin's acceleration drops out since Σ m (p − c) = 0). ``alpha``, ``omega``: (n,)
+    the frame's [rad/s², rad/s]; ``eta``, ``deta``, ``ddeta``: (n, n_q)."""
+    ns = alpha.shape[0]
+
+    def with_one(x, lead):
+        return np.hstack([np.full((ns, 1), lead), x])
+
+    pk = np.einsum("kaj,sj->ska", inertia.particles, with_one(eta, 1.0))
+    vk = np.einsum("kaj,sj->ska", inertia.particles, with_one(deta, 0.0))
+    ak = np.einsum("kaj,sj->ska", inertia.particles, with_one(ddeta, 0.0))
+    m_p, m_r = inertia.particle_mass, inertia.rest_mass
+    rest = np.broadcast_to(inertia.rest_centre, (ns, 1, 2))
+    p = np.concatenate([pk, rest], axis=1)
+    v = np.concatenate([vk, np.zeros((ns, 1, 2))], axis=1)
+    a = np.concatenate([ak, np.zeros((ns, 1, 2))], axis=1)
+    m = np.concatenate([np.full(pk.shape[1], m_p), [m_r]])
+    c = np.einsum("k,ska->sa", m, p) / m.sum()
+
+    def quarter(x):
+        return np.stack([-x[..., 1], x[..., 0]], axis=-1)
+
+    w, al = omega[:, None, None], alpha[:, None, None]
+    rel = a + 2.0 * w * quarter(v) + al * quarter(p) - w * w * p
+    d = p - c[:, None, :]
+    cross = d[..., 0] * rel[..., 1] - d[..., 1] * rel[..., 0]
+    return cross @ m + inertia.rest_inertia * alpha

@@ -230,7 +230,7 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
         external.append(ExternalLoad(f"Fn_{sname}", "pad", stop.body, stop.pad, other))
 
     flexible = tuple(
-        _flexible_info(machine, name) for name, b in machine.bodies.items() if b.flexible
+        _flexible_info(machine, name, loads) for name, b in machine.bodies.items() if b.flexible
     )
     return Topology(
         machine=machine.name,
@@ -246,19 +246,20 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
     )
 
 
-def _flexible_info(machine: Machine, name: str) -> FlexibleInfo:
+def _flexible_info(machine: Machine, name: str, loads=()) -> FlexibleInfo:
     """The elastic coordinates of a flexible body: two per interface point beyond the root
-    (its pins, cylinder eyes and stop pads, :func:`member_interfaces`) and its modes; two
-    particles per coordinate and two for the chord (docs/flexible.md)."""
-    n_q = 2 * len(member_interfaces(machine, name)) + machine.bodies[name].flexible.modes
+    (:func:`member_interfaces`) and its modes; two particles per coordinate and two for the
+    chord (docs/flexible.md)."""
+    n_q = 2 * len(member_interfaces(machine, name, loads)) + machine.bodies[name].flexible.modes
     return FlexibleInfo(name, n_q, 2 * (1 + n_q))
 
 
-def member_interfaces(machine: Machine, name: str) -> tuple[str, ...]:
-    """The points of flexible body ``name`` that are loaded through joints, cylinder ends and
-    stop pads and lie beyond its root along the chord (the root itself is clamped), in the
-    order of their station; of points closer than MERGE along the chord the first by name
-    (they share a node of the beam model)."""
+def member_interfaces(machine: Machine, name: str, loads=()) -> tuple[str, ...]:
+    """The points of flexible body ``name`` that are loaded, through joints, cylinder ends,
+    stop pads and a run's prescribed loads (``loads``: (name, body, point)), and lie beyond its
+    root along the chord (the root itself is clamped), in the order of their station; of points
+    closer than MERGE along the chord the first by name (they share a node of the beam
+    model)."""
     import math
 
     from loadcalc.mechanics.flexible_member import MERGE
@@ -269,6 +270,7 @@ def member_interfaces(machine: Machine, name: str) -> tuple[str, ...]:
     refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
     jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
     jointed |= {s.pad for s in machine.stops.values() if s.body == name}
+    jointed |= {point for _, body_name, point in loads if body_name == name}
     (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
     length = math.hypot(bx - ax, by - ay)
     ex, ey = (bx - ax) / length, (by - ay) / length

@@ -130,7 +130,9 @@ class NumericModel:
         self.k = self.compiled.module
         self.stops = {name: stop_geometry(machine, name) for name in machine.stops}
         """Every stop block's geometry, by name (derived once, here)."""
-        self.members = {f.body: machine_member(machine, f.body) for f in self.topology.flexible}
+        self.members = {
+            f.body: machine_member(machine, f.body, loads) for f in self.topology.flexible
+        }
         """The reduced member of every flexible body, by name (docs/flexible.md)."""
         self.member_inertia = {name: _split(machine, name, m) for name, m in self.members.items()}
         keys = self.compiled.param_keys

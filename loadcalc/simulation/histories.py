@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loadcalc.analysis.reactions import Reactions, reactions
+from loadcalc.analysis.reactions import Reactions, reactions, spin_rates
 from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.state_layout import P_PISTON, P_ROD, columns, travel_index
 from loadcalc.simulation.integrate import SimulationError, Solution
@@ -125,7 +125,10 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             end_reason=sol.end_reason,
             rimpull_max=float(dig.dp[DP_RIMPULL]),
         )
-    reac = reactions(model, s.cm_pos, s.cm_acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads)
+    spin = spin_rates(model, s.q, s.u, s.du, s.alpha, s.omega) if model.n_el else None
+    reac = reactions(
+        model, s.cm_pos, s.cm_acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads, spin
+    )
     return TimeHistories(
         t=sol.t,
         q=s.q,

@@ -1,6 +1,6 @@
 """A flexible member in a machine file: its schema and checks, the member model `validate`
-reports (against beam theory), and the clear refusal of every command that would simulate it
-before the equations of motion include it (docs/flexible.md)."""
+reports (against beam theory), and the clear refusal of what it cannot do yet
+(docs/flexible.md)."""
 
 from __future__ import annotations
 
@@ -92,13 +92,30 @@ def test_a_bad_member_is_one_line_naming_its_field(tmp_path, member, field, reas
     assert len(lines) == 1 and field in lines[0] and reason in lines[0], lines
 
 
-def test_a_run_of_a_flexible_machine_is_refused_until_the_equations_include_it(tmp_path):
-    """Not simulated as rigid without a word: `run` (and `validate` of the run file) refuse it
-    through the file chain, naming the body's flexible section; nothing is written."""
-    machine = _flexible_dredge(tmp_path)
-    run = yaml.safe_load((ROOT / "configs" / "runs" / "backhoe_case1_dig.yaml").read_text())
+def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(tmp_path):
+    """A stop block carried by a flexible boom (the Powerllel loader's tilt stops are on the
+    bucket, carried by the boom) is refused by `validate` of the run file and by `run`, naming
+    the stop's field through the machine file; nothing is written. A load-case catalogue of a
+    flexible machine is refused too (its solves are static and rigid)."""
+    doc = yaml.safe_load((ROOT / "configs" / "machines" / "powerllel_loader.yaml").read_text())
+    doc["bodies"]["boom"]["flexible"] = {
+        "root": "J1",
+        "tip": "J12",
+        "sections": [
+            {
+                "length": 3.8930,
+                "bending_stiffness": 2.0e8,
+                "axial_stiffness": 4.0e9,
+                "mass_per_length": 300.0,
+            }
+        ],
+    }
+    machine = tmp_path / "loader.yaml"
+    machine.write_text(yaml.safe_dump(doc))
+    run = yaml.safe_load((ROOT / "configs" / "runs" / "dig_table1.yaml").read_text())
     run["machine"] = str(machine)
-    run["operator"] = str(ROOT / "configs" / "runs" / run["operator"])
+    for key in ("operator", "soil"):
+        run[key] = str(ROOT / "configs" / "runs" / run[key])
     path = tmp_path / "run.yaml"
     path.write_text(yaml.safe_dump(run))
     out = tmp_path / "out"
@@ -106,6 +123,16 @@ def test_a_run_of_a_flexible_machine_is_refused_until_the_equations_include_it(t
         result = runner.invoke(app, args)
         assert result.exit_code == 2, result.output
         line = result.output.strip().splitlines()[0]
-        assert line.startswith(f"{path} → machine {machine}: bodies.boom.flexible: ")
-        assert "do not include flexible members yet" in line
+        assert line.startswith(f"{path} → machine {machine}: stops."), line
+        assert "relative_to: 'boom' is flexible" in line
+    assert not out.exists()
+    catalogue = yaml.safe_load(
+        (ROOT / "configs" / "loadcases" / "powerllel_loader.yaml").read_text()
+    )
+    catalogue["machine"] = str(machine)
+    cat = tmp_path / "catalogue.yaml"
+    cat.write_text(yaml.safe_dump(catalogue))
+    result = runner.invoke(app, ["loadcases", str(cat), "-o", str(out)])
+    assert result.exit_code == 2, result.output
+    assert "bodies.boom.flexible: the load-case catalogue's static solves" in result.output
     assert not out.exists()
