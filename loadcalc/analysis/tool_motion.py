@@ -37,11 +37,11 @@ def tool_jacobian(model: NumericModel, q: np.ndarray) -> np.ndarray:
     """∂(edge x, edge y, tool angle)/∂(cylinder lengths) at pose q: (3, n) [m/m, rad/m], from
     the dependent speeds of unit cylinder rates (exact, no differencing)."""
     edge, body = _tool_index(model)
-    n = model.n_ind
+    n = model.n_cyl
     out = np.empty((3, n))
     zero = np.zeros(q.size)
-    for i in range(n):
-        u = model.speeds(q, np.eye(n)[i])
+    for i in range(n):  # a flexible machine's elastic rates held at zero
+        u = model.speeds(q, np.eye(model.n_ind)[i])
         kin = model.body_kinematics(q, u, zero)
         out[:2, i] = kin.tool_vel[edge]
         out[2, i] = kin.omega[body]
@@ -60,7 +60,7 @@ def inverse_lengths(
     Newton on the cylinder lengths from the pose ``guess`` (three cylinders: exact; two: the
     edge only, the angle follows). Raises UnreachableError outside the strokes or when Newton
     does not converge (a pose beyond the reach or through a singular configuration)."""
-    n = model.n_ind
+    n = model.n_cyl
     if n not in (2, 3):
         raise UnreachableError(f"a tool path needs two or three cylinders, not {n}")
     want = np.array([*np.asarray(edge, float), angle])[:n]
@@ -83,7 +83,7 @@ def inverse_lengths(
         step = np.linalg.solve(tool_jacobian(model, q)[:n], -r)
         step *= min(1.0, 0.1 / np.max(np.abs(step)))  # at most 0.1 m a step
         try:
-            q = model.assemble(q[:n] + step, q[n:])
+            q = model.assemble(q[:n] + step, q[model.n_ind :])
         except AssemblyError:
             break
     raise UnreachableError(

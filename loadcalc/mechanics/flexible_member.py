@@ -287,7 +287,7 @@ def body_member(
     to ``tip``; every point projected on it (station s along, offset d across) moves with the
     cross-section at s, by (u − θ·d, w) in the chord's axes; the ``interfaces`` (pins and
     cylinder eyes beyond the root, at distinct stations:
-    :func:`loadcalc.mechanics.topology.member_interfaces`) keep their (u, w) as coordinates. A
+    :func:`member_interfaces`) keep their (u, w) as coordinates. A
     point behind the root moves with the frame; one beyond the tip with the tip's section.
     β = 2ζ/ω₁ of the first bending mode."""
     a, b = np.asarray(points[root], float), np.asarray(points[tip], float)
@@ -315,8 +315,6 @@ def machine_member(machine, name: str, loads=()) -> BodyMember:
     """The member of the flexible body ``name`` of a machine (config.machine.Machine): its
     interfaces are the body's points that joints, cylinder ends, stop pads and a run's
     prescribed ``loads`` ((name, body, point)) load."""
-    from loadcalc.mechanics.topology import member_interfaces
-
     f = machine.bodies[name].flexible
     sections = tuple(
         Section(s.length, s.bending_stiffness, s.axial_stiffness, s.mass_per_length)
@@ -409,3 +407,30 @@ def spin_rate(
     d = p - c[:, None, :]
     cross = d[..., 0] * rel[..., 1] - d[..., 1] * rel[..., 0]
     return cross @ m + inertia.rest_inertia * alpha
+
+
+def member_interfaces(machine, name: str, loads=()) -> tuple[str, ...]:
+    """The points of flexible body ``name`` that are loaded, through joints, cylinder ends,
+    stop pads and a run's prescribed loads (``loads``: (name, body, point)), and lie beyond its
+    root along the chord (the root itself is clamped), in the order of their station; of points
+    closer than MERGE along the chord the first by name (they share a node of the beam
+    model)."""
+    import math
+
+    body = machine.bodies[name]
+    f = body.flexible
+    refs = [r for j in machine.joints.values() for r in j.between]
+    refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
+    jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
+    jointed |= {s.pad for s in machine.stops.values() if s.body == name}
+    jointed |= {point for _, body_name, point in loads if body_name == name}
+    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
+    length = math.hypot(bx - ax, by - ay)
+    ex, ey = (bx - ax) / length, (by - ay) / length
+    out: dict[float, str] = {}
+    for p in sorted(jointed):
+        px, py = body.points[p]
+        s = min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
+        if p != f.root and s > MERGE and all(abs(s - t) > MERGE for t in out):
+            out[s] = p
+    return tuple(out[s] for s in sorted(out))

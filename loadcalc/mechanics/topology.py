@@ -19,6 +19,7 @@ import json
 from dataclasses import asdict, dataclass, field
 
 from loadcalc.config.machine import GROUND, Machine
+from loadcalc.mechanics.flexible_member import member_interfaces
 
 PIN = "pin"  # name of the single point of a cylinder barrel or rod body
 
@@ -252,32 +253,3 @@ def _flexible_info(machine: Machine, name: str, loads=()) -> FlexibleInfo:
     chord (docs/flexible.md)."""
     n_q = 2 * len(member_interfaces(machine, name, loads)) + machine.bodies[name].flexible.modes
     return FlexibleInfo(name, n_q, 2 * (1 + n_q))
-
-
-def member_interfaces(machine: Machine, name: str, loads=()) -> tuple[str, ...]:
-    """The points of flexible body ``name`` that are loaded, through joints, cylinder ends,
-    stop pads and a run's prescribed loads (``loads``: (name, body, point)), and lie beyond its
-    root along the chord (the root itself is clamped), in the order of their station; of points
-    closer than MERGE along the chord the first by name (they share a node of the beam
-    model)."""
-    import math
-
-    from loadcalc.mechanics.flexible_member import MERGE
-
-    body = machine.bodies[name]
-    f = body.flexible
-    refs = [r for j in machine.joints.values() for r in j.between]
-    refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
-    jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
-    jointed |= {s.pad for s in machine.stops.values() if s.body == name}
-    jointed |= {point for _, body_name, point in loads if body_name == name}
-    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
-    length = math.hypot(bx - ax, by - ay)
-    ex, ey = (bx - ax) / length, (by - ay) / length
-    out: dict[float, str] = {}
-    for p in sorted(jointed):
-        px, py = body.points[p]
-        s = min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
-        if p != f.root and s > MERGE and all(abs(s - t) > MERGE for t in out):
-            out[s] = p
-    return tuple(out[s] for s in sorted(out))

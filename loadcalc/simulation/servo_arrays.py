@@ -71,6 +71,8 @@ def servo_arrays(
             "servo.path.tool_angle_deg: two cylinders set the edge only; the tool's angle "
             "follows (leave it out)"
         )
+    if model.n_el:  # the path and its lengths are the rigid kinematics' (members undeformed)
+        q0 = model.assemble(lengths0, q0[model.n_ind :])
     edge0, angle0 = tool_pose(model, q0)
     ref = path_reference(spec.path, edge0, angle0, duration, spec.sample_interval)
     lengths = np.empty((ref.time.size, n))
