@@ -49,7 +49,13 @@ UNITS = {
     "fx_carrier": "N",
     "fy_carrier": "N",
     "deflection": "m",
+    "deflection_along": "m",
+    "deflection_across": "m",
+    "axial": "N",
+    "shear": "N",
 }
+MEMBER_LOADS = ("axial", "shear", "moment")  # a flexible member's section forces
+MEMBER_MOTION = ("deflection_along", "deflection_across")
 SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
 TOOL_UNITS = {
     "x": "m",
@@ -111,6 +117,28 @@ def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarra
         out[f"stop.{name}.fx_carrier"] = carrier[:, 0]
         out[f"stop.{name}.fy_carrier"] = carrier[:, 1]
         out[f"stop.{name}.deflection"] = penetration(geo, a_body, a_carrier)
+    return out
+
+
+def member_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarray]:
+    """Per flexible body and each of its points (the root, its pins, the tip …): the point's
+    displacement from the chord's rigid position along and across it
+    ``member.<body>.<point>.deflection_along|deflection_across`` [m], and the member's section
+    forces at the point's station ``member.<body>.<point>.axial|shear`` [N], ``.moment`` [N·m]
+    (mechanics.flexible_member.BodyMember.deflection, .section_forces; docs/flexible.md)."""
+    out: dict[str, np.ndarray] = {}
+    start = model.n_cyl
+    for info in model.topology.flexible:
+        member = model.members[info.body]
+        eta = th.q[:, start : start + info.n_q]
+        start += info.n_q
+        for point in sorted(member.point_shapes):
+            d = member.deflection(point, eta)
+            forces = member.section_forces(member.stations[point], eta)
+            prefix = f"member.{info.body}.{point}."
+            out[prefix + "deflection_along"], out[prefix + "deflection_across"] = d[:, 0], d[:, 1]
+            for k, name in enumerate(MEMBER_LOADS):
+                out[prefix + name] = forces[:, k]
     return out
 
 
@@ -208,7 +236,7 @@ def channels(model: NumericModel, th: TimeHistories, path=None) -> Channels:
     tool = tool_channels(model, th)
     if path is not None and tool:
         tool |= tracking_channels(th, tool_point(model)[2], path)
-    for name, col in (stop_channels(model, th) | tool).items():
+    for name, col in (stop_channels(model, th) | tool | member_channels(model, th)).items():
         names.append(name)
         cols.append(col)
     if th.soil is not None:

@@ -11,7 +11,7 @@ import numpy as np
 
 from loadcalc.loads.channels import Channels
 from loadcalc.loads.mechanism import SampleLabels
-from loadcalc.loads.peaks import PeakTable, peak_table, tool_requests
+from loadcalc.loads.peaks import PeakTable, member_requests, peak_table, tool_requests
 
 N_SECTORS = 36  # envelope resolution: 10° sectors of the pin-force direction
 
@@ -19,7 +19,8 @@ N_SECTORS = 36  # envelope resolution: 10° sectors of the pin-force direction
 def extreme_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     """Max and min of every pin's resultant and body-frame components, every cylinder's
     chamber pressures and force, and every soil load; the max of every stop block's pad force
-    (its min is 0 whenever the stop is clear); then the tool's rows (peaks.tool_requests)."""
+    (its min is 0 whenever the stop is clear); a flexible member's section forces and
+    deflections (peaks.member_requests); then the tool's rows (peaks.tool_requests)."""
     wanted = []
     for n in names:
         kind, _, field = n.partition(".")
@@ -32,7 +33,7 @@ def extreme_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             wanted.append(n)
     out = [(n, k) for n in wanted for k in ("max", "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
-    return out + tool_requests(names)
+    return out + member_requests(names) + tool_requests(names)
 
 
 def case_extremes(ch: Channels, labels: SampleLabels | None = None) -> PeakTable:

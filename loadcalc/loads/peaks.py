@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from loadcalc.loads.channels import TOOL, Channels
+from loadcalc.loads.channels import MEMBER_LOADS, MEMBER_MOTION, TOOL, Channels
 from loadcalc.loads.mechanism import SampleLabels
 
 
@@ -41,7 +41,19 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             out += [(n, "max"), (n, "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
     out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
-    return out
+    return out + member_requests(names)
+
+
+def member_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
+    """Max and min of every flexible member's section forces and deflections at its points
+    (loads.channels.member_channels); none for a rigid machine."""
+    wanted = MEMBER_LOADS + MEMBER_MOTION
+    return [
+        (n, k)
+        for n in names
+        if n.startswith("member.") and n.rsplit(".", 1)[-1] in wanted
+        for k in ("max", "min")
+    ]
 
 
 TOOL_EXTREMES = ("x", "y", "vx", "vy", "dx", "dy")  # max and min rows; the magnitude: max only

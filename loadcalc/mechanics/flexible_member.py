@@ -252,6 +252,45 @@ class BodyMember:
     axis: np.ndarray  # (2,) unit vector along the chord, body frame
     point_shapes: dict[str, np.ndarray]  # point → (2, n_q) displacement per coordinate, body frame
     damping: float  # β of D = β·K [s]
+    stations: dict[str, float] | None = None  # point → its station along the chord [m]
+    sections: tuple[Section, ...] = ()  # the member's sections, from the root
+
+    def deflection(self, point: str, eta: np.ndarray) -> np.ndarray:
+        """(n, 2): a point's displacement along and across the chord [m] at n samples of the
+        elastic coordinates ``eta`` (n, n_q), relative to the body's frame (the root section
+        clamped: the chord's rigid position)."""
+        d = np.asarray(eta, float) @ self.point_shapes[point].T
+        normal = np.array([-self.axis[1], self.axis[0]])
+        return np.column_stack([d @ self.axis, d @ normal])
+
+    def section_forces(self, station: float, eta: np.ndarray) -> np.ndarray:
+        """(n, 3): the internal axial force N [N], shear force V [N] and bending moment M [N·m]
+        at ``station`` [m] along the chord, at n samples of ``eta`` (n, n_q), from the beam
+        model's element there (mode-displacement recovery, docs/flexible.md eq F9):
+
+            N = EA·du/dx,  M = EI·d²w/dx²,  V = dM/dx = EI·d³w/dx³,
+
+        on the element's Hermite cubic (exact for loads at nodes: the static part of the pin
+        loads). Signs: N positive in tension, w positive to the left of the chord (towards
+        +90° from root to tip), M positive when the member curves towards +w."""
+        nodes = self.reduced.nodes
+        e = int(np.clip(np.searchsorted(nodes, station, side="right") - 1, 0, len(nodes) - 2))
+        ln = nodes[e + 1] - nodes[e]
+        xi = (station - nodes[e]) / ln
+        x = np.asarray(eta, float) @ self.reduced.shapes.T  # (n, 3·n_nodes)
+        u1, w1, t1, u2, w2, t2 = (x[:, 3 * e + k] for k in range(6))
+        sec = _section_at(self.sections, 0.5 * (nodes[e] + nodes[e + 1]))
+        curvature = (
+            (-6 + 12 * xi) * w1
+            + ln * (-4 + 6 * xi) * t1
+            + (6 - 12 * xi) * w2
+            + ln * (-2 + 6 * xi) * t2
+        ) / ln**2
+        third = (12 * w1 + 6 * ln * t1 - 12 * w2 + 6 * ln * t2) / ln**3
+        axial = sec.axial_stiffness * (u2 - u1) / ln
+        return np.column_stack(
+            [axial, sec.bending_stiffness * third, sec.bending_stiffness * curvature]
+        )
 
     def bending_frequencies(self) -> np.ndarray:
         """Clamped-root frequencies [Hz] of the modes that are mostly transverse, ascending."""
@@ -308,7 +347,17 @@ def body_member(
     member = BodyMember(reduced, a, e, shapes, 0.0)
     first = member.bending_frequencies()
     beta = 2.0 * damping_ratio / (2.0 * np.pi * first[0]) if len(first) else 0.0
-    return BodyMember(reduced, a, e, shapes, float(beta))
+    return BodyMember(reduced, a, e, shapes, float(beta), station, tuple(sections))
+
+
+def _section_at(sections: tuple[Section, ...], x: float) -> Section:
+    """The section at ``x`` [m] from the root."""
+    edge = 0.0
+    for s in sections:
+        edge += s.length
+        if x <= edge:
+            return s
+    return sections[-1]
 
 
 def machine_member(machine, name: str, loads=()) -> BodyMember:

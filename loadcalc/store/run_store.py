@@ -153,6 +153,7 @@ def fill_results(f: h5py.File, result: CaseResult, config_yaml: str) -> None:
     _write_loads(f, model, th)
     _write_stops(f, model, ch)
     _write_tool(f, model, ch)
+    _write_members(f, model, ch, th)
     if th.soil is not None:
         _write_soil(f, th)
     write_peak_table(f, "peaks", peaks, ch)
@@ -282,6 +283,34 @@ def _write_stops(f: h5py.File, model, ch: Channels) -> None:
             frame=stop.relative_to,
         )
         _ds(s, "deflection", ch.column(f"stop.{name}.deflection"), "m", meaning="pad into block")
+
+
+def _write_members(f: h5py.File, model, ch: Channels, th: TimeHistories) -> None:
+    """``/members/<body>``: a flexible body's elastic coordinates (n, n_q) and, per point,
+    its deflection along and across the chord [m] and the section forces there (axial, shear
+    [N], moment [N·m]; loads.channels.member_channels). Nothing for a rigid machine."""
+    if not model.topology.flexible:
+        return
+    g = f.create_group("members")
+    start = model.n_cyl
+    for info in model.topology.flexible:
+        b = g.create_group(info.body)
+        eta = th.q[:, start : start + info.n_q]
+        start += info.n_q
+        _ds(
+            b,
+            "elastic_coordinates",
+            eta,
+            "m (interfaces), kg^0.5*m (modes)",
+            meaning="Craig-Bampton coordinates, docs/flexible.md",
+        )
+        for point in sorted(model.members[info.body].point_shapes):
+            p = b.create_group(point)
+            prefix = f"member.{info.body}.{point}."
+            d = [ch.column(prefix + "deflection_along"), ch.column(prefix + "deflection_across")]
+            _ds(p, "deflection", np.column_stack(d), "m", meaning="along, across the chord")
+            for name in ("axial", "shear", "moment"):
+                _ds(p, name, ch.column(prefix + name), channel_unit(prefix + name))
 
 
 def _write_tool(f: h5py.File, model, ch: Channels) -> None:

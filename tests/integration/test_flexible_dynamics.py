@@ -8,6 +8,7 @@ once): a 3 m member pinned at J1 and held level by a vertical cylinder at J5."""
 
 from __future__ import annotations
 
+import h5py
 import numpy as np
 import pytest
 import yaml
@@ -61,6 +62,12 @@ def test_a_tip_load_deflects_the_linkage_as_an_overhanging_beam(model):
     assert drop == pytest.approx(p * c * c * L / (3.0 * EI), rel=0.01)
     # and the cylinder held its length: the support did not move
     assert loaded[0] == base[0] == 1.0
+    # over the support the member carries the overhang: ΔM = −P·c (hogging), ΔV = dM/dx = +P
+    member = model.members["arm"]
+    el = slice(model.n_cyl, model.n_ind)
+    d = member.section_forces(A, loaded[None, el]) - member.section_forces(A, base[None, el])
+    assert d[0, 2] == pytest.approx(-p * c, rel=0.01)
+    assert d[0, 1] == pytest.approx(p, rel=0.01)
 
 
 def _energy_terms(model: NumericModel, q, u):
@@ -180,6 +187,15 @@ def test_the_pin_reactions_balance_every_part_with_the_elastic_inertia(tmp_path)
     h, model = sim.result.histories, sim.result.model
     relative = h.reactions.residual / h.reactions.scale
     assert np.max(relative) < 1e-9
+    peaks = sim.peaks  # the member's section forces are peak rows with their units
+    rows = peaks[peaks["channel"] == "member.arm.J5.moment"]
+    assert list(rows["kind"]) == ["max", "min"] and set(rows["unit"]) == {"N*m"}
+    out = sim.save(tmp_path / "out")
+    with h5py.File(out / "results.h5") as f:  # as a user reads it
+        moment = f["members/arm/J5/moment"]
+        assert moment.attrs["units"] == "N*m" and moment.shape == h.t.shape
+        assert f["members/arm/elastic_coordinates"].shape == (h.t.size, model.n_el)
+        assert np.max(moment[()]) == pytest.approx(float(rows["value"].iloc[0]), rel=1e-12)
     kin = [model.body_kinematics(q, u, du) for q, u, du in zip(h.q, h.u, h.du, strict=True)]
     rigid_moment = solve_reactions(model, kin, h.loads)  # I·α for the member too
     assert np.max(rigid_moment.residual / rigid_moment.scale) > 100 * np.max(relative)

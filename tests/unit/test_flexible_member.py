@@ -15,6 +15,7 @@ import pytest
 
 from loadcalc.mechanics.flexible_member import (
     Section,
+    body_member,
     equivalent_particles,
     fields,
     local_moments,
@@ -168,3 +169,27 @@ def test_equivalent_point_masses_carry_the_members_inertia():
         exact += 0.5 * float(w @ np.abs(energy(fields(member, x))) ** 2)
     lumped = 0.5 * float(masses @ np.abs(energy(z)) ** 2)
     assert lumped == pytest.approx(exact, rel=1e-10)
+
+
+def test_section_forces_of_a_cantilever_under_a_tip_load():
+    """A tip load P across the chord of the clamped member: the bending moment is P·(L − x)
+    and the shear P at every station, the axial force zero; an axial tip load N gives N
+    (exact: the constraint modes are the static shapes, Hermite cubics exact for point loads).
+    Signs as documented: P towards +w bends the member towards +w, M = EI·w'' = P·(L − x)."""
+    points = {"A": (0.0, 0.0), "B": (L, 0.0), "K": (5.0, 0.0)}
+    member = body_member(points, "A", "B", BEAM, ("K", "B"), 2, 0.0)
+    p, n = 2.0e5, 1.0e6
+    for load, want in (((0.0, p), "bend"), ((n, 0.0), "pull")):
+        f = member.point_shapes["B"].T @ np.array(load)  # generalised force of the tip load
+        eta = np.linalg.solve(member.reduced.stiffness, f)[None, :]
+        for x in (0.0, 5.0, 9.3):
+            axial, shear, moment = member.section_forces(x, eta)[0]
+            if want == "bend":
+                assert moment == pytest.approx(p * (L - x), rel=1e-9)
+                assert shear == pytest.approx(-p, rel=1e-9)
+                assert abs(axial) < 1e-6 * p
+            else:
+                assert axial == pytest.approx(n, rel=1e-9)
+                assert abs(moment) < 1e-6 * n
+    tip = member.deflection("B", np.linalg.solve(member.reduced.stiffness, f)[None, :])
+    assert tip[0, 0] == pytest.approx(n * L / EA, rel=1e-9) and abs(tip[0, 1]) < 1e-12
