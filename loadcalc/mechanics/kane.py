@@ -57,6 +57,24 @@ class SymbolicModel:
     joint_pos: list[Expr2]  # per joint in topology order (the 'on' point)
     tool_pos: list[Expr2]  # per external force channel pair point (edge, payload)
     tool_vel: list[Expr2]
+    flexible: tuple = ()  # per flexible body a FlexibleFrame (docs/flexible.md eq F5)
+    frame_jac: sm.Matrix | None = None  # (2·n_flex, n_q): ∂(frame origin)/∂q, body by body
+    frame_acc: sm.Matrix | None = None  # (2·n_flex, 1): the origin's acceleration at u' = 0
+
+
+@dataclass(frozen=True)
+class FlexibleFrame:
+    """Where a flexible body's member inertia lives in the numeric model: the index of its
+    frame angle and first elastic coordinate in q, its elastic coordinates, the index in the
+    parameters of its particles' block (the particle mass, then each particle's 2 × (1 + n_q)
+    position rows, row-major) and its particle count. The member's inertia is added to Kane's
+    equations by the kernel numeric.kernels.linkage.member_inertia, not derived here."""
+
+    theta: int
+    eta: int
+    n_q: int
+    params: int
+    n_particles: int
 
 
 def _rot(th: sm.Expr, p: Expr2) -> Expr2:
@@ -160,20 +178,28 @@ class _Builder:
             for a, axis in enumerate(("x", "y"))
         )
 
-    def particles(self, body: str, n: int) -> tuple[list[Expr2], sm.Symbol]:
-        """The positions of the ``n`` particles carrying a flexible body's member inertia, each
-        R(θ)·P_k·[1; η] from the body's origin (parameters ``particle``), and their common
-        mass (docs/flexible.md eq F5)."""
-        eta = [sm.S.One, *self.eta_of[body]]
-        th, origin = self.angle_of[body], self.origin[body]
-        out = []
+    def particle_block(self, body: str, n: int) -> int:
+        """The parameters of the ``n`` particles carrying a flexible body's member inertia
+        (their common mass, then particle k's position rows P_k, at o + R(θ)·P_k·[1; η]; docs/
+        flexible.md eq F5): created in one block, for the kernel that adds their inertia; its
+        first index."""
+        start = len(self.params)
+        self.sym("particle_mass", body)
         for k in range(n):
-            local = tuple(
-                sum(self.sym("particle", body, str(k), axis, str(j)) * e for j, e in enumerate(eta))
-                for axis in ("x", "y")
-            )
-            out.append(_add(origin, _rot(th, local)))
-        return out, self.sym("particle_mass", body)
+            for axis in ("x", "y"):
+                for j in range(1 + len(self.eta_of[body])):
+                    self.sym("particle", body, str(k), axis, str(j))
+        return start
+
+    def in_frame(self, body: str, kind: str) -> Expr2:
+        """A point of a flexible body linear in its elastic coordinates, o + R(θ)·C·[1; η]
+        (parameters ``kind``: the member's mass centre, or the whole body's)."""
+        eta = [sm.S.One, *self.eta_of[body]]
+        local = tuple(
+            sum(self.sym(kind, body, axis, str(j)) * e for j, e in enumerate(eta))
+            for axis in ("x", "y")
+        )
+        return _add(self.origin[body], _rot(self.angle_of[body], local))
 
     def elastic_forces(self, body: str) -> list[sm.Expr]:
         """−K·(η + β·η') on a flexible body's elastic coordinates [N or N·m]: the reduced
@@ -242,8 +268,8 @@ def _material_point(bld: _Builder, N, name: str, r: Expr2) -> me.Point:
 
 
 class _RigidBodies(NamedTuple):
-    bodies: list  # sympy RigidBody of every body, then the particles of flexible members
-    forces: list  # (point, force) of every body's and particle's weight
+    bodies: list  # sympy RigidBody of every body (of a flexible one, the rest of its member)
+    forces: list  # (point, force) of every body's weight (of a member's, at its centre)
     cm_pos: list  # the mass centres' positions (a flexible body's: of it all, with η)
     frames: dict  # each body's frame, by name
 
@@ -272,15 +298,10 @@ def _rigid_bodies(bld: _Builder, topo: Topology, N, g) -> _RigidBodies:
             me.RigidBody(b.name, cm, frame, m, (me.outer(frame.z, frame.z) * inertia, cm))
         )
         forces.append((cm, -m * g * N.y))
-        info = topo.flexible_body(b.name)
-        if info is not None:
-            pts, m_p = bld.particles(b.name, info.n_particles)
-            for k, r in enumerate(pts):
-                point = _material_point(bld, N, f"pm_{b.name}_{k}", r)
-                bodies.append(me.Particle(f"pm_{b.name}_{k}", point, m_p))
-                forces.append((point, -m_p * g * N.y))
-            total = m + info.n_particles * m_p
-            pos = tuple((m * pos[a] + m_p * sum(r[a] for r in pts)) / total for a in range(2))
+        if b.name in bld.eta_of:  # the member's weight at its (moving) mass centre
+            centre = _material_point(bld, N, f"mc_{b.name}", bld.in_frame(b.name, "member_centre"))
+            forces.append((centre, -bld.sym("member_mass", b.name) * g * N.y))
+            pos = bld.in_frame(b.name, "centre")  # the whole body's mass centre
         cm_pos.append(pos)
     return _RigidBodies(bodies, forces, cm_pos, frames)
 
@@ -421,6 +442,7 @@ def derive(topo: Topology) -> SymbolicModel:
     alphas = [w.diff(t) for w in omegas]
     joint_pos = [bld.point(j.on, j.on_point) for j in topo.joints]
     tool_vel = [bld.velocity(r) for r in tool_pos]
+    flex, frame_jac, frame_acc = _flexible_frames(bld, topo)
 
     def p2(pairs):
         return [(p(a), p(b)) for a, b in pairs]
@@ -451,4 +473,34 @@ def derive(topo: Topology) -> SymbolicModel:
         joint_pos=p2(joint_pos),
         tool_pos=p2(tool_pos),
         tool_vel=p2(tool_vel),
+        flexible=flex,
+        frame_jac=frame_jac.xreplace(plain),
+        frame_acc=frame_acc.xreplace(plain),
     )
+
+
+def _flexible_frames(bld: _Builder, topo: Topology):
+    """Per flexible body its :class:`FlexibleFrame` and its frame origin's velocity Jacobian
+    ∂o/∂q and acceleration at u' = 0, (∂(∂o/∂q·u)/∂q)·u, stacked (two rows a body; two zero
+    rows for a rigid machine, never read)."""
+    q, u = sm.Matrix(bld.q), sm.Matrix(bld.u)
+    names = list(topo.q_ind) + list(topo.q_dep)
+    frames, jac, acc = [], [], []
+    for info in topo.flexible:
+        start = bld.particle_block(info.body, info.n_particles)
+        o = sm.Matrix(bld.origin[info.body])
+        j = o.jacobian(q)
+        jac.append(j)
+        acc.append((j * u).jacobian(q) * u)
+        frames.append(
+            FlexibleFrame(
+                names.index(f"th_{info.body}"),
+                names.index(f"eta_{info.body}_0"),
+                info.n_q,
+                start,
+                info.n_particles,
+            )
+        )
+    if not frames:
+        return (), sm.zeros(2, len(bld.q)), sm.zeros(2, 1)
+    return tuple(frames), sm.Matrix.vstack(*jac), sm.Matrix.vstack(*acc)

@@ -40,11 +40,17 @@ N_BODY = {n_body}
 N_JOINT = {n_joint}
 N_TOOL = {n_tool}
 N_LOAD = {n_load}
+N_FLEX = {n_flex}
+FLEX_THETA = np.array({flex_theta}, dtype=np.int64)
+FLEX_ETA = np.array({flex_eta}, dtype=np.int64)
+FLEX_NQ = np.array({flex_nq}, dtype=np.int64)
+FLEX_PRM = np.array({flex_prm}, dtype=np.int64)
+FLEX_NPART = np.array({flex_npart}, dtype=np.int64)
 '''
 
 
 KERNELS = "loadcalc.numeric.kernels"  # hand-written kernels spliced after the generated code
-VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha"})
+VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha", "ao"})
 
 
 class _Printer(PythonCodePrinter):
@@ -121,6 +127,12 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
         n_joint=len(topo.joints),
         n_tool=len(model.tool_pos),
         n_load=len(model.loads),
+        n_flex=len(model.flexible),
+        flex_theta=[f.theta for f in model.flexible],
+        flex_eta=[f.eta for f in model.flexible],
+        flex_nq=[f.n_q for f in model.flexible],
+        flex_prm=[f.params for f in model.flexible],
+        flex_npart=[f.n_particles for f in model.flexible],
     )
     parts = [header]
     parts.append(
@@ -132,9 +144,16 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
     )
     parts.append(
         function_source(
-            "mass_forcing",
+            "kane_mass_forcing",
             [("q", q), ("u", u), ("x", x), ("prm", model.params)],
             [("mm", model.mass_matrix), ("f0", model.forcing_free), ("b", model.forcing_loads)],
+        )
+    )
+    parts.append(
+        function_source(
+            "frames",
+            [("q", q), ("u", u), ("prm", model.params)],
+            [("jo", model.frame_jac), ("ao", model.frame_acc)],
         )
     )
     parts.append(

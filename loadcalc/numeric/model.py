@@ -67,7 +67,7 @@ def parameter_vector(
 
 _MEMBER_KEYS = frozenset(
     {"shape", "particle", "particle_mass", "stiffness", "damping", "rest_mass", "rest_cm"}
-    | {"rest_inertia"}
+    | {"rest_inertia", "member_mass", "member_centre", "centre"}
 )
 
 
@@ -84,6 +84,16 @@ def _member_value(key: tuple[str, ...], member: BodyMember, inertia: MemberInert
         return member.damping
     if kind == "rest_cm":
         return float(inertia.rest_centre[xy[key[2]]])
+    if kind in ("member_centre", "centre"):  # (kind, body, axis, j): C of o + R·C·[1; η]
+        a, j = xy[key[2]], int(key[3])
+        m_p, n = inertia.particle_mass, inertia.particles.shape[0]
+        first = m_p * float(inertia.particles[:, a, j].sum())
+        if kind == "member_centre":
+            return first / (m_p * n)
+        rest = inertia.rest_mass * (float(inertia.rest_centre[a]) if j == 0 else 0.0)
+        return (first + rest) / (m_p * n + inertia.rest_mass)
+    if kind == "member_mass":
+        return inertia.particle_mass * inertia.particles.shape[0]
     return {"particle_mass": inertia.particle_mass, "rest_mass": inertia.rest_mass}.get(
         kind, inertia.rest_inertia
     )

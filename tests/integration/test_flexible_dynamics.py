@@ -240,6 +240,6 @@ def test_a_stiff_member_gives_the_rigid_results(tmp_path):
         peaks[name] = dict(zip(table["channel"] + " " + table["kind"], table["value"], strict=True))
         lengths[name] = sim.result.histories.q[:, 0]
     assert np.max(np.abs(lengths["stiff"] - lengths["rigid"])) < 1e-8
-    assert peaks["stiff"].keys() == peaks["rigid"].keys()
+    assert peaks["rigid"].keys() <= peaks["stiff"].keys()  # the member adds its own rows
     for key, value in peaks["rigid"].items():
         assert peaks["stiff"][key] == pytest.approx(value, rel=2e-4, abs=1e-6), key

@@ -42,13 +42,13 @@ from loadcalc.numeric.kernels.generated import (
     N_Q,
     N_TOOL,
     body_kinematics,
-    mass_forcing,
     njit,
 )
 from loadcalc.numeric.kernels.linkage import (
     accelerations,
     dependent_speeds,
     forcing,
+    mass_forcing,
     positions_speeds,
     solve_positions,
 )

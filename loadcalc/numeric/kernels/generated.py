@@ -18,6 +18,12 @@ N_BODY = 0  # moving bodies (rigid bodies, cylinder barrels and rods)
 N_JOINT = 0  # revolute joints
 N_TOOL = 0  # tool points: cutting edge, payload centre
 N_LOAD = 0  # load channels: gravity, one force per cylinder, external loads
+N_FLEX = 0  # flexible bodies; per flexible body (int64 arrays, mechanics.kane.FlexibleFrame):
+FLEX_THETA = None  # the index of its frame angle in q
+FLEX_ETA = None  # the index of its first elastic coordinate in q
+FLEX_NQ = None  # its elastic coordinates
+FLEX_PRM = None  # the index of its particle block in the parameters
+FLEX_NPART = None  # its particles
 
 
 def njit(*args, **kwargs):
@@ -32,9 +38,16 @@ def closure(q, prm):
     raise NotImplementedError("defined by the generated model module")
 
 
-def mass_forcing(q, u, x, prm):
+def kane_mass_forcing(q, u, x, prm):
     """Kane's mass matrix (N_Q, N_Q), velocity forcing F0 (N_Q,) and load matrix B
-    (N_Q, N_LOAD): M·u' = F0 + B·λ; x is ∂q_dep/∂q_ind flattened (speeds [W] 11–14)."""
+    (N_Q, N_LOAD): M·u' = F0 + B·λ; x is ∂q_dep/∂q_ind flattened (speeds [W] 11–14); without
+    the flexible members' inertia (numeric.kernels.linkage.mass_forcing adds it)."""
+    raise NotImplementedError("defined by the generated model module")
+
+
+def frames(q, u, prm):
+    """Per flexible body, its frame origin's velocity Jacobian ∂o/∂q (2·N_FLEX, N_Q) and its
+    acceleration at u' = 0 (2·N_FLEX,)."""
     raise NotImplementedError("defined by the generated model module")
 
 

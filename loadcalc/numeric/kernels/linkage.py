@@ -5,7 +5,88 @@ import numpy as np
 
 from loadcalc.core.dense import lu_factor, lu_solve, lu_solve_matrix, solve
 from loadcalc.numeric.kernel_results import PositionSolve
-from loadcalc.numeric.kernels.generated import N_IND, N_Q, closure, mass_forcing, njit
+from loadcalc.numeric.kernels.generated import (
+    FLEX_ETA,
+    FLEX_NPART,
+    FLEX_NQ,
+    FLEX_PRM,
+    FLEX_THETA,
+    N_FLEX,
+    N_IND,
+    N_Q,
+    closure,
+    frames,
+    kane_mass_forcing,
+    njit,
+)
+
+
+@njit(cache=True)
+def member_inertia(q, u, x, prm, mm, f0):
+    """Add the flexible members' inertia to Kane's rows (the first N_IND) of the mass matrix
+    ``mm`` and the velocity forcing ``f0``, in place (docs/flexible.md eq F5). Each member is
+    its particles k, of mass m, at r_k = o + R(θ)·p_k, p_k = P_k·[1; η] (the parameters'
+    particle block): with the velocity Jacobian J_k = ∂r_k/∂q (the frame origin's, from the
+    generated ``frames``, plus J·R·p_k on θ and R·P_k on η), its reduction by the constraints
+    J̃_k = J_k·[I; −X] and the acceleration at u' = 0, a_k0 = a_o0 − ω²·R·p_k + 2ω·J·R·ṗ_k,
+    Kane's generalised inertia force −m·J̃_kᵀ·(J_k·u' + a_k0) gives
+
+        M[r, :] += m·J̃_k[:, r]ᵀ·J_k,    F0[r] −= m·J̃_k[:, r]ᵀ·a_k0.
+
+    Numbers, not symbols: the particles never enter the symbolic derivation, whose size stays
+    that of the rigid machine."""
+    jo, ao = frames(q, u, prm)
+    n_dep = N_Q - N_IND
+    jk = np.zeros((2, N_Q))
+    jr = np.zeros((2, N_IND))
+    for b in range(N_FLEX):
+        ith, e0, nq, p0 = FLEX_THETA[b], FLEX_ETA[b], FLEX_NQ[b], FLEX_PRM[b]
+        nz = nq + 1
+        c, s = np.cos(q[ith]), np.sin(q[ith])
+        w = u[ith]
+        m = prm[p0]
+        for k in range(FLEX_NPART[b]):
+            base = p0 + 1 + 2 * nz * k
+            px, py = prm[base], prm[base + nz]
+            vx, vy = 0.0, 0.0
+            for j in range(nq):
+                px += prm[base + 1 + j] * q[e0 + j]
+                py += prm[base + nz + 1 + j] * q[e0 + j]
+                vx += prm[base + 1 + j] * u[e0 + j]
+                vy += prm[base + nz + 1 + j] * u[e0 + j]
+            rpx, rpy = c * px - s * py, s * px + c * py
+            rvx, rvy = c * vx - s * vy, s * vx + c * vy
+            jk[0, :] = jo[2 * b]
+            jk[1, :] = jo[2 * b + 1]
+            jk[0, ith] -= rpy
+            jk[1, ith] += rpx
+            for j in range(nq):
+                sx, sy = prm[base + 1 + j], prm[base + nz + 1 + j]
+                jk[0, e0 + j] += c * sx - s * sy
+                jk[1, e0 + j] += s * sx + c * sy
+            for a in range(2):
+                for r in range(N_IND):
+                    acc = jk[a, r]
+                    for d in range(n_dep):
+                        acc -= jk[a, N_IND + d] * x[d * N_IND + r]
+                    jr[a, r] = acc
+            a0x = ao[2 * b] - w * w * rpx - 2.0 * w * rvy
+            a0y = ao[2 * b + 1] - w * w * rpy + 2.0 * w * rvx
+            for r in range(N_IND):
+                f0[r] -= m * (jr[0, r] * a0x + jr[1, r] * a0y)
+                for col in range(N_Q):
+                    mm[r, col] += m * (jr[0, r] * jk[0, col] + jr[1, r] * jk[1, col])
+
+
+@njit(cache=True)
+def mass_forcing(q, u, x, prm):
+    """Kane's mass matrix (N_Q, N_Q), velocity forcing F0 (N_Q,) and load matrix B
+    (N_Q, N_LOAD), M·u' = F0 + B·λ, x being ∂q_dep/∂q_ind flattened: the generated equations
+    and, of a flexible machine, its members' inertia (:func:`member_inertia`)."""
+    mm, f0, b = kane_mass_forcing(q, u, x, prm)
+    if N_FLEX > 0:
+        member_inertia(q, u, x, prm, mm, f0)
+    return mm, f0, b
 
 
 @njit(cache=True)
