@@ -58,6 +58,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_sweep.py
 	$(BIN)/python bench/bench_contacts.py
 	$(BIN)/python bench/bench_loadcases.py
+	$(BIN)/python bench/bench_flexible.py
 
 ## bench-peer: loadcalc beside the Exudyn peer on the boom cycle (installs the optional "bench" extra)
 bench-peer: $(STAMP)
