@@ -212,6 +212,12 @@ def export(
         if part not in machine.bodies:
             names = ", ".join(machine.bodies)
             fail(f"--part: '{part}' is not a body of {machine.name} ({names})")
+        if machine.bodies[part].flexible is not None:  # rigid inertia relief would not close
+            fail(
+                f"--part: '{part}' of {machine.name} is flexible: its free body with the "
+                "elastic inertia is not exported yet (docs/flexible.md); its section forces "
+                "are the member.* channels of the results"
+            )
     try:
         cases = part_cases(table, part, every=all_cases)
     except KeyError as exc:

@@ -220,20 +220,20 @@ def rigid_only(machine: Machine, file: str) -> list[Issue]:
 
 
 def flexible_limits(machine: Machine, file: str) -> list[Issue]:
-    """What a simulation cannot do with flexible bodies yet (docs/flexible.md, "Limits"): a
-    stop block on or carried by a flexible body (its pad and its reaction are placed with the
-    frame, not the member), and a flexible tool body (its payload is added to the rigid body's
-    inertia)."""
+    """What a simulation cannot do with flexible bodies yet (docs/flexible.md): a stop block's
+    pad on a flexible body (the reactions place the pad rigidly), and a flexible tool body (its
+    payload is added to the rigid body's inertia). A block carried by a flexible body is fixed
+    to its frame (the root section)."""
     flexible = {name for name, body in machine.bodies.items() if body.flexible is not None}
     issues = [
         Issue(
             file,
             f"stops.{name}.{key}",
-            f"'{getattr(s, key)}' is flexible: a stop block must be on and carried by ground or "
-            "rigid bodies (docs/flexible.md)",
+            f"'{getattr(s, key)}' is flexible: a stop block's pad must be on a rigid body "
+            "(docs/flexible.md)",
         )
         for name, s in machine.stops.items()
-        for key in ("body", "relative_to")
+        for key in ("body",)
         if getattr(s, key) in flexible
     ]
     if machine.tool is not None and machine.tool.body in flexible:

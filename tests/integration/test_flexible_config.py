@@ -93,20 +93,23 @@ def test_a_bad_member_is_one_line_naming_its_field(tmp_path, member, field, reas
 
 
 def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(tmp_path):
-    """A stop block carried by a flexible boom (the Powerllel loader's tilt stops are on the
-    bucket, carried by the boom) is refused by `validate` of the run file and by `run`, naming
-    the stop's field through the machine file; nothing is written. A load-case catalogue of a
-    flexible machine is refused too (its solves are static and rigid)."""
+    """A stop block whose pad is on a flexible body (the Powerllel loader's bucket, its tool
+    body too) is refused by `validate` of the run file and by `run`, naming the fields through
+    the machine file; nothing is written. A load-case catalogue of a flexible machine is
+    refused too (its solves are static and rigid)."""
     doc = yaml.safe_load((ROOT / "configs" / "machines" / "powerllel_loader.yaml").read_text())
-    doc["bodies"]["boom"]["flexible"] = {
-        "root": "J1",
-        "tip": "J12",
+    bucket = doc["bodies"]["bucket"]
+    root, tip = "J12", doc["tool"]["cutting_edge"]
+    (ax, ay), (bx, by) = bucket["points"][root], bucket["points"][tip]
+    bucket["flexible"] = {
+        "root": root,
+        "tip": tip,
         "sections": [
             {
-                "length": 3.8930,
+                "length": round(math.hypot(bx - ax, by - ay), 4),
                 "bending_stiffness": 2.0e8,
                 "axial_stiffness": 4.0e9,
-                "mass_per_length": 300.0,
+                "mass_per_length": 100.0,
             }
         ],
     }
@@ -122,9 +125,11 @@ def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(
     for args in (["run", str(path), "-o", str(out)], ["validate", str(path)]):
         result = runner.invoke(app, args)
         assert result.exit_code == 2, result.output
-        line = result.output.strip().splitlines()[0]
-        assert line.startswith(f"{path} → machine {machine}: stops."), line
-        assert "relative_to: 'boom' is flexible" in line
+        lines = result.output.strip().splitlines()
+        assert all(line.startswith(f"{path} → machine {machine}: ") for line in lines), lines
+        text = "\n".join(lines)
+        assert "stops." in text and ".body: 'bucket' is flexible" in text
+        assert "bodies.bucket.flexible: the tool's body carries the payload" in text
     assert not out.exists()
     catalogue = yaml.safe_load(
         (ROOT / "configs" / "loadcases" / "powerllel_loader.yaml").read_text()
@@ -134,5 +139,5 @@ def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(
     cat.write_text(yaml.safe_dump(catalogue))
     result = runner.invoke(app, ["loadcases", str(cat), "-o", str(out)])
     assert result.exit_code == 2, result.output
-    assert "bodies.boom.flexible: the load-case catalogue's static solves" in result.output
+    assert "bodies.bucket.flexible: the load-case catalogue's static solves" in result.output
     assert not out.exists()

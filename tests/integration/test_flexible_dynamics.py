@@ -196,6 +196,15 @@ def test_the_pin_reactions_balance_every_part_with_the_elastic_inertia(tmp_path)
         assert moment.attrs["units"] == "N*m" and moment.shape == h.t.shape
         assert f["members/arm/elastic_coordinates"].shape == (h.t.size, model.n_el)
         assert np.max(moment[()]) == pytest.approx(float(rows["value"].iloc[0]), rel=1e-12)
+    # its free body for FEA is refused, not exported with a rigid inertia relief
+    from typer.testing import CliRunner
+
+    from loadcalc.cli import app
+
+    target = tmp_path / "arm.csv"
+    result = CliRunner().invoke(app, ["export", str(out), "--part", "arm", "-o", str(target)])
+    assert result.exit_code == 2 and "'arm' of pendulum_flexible is flexible" in result.output
+    assert len(result.output.strip().splitlines()) == 1 and not target.exists()
     kin = [model.body_kinematics(q, u, du) for q, u, du in zip(h.q, h.u, h.du, strict=True)]
     rigid_moment = solve_reactions(model, kin, h.loads)  # I·α for the member too
     assert np.max(rigid_moment.residual / rigid_moment.scale) > 100 * np.max(relative)
