@@ -368,13 +368,13 @@ def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces):
         velocity_constraints=list(vel_constraints),
         constraint_solver=lambda _a, _b: X,
     )
-    km.kanes_equations(bodies, forces)
+    fr, _ = km.kanes_equations(bodies, forces)
     forcing = km.forcing
     for body, eta in bld.eta_of.items():  # generalised forces acting on η alone
         for e, q_el in zip(bld.elastic_forces(body), eta, strict=True):
             row = bld.qi.index(q_el)
             forcing[row] = forcing[row] + e
-    return km.mass_matrix, forcing, X
+    return km.mass_matrix, forcing, X, fr
 
 
 def _plain_symbols(bld: _Builder) -> _PlainSymbols:
@@ -421,7 +421,7 @@ def derive(topo: Topology) -> SymbolicModel:
     ext_forces, tool_pos = _external_forces(bld, topo, N, f_ext, rigid.frames)
     forces += ext_forces
     closure = _loop_closures(bld, topo)
-    mass_matrix, forcing, X = _kane(bld, N, closure, rigid.bodies, forces)
+    mass_matrix, forcing, X, fr = _kane(bld, N, closure, rigid.bodies, forces)
     n_ind = len(bld.qi)
     sym = _plain_symbols(bld)
     qs, us, uds, plain = sym.q, sym.u, sym.udot, sym.plain
@@ -433,7 +433,11 @@ def derive(topo: Topology) -> SymbolicModel:
     forcing = forcing.xreplace(plain)
     zero = dict.fromkeys(loads, 0)
     forcing_free = forcing.xreplace(zero)
-    forcing_loads = forcing.jacobian(loads)
+    if topo.flexible:  # the loads enter through Fr alone: its Jacobian, much the smaller
+        rows = fr.xreplace(plain).jacobian(loads)
+        forcing_loads = rows.col_join(sm.zeros(forcing.shape[0] - rows.shape[0], len(loads)))
+    else:
+        forcing_loads = forcing.jacobian(loads)
 
     cm_vel = [bld.velocity(r) for r in cm_pos]
     cm_acc = _accelerations(bld, cm_vel)

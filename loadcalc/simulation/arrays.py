@@ -114,10 +114,15 @@ def pad_rows(rows: list[tuple[float, ...]], width: int = 1) -> tuple[np.ndarray,
 
 
 def circuit_arrays(
-    machine: Machine, operator: Operator | None, stops: dict[str, StopGeometry] | None = None
+    machine: Machine,
+    operator: Operator | None,
+    stops: dict[str, StopGeometry] | None = None,
+    n_ind: int | None = None,
 ) -> CircuitArrays:
     """Arrays for the compiled right-hand side from the machine's hydraulics and the levers;
-    ``stops``: the stop blocks' geometry when already derived (``NumericModel.stops``)."""
+    ``stops``: the stop blocks' geometry when already derived (``NumericModel.stops``);
+    ``n_ind``: the model's independent coordinates (NumericModel.n_ind: the cylinders, then
+    a flexible machine's elastic coordinates), where the body angles start in q."""
     hyd = machine.hydraulics
     if hyd is None:
         raise ValueError("the machine has no hydraulics section")
@@ -177,26 +182,28 @@ def circuit_arrays(
     )
     gpar[[GP_RELIEF, GP_MARGIN, GP_STANDBY]] = hyd.pump.relief_pressure, hyd.pump.margin, standby
     gpar[[GP_G, GP_QMAX]] = machine.gravity, hyd.pump.flow_limit()
-    stop_index, stop_par = stop_arrays(machine, stops)
+    stop_index, stop_par = stop_arrays(machine, stops, n_ind)
     return CircuitArrays(
         fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names), stop_index, stop_par
     )
 
 
 def stop_arrays(
-    machine: Machine, stops: dict[str, StopGeometry] | None = None
+    machine: Machine, stops: dict[str, StopGeometry] | None = None, n_ind: int | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Index and parameter arrays of the stop blocks (q = [lengths, body angles, ...]); the
-    parameter columns are the SP_* of loadcalc/numeric/circuit_layout.py. ``stops``: their
-    geometry when already derived, else derived here."""
-    n_cyl = len(machine.cylinders)
+    """Index and parameter arrays of the stop blocks (q = [lengths, (elastic coordinates,)
+    body angles, ...]); the parameter columns are the SP_* of
+    loadcalc/numeric/circuit_layout.py. ``stops``: their geometry when already derived, else
+    derived here; ``n_ind``: where the body angles start in q (default: the cylinder count, a
+    rigid machine's)."""
+    start = len(machine.cylinders) if n_ind is None else n_ind
     bodies = list(machine.bodies)
     index = np.zeros((len(machine.stops), 2), dtype=np.int64)
     par = np.zeros((len(machine.stops), N_SPAR))
     for k, (name, stop) in enumerate(machine.stops.items()):
         geo = stops[name] if stops is not None else stop_geometry(machine, name)
-        index[k, 0] = n_cyl + bodies.index(stop.body)
-        index[k, 1] = -1 if geo.carrier is None else n_cyl + bodies.index(geo.carrier)
+        index[k, 0] = start + bodies.index(stop.body)
+        index[k, 1] = -1 if geo.carrier is None else start + bodies.index(geo.carrier)
         alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)
         par[k, [SP_REF, SP_LIM, SP_SIGN, SP_R]] = geo.reference, geo.contact, geo.sign, geo.radius
         par[k, [SP_K, SP_N, SP_ALPHA]] = stop.stiffness, 1.0, alpha

@@ -105,7 +105,7 @@ def with_elastic(model: NumericModel, y0: np.ndarray, q0: np.ndarray) -> np.ndar
 def run_arrays(model: NumericModel, run: Run, q0: np.ndarray) -> tuple[CircuitArrays, object]:
     """The circuit, lever, prescribed-load and servo tables of a run from pose q0, and the
     servo's tool path (None without one)."""
-    arrays = circuit_arrays(run.machine, run.operator, model.stops)
+    arrays = circuit_arrays(run.machine, run.operator, model.stops, model.n_ind)
     if run.loads:
         arrays = replace(arrays, loads=prescribed_arrays(model, run.loads))
     servo = run.operator.servo

@@ -141,3 +141,21 @@ def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(
     assert result.exit_code == 2, result.output
     assert "bodies.bucket.flexible: the load-case catalogue's static solves" in result.output
     assert not out.exists()
+
+
+def test_the_stop_blocks_find_their_bodies_angles_after_the_elastic_coordinates():
+    """The contact kernel reads each stop's body and carrier angle from q by index: of a
+    flexible machine q = [lengths, elastic coordinates, body angles …], so the indices the
+    run's arrays carry are those of th_<body> in the topology's own coordinate list."""
+    from loadcalc.config.loader import load_machine
+    from loadcalc.mechanics.topology import build_topology
+    from loadcalc.simulation.arrays import circuit_arrays
+
+    machine = load_machine(ROOT / "configs" / "machines" / "powerllel_loader_flexible.yaml")
+    topo = build_topology(machine)
+    names = list(topo.q_ind + topo.q_dep)
+    assert len(topo.q_ind) > len(topo.cylinders)  # the boom's elastic coordinates
+    arrays = circuit_arrays(machine, None, None, len(topo.q_ind))
+    for k, stop in enumerate(machine.stops.values()):
+        assert arrays.stop_index[k, 0] == names.index(f"th_{stop.body}")
+        assert arrays.stop_index[k, 1] == names.index(f"th_{stop.relative_to}")
