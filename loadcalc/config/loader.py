@@ -220,20 +220,22 @@ def rigid_only(machine: Machine, file: str) -> list[Issue]:
 
 
 def flexible_limits(machine: Machine, file: str) -> list[Issue]:
-    """What a simulation cannot do with flexible bodies yet (docs/flexible.md): a stop block's
-    pad on a flexible body (the reactions place the pad rigidly), and a flexible tool body (its
-    payload is added to the rigid body's inertia). A block carried by a flexible body is fixed
-    to its frame (the root section)."""
+    """What a simulation cannot do with flexible bodies yet (docs/flexible.md): a stop block
+    on a flexible body (the reactions place its pad rigidly) or carried by one (the contact
+    would see the carrier's frame while the hinge between the two moves with the member: its
+    force would do work no potential accounts for, and the dredge of a flexible-boom loader
+    diverges at the first impact), and a flexible tool body (its payload is added to the rigid
+    body's inertia)."""
     flexible = {name for name, body in machine.bodies.items() if body.flexible is not None}
     issues = [
         Issue(
             file,
             f"stops.{name}.{key}",
-            f"'{getattr(s, key)}' is flexible: a stop block's pad must be on a rigid body "
-            "(docs/flexible.md)",
+            f"'{getattr(s, key)}' is flexible: a stop block must be on and carried by ground "
+            "or rigid bodies (docs/flexible.md)",
         )
         for name, s in machine.stops.items()
-        for key in ("body",)
+        for key in ("body", "relative_to")
         if getattr(s, key) in flexible
     ]
     if machine.tool is not None and machine.tool.body in flexible:

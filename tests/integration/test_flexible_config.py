@@ -143,18 +143,36 @@ def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(
     assert not out.exists()
 
 
-def test_the_stop_blocks_find_their_bodies_angles_after_the_elastic_coordinates():
+def test_the_stop_blocks_find_their_bodies_angles_after_the_elastic_coordinates(tmp_path):
     """The contact kernel reads each stop's body and carrier angle from q by index: of a
     flexible machine q = [lengths, elastic coordinates, body angles …], so the indices the
-    run's arrays carry are those of th_<body> in the topology's own coordinate list."""
+    run's arrays carry are those of th_<body> in the topology's own coordinate list (the
+    Powerllel loader with a flexible guide link, its stops on the bucket and the boom)."""
     from loadcalc.config.loader import load_machine
     from loadcalc.mechanics.topology import build_topology
     from loadcalc.simulation.arrays import circuit_arrays
 
-    machine = load_machine(ROOT / "configs" / "machines" / "powerllel_loader_flexible.yaml")
+    doc = yaml.safe_load((ROOT / "configs" / "machines" / "powerllel_loader.yaml").read_text())
+    link = doc["bodies"]["guide_link"]
+    (a, pa), (b, pb) = list(link["points"].items())[:2]
+    link["flexible"] = {
+        "root": a,
+        "tip": b,
+        "sections": [
+            {
+                "length": round(math.hypot(pb[0] - pa[0], pb[1] - pa[1]), 4),
+                "bending_stiffness": 5.0e7,
+                "axial_stiffness": 2.0e9,
+                "mass_per_length": 50.0,
+            }
+        ],
+    }
+    path = tmp_path / "loader.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    machine = load_machine(path)
     topo = build_topology(machine)
     names = list(topo.q_ind + topo.q_dep)
-    assert len(topo.q_ind) > len(topo.cylinders)  # the boom's elastic coordinates
+    assert len(topo.q_ind) > len(topo.cylinders)  # the link's elastic coordinates
     arrays = circuit_arrays(machine, None, None, len(topo.q_ind))
     for k, stop in enumerate(machine.stops.values()):
         assert arrays.stop_index[k, 0] == names.index(f"th_{stop.body}")
