@@ -60,10 +60,12 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_loadcases.py
 	$(BIN)/python bench/bench_flexible.py
 
-## bench-peer: loadcalc beside the Exudyn peer on the boom cycle (installs the optional "bench" extra)
+## bench-peer: loadcalc beside the Exudyn peer on the boom cycle and on a flexible arm's swing
+## (installs the optional "bench" extra)
 bench-peer: $(STAMP)
 	$(BIN)/pip install --quiet -e '.[dev,bench]'
 	$(BIN)/python bench/bench_peer.py
+	$(BIN)/python -W ignore::DeprecationWarning bench/peer_flexible.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check loadcalc tests bench tools
