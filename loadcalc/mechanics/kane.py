@@ -351,9 +351,16 @@ def _loop_closures(bld: _Builder, topo: Topology) -> sm.Matrix:
     return sm.Matrix(closure)
 
 
-def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces):
+class _KaneEquations(NamedTuple):
+    mass_matrix: sm.Matrix  # o×o: Kane rows, then the differentiated constraints
+    forcing: sm.Matrix  # o×1, with the elastic forces on the η rows
+    X: sm.Matrix  # the placeholders of A_d⁻¹·A_i
+    fr: sm.Matrix  # the generalised active forces (Kane rows): where the loads enter
+
+
+def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces) -> _KaneEquations:
     """KanesMethod with the dependent speeds' solve left as placeholder symbols X (filled
-    numerically by an LU solve each call): (mass matrix, forcing, X)."""
+    numerically by an LU solve each call)."""
     t = bld.t
     vel_constraints = closure.jacobian(sm.Matrix(bld.q)) * sm.Matrix(bld.u)
     X = sm.Matrix(len(bld.qd), len(bld.qi), lambda i, j: sm.Symbol(f"X_{i}_{j}"))
@@ -374,7 +381,7 @@ def _kane(bld: _Builder, N, closure: sm.Matrix, bodies, forces):
         for e, q_el in zip(bld.elastic_forces(body), eta, strict=True):
             row = bld.qi.index(q_el)
             forcing[row] = forcing[row] + e
-    return km.mass_matrix, forcing, X, fr
+    return _KaneEquations(km.mass_matrix, forcing, X, fr)
 
 
 def _plain_symbols(bld: _Builder) -> _PlainSymbols:
@@ -421,7 +428,8 @@ def derive(topo: Topology) -> SymbolicModel:
     ext_forces, tool_pos = _external_forces(bld, topo, N, f_ext, rigid.frames)
     forces += ext_forces
     closure = _loop_closures(bld, topo)
-    mass_matrix, forcing, X, fr = _kane(bld, N, closure, rigid.bodies, forces)
+    eqs = _kane(bld, N, closure, rigid.bodies, forces)
+    mass_matrix, forcing, X = eqs.mass_matrix, eqs.forcing, eqs.X
     n_ind = len(bld.qi)
     sym = _plain_symbols(bld)
     qs, us, uds, plain = sym.q, sym.u, sym.udot, sym.plain
@@ -434,7 +442,7 @@ def derive(topo: Topology) -> SymbolicModel:
     zero = dict.fromkeys(loads, 0)
     forcing_free = forcing.xreplace(zero)
     if topo.flexible:  # the loads enter through Fr alone: its Jacobian, much the smaller
-        rows = fr.xreplace(plain).jacobian(loads)
+        rows = eqs.fr.xreplace(plain).jacobian(loads)
         forcing_loads = rows.col_join(sm.zeros(forcing.shape[0] - rows.shape[0], len(loads)))
     else:
         forcing_loads = forcing.jacobian(loads)
