@@ -33,6 +33,7 @@ from loadcalc.loads.stall_margin import stall_margins
 from loadcalc.report.plotting import (
     envelope_figure,
     history_figure,
+    member_figure,
     stall_set_figure,
     workspace_peaks_figure,
 )
@@ -613,8 +614,51 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     blocks += [("h2", "Peak loads by mechanism"), *_by_mechanism(table, top)]
     histories = {"run": results / RESULTS}
     blocks += _history_blocks(results, table, histories, figures, {"run": inputs})
+    blocks += _member_blocks(results / RESULTS, figures)
     blocks += [("h2", "Every peak row"), ("table", _every_row(table, "peaks.csv"))]
     return blocks
+
+
+def _member_blocks(path: Path, figures: Path) -> list[Block]:
+    """A run's flexible members (results.h5 ``/members``): the moment and deflection across
+    the chord at each member point over time, and a table of each point's extremes; nothing
+    for a rigid machine."""
+    with h5py.File(path, "r") as f:
+        if "members" not in f:
+            return []
+        t = f["time"][()]
+        members = {
+            body: {
+                p: np.column_stack([g[p]["moment"][()], g[p]["deflection"][()][:, 1]])
+                for p in g
+                if isinstance(g[p], h5py.Group)
+            }
+            for body, g in f["members"].items()
+        }
+    png = figures / "members.png"
+    _save(member_figure(t, members, title="flexible members"), png)
+    rows = [
+        (
+            body,
+            point,
+            f"{v[:, 0].max() / 1e3:.1f}",
+            f"{v[:, 0].min() / 1e3:.1f}",
+            f"{np.abs(v[:, 1]).max() * 1e3:.2f}",
+        )
+        for body, points in members.items()
+        for point, v in points.items()
+    ]
+    header = ("member", "point", "moment max [kN·m]", "moment min [kN·m]", "|deflection| max [mm]")
+    names = ", ".join(members)
+    alt = (
+        f"Bending moment in kN·m and deflection across the chord in mm over time at every point "
+        f"of the flexible members ({names})."
+    )
+    return [
+        ("h2", "Flexible members"),
+        ("table", Table(header, rows, "Section moment and deflection at each member point")),
+        ("img", Figure(png, alt)),
+    ]
 
 
 # --- time histories of the governing cases --------------------------------------------------

@@ -180,6 +180,28 @@ def tool_panels(into, t, position, displacement, phase=None, phase_names=()) -> 
         a.grid(alpha=0.3)
 
 
+def member_figure(t: np.ndarray, members: dict[str, dict[str, np.ndarray]], title: str = ""):
+    """Per flexible member (a row): the bending moment at each of its points [kN·m] and
+    each point's deflection across the chord [mm] over time; ``members[body][point]`` is the
+    (n, 2) of (moment [N·m], deflection across [m]) (results.h5 ``/members``)."""
+    fig, axes = plt.subplots(
+        len(members), 2, figsize=(9, 2.6 * len(members)), layout="constrained", squeeze=False
+    )
+    if title:
+        fig.suptitle(title, fontsize=10)
+    for (body, points), (ax, bx) in zip(members.items(), axes, strict=True):
+        for point, values in points.items():
+            ax.plot(t, values[:, 0] / 1e3, label=point)
+            bx.plot(t, values[:, 1] * 1e3, label=point)
+        ax.set_ylabel(f"{body}: moment [kN·m]")
+        bx.set_ylabel(f"{body}: deflection across [mm]")
+        for a in (ax, bx):
+            a.set_xlabel("time [s]")
+            a.grid(alpha=0.3)
+            a.legend(fontsize=7, ncol=3, loc="best")
+    return fig
+
+
 def tool_figure(t, position, displacement, phase=None, phase_names=(), title: str = "") -> Figure:
     """The tool panels (:func:`tool_panels`) as a figure of their own."""
     fig = plt.figure(figsize=(9, _TOOL_HEIGHT), layout="constrained")

@@ -205,6 +205,21 @@ def test_the_pin_reactions_balance_every_part_with_the_elastic_inertia(tmp_path)
     result = CliRunner().invoke(app, ["export", str(out), "--part", "arm", "-o", str(target)])
     assert result.exit_code == 2 and "'arm' of pendulum_flexible is flexible" in result.output
     assert len(result.output.strip().splitlines()) == 1 and not target.exists()
+    # the report shows the members: a table of each point's moment extremes, and a figure
+    import html5lib
+
+    page = tmp_path / "report.html"
+    result = CliRunner().invoke(app, ["report", str(out), "-o", str(page)])
+    assert result.exit_code == 0, result.output
+    doc = html5lib.parse(page.read_text(), namespaceHTMLElements=False)
+    heads = ["".join(h.itertext()) for h in doc.iter("h2")]
+    assert "Flexible members" in heads
+    cells = [["".join(td.itertext()) for td in tr.iter("td")] for tr in doc.iter("tr")]
+    j5 = next(c for c in cells if c[:2] == ["arm", "J5"])
+    assert float(j5[2]) == pytest.approx(float(rows["value"].iloc[0]) / 1e3, abs=0.06)
+    alts = [img.get("alt", "") for img in doc.iter("img")]
+    assert any(a.startswith("Bending moment") for a in alts)
+    assert (tmp_path / "report.html").exists()
     kin = [model.body_kinematics(q, u, du) for q, u, du in zip(h.q, h.u, h.du, strict=True)]
     rigid_moment = solve_reactions(model, kin, h.loads)  # I·α for the member too
     assert np.max(rigid_moment.residual / rigid_moment.scale) > 100 * np.max(relative)
