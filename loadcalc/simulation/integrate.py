@@ -49,9 +49,10 @@ def failure_message(exc: Exception, t: float) -> str:
 
 def tolerances(n_cyl: int, solver: Solver, n_el: int = 0, dig: bool = False) -> np.ndarray:
     """Absolute tolerance per state: lengths, rates, pressures, (``dig``) the travel and the
-    payload area, then the elastic coordinates and their rates (``n_el`` each): a thousandth
-    of the length and velocity tolerances, since a member's elastic coordinates are its
-    deflections at its pins, millimetres where the lengths move metres."""
+    payload area, then the elastic coordinates and their rates (``n_el`` each) with the
+    length and velocity tolerances. On [H] case 1 of the flexible dredge a thousandth of them
+    took 17× the right-hand-side calls for a tip path 8 µm and cylinder-force peaks 1.2e-6
+    closer (docs/flexible.md)."""
     parts = [
         np.full(n_cyl, solver.atol_length),
         np.full(n_cyl, solver.atol_velocity),
@@ -60,8 +61,8 @@ def tolerances(n_cyl: int, solver: Solver, n_el: int = 0, dig: bool = False) -> 
     if dig:
         parts.append(np.full(2, solver.atol_length))
     if n_el:
-        parts += [np.full(n_el, 1e-3 * solver.atol_length)]
-        parts += [np.full(n_el, 1e-3 * solver.atol_velocity)]
+        parts += [np.full(n_el, solver.atol_length)]
+        parts += [np.full(n_el, solver.atol_velocity)]
     return np.concatenate(parts)
 
 
