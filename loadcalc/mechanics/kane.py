@@ -2,7 +2,8 @@
 
 The model is derived from a :class:`~loadcalc.mechanics.topology.Topology` alone: geometry and mass
 properties are symbols (numbers are bound late, by the numeric model). Coordinates are
-``q = [q_ind, q_dep]`` (cylinder lengths, then body and cylinder angles) with ``q' = u``; the
+``q = [q_ind, q_dep]`` (cylinder lengths and the flexible bodies' elastic coordinates, then
+body and cylinder angles) with ``q' = u``; the
 dependent speeds follow from the loop velocity constraints ``A_i·u_ind + A_d·u_dep = 0``
 ([W] eqs 11–14). Kane's constraint solve ``A_d⁻¹·A_i`` is left as a matrix of placeholder
 symbols ``X`` that the numeric model fills by an LU solve at each call, which keeps the
@@ -12,6 +13,11 @@ Applied loads enter linearly through named channels ``lam``: gravity (its magnit
 each cylinder's axial force [N] (positive pushes the pins apart) and the external forces [N]
 and moment [N·m] at the tool points. The forcing is stored as ``F0 + B·lam`` so each channel's
 generalised force is a column of ``B``.
+
+A flexible body (docs/flexible.md) contributes here its points' deflection S·η, the rest of its
+body as a rigid body, its member's weight and the elastic forces −K(η + βη'); its member's
+inertia is added by the compiled kernel numeric.kernels.linkage.member_inertia from the frame
+motion generated here (:func:`_flexible_frames`).
 """
 
 from __future__ import annotations
