@@ -120,9 +120,48 @@ class Body(Strict):
                 f"flexible.sections: the member's mass ∫μ = {structural:.6g} kg exceeds the "
                 f"body's mass {self.mass:g} kg (the member is part of the body)"
             )
+        elif (spare := self._rest_inertia()) < -1e-9 * max(self.inertia, 1.0):
+            problems.append(
+                f"inertia: the member's sections alone have {-spare:.4g} kg·m² more rotational "
+                "inertia than the body about its mass centre (raise inertia or lower "
+                "mass_per_length)"
+            )
         if problems:
             raise field_problems(problems)
         return self
+
+    def _rest_inertia(self) -> float:
+        """The central inertia [kg·m²] left for the part of the body outside its member: the
+        body's second moment about its frame origin minus the member's, as a line mass along
+        the chord, ∫μ·|a + e·x|² dx, less the rest's own parallel-axis term (what
+        mechanics.flexible_member.member_inertia splits off; negative when the sections cannot
+        belong to this body)."""
+        f = self.flexible
+        a = self.points[f.root]
+        b = self.points[f.tip]
+        chord = math.dist(a, b)
+        e = ((b[0] - a[0]) / chord, (b[1] - a[1]) / chord)
+        m_mem, first, polar, x0 = 0.0, [0.0, 0.0], 0.0, 0.0
+        for sec in f.sections:
+            x1 = x0 + sec.length
+            m = sec.mass_per_length * sec.length
+            # ∫ (a + e x) dx and ∫ |a + e x|² dx over [x0, x1], |e| = 1
+            mid = 0.5 * (x0 + x1)
+            for k in range(2):
+                first[k] += m * (a[k] + e[k] * mid)
+            a_e = a[0] * e[0] + a[1] * e[1]
+            polar += sec.mass_per_length * (
+                (a[0] ** 2 + a[1] ** 2) * sec.length + a_e * (x1**2 - x0**2) + (x1**3 - x0**3) / 3.0
+            )
+            m_mem += m
+            x0 = x1
+        c = self.mass_centre
+        rest = self.mass - m_mem
+        body_polar = self.inertia + self.mass * (c[0] ** 2 + c[1] ** 2)
+        if rest <= 1e-9 * self.mass:
+            return body_polar - polar
+        rc = [(self.mass * c[k] - first[k]) / rest for k in range(2)]
+        return body_polar - polar - rest * (rc[0] ** 2 + rc[1] ** 2)
 
 
 class Joint(Strict):

@@ -101,9 +101,6 @@ class Topology:
         """The elastic coordinates, flexible body by flexible body."""
         return tuple(f"eta_{f.body}_{k}" for f in self.flexible for k in range(f.n_q))
 
-    def flexible_body(self, name: str) -> FlexibleInfo | None:
-        return next((f for f in self.flexible if f.body == name), None)
-
     @property
     def q_dep(self) -> tuple[str, ...]:
         rigid = tuple(f"th_{b.name}" for b in self.bodies if b.kind == "rigid")

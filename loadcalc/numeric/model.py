@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND, Machine
-from loadcalc.core.errors import AssemblyError, ConfigError, Issue
+from loadcalc.core.errors import AssemblyError
 from loadcalc.mechanics.flexible_member import (
     BodyMember,
     MemberInertia,
@@ -99,15 +99,6 @@ def _member_value(key: tuple[str, ...], member: BodyMember, inertia: MemberInert
     )
 
 
-def _split(machine: Machine, name: str, member: BodyMember) -> MemberInertia:
-    """A flexible body's inertia split (member_inertia), its failure naming the field."""
-    b = machine.bodies[name]
-    try:
-        return member_inertia(member, b.mass, b.mass_centre, b.inertia)
-    except ValueError as exc:
-        raise ConfigError([Issue(machine.name, f"bodies.{name}.inertia", str(exc))]) from None
-
-
 @dataclass(frozen=True)
 class BodyKinematics:
     """Mass-centre motion of every body (topology order) and joint positions, ground frame."""
@@ -144,7 +135,11 @@ class NumericModel:
             f.body: machine_member(machine, f.body, loads) for f in self.topology.flexible
         }
         """The reduced member of every flexible body, by name (docs/flexible.md)."""
-        self.member_inertia = {name: _split(machine, name, m) for name, m in self.members.items()}
+        self.member_inertia = {  # the machine file's check (config.machine.Body) keeps it ≥ 0
+            name: member_inertia(m, b.mass, b.mass_centre, b.inertia)
+            for name, m in self.members.items()
+            for b in (machine.bodies[name],)
+        }
         keys = self.compiled.param_keys
         self.prm = parameter_vector(keys, machine, self.stops, self.members, self.member_inertia)
         self.n_ind = len(self.topology.q_ind)

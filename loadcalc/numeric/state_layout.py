@@ -71,13 +71,6 @@ def independent(y, k, n, n_el):
     return out
 
 
-def elastic_columns(size_y: int, n_el: int, rates: bool = False) -> slice:
-    """The slice of the elastic coordinates (or, ``rates``, their rates) in a state of
-    ``size_y`` values."""
-    e = size_y - 2 * n_el + (n_el if rates else 0)
-    return slice(e, e + n_el)
-
-
 def columns(k: int, n: int) -> slice:
     """The slice of block ``k`` (``ys[:, columns(P_ROD, n)]``: the rod pressures of every
     sample)."""

@@ -82,6 +82,20 @@ def test_validate_reports_the_member_against_beam_theory(tmp_path):
             "bodies.boom.flexible.sections",
             "exceeds the body's mass",
         ),
+        (  # 27.6 t of the 28 t boom spread along 12 m: μL³/12 alone is 3.3e5 > 3.0e5 kg·m²
+            {
+                "sections": [
+                    {
+                        "length": 12.0,
+                        "bending_stiffness": EI,
+                        "axial_stiffness": EA,
+                        "mass_per_length": 2300.0,
+                    }
+                ]
+            },
+            "bodies.boom.inertia",
+            "more rotational inertia than the body",
+        ),
         ({"modes": 9}, "bodies.boom.flexible.modes", "less than or equal to 6"),
     ],
 )
