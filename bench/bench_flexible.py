@@ -1,10 +1,12 @@
 """Benchmark of a flexible machine against its rigid twin: [H] case 1 of the backhoe dredge
 (configs/runs/backhoe_case1_dig.yaml) on configs/machines/backhoe_dredge.yaml and on
-configs/machines/backhoe_dredge_flexible.yaml (boom and stick flexible, 16 elastic coordinates).
+configs/machines/backhoe_dredge_flexible.yaml (boom and stick flexible), and the Table 1 dig
+cycle of the Powerllel loader (configs/runs/dig_table1.yaml) on configs/machines/
+powerllel_loader.yaml and powerllel_loader_flexible.yaml (the boom flexible).
 
 Prints, for each: the cold first run in a fresh cache (deriving the equations, compiling the
-kernels, the 12 s solve), the warm solve and its right-hand-side calls and time per call, and
-for the flexible one the highest frequency its members add against the integrator's mean step.
+kernels, the first solve), the warm solve and its right-hand-side calls and time per call, and
+for the flexible one the highest frequency its members add against the integrator's max step.
 Run with ``make bench``; asserts nothing. Each cold run is a process of its own, so that no
 compiled code is shared; they run one after the other in this one process's run.
 """
@@ -20,10 +22,22 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-RUN = ROOT / "configs" / "runs" / "backhoe_case1_dig.yaml"
-MACHINES = {
-    "rigid": "../machines/backhoe_dredge.yaml",
-    "flexible": "../machines/backhoe_dredge_flexible.yaml",
+RUNS = ROOT / "configs" / "runs"
+PAIRS = {  # run file, then the rigid and the flexible machine (relative to the run file)
+    "dredge, [H] case 1": (
+        RUNS / "backhoe_case1_dig.yaml",
+        {
+            "rigid": "../machines/backhoe_dredge.yaml",
+            "flexible": "../machines/backhoe_dredge_flexible.yaml",
+        },
+    ),
+    "loader, Table 1 dig cycle": (
+        RUNS / "dig_table1.yaml",
+        {
+            "rigid": "../machines/powerllel_loader.yaml",
+            "flexible": "../machines/powerllel_loader_flexible.yaml",
+        },
+    ),
 }
 
 _CHILD = r"""
@@ -51,13 +65,13 @@ print(json.dumps({
 """
 
 
-def _cold(machine: str) -> dict:
+def _cold(run: Path, machine: str) -> dict:
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, LOADCALC_CACHE_DIR=cache)
         env.pop("NUMBA_CACHE_DIR", None)
         start = time.perf_counter()
         out = subprocess.run(
-            [sys.executable, "-c", _CHILD, str(RUN), machine],
+            [sys.executable, "-c", _CHILD, str(run), machine],
             env=env,
             capture_output=True,
             text=True,
@@ -69,25 +83,30 @@ def _cold(machine: str) -> dict:
 
 
 def main() -> None:
-    results = {name: _cold(machine) for name, machine in MACHINES.items()}
-    for name, r in results.items():
+    for title, (run, machines) in PAIRS.items():
+        print(f"{title}:")
+        results = {name: _cold(run, machine) for name, machine in machines.items()}
+        for name, r in results.items():
+            print(
+                f"  {name}: {r['n_el']} elastic coordinates; cold process {r['process']:.1f} s "
+                f"(derive {r['derive']:.1f} s, compile + first solve {r['first_run']:.1f} s); "
+                f"warm run {r['warm_run']:.2f} s, solve {r['solve']:.2f} s, {r['n_rhs']} RHS "
+                f"calls, {1e6 * r['solve'] / r['n_rhs']:.0f} µs per call"
+            )
+        rig, flex = results["rigid"], results["flexible"]
         print(
-            f"{name}: {r['n_el']} elastic coordinates; cold process {r['process']:.1f} s "
-            f"(derive {r['derive']:.1f} s, compile + first 12 s solve {r['first_run']:.1f} s); "
-            f"warm run {r['warm_run']:.2f} s, solve {r['solve']:.2f} s, {r['n_rhs']} RHS calls, "
-            f"{1e6 * r['solve'] / r['n_rhs']:.0f} µs per call"
+            f"  flexible / rigid: cold {flex['process'] / rig['process']:.1f}×, derive "
+            f"{flex['derive'] / rig['derive']:.1f}×, "
+            f"warm solve {flex['solve'] / rig['solve']:.1f}×, "
+            f"RHS calls {flex['n_rhs'] / rig['n_rhs']:.1f}×, per call "
+            f"{(flex['solve'] / flex['n_rhs']) / (rig['solve'] / rig['n_rhs']):.1f}×"
         )
-    rig, flex = results["rigid"], results["flexible"]
-    print(
-        f"flexible / rigid: cold {flex['process'] / rig['process']:.1f}×, warm solve "
-        f"{flex['solve'] / rig['solve']:.1f}×, RHS calls {flex['n_rhs'] / rig['n_rhs']:.1f}×, "
-        f"per call {(flex['solve'] / flex['n_rhs']) / (rig['solve'] / rig['n_rhs']):.1f}×"
-    )
-    period = 1.0 / flex["highest_hz"]
-    print(
-        f"highest member frequency {flex['highest_hz']:.0f} Hz (period {1e3 * period:.2f} ms) "
-        f"against max_step {1e3 * flex['max_step']:.1f} ms: the implicit NDF steps over it"
-    )
+        period = 1.0 / flex["highest_hz"]
+        print(
+            f"  highest member frequency {flex['highest_hz']:.0f} Hz (period "
+            f"{1e3 * period:.2f} ms) against max_step {1e3 * flex['max_step']:.1f} ms: the "
+            "implicit NDF steps over it"
+        )
 
 
 if __name__ == "__main__":

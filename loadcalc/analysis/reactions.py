@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.config.machine import GROUND
-from loadcalc.mechanics.stop_geometry import pad_force
+from loadcalc.mechanics.stop_geometry import pad_force, pad_on_flexible
 from loadcalc.numeric.model import BodyKinematics, NumericModel
 from loadcalc.numeric.newton_euler import newton_euler_solve
 
@@ -97,12 +97,16 @@ def solve_reactions(model: NumericModel, kin: list[BodyKinematics], lam: np.ndar
     )
 
 
-def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam, spin=None) -> Reactions:
+def reactions(
+    model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam, spin=None, eta=None
+) -> Reactions:
     """Reactions at n samples from the sampled body kinematics (arrays with the sample axis
     first: mass centres and their accelerations (n, n_body, 2), angular accelerations and
     angles (n, n_body), joint positions (n, n_joint, 2), tool points (n, n_tool, 2)) and the
     load channels lam (n, n_load). ``spin`` (n, n_body): every body's rate of angular momentum
-    about its mass centre [N·m], I·α unless given (a flexible body's: :func:`spin_rates`)."""
+    about its mass centre [N·m], I·α unless given (a flexible body's: :func:`spin_rates`);
+    ``eta`` (n, n_el): a flexible machine's elastic coordinates (its stop blocks turn with
+    the members' hinge sections, mechanics.stop_geometry)."""
     topo = model.topology
     lam = np.atleast_2d(lam)
     n = lam.shape[0]
@@ -138,8 +142,12 @@ def reactions(model: NumericModel, cm, acc, alpha, angle, jpos, tool, lam, spin=
         if ext.kind == "pad":  # stop block: F·n at the pad, + on the body, − on the carrier
             geo = model.stops[ext.name.removeprefix("Fn_")]
             th_c = angle[:, index[ext.other]] if ext.other is not None else np.zeros(n)
-            fv = pad_force(geo, value, th_c)
-            point = _body_point(model, ext.body, ext.point, cm[:, i, :], angle[:, i])
+            fv = pad_force(geo, value, th_c, eta)
+            if ext.body in model.members:
+                hinge = jpos[:, topo.joints.index(topo.joint(geo.hinge)), :]
+                point = pad_on_flexible(geo, hinge, angle[:, i], eta)
+            else:
+                point = _body_point(model, ext.body, ext.point, cm[:, i, :], angle[:, i])
             for body, sign in ((ext.body, 1.0), (ext.other, -1.0)):
                 if body is not None:
                     force[:, index[body], :] -= sign * fv

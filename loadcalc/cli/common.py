@@ -160,17 +160,20 @@ def status(message: str):
 
 
 class Interrupts:
-    """SIGINT and SIGTERM during a long command, raised as ``KeyboardInterrupt`` and also
-    remembered: Python drops an exception raised while a finaliser or weak-reference callback
-    runs ("Exception ignored in ..."), so a signal that lands there would otherwise be lost and
-    the command would go on to the end. ``check()`` at each case boundary raises it again."""
+    """SIGINT and SIGTERM during a long command: the first is remembered and acted on at the
+    next case boundary (``check()`` raises ``KeyboardInterrupt`` there), a second one at once.
+    Raised wherever the signal lands, an interrupt can unwind through a library's C code (an
+    HDF5 file being written: the process then dies of a segmentation fault at exit) or be
+    dropped by Python (while a finaliser or weak-reference callback runs: "Exception ignored
+    in ..."); at a case boundary neither happens, and the cases finished so far are kept."""
 
     def __init__(self) -> None:
         self.received: int | None = None
 
     def _handle(self, signum, frame) -> None:
+        if self.received is not None:  # a second signal: the user will not wait
+            raise KeyboardInterrupt
         self.received = signum
-        raise KeyboardInterrupt
 
     def check(self) -> None:
         """Raise ``KeyboardInterrupt`` if a signal came since the guard was set."""

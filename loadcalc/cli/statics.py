@@ -11,7 +11,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from loadcalc.cli.common import fail, out, status
-from loadcalc.core.errors import LoadcalcError
+from loadcalc.core.errors import ConfigError, LoadcalcError
 
 
 def breakout(
@@ -32,6 +32,7 @@ def breakout(
 
     try:
         machine = load_machine(machine_file)
+        rigid_machine(machine, machine_file)
         with status("loading equations of motion (derived once per topology, then cached)"):
             model = NumericModel(machine)
         results = [solve(model, lift, c, offset=offset) for c in CIRCUITS]
@@ -80,6 +81,14 @@ def breakout(
         out.print(f"breakout by the {b.circuit} circuit: {b.force / 1e3:.1f} kN", level="result")
 
 
+def rigid_machine(machine, machine_file: Path) -> None:
+    """Raises ConfigError naming every flexible body: the static solves take members rigid."""
+    from loadcalc.config.loader import rigid_only
+
+    if issues := rigid_only(machine, str(machine_file)):
+        raise ConfigError(issues)
+
+
 def tipping(machine_file: Path):
     """Static tipping load, rated operating capacity and hydraulic lift capacity of a straight
     loader (ISO 14397-1 / ISO 8313 as read in docs/loadcases.md), from the machine's chassis,
@@ -90,6 +99,7 @@ def tipping(machine_file: Path):
 
     try:
         machine = load_machine(machine_file)
+        rigid_machine(machine, machine_file)
         with status("loading equations of motion (derived once per topology, then cached)"):
             model = NumericModel(machine)
         tip = tipping_load(model, tipping_pose(model))

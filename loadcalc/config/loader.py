@@ -220,33 +220,18 @@ def rigid_only(machine: Machine, file: str) -> list[Issue]:
 
 
 def flexible_limits(machine: Machine, file: str) -> list[Issue]:
-    """What a simulation cannot do with flexible bodies yet (docs/flexible.md): a stop block
-    on a flexible body (the reactions place its pad rigidly) or carried by one (the contact
-    would see the carrier's frame while the hinge between the two moves with the member: its
-    force would do work no potential accounts for, and the dredge of a flexible-boom loader
-    diverges at the first impact), and a flexible tool body (its payload is added to the rigid
-    body's inertia)."""
+    """What a simulation cannot do with flexible bodies yet (docs/flexible.md): a flexible
+    tool body (its payload is added to the rigid body's inertia)."""
     flexible = {name for name, body in machine.bodies.items() if body.flexible is not None}
-    issues = [
-        Issue(
-            file,
-            f"stops.{name}.{key}",
-            f"'{getattr(s, key)}' is flexible: a stop block must be on and carried by ground "
-            "or rigid bodies (docs/flexible.md)",
-        )
-        for name, s in machine.stops.items()
-        for key in ("body", "relative_to")
-        if getattr(s, key) in flexible
-    ]
     if machine.tool is not None and machine.tool.body in flexible:
-        issues.append(
+        return [
             Issue(
                 file,
                 f"bodies.{machine.tool.body}.flexible",
                 "the tool's body carries the payload and must be rigid",
             )
-        )
-    return issues
+        ]
+    return []
 
 
 def load_sweep(path: str | Path):

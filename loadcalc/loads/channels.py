@@ -108,7 +108,8 @@ def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarra
         force = th.loads[:, list(model.load_names).index(f"Fn_{name}")]
         a_body = th.angle[:, bodies.index(geo.body)]
         a_carrier = th.angle[:, bodies.index(geo.carrier)] if geo.carrier else np.zeros_like(force)
-        world = pad_force(geo, force, a_carrier)
+        eta = th.q[:, model.n_cyl : model.n_ind] if model.n_el else None
+        world = pad_force(geo, force, a_carrier, eta)
         local = _to_frame(world, a_body)
         carrier = _to_frame(-world, a_carrier)
         out[f"stop.{name}.force"] = force
@@ -116,7 +117,7 @@ def stop_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarra
         out[f"stop.{name}.fx_local"], out[f"stop.{name}.fy_local"] = local[:, 0], local[:, 1]
         out[f"stop.{name}.fx_carrier"] = carrier[:, 0]
         out[f"stop.{name}.fy_carrier"] = carrier[:, 1]
-        out[f"stop.{name}.deflection"] = penetration(geo, a_body, a_carrier)
+        out[f"stop.{name}.deflection"] = penetration(geo, a_body, a_carrier, eta)
     return out
 
 

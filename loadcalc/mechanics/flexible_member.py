@@ -143,9 +143,11 @@ def reduce(
     n_modes: int = 2,
     per_metre: float = 2.0,
     other_points: tuple[float, ...] = (),
+    turning_points: tuple[float, ...] = (),
 ) -> ReducedMember:
     """The Craig–Bampton model of the member clamped at its root: the (u, w) of each interface
-    point (positions along the chord [m], 0 < x ≤ L; the tip among them, as a rule) and
+    point (positions along the chord [m], 0 < x ≤ L; the tip among them, as a rule), and θ too
+    at those of them in ``turning_points`` (where a moment enters: a stop block's hinge), and
     ``n_modes`` fixed-interface normal modes as its elastic coordinates; ``other_points`` get
     nodes too (points that follow the member without being interfaces)."""
     from scipy.linalg import eigh
@@ -155,7 +157,10 @@ def reduce(
     nodes, secs = mesh(sections, tuple(interface_points) + tuple(other_points), per_metre)
     k, m = assemble(nodes, secs)
     at = [int(np.argmin(np.abs(nodes - x))) for x in interface_points]
-    boundary = [d for i in at for d in (3 * i, 3 * i + 1)]
+    turning = {int(np.argmin(np.abs(nodes - x))) for x in turning_points}
+    if not turning <= set(at):
+        raise ValueError("a turning point must be an interface point")
+    boundary = [d for i in at for d in (3 * i, 3 * i + 1, 3 * i + 2)[: 3 if i in turning else 2]]
     inner = [d for d in range(3, 3 * len(nodes)) if d not in boundary]
     kii, kib = k[np.ix_(inner, inner)], k[np.ix_(inner, boundary)]
     psi = -np.linalg.solve(kii, kib)
@@ -254,6 +259,8 @@ class BodyMember:
     damping: float  # β of D = β·K [s]
     stations: dict[str, float] | None = None  # point → its station along the chord [m]
     sections: tuple[Section, ...] = ()  # the member's sections, from the root
+    point_turns: dict[str, np.ndarray] | None = None  # point → (n_q,) its section's rotation
+    # per elastic coordinate [rad per unit] (a stop block at a hinge turns with it)
 
     def deflection(self, point: str, eta: np.ndarray) -> np.ndarray:
         """(n, 2): a point's displacement along and across the chord [m] at n samples of the
@@ -321,12 +328,14 @@ def body_member(
     interfaces: tuple[str, ...],
     n_modes: int,
     damping_ratio: float,
+    turning: tuple[str, ...] = (),
 ) -> BodyMember:
     """The member of a flexible body from its points (body frame [m]): the chord from ``root``
     to ``tip``; every point projected on it (station s along, offset d across) moves with the
     cross-section at s, by (u − θ·d, w) in the chord's axes; the ``interfaces`` (pins and
     cylinder eyes beyond the root, at distinct stations:
-    :func:`member_interfaces`) keep their (u, w) as coordinates. A
+    :func:`member_interfaces`) keep their (u, w) as coordinates, and those in ``turning``
+    their section's rotation too (:func:`turning_interfaces`). A
     point behind the root moves with the frame; one beyond the tip with the tip's section.
     β = 2ζ/ω₁ of the first bending mode."""
     a, b = np.asarray(points[root], float), np.asarray(points[tip], float)
@@ -337,17 +346,19 @@ def body_member(
     offset = {p: float((np.asarray(xy) - a) @ n) for p, xy in points.items()}
     at = tuple(station[p] for p in interfaces)
     others = tuple(sorted({station[p] for p in points} - set(at) - {0.0}))
-    reduced = reduce(sections, at, n_modes, other_points=others)
-    shapes = {}
+    turns = tuple(station[p] for p in turning)
+    reduced = reduce(sections, at, n_modes, other_points=others, turning_points=turns)
+    shapes, turns = {}, {}
     for p in points:
         node = int(np.argmin(np.abs(reduced.nodes - station[p])))
         u, w, th = reduced.shapes[3 * node : 3 * node + 3]
         along, across = u - th * offset[p], w
         shapes[p] = np.outer(e, along) + np.outer(n, across)
+        turns[p] = th.copy()
     member = BodyMember(reduced, a, e, shapes, 0.0)
     first = member.bending_frequencies()
     beta = 2.0 * damping_ratio / (2.0 * np.pi * first[0]) if len(first) else 0.0
-    return BodyMember(reduced, a, e, shapes, float(beta), station, tuple(sections))
+    return BodyMember(reduced, a, e, shapes, float(beta), station, tuple(sections), turns)
 
 
 def _section_at(sections: tuple[Section, ...], x: float) -> Section:
@@ -362,7 +373,7 @@ def _section_at(sections: tuple[Section, ...], x: float) -> Section:
 
 def machine_member(machine, name: str, loads=()) -> BodyMember:
     """The member of the flexible body ``name`` of a machine (config.machine.Machine): its
-    interfaces are the body's points that joints, cylinder ends, stop pads and a run's
+    interfaces are the body's points that joints, cylinder ends and a run's
     prescribed ``loads`` ((name, body, point)) load."""
     f = machine.bodies[name].flexible
     sections = tuple(
@@ -371,7 +382,10 @@ def machine_member(machine, name: str, loads=()) -> BodyMember:
     )
     points = {p: tuple(xy) for p, xy in machine.bodies[name].points.items()}
     interfaces = member_interfaces(machine, name, loads)
-    return body_member(points, f.root, f.tip, sections, interfaces, f.modes, f.damping_ratio)
+    turning = turning_interfaces(machine, name, interfaces)
+    return body_member(
+        points, f.root, f.tip, sections, interfaces, f.modes, f.damping_ratio, turning
+    )
 
 
 @dataclass(frozen=True)
@@ -459,11 +473,12 @@ def spin_rate(
 
 
 def member_interfaces(machine, name: str, loads=()) -> tuple[str, ...]:
-    """The points of flexible body ``name`` that are loaded, through joints, cylinder ends,
-    stop pads and a run's prescribed loads (``loads``: (name, body, point)), and lie beyond its
-    root along the chord (the root itself is clamped), in the order of their station; of points
-    closer than MERGE along the chord the first by name (they share a node of the beam
-    model)."""
+    """The points of flexible body ``name`` that are loaded, through joints, cylinder ends
+    and a run's prescribed loads (``loads``: (name, body, point)), and lie beyond its root along
+    the chord (the root itself is clamped), in the order of their station; of points closer
+    than MERGE along the chord the first by name (they share a node of the beam model). A stop
+    block's pad load reaches the member through the section at its hinge, a joint already
+    (mechanics.stop_geometry)."""
     import math
 
     body = machine.bodies[name]
@@ -471,7 +486,6 @@ def member_interfaces(machine, name: str, loads=()) -> tuple[str, ...]:
     refs = [r for j in machine.joints.values() for r in j.between]
     refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
     jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
-    jointed |= {s.pad for s in machine.stops.values() if s.body == name}
     jointed |= {point for _, body_name, point in loads if body_name == name}
     (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
     length = math.hypot(bx - ax, by - ay)
@@ -483,3 +497,41 @@ def member_interfaces(machine, name: str, loads=()) -> tuple[str, ...]:
         if p != f.root and s > MERGE and all(abs(s - t) > MERGE for t in out):
             out[s] = p
     return tuple(out[s] for s in sorted(out))
+
+
+def turning_interfaces(machine, name: str, interfaces: tuple[str, ...]) -> tuple[str, ...]:
+    """The interfaces of flexible body ``name`` whose section's rotation is a coordinate too:
+    those where a moment enters the member, so that a static load there is represented
+    exactly: a pin off the chord (by more than MERGE: its force has a moment d × F about the
+    chord's node) and the hinge of a stop block the body carries or bears the pad of (the pad
+    force's moment about the hinge enters there, mechanics.stop_geometry). The clamped root
+    needs none."""
+    import math
+
+    body = machine.bodies[name]
+    f = body.flexible
+    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
+    length = math.hypot(bx - ax, by - ay)
+    ex, ey = (bx - ax) / length, (by - ay) / length
+
+    def station(p):
+        px, py = body.points[p]
+        return min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
+
+    def offset(p):
+        px, py = body.points[p]
+        return abs(-(px - ax) * ey + (py - ay) * ex)
+
+    hinges = set()
+    for stop in machine.stops.values():
+        if name not in (stop.body, stop.relative_to):
+            continue
+        for joint in machine.joints.values():
+            refs = [r.split(".") for r in joint.between]
+            if {b for b, _ in refs} == {stop.body, stop.relative_to}:
+                hinges |= {station(p) for b, p in refs if b == name}
+    return tuple(
+        p
+        for p in interfaces
+        if offset(p) > MERGE or any(abs(station(p) - h) <= MERGE for h in hinges)
+    )

@@ -120,6 +120,7 @@ class _Builder:
         qi_by_name = dict(zip(topo.q_ind, self.qi, strict=True))
         ui_by_name = dict(zip(topo.q_ind, self.ui, strict=True))
         self.eta_of: dict[str, list] = {}  # a flexible body's elastic coordinates
+        self.turns: dict[tuple[str, str], sm.Expr] = {}  # a section's rotation ψ·η
         self.eta_speed_of: dict[str, list] = {}
         for f in topo.flexible:
             names = [f"eta_{f.body}_{k}" for k in range(f.n_q)]
@@ -183,6 +184,18 @@ class _Builder:
             rest[a] + sum(self.sym("shape", body, pt, axis, str(k)) * e for k, e in enumerate(eta))
             for a, axis in enumerate(("x", "y"))
         )
+
+    def section_angle(self, body: str, pt: str) -> sm.Expr:
+        """The angle of a body's section at one of its points [rad]: its frame's, plus for a
+        flexible body the section's rotation ψ·η there (parameters ``turn``)."""
+        th = self.angle_of[body]
+        if body not in self.eta_of:
+            return th
+        if (body, pt) not in self.turns:  # one parameter per section, however many stops
+            self.turns[(body, pt)] = sum(
+                self.sym("turn", body, pt, str(k)) * e for k, e in enumerate(self.eta_of[body])
+            )
+        return th + self.turns[(body, pt)]
 
     def particle_block(self, body: str, n: int) -> int:
         """The parameters of the ``n`` particles carrying a flexible body's member inertia
@@ -250,6 +263,8 @@ def _pad_forces(bld: _Builder, ext, lam: sm.Symbol, N, material_point) -> list:
     + on the body's material point, − on the carrier's material point coinciding with it."""
     stop = ext.name.removeprefix("Fn_")
     n_local = (bld.sym("stop", stop, "nx"), bld.sym("stop", stop, "ny"))
+    if ext.body in bld.eta_of or ext.other in bld.eta_of:
+        return _flexible_pad_forces(bld, ext, lam, N, (stop, n_local))
     th_c = bld.angle_of[ext.other] if ext.other is not None else sm.S.Zero
     n = _rot(th_c, n_local)
     r = bld.point_pos[(ext.body, ext.point)]
@@ -260,6 +275,40 @@ def _pad_forces(bld: _Builder, ext, lam: sm.Symbol, N, material_point) -> list:
         w = bld.speed_of[ext.other]
         vel = (v_o[0] - w * (r[1] - o[1]), v_o[1] + w * (r[0] - o[0]))
         p = me.Point(f"C_{stop}")
+        p.set_vel(N, vel[0] * N.x + vel[1] * N.y)
+        out.append((p, -lam * (n[0] * N.x + n[1] * N.y)))
+    return out
+
+
+def _flexible_pad_forces(bld: _Builder, ext, lam: sm.Symbol, N, stop) -> list:
+    """A stop block's pad force when its body or carrier is flexible: both sides turn with
+    their member's section at the hinge H they share, θ̃ = θ + ψ_H·η (parameters ``turn``);
+    the normal turns with the carrier's, a flexible body's pad is at H + R(θ̃_body)·(P − H)
+    (parameters ``stop_arm``), and the carrier's point coinciding with it moves with the
+    carrier's hinge section, v_H + ω̃ × (P − H) (loadcalc/mechanics/stop_geometry.py; docs/
+    flexible.md eq F10). The two points then separate at (ω̃_body − ω̃_carrier) × (P − H), the
+    rate of the penetration the contact law is written in."""
+    name, n_local = stop
+    hinge = next(
+        (j.on_point, j.by_point) if j.on == ext.body else (j.by_point, j.on_point)
+        for j in bld.topo.joints
+        if {j.on, j.by} == {ext.body, ext.other or GROUND}
+    )
+    h = bld.point_pos[(ext.body, hinge[0])]
+    if ext.body in bld.eta_of:
+        arm = (bld.sym("stop_arm", name, "x"), bld.sym("stop_arm", name, "y"))
+        r = _add(h, _rot(bld.section_angle(ext.body, hinge[0]), arm))
+    else:
+        r = bld.point_pos[(ext.body, ext.point)]
+    th_c = bld.section_angle(ext.other, hinge[1]) if ext.other is not None else sm.S.Zero
+    n = _rot(th_c, n_local)
+    out = [(_material_point(bld, N, f"P_{name}", r), lam * (n[0] * N.x + n[1] * N.y))]
+    if ext.other is not None:
+        hc = bld.point_pos[(ext.other, hinge[1])]
+        v_h = bld.velocity(hc)
+        w = sum(sm.diff(th_c, qk) * uk for qk, uk in zip(bld.q, bld.u, strict=True))
+        vel = (v_h[0] - w * (r[1] - hc[1]), v_h[1] + w * (r[0] - hc[0]))
+        p = me.Point(f"C_{name}")
         p.set_vel(N, vel[0] * N.x + vel[1] * N.y)
         out.append((p, -lam * (n[0] * N.x + n[1] * N.y)))
     return out

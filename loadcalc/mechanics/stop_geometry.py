@@ -10,12 +10,20 @@ rotation, −1 decreasing) the pad penetrates the face by exactly
     δ = r·sin Δ,      δ̇ = r·cos Δ · s·(ω_body − ω_carrier),
 
 and the pad force F·n acts at P on the body and −F·n at P on the carrier; its moment about H
-on the body is −s·F·r. Pure functions of the machine's numbers (radians, metres).
+on the body is −s·F·r.
+
+A flexible body or carrier (docs/flexible.md) turns the block and the pad with the member's
+section at the hinge: each side's angle is its frame's plus the section's rotation there,
+θ̃ = θ + ψ_H·η (ψ_H the hinge node's rotation per elastic coordinate), so φ = θ̃_body −
+θ̃_carrier − reference, the normal turns with θ̃_carrier, and a pad on a flexible body sits at
+P = H + R(θ̃_body)·(P − H)_body. The pad force then does exactly the work the contact law's
+potential accounts for (eq F10), and reaches the member through its hinge section. Pure
+functions of the machine's numbers (radians, metres).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -39,6 +47,16 @@ class StopGeometry:
     sign: float  # +1 closes on increasing rotation, −1 decreasing
     radius: float  # r = |P − H| [m]
     normal: np.ndarray  # n in the carrier frame (unit; direction of the force on the body)
+    body_turn: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_el,) ψ_H of the
+    # body's section at the hinge per elastic coordinate of the model [rad per unit]; empty:
+    # a rigid machine
+    carrier_turn: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n_el,) the same
+    # for the carrier
+
+    @property
+    def turn(self) -> np.ndarray:
+        """(n_el,) the relative rotation φ per elastic coordinate [rad per unit]."""
+        return self.body_turn - self.carrier_turn
 
 
 def hinge_joint(machine: Machine, body: str, carrier: str) -> tuple[str, str, str] | None:
@@ -92,14 +110,43 @@ def stop_geometry(machine: Machine, name: str) -> StopGeometry:
     )
 
 
-def relative_rotation(geo: StopGeometry, angle_body, angle_carrier):
-    """φ: rotation of the body relative to the carrier from the design pose [rad]."""
-    return np.asarray(angle_body) - np.asarray(angle_carrier) - geo.reference
+def with_members(geo: StopGeometry, machine: Machine, turns: dict[str, np.ndarray], n_el: int):
+    """``geo`` with the rotation of each flexible side's section at the hinge per elastic
+    coordinate: ``turns`` maps (body, point) of a flexible body's point to its (n_el,) row over
+    the model's elastic coordinates (zero outside the body's own). A rigid machine's (n_el = 0)
+    is ``geo`` unchanged."""
+    if n_el == 0:
+        return geo
+    carrier = GROUND if geo.carrier is None else geo.carrier
+    _, hinge_body, hinge_carrier = hinge_joint(machine, geo.body, carrier)
+    zero = np.zeros(n_el)
+    return replace(
+        geo,
+        body_turn=turns.get((geo.body, hinge_body), zero),
+        carrier_turn=turns.get((carrier, hinge_carrier), zero),
+    )
 
 
-def penetration(geo: StopGeometry, angle_body, angle_carrier) -> np.ndarray:
+def _elastic(geo: StopGeometry, turn: np.ndarray, eta) -> np.ndarray | float:
+    """ψ_H·η at every sample [rad] (0 for a rigid machine)."""
+    if turn.size == 0:
+        return 0.0
+    if eta is None:
+        raise ValueError(f"stop '{geo.name}': a flexible machine's elastic coordinates needed")
+    return np.asarray(eta, float) @ turn
+
+
+def relative_rotation(geo: StopGeometry, angle_body, angle_carrier, eta=None):
+    """φ: rotation of the body relative to the carrier from the design pose [rad], the
+    elastic rotation of flexible sides' hinge sections included (``eta``: (..., n_el) the
+    model's elastic coordinates; None for a rigid machine)."""
+    rel = np.asarray(angle_body) - np.asarray(angle_carrier) - geo.reference
+    return rel + _elastic(geo, geo.turn, eta)
+
+
+def penetration(geo: StopGeometry, angle_body, angle_carrier, eta=None) -> np.ndarray:
     """δ [m] at every sample: the compiled law's own penetration (loadcalc.physics.contact)."""
-    rotation = np.atleast_1d(relative_rotation(geo, angle_body, angle_carrier))
+    rotation = np.atleast_1d(relative_rotation(geo, angle_body, angle_carrier, eta))
     return pad_penetrations(np.asarray(rotation, float), geo.contact, geo.sign, geo.radius)
 
 
@@ -111,8 +158,18 @@ def pad_in_carrier(geo: StopGeometry, angle_body, angle_carrier) -> np.ndarray:
     return np.stack([c * d[0] - s * d[1], s * d[0] + c * d[1]], axis=-1) + geo.hinge_carrier
 
 
-def pad_force(geo: StopGeometry, force, angle_carrier) -> np.ndarray:
-    """Pad force on the body in the ground frame, F·R(θ_carrier)·n [N], shape (..., 2)."""
+def pad_on_flexible(geo: StopGeometry, hinge, angle_body, eta) -> np.ndarray:
+    """The pad of a flexible body in the ground frame, H + R(θ̃_body)·(P − H)_body [m], shape
+    (n, 2), from the hinge's position ``hinge`` (n, 2)."""
+    th = np.asarray(angle_body) + _elastic(geo, geo.body_turn, eta)
+    d = geo.pad - geo.hinge_body
+    c, s = np.cos(th), np.sin(th)
+    return np.stack([c * d[0] - s * d[1], s * d[0] + c * d[1]], axis=-1) + np.asarray(hinge)
+
+
+def pad_force(geo: StopGeometry, force, angle_carrier, eta=None) -> np.ndarray:
+    """Pad force on the body in the ground frame, F·R(θ̃_carrier)·n [N], shape (..., 2)."""
+    angle_carrier = np.asarray(angle_carrier) + _elastic(geo, geo.carrier_turn, eta)
     c, s = np.cos(angle_carrier), np.sin(angle_carrier)
     n = geo.normal
     return (

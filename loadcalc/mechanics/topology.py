@@ -19,7 +19,7 @@ import json
 from dataclasses import asdict, dataclass, field
 
 from loadcalc.config.machine import GROUND, Machine
-from loadcalc.mechanics.flexible_member import member_interfaces
+from loadcalc.mechanics.flexible_member import member_interfaces, turning_interfaces
 
 PIN = "pin"  # name of the single point of a cylinder barrel or rod body
 
@@ -246,7 +246,9 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
 
 def _flexible_info(machine: Machine, name: str, loads=()) -> FlexibleInfo:
     """The elastic coordinates of a flexible body: two per interface point beyond the root
-    (:func:`member_interfaces`) and its modes; two particles per coordinate and two for the
-    chord (docs/flexible.md)."""
-    n_q = 2 * len(member_interfaces(machine, name, loads)) + machine.bodies[name].flexible.modes
+    (:func:`member_interfaces`), one more at a stop block's hinge (:func:`turning_interfaces`)
+    and its modes; two particles per coordinate and two for the chord (docs/flexible.md)."""
+    interfaces = member_interfaces(machine, name, loads)
+    n_q = 2 * len(interfaces) + len(turning_interfaces(machine, name, interfaces))
+    n_q += machine.bodies[name].flexible.modes
     return FlexibleInfo(name, n_q, 2 * (1 + n_q))

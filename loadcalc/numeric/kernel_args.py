@@ -33,6 +33,7 @@ class Circuit(NamedTuple):
     gpar: np.ndarray  # (N_GPAR,) oil, pump and gravity
     stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of its carrier (-1)
     stop_par: np.ndarray  # (n_stop, N_SPAR)
+    stop_turn: np.ndarray  # (n_stop, n_el): φ per elastic coordinate (none: a rigid machine)
 
 
 class Levers(NamedTuple):

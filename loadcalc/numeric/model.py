@@ -18,7 +18,7 @@ from loadcalc.mechanics.flexible_member import (
     machine_member,
     member_inertia,
 )
-from loadcalc.mechanics.stop_geometry import StopGeometry, stop_geometry
+from loadcalc.mechanics.stop_geometry import StopGeometry, stop_geometry, with_members
 from loadcalc.mechanics.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
 from loadcalc.numeric.kernel_args import Linkage
@@ -58,6 +58,9 @@ def parameter_vector(
             values.append(parts[key[1]][0].cg_distance)
         elif kind == "stop":  # contact normal in the carrier frame
             values.append(stops[key[1]].normal[0 if key[2] == "nx" else 1])
+        elif kind == "stop_arm":  # the pad from the hinge, body frame [m]
+            geo = stops[key[1]]
+            values.append((geo.pad - geo.hinge_body)[0 if key[2] == "x" else 1])
         elif kind in _MEMBER_KEYS:
             values.append(_member_value(key, members[key[1]], inertia[key[1]]))
         else:  # pragma: no cover - keys come from symbolic.py
@@ -66,9 +69,23 @@ def parameter_vector(
 
 
 _MEMBER_KEYS = frozenset(
-    {"shape", "particle", "particle_mass", "stiffness", "damping", "rest_mass", "rest_cm"}
+    {"shape", "turn", "particle", "particle_mass", "stiffness", "damping", "rest_mass", "rest_cm"}
     | {"rest_inertia", "member_mass", "member_centre", "centre"}
 )
+
+
+def section_turns(topology: Topology, members: dict[str, BodyMember]):
+    """((body, point) → (n_el,) the rotation of the point's section per elastic coordinate of
+    the model [rad per unit], n_el) for every point of every flexible body."""
+    n_el = sum(f.n_q for f in topology.flexible)
+    out, start = {}, 0
+    for f in topology.flexible:
+        for point, turn in members[f.body].point_turns.items():
+            row = np.zeros(n_el)
+            row[start : start + f.n_q] = turn
+            out[(f.body, point)] = row
+        start += f.n_q
+    return out, n_el
 
 
 def _member_value(key: tuple[str, ...], member: BodyMember, inertia: MemberInertia) -> float:
@@ -76,6 +93,8 @@ def _member_value(key: tuple[str, ...], member: BodyMember, inertia: MemberInert
     kind, xy = key[0], {"x": 0, "y": 1}
     if kind == "shape":  # ("shape", body, point, axis, k)
         return float(member.point_shapes[key[2]][xy[key[3]], int(key[4])])
+    if kind == "turn":  # ("turn", body, point, k): the section's rotation per coordinate
+        return float(member.point_turns[key[2]][int(key[3])])
     if kind == "particle":  # ("particle", body, k, axis, j)
         return float(inertia.particles[int(key[2]), xy[key[3]], int(key[4])])
     if kind == "stiffness":
@@ -129,12 +148,16 @@ class NumericModel:
         self.topology: Topology = build_topology(machine, loads)
         self.compiled = compiled or load_or_derive(self.topology, jit=jit)
         self.k = self.compiled.module
-        self.stops = {name: stop_geometry(machine, name) for name in machine.stops}
-        """Every stop block's geometry, by name (derived once, here)."""
         self.members = {
             f.body: machine_member(machine, f.body, loads) for f in self.topology.flexible
         }
         """The reduced member of every flexible body, by name (docs/flexible.md)."""
+        turns, n_el = section_turns(self.topology, self.members)
+        self.stops = {
+            name: with_members(stop_geometry(machine, name), machine, turns, n_el)
+            for name in machine.stops
+        }
+        """Every stop block's geometry, by name (derived once, here)."""
         self.member_inertia = {  # the machine file's check (config.machine.Body) keeps it ≥ 0
             name: member_inertia(m, b.mass, b.mass_centre, b.inertia)
             for name, m in self.members.items()

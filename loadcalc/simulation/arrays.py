@@ -77,6 +77,7 @@ class CircuitArrays:
     functions: tuple[str | None, ...]  # function name driving each cylinder
     stop_index: np.ndarray  # (n_stop, 2) int: q index of the body angle, of the other (-1)
     stop_par: np.ndarray  # (n_stop, 7): see stop_arrays
+    stop_turn: np.ndarray  # (n_stop, n_el): φ per elastic coordinate (StopGeometry.turn)
     loads: Prescribed = field(default_factory=no_loads)  # the run's (simulation/load_arrays)
     servo: Servo | None = None  # a servo operator's (simulation/servo_arrays); None: valves
 
@@ -96,6 +97,7 @@ class CircuitArrays:
             self.gpar,
             self.stop_index,
             self.stop_par,
+            self.stop_turn,
         )
 
     @property
@@ -182,29 +184,34 @@ def circuit_arrays(
     )
     gpar[[GP_RELIEF, GP_MARGIN, GP_STANDBY]] = hyd.pump.relief_pressure, hyd.pump.margin, standby
     gpar[[GP_G, GP_QMAX]] = machine.gravity, hyd.pump.flow_limit()
-    stop_index, stop_par = stop_arrays(machine, stops, n_ind)
+    stop_index, stop_par, stop_turn = stop_arrays(machine, stops, n_ind)
     return CircuitArrays(
-        fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names), stop_index, stop_par
+        fpar, vt_a, va_a, vn, lt_a, lw_a, ln, gpar, tuple(names), stop_index, stop_par, stop_turn
     )
 
 
 def stop_arrays(
     machine: Machine, stops: dict[str, StopGeometry] | None = None, n_ind: int | None = None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Index and parameter arrays of the stop blocks (q = [lengths, (elastic coordinates,)
-    body angles, ...]); the parameter columns are the SP_* of
-    loadcalc/numeric/circuit_layout.py. ``stops``: their geometry when already derived, else
-    derived here; ``n_ind``: where the body angles start in q (default: the cylinder count, a
-    rigid machine's)."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Index, parameter and elastic-rotation arrays of the stop blocks (q = [lengths,
+    (elastic coordinates,) body angles, ...]); the parameter columns are the SP_* of
+    loadcalc/numeric/circuit_layout.py, the rotation rows StopGeometry.turn. ``stops``: their
+    geometry when already derived (a flexible machine's: NumericModel.stops), else derived here
+    (rigid); ``n_ind``: where the body angles start in q (default: the cylinder count, a rigid
+    machine's)."""
     start = len(machine.cylinders) if n_ind is None else n_ind
     bodies = list(machine.bodies)
     index = np.zeros((len(machine.stops), 2), dtype=np.int64)
     par = np.zeros((len(machine.stops), N_SPAR))
+    n_el = start - len(machine.cylinders)
+    turn = np.zeros((len(machine.stops), n_el))
     for k, (name, stop) in enumerate(machine.stops.items()):
         geo = stops[name] if stops is not None else stop_geometry(machine, name)
+        if geo.turn.size:
+            turn[k] = geo.turn
         index[k, 0] = start + bodies.index(stop.body)
         index[k, 1] = -1 if geo.carrier is None else start + bodies.index(geo.carrier)
         alpha = hunt_crossley_alpha(stop.restitution, stop.reference_speed)
         par[k, [SP_REF, SP_LIM, SP_SIGN, SP_R]] = geo.reference, geo.contact, geo.sign, geo.radius
         par[k, [SP_K, SP_N, SP_ALPHA]] = stop.stiffness, 1.0, alpha
-    return index, par
+    return index, par, turn

@@ -126,8 +126,9 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             rimpull_max=float(dig.dp[DP_RIMPULL]),
         )
     spin = spin_rates(model, s.q, s.u, s.du, s.alpha, s.omega) if model.n_el else None
+    eta = s.q[:, model.n_cyl : model.n_ind] if model.n_el else None
     reac = reactions(
-        model, s.cm_pos, s.cm_acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads, spin
+        model, s.cm_pos, s.cm_acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads, spin, eta
     )
     return TimeHistories(
         t=sol.t,

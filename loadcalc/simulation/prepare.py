@@ -66,8 +66,10 @@ def check_clear_of_stops(model: NumericModel, q0: np.ndarray) -> None:
     """Raises InitialStateError when the pose q0 presses a stop block (a run starts clear of
     its stops)."""
     angle = dict(zip(model.topology.q_dep, q0[model.n_ind :], strict=True))
+    eta = q0[model.n_cyl : model.n_ind] if model.n_el else None
     for name, geo in model.stops.items():
-        rel = relative_rotation(geo, angle[f"th_{geo.body}"], angle.get(f"th_{geo.carrier}", 0.0))
+        th_carrier = angle.get(f"th_{geo.carrier}", 0.0)
+        rel = relative_rotation(geo, angle[f"th_{geo.body}"], th_carrier, eta)
         if geo.sign * (rel - geo.contact) > 0.0:
             side = "above" if geo.sign > 0 else "below"
             raise InitialStateError(

@@ -18,7 +18,7 @@ from loadcalc.numeric.kernel_args import Case
 from loadcalc.physics.hydraulics.chamber import piston_area
 from loadcalc.pipeline.case import run_case
 from loadcalc.simulation.initial import holding_forces
-from tests.conftest import ROOT, numeric_model
+from tests.conftest import MACHINES, ROOT, numeric_model
 
 RUN = ROOT / "configs" / "runs" / "dig_table1.yaml"
 
@@ -315,7 +315,8 @@ def test_shipped_dig_runs_follow_their_triggers(name):
     trigger it reports is the criterion that holds at the last crowding sample (the speed has
     fallen to V_crit with the engagement short of L_T,crit, or the reverse)."""
     run = load_run(ROOT / "configs" / "runs" / name).run
-    res = run_case(run, numeric_model(run.machine.name.removesuffix("_loader")))
+    key = run.machine.name.removesuffix("_loader")  # a machine variant builds its own model
+    res = run_case(run, numeric_model(key) if key in MACHINES else None)
     soil = res.histories.soil
     assert [(x.from_phase, x.to_phase) for x in soil.transitions] == [(1, 2), (2, 3), (3, 4)]
     i = np.flatnonzero(soil.values["phase"] == 1)[-1]

@@ -11,6 +11,7 @@ import yaml
 from typer.testing import CliRunner
 
 from loadcalc.cli import app
+from loadcalc.config.loader import RIGID_ONLY
 from tests.conftest import ROOT
 
 runner = CliRunner()
@@ -107,10 +108,10 @@ def test_a_bad_member_is_one_line_naming_its_field(tmp_path, member, field, reas
 
 
 def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(tmp_path):
-    """A stop block whose pad is on a flexible body (the Powerllel loader's bucket, its tool
-    body too) is refused by `validate` of the run file and by `run`, naming the fields through
-    the machine file; nothing is written. A load-case catalogue of a flexible machine is
-    refused too (its solves are static and rigid)."""
+    """A flexible tool body (the Powerllel loader's bucket) is refused by `validate` of the
+    run file and by `run`, naming the field through the machine file; nothing is written; its
+    stop pads are not (a stop turns with the member's hinge section). A load-case catalogue and
+    the breakout of a flexible machine are refused too (their solves are static and rigid)."""
     doc = yaml.safe_load((ROOT / "configs" / "machines" / "powerllel_loader.yaml").read_text())
     bucket = doc["bodies"]["bucket"]
     root, tip = "J12", doc["tool"]["cutting_edge"]
@@ -141,9 +142,8 @@ def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(
         assert result.exit_code == 2, result.output
         lines = result.output.strip().splitlines()
         assert all(line.startswith(f"{path} → machine {machine}: ") for line in lines), lines
-        text = "\n".join(lines)
-        assert "stops." in text and ".body: 'bucket' is flexible" in text
-        assert "bodies.bucket.flexible: the tool's body carries the payload" in text
+        assert len(lines) == 1
+        assert "bodies.bucket.flexible: the tool's body carries the payload" in lines[0]
     assert not out.exists()
     catalogue = yaml.safe_load(
         (ROOT / "configs" / "loadcases" / "powerllel_loader.yaml").read_text()
@@ -155,6 +155,9 @@ def test_what_a_flexible_member_cannot_do_yet_is_refused_through_the_file_chain(
     assert result.exit_code == 2, result.output
     assert "bodies.bucket.flexible: the load-case catalogue's static solves" in result.output
     assert not out.exists()
+    result = runner.invoke(app, ["breakout", str(machine)])
+    assert result.exit_code == 2, result.output
+    assert result.output.strip() == f"{machine}: bodies.bucket.flexible: {RIGID_ONLY}"
 
 
 def test_the_stop_blocks_find_their_bodies_angles_after_the_elastic_coordinates(tmp_path):

@@ -62,6 +62,24 @@ def test_the_static_tip_deflection_is_beam_theory():
     assert _tip_deflection(reduce(two, (L,), n_modes=1)) == pytest.approx(exact, rel=1e-9)
 
 
+def test_a_moment_at_a_turning_interface_bends_the_beam_exactly():
+    """With the tip's rotation an interface coordinate too (a stop block's hinge), a tip
+    moment M gives w = M·L²/(2·EI) and θ = M·L/EI exactly (Hermite cubics hold a linear moment
+    exactly); without it, two fixed-interface modes alone give a tip rotation off by more than
+    5 % (the moment has no static shape to go to)."""
+    turning = reduce(BEAM, (L,), n_modes=2, turning_points=(L,))
+    tip = 3 * turning.interfaces[0]
+    assert turning.n_q == 3 + 2
+    x = turning.shapes @ np.linalg.solve(turning.stiffness, turning.shapes[tip + 2])
+    assert x[tip + 1] == pytest.approx(L**2 / (2 * EI), rel=1e-9)
+    assert x[tip + 2] == pytest.approx(L / EI, rel=1e-9)
+    plain = reduce(BEAM, (L,), n_modes=2)
+    x = plain.shapes @ np.linalg.solve(plain.stiffness, plain.shapes[tip + 2])
+    assert abs(x[tip + 2] / (L / EI) - 1.0) > 0.05
+    with pytest.raises(ValueError, match="turning point must be an interface"):
+        reduce(BEAM, (L,), n_modes=2, turning_points=(6.0,))
+
+
 def test_hydraulic_handbook_beam():
     """[H]'s prismatic beam: 25.2 mm under 20 t. Its figure's dimensions are not given; at the
     12 m of the boom it compares with, steel, the section is I = F·L³/(3·E·δ) = 0.02136 m⁴ (a
@@ -193,3 +211,27 @@ def test_section_forces_of_a_cantilever_under_a_tip_load():
                 assert abs(moment) < 1e-6 * n
     tip = member.deflection("B", np.linalg.solve(member.reduced.stiffness, f)[None, :])
     assert tip[0, 0] == pytest.approx(n * L / EA, rel=1e-9) and abs(tip[0, 1]) < 1e-12
+
+
+def test_a_pin_off_the_chord_loads_the_member_with_its_moment_exactly():
+    """A pull N along the chord at a pin K mid-span, d = 0.5 m off the chord (a boom's
+    cylinder lug): by beam theory the member carries the moment M = N·d from its root to K and
+    none beyond, and its tip deflects by 3·M·L²/(8·EI) (θ = M·L/2EI at K, then straight).
+    Exact when K's rotation is a coordinate too (as ``turning_interfaces`` makes it for a pin
+    off the chord). With the (u, w) of K alone the pin displacements are still exact, but the
+    moment has no static shape to go to: with two modes the root's is 14 % short and 44 % of M
+    appears beyond K."""
+    d, pull = 0.5, 1.0e6
+    points = {"A": (0.0, 0.0), "B": (L, 0.0), "K": (L / 2, d)}
+    moment = -pull * d  # the pull at +d across the chord turns the node clockwise
+    stations = np.array([0.0, 3.0, 5.9, 6.1, 9.0])
+    inboard = np.where(stations < L / 2, moment, 0.0)
+    for turning in (("K",), ()):
+        member = body_member(points, "A", "B", BEAM, ("K", "B"), 2, 0.0, turning)
+        force = np.array([pull, 0.0])
+        eta = np.linalg.solve(member.reduced.stiffness, member.point_shapes["K"].T @ force)
+        tip = float(member.deflection("B", eta[None, :])[0, 1])
+        assert tip == pytest.approx(3.0 * moment * L**2 / (8.0 * EI), rel=1e-9)
+        m = np.array([member.section_forces(x, eta[None, :])[0, 2] for x in stations])
+        error = np.max(np.abs(m - inboard)) / abs(moment)
+        assert error < 1e-9 if turning else error > 0.1

@@ -12,7 +12,7 @@ travel and the payload area; loadcalc.numeric.kernels.dig).
 import numpy as np
 
 from loadcalc.core.dense import solve
-from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, SP_LIM, SP_REF, SP_SIGN
+from loadcalc.numeric.circuit_layout import FP_LMAX, FP_LMIN, SP_LIM, SP_SIGN
 from loadcalc.numeric.dig_layout import (
     DF_ENDTOL,
     DF_T0,
@@ -30,7 +30,12 @@ from loadcalc.numeric.dig_layout import (
     OB_WEDGE,
 )
 from loadcalc.numeric.kernel_results import DigSamples, Samples
-from loadcalc.numeric.kernels.circuit import chamber_rates, lever_throws, load_channels
+from loadcalc.numeric.kernels.circuit import (
+    chamber_rates,
+    lever_throws,
+    load_channels,
+    stop_rotation,
+)
 from loadcalc.numeric.kernels.dig import dig_inputs, edge_at, geometry_at, payload_parameters
 from loadcalc.numeric.kernels.generated import (
     N_BODY,
@@ -165,11 +170,9 @@ def case_observe(t, y, qd_guess, case):
     area = y[payload_index(n)] + wedge  # payload and wedge
     margin = np.inf
     k = dig.digi[DI_ROLLSTOP]
-    sidx, spar = circuit.stop_index, circuit.stop_par
+    spar = circuit.stop_par
     if k >= 0:
-        rel = q[sidx[k, 0]] - spar[k, SP_REF]
-        if sidx[k, 1] >= 0:
-            rel -= q[sidx[k, 1]]
+        rel = stop_rotation(k, q, u, circuit)[0]
         margin = spar[k, SP_SIGN] * (spar[k, SP_LIM] - rel)
     i = dig.digi[DI_TILT]
     fpar = circuit.fpar

@@ -261,6 +261,23 @@ def chamber_volumes(y, fpar):
 
 
 @njit(cache=True)
+def stop_rotation(k, q, u, circuit):
+    """Stop k's rotation φ of its body relative to its carrier from the design pose [rad] and
+    its rate [rad/s]: the frame angles' difference, plus the rotation of a flexible side's
+    section at the hinge, Σ turn·η (loadcalc/mechanics/stop_geometry.py)."""
+    sidx, spar, turn = circuit.stop_index, circuit.stop_par, circuit.stop_turn
+    rel = q[sidx[k, 0]] - spar[k, SP_REF]
+    rate = u[sidx[k, 0]]
+    if sidx[k, 1] >= 0:
+        rel -= q[sidx[k, 1]]
+        rate -= u[sidx[k, 1]]
+    for j in range(turn.shape[1]):  # none on a rigid machine
+        rel += turn[k, j] * q[N_CYL + j]
+        rate += turn[k, j] * u[N_CYL + j]
+    return rel, rate
+
+
+@njit(cache=True)
 def load_channels(throw, y, q, u, circuit, ext):
     """Load-channel vector: gravity, cylinder forces, external loads, then the stop blocks'
     pad forces (loadcalc/mechanics/stop_geometry.py: relative rotation of body sidx[k, 0] to its
@@ -274,11 +291,7 @@ def load_channels(throw, y, q, u, circuit, ext):
     lam[1 + n :] = ext
     n_stop = sidx.shape[0]
     for k in range(n_stop):
-        rel = q[sidx[k, 0]] - spar[k, SP_REF]
-        rate = u[sidx[k, 0]]
-        if sidx[k, 1] >= 0:
-            rel -= q[sidx[k, 1]]
-            rate -= u[sidx[k, 1]]
+        rel, rate = stop_rotation(k, q, u, circuit)
         depth, depth_rate = pad_penetration(
             rel, rate, spar[k, SP_LIM], spar[k, SP_SIGN], spar[k, SP_R]
         )

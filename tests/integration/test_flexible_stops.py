@@ -1,0 +1,136 @@
+"""A stop block carried by a flexible member (docs/flexible.md eq F10): the block turns with the
+member's section at the hinge, and the pad force must then do exactly the work of the contact
+law's potential. Checked on the flexible test arm with a flap hinged at its tip
+(tests/data/flap_flexible.yaml), swung by gravity onto a block on the arm: kinetic + gravity +
+elastic + contact energy (and the constant cylinder forces' potential) stays at its initial
+value through the impact, for an elastic block (restitution 1); the pad force's work on the member
+is not negligible (taken with the frame angle alone, the energy does not hold)."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from loadcalc.config.loader import load_machine
+from loadcalc.mechanics.stop_geometry import penetration
+from loadcalc.numeric.model import NumericModel
+from tests.conftest import ROOT
+from tests.integration.test_flexible_dynamics import _energy_terms
+
+K_PAD = 2.0e6  # [N/m]: the file's soft block, so the impact lasts ~ 20 ms
+F_LIFT = 5400.0  # [N]: about the holding force of the arm and flap (6.5 kN·m at 1.2 m)
+
+
+@pytest.fixture(scope="module")
+def model() -> NumericModel:
+    return NumericModel(load_machine(ROOT / "tests" / "data" / "flap_flexible.yaml"))
+
+
+def _swing(model: NumericModel, geo, t_end: float):
+    """The arm held by a constant lift force, the flap released level with the arm undeformed,
+    integrated by DOP853 on Kane's accelerations with the pad force k·δ of ``geo``."""
+    ni = model.n_ind
+    names = list(model.topology.q_ind + model.topology.q_dep)
+    guess = [model.assemble([1.0, 1.2])[ni:]]
+    el = slice(model.n_cyl, ni)
+
+    def pose(y):
+        q = model.assemble(y[:ni], guess=guess[0])
+        guess[0] = q[ni:]
+        return q
+
+    def pad(q):
+        th = q[names.index("th_flap")], q[names.index("th_arm")]
+        return K_PAD * float(penetration(geo, *th, q[el])[0])
+
+    def rhs(t, y):
+        q = pose(y)
+        lam = model.loads(F_lift=F_LIFT, Fn_catch=pad(q))
+        du, _ = model.accelerations(q, y[ni : 2 * ni], lam)
+        return np.concatenate([y[ni : 2 * ni], du[:ni]])
+
+    y0 = np.zeros(2 * ni)
+    y0[:ni] = model.assemble([1.0, 1.2])[:ni]  # the design pose: level, undeformed
+    sol = solve_ivp(
+        rhs, (0.0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-12, dense_output=True
+    )
+    assert sol.success
+    return sol, pose
+
+
+def _energy(model, geo, sol, pose, t) -> tuple[float, float]:
+    """(total energy [J], pad force [N]) at t: kinetic + gravity + elastic + the pad's
+    k·δ²/2 − F_lift·L_lift."""
+    y = sol.sol(t)
+    q = pose(y)
+    u = model.speeds(q, y[model.n_ind : 2 * model.n_ind])
+    names = list(model.topology.q_ind + model.topology.q_dep)
+    th = q[names.index("th_flap")], q[names.index("th_arm")]
+    delta = float(penetration(geo, *th, q[model.n_cyl : model.n_ind])[0])
+    contact = 0.5 * K_PAD * delta**2
+    return sum(_energy_terms(model, q, u)) + contact - F_LIFT * q[0], K_PAD * delta
+
+
+def test_a_flap_meeting_a_block_on_a_flexible_arm_keeps_the_energy(model):
+    geo = model.stops["catch"]
+    assert np.any(geo.carrier_turn != 0.0)  # the block turns with the arm's tip section
+    t_end = 0.6
+    sol, pose = _swing(model, geo, t_end)
+    ts = np.linspace(0.0, t_end, 301)
+    values = [_energy(model, geo, sol, pose, t) for t in ts]
+    energy = np.array([v[0] for v in values])
+    force = np.array([v[1] for v in values])
+    assert force.max() > 1e3  # the flap did strike the block
+    swing = 40.0 * 9.81 * 0.4 * np.sin(np.radians(20.0))  # the flap's fall to the block [J]
+    drift = np.max(np.abs(energy - energy[0]))
+    print(f"energy drift {drift:.3g} J against {swing:.3g} J of the flap's fall")
+    assert drift < 1e-6 * swing
+
+
+def test_taken_with_the_frame_angle_alone_the_contact_does_work_no_potential_holds(model):
+    """The same swing with the block fixed to the arm's frame (no section rotation): the
+    penetration the law is written in and the pad's motion disagree, and the energy drifts by
+    more than a thousandth of the flap's fall: the check above can fail."""
+    geo = model.stops["catch"]
+    frame_only = replace(geo, carrier_turn=np.zeros_like(geo.carrier_turn))
+    t_end = 0.6
+    sol, pose = _swing(model, frame_only, t_end)
+    ts = np.linspace(0.0, t_end, 301)
+    energy = np.array([_energy(model, frame_only, sol, pose, t)[0] for t in ts])
+    swing = 40.0 * 9.81 * 0.4 * np.sin(np.radians(20.0))
+    assert np.max(np.abs(energy - energy[0])) > 1e-3 * swing
+
+
+def test_the_flexible_boom_loader_carries_its_block_moment_through_the_hinge_section(tmp_path):
+    """The shipped dig cycle of the loader with a flexible boom (configs/runs/
+    dig_table1_flexible.yaml), read back from its results.h5 with h5py: the recovered pin
+    reactions balance every part, the boom and its block included, to 1e-9 of the largest load
+    through the roll-back impacts; and while the bucket is held on its block at the end of the
+    cycle, the bending moment of the boom's section at the hinge J12 (a free end but for the
+    block) is the block's moment about the hinge, F·r·cos Δ, within 1 % (the rest is the
+    member's inertia in a dynamic recovery; the static part is exact by the hinge's rotation
+    coordinate)."""
+    import h5py
+
+    from loadcalc import api
+
+    sim = api.simulate(ROOT / "configs" / "runs" / "dig_table1_flexible.yaml")
+    out = sim.save(tmp_path / "out")
+    geo = sim.result.model.stops["rollback"]
+    with h5py.File(out / "results.h5") as f:
+        residual = f["checks/newton_euler_residual"][()] / f["checks/force_scale"][()]
+        t = f["time"][()]
+        force = f["stops/rollback/normal_force"][()]
+        depth = f["stops/rollback/deflection"][()]
+        moment = f["members/boom/J12/moment"][()]
+        assert f["members/boom/J12/moment"].attrs["units"] == "N*m"
+    assert np.max(residual) < 1e-9
+    held = (t > t[np.argmax(force)] + 0.2) & (force > 2e4)
+    assert held.sum() > 50  # 0.1 s at the 2 ms output interval
+    block = force * geo.radius * np.sqrt(1.0 - (depth / geo.radius) ** 2)
+    ratio = np.abs(moment[held]) / block[held]
+    print(f"held on the block: M(J12) / F·r·cos Δ from {ratio.min():.4f} to {ratio.max():.4f}")
+    assert np.all(np.abs(ratio - 1.0) < 0.01)
