@@ -195,8 +195,9 @@ def export(
     ] = False,
 ):
     """Write the load cases governing one part (from a run's peaks or a sweep's extremes) for
-    FEA: pin forces in the part frame and its accelerations for inertia relief; rows at the
-    same instant are one case."""
+    FEA: pin forces in the part frame and its accelerations for inertia relief (a flexible
+    part's: with its member's elastic inertia as nodal loads); rows at the same instant are one
+    case."""
     from loadcalc.export.formats import SUFFIXES, WRITERS
     from loadcalc.export.free_bodies import part_cases
     from loadcalc.store.read import read_table
@@ -212,12 +213,6 @@ def export(
         if part not in machine.bodies:
             names = ", ".join(machine.bodies)
             fail(f"--part: '{part}' is not a body of {machine.name} ({names})")
-        if machine.bodies[part].flexible is not None:  # rigid inertia relief would not close
-            fail(
-                f"--part: '{part}' of {machine.name} is flexible: its free body with the "
-                "elastic inertia is not exported yet (docs/flexible.md); its section forces "
-                "are the member.* channels of the results"
-            )
     try:
         cases = part_cases(table, part, every=all_cases)
     except KeyError as exc:

@@ -18,8 +18,14 @@ from dataclasses import dataclass, replace
 import numpy as np
 import yaml
 
-from loadcalc.config.machine import Machine
-from loadcalc.mechanics.stop_geometry import pad_in_carrier, stop_geometry
+from loadcalc.config.machine import GROUND, Machine
+from loadcalc.loads.channels import MEMBER_STATE
+from loadcalc.mechanics.flexible_member import (
+    elastic_inertia_loads,
+    machine_member,
+    moved_load_couples,
+)
+from loadcalc.mechanics.stop_geometry import hinge_joint, pad_in_carrier, stop_geometry
 from loadcalc.mechanics.topology import build_topology
 
 
@@ -99,10 +105,21 @@ def part_load_case(
     theta = v(f"body.{part}.angle")
     c, s = np.cos(theta), np.sin(theta)
     to_part = np.array([[c, s], [-s, c]])  # world → part frame
+    members = _members(machine, loads, v)
+
+    def at(name: str, pt: str) -> tuple[float, float]:  # a point's place now, part frame
+        p = np.asarray(machine.bodies[name].points[pt], float)
+        if name in members:
+            member, eta = members[name][0], members[name][1][0]
+            p = p + member.point_shapes[pt] @ eta
+        return (float(p[0]), float(p[1]))
+
     out_loads: list[PointLoad] = []
+    rest_of: dict[str, tuple] = {}  # a flexible part's loads: where each is at rest
     for joint, pt, sign in part_pins(machine, part):
         f = to_part @ (sign * np.array([v(f"joint.{joint}.fx"), v(f"joint.{joint}.fy")]))
-        out_loads.append(PointLoad(joint, tuple(body.points[pt]), (f[0], f[1]), 0.0))
+        out_loads.append(PointLoad(joint, at(part, pt), (f[0], f[1]), 0.0))
+        rest_of[joint] = tuple(body.points[pt])
     tool = machine.tool
     if tool is not None and tool.body == part:
         for label_pt, pt in (("edge", tool.cutting_edge), ("payload", tool.payload_centre)):
@@ -115,30 +132,46 @@ def part_load_case(
         if body_name == part:
             f = to_part @ np.array([v(f"load.Fx_{name}"), v(f"load.Fy_{name}")])
             mz = v(f"load.Mz_{name}")
-            out_loads.append(PointLoad(name, tuple(body.points[pt]), (f[0], f[1]), mz))
+            out_loads.append(PointLoad(name, at(part, pt), (f[0], f[1]), mz))
+            rest_of[name] = tuple(body.points[pt])
     for name, stop in machine.stops.items():  # a stop block's pad force, at the pad
         geo = stop_geometry(machine, name)
         force = np.array([v(f"stop.{name}.fx"), v(f"stop.{name}.fy")])
         if stop.body == part:
             f = to_part @ force
-            out_loads.append(
-                PointLoad(f"stop_{name}", tuple(body.points[stop.pad]), (f[0], f[1]), 0.0)
-            )
+            pad = _on_hinge_section(machine, members, geo, stop.body, geo.pad)
+            out_loads.append(PointLoad(f"stop_{name}", pad, (f[0], f[1]), 0.0))
+            rest_of[f"stop_{name}"] = tuple(body.points[stop.pad])
         elif stop.relative_to == part:
             # at the block face (the pad's place at first contact, fixed in the carrier), with
-            # the couple of its small offset to where the pad presses now
+            # the couple of its small offset to where the pad presses now; a flexible
+            # carrier's block turns with its hinge section (mechanics.stop_geometry)
             face = pad_in_carrier(geo, geo.reference + geo.contact, 0.0)
-            now = pad_in_carrier(geo, v(f"body.{stop.body}.angle"), theta)
+            turn = _turn(machine, members, stop.body, geo) - _turn(machine, members, part, geo)
+            now = pad_in_carrier(geo, v(f"body.{stop.body}.angle") + turn, theta)
+            rest_of[f"stop_{name}"] = tuple(face)
+            face = _on_hinge_section(machine, members, geo, part, face)
+            now = _on_hinge_section(machine, members, geo, part, now)
             f = to_part @ -force
             couple = (now[0] - face[0]) * f[1] - (now[1] - face[1]) * f[0]
-            out_loads.append(PointLoad(f"stop_{name}", tuple(face), (f[0], f[1]), couple))
-    merged = _merge(out_loads, {j for j, _, _ in part_pins(machine, part)})
+            out_loads.append(PointLoad(f"stop_{name}", face, (f[0], f[1]), couple))
     g = to_part @ np.array([0.0, -machine.gravity])
     a_cm_w = np.array([v(f"body.{part}.ax"), v(f"body.{part}.ay")])
     omega, alpha = v(f"body.{part}.omega"), v(f"body.{part}.alpha")
-    r = np.array([[c, -s], [s, c]]) @ np.asarray(body.mass_centre)  # origin → cm, world
+    to_world = np.array([[c, -s], [s, c]])
+    if part in members:  # the rigid field's, and the member's inertia beyond it (eq F11)
+        member, (eta, rate, acc) = members[part]
+        elastic = elastic_inertia_loads(member, eta, rate, acc, omega, alpha)
+        a_cm_w = a_cm_w + to_world @ elastic.forces.sum(axis=0) / body.mass
+    r = to_world @ np.asarray(body.mass_centre)  # origin → cm, world
     a_o_w = a_cm_w - alpha * np.array([-r[1], r[0]]) + omega**2 * r
     a_o, a_cm = to_part @ a_o_w, to_part @ a_cm_w
+    if part in members:
+        out_loads += _member_loads(member, eta, elastic, a_o, omega, alpha, g, out_loads)
+        rest = member.root + np.outer(member.reduced.nodes, member.axis)
+        rest_of |= {f"member_{i:02d}": tuple(p) for i, p in enumerate(rest)}
+        out_loads = [_at_rest(p, rest_of.get(p.name, p.point)) for p in out_loads]
+    merged = _merge(out_loads, {j for j, _, _ in part_pins(machine, part)})
     return PartLoadCase(
         label,
         case,
@@ -155,6 +188,91 @@ def part_load_case(
         phase,
         mechanism,
     )
+
+
+def _members(machine: Machine, loads, v) -> dict:
+    """Every flexible body's member and its (η, η', η'') at the row (the
+    ``member.<b>.coordinate_<k>.*`` channels, loads.channels.member_channels)."""
+    out = {}
+    for name, b in machine.bodies.items():
+        if b.flexible is None:
+            continue
+        member = machine_member(machine, name, loads)
+        state = np.array(
+            [
+                [v(f"member.{name}.coordinate_{k}.{q}") for k in range(member.reduced.n_q)]
+                for q in MEMBER_STATE
+            ]
+        )
+        out[name] = (member, state)
+    return out
+
+
+def _turn(machine: Machine, members: dict, name: str | None, geo) -> float:
+    """The rotation of body ``name``'s section at the stop's hinge [rad] (0 if rigid)."""
+    if name not in members:
+        return 0.0
+    member, state = members[name]
+    _, hinge_body, hinge_carrier = hinge_joint(machine, geo.body, geo.carrier or GROUND)
+    point = hinge_body if name == geo.body else hinge_carrier
+    return float(member.point_turns[point] @ state[0])
+
+
+def _on_hinge_section(machine: Machine, members: dict, geo, name: str, point) -> tuple:
+    """A point of body ``name`` near the stop's hinge H (the pad, or the block face; body
+    frame at rest, or a place given) where it is now: moved and turned with the member's
+    section at H, H + R(ψ·η)·(P − H) (mechanics.stop_geometry)."""
+    p = np.asarray(point, float)
+    if name not in members:
+        return (float(p[0]), float(p[1]))
+    member, state = members[name]
+    _, hinge_body, hinge_carrier = hinge_joint(machine, geo.body, geo.carrier or GROUND)
+    hinge = hinge_body if name == geo.body else hinge_carrier
+    h = np.asarray(machine.bodies[name].points[hinge], float)
+    turn = float(member.point_turns[hinge] @ state[0])
+    c, s = np.cos(turn), np.sin(turn)
+    d = p - h
+    turned = np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+    out = h + member.point_shapes[hinge] @ state[0] + turned
+    return (float(out[0]), float(out[1]))
+
+
+def _member_loads(member, eta, elastic, a_o, omega, alpha, g, pins: list[PointLoad]) -> list:
+    """The member's nodal loads (part frame) beyond what inertia relief gives at rest: its
+    inertia relative to the frame's rigid field (mechanics.flexible_member.
+    elastic_inertia_loads) at the nodes' places now, with the couples of the rigid field's and
+    gravity's load on the member moved there from its rest places (moved_load_couples). A node
+    where a pin is carries the pin's name (one node in the FE model)."""
+    quarter = np.array([[0.0, 1.0], [-1.0, 0.0]])  # p @ quarter = (J·p)ᵀ rows
+
+    def field(p):  # g − (a_O + α·J·p − ω²·p), part frame
+        return g - (a_o + alpha * p @ quarter - omega**2 * p)
+
+    couple = moved_load_couples(member, eta, field)
+    places = {p.name: np.asarray(p.point) for p in pins}
+    out = []
+    for i, point in enumerate(elastic.points):
+        name = next(
+            (n for n, q in places.items() if np.hypot(*(q - point)) < 1e-9), f"member_{i:02d}"
+        )
+        force = elastic.forces[i]
+        out.append(
+            PointLoad(
+                name,
+                (float(point[0]), float(point[1])),
+                (float(force[0]), float(force[1])),
+                float(elastic.moments[i] + couple[i]),
+            )
+        )
+    return out
+
+
+def _at_rest(load: PointLoad, rest) -> PointLoad:
+    """A load acting at a flexible part's point now, moved to the point's rest place (the FE
+    model's node) with the couple (now − rest) × F: the same free body."""
+    d = np.asarray(load.point) - np.asarray(rest, float)
+    couple = float(d[0] * load.force[1] - d[1] * load.force[0])
+    return PointLoad(load.name, (float(rest[0]), float(rest[1])), load.force, load.moment + couple)
 
 
 def _merge(loads: list[PointLoad], pins: set[str]) -> list[PointLoad]:
@@ -226,12 +344,14 @@ def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:
 
 
 def governs_part(machine: Machine, part: str, channel: str) -> bool:
-    """Rows that load this part: its pins' channels, its stop blocks' pad forces (and the
-    soil channels for the tool)."""
+    """Rows that load this part: its pins' channels, its stop blocks' pad forces, a flexible
+    part's own section forces and deflections (and the soil channels for the tool)."""
     joints = {j for j, _, _ in part_pins(machine, part)}
     kind, _, rest = channel.partition(".")
     if kind == "joint":
         return rest.split(".")[0] in joints
+    if kind == "member":
+        return rest.split(".")[0] == part
     if kind == "stop":
         stop = machine.stops.get(rest.split(".")[0])
         return stop is not None and part in (stop.body, stop.relative_to)

@@ -56,6 +56,7 @@ UNITS = {
 }
 MEMBER_LOADS = ("axial", "shear", "moment")  # a flexible member's section forces
 MEMBER_MOTION = ("deflection_along", "deflection_across")
+MEMBER_STATE = ("eta", "eta_rate", "eta_acceleration")  # each elastic coordinate's
 SOIL_CHANNELS = ("f_v", "f_h", "moment", "wedge_force", "penetration", "horizontal_load")
 TOOL_UNITS = {
     "x": "m",
@@ -126,13 +127,22 @@ def member_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndar
     displacement from the chord's rigid position along and across it
     ``member.<body>.<point>.deflection_along|deflection_across`` [m], and the member's section
     forces at the point's station ``member.<body>.<point>.axial|shear`` [N], ``.moment`` [N·m]
-    (mechanics.flexible_member.BodyMember.deflection, .section_forces; docs/flexible.md)."""
+    (mechanics.flexible_member.BodyMember.deflection, .section_forces; docs/flexible.md); and
+    each elastic coordinate k, its rate and its acceleration
+    ``member.<body>.coordinate_<k>.eta|eta_rate|eta_acceleration`` (m or rad for a pin's
+    coordinate, a mode's amplitude for a mode; per s, per s²): the state a flexible part's
+    free body is rebuilt from (export.free_bodies)."""
     out: dict[str, np.ndarray] = {}
     start = model.n_cyl
     for info in model.topology.flexible:
         member = model.members[info.body]
-        eta = th.q[:, start : start + info.n_q]
+        cols = slice(start, start + info.n_q)
+        eta = th.q[:, cols]
         start += info.n_q
+        for k in range(info.n_q):
+            prefix = f"member.{info.body}.coordinate_{k}."
+            for name, values in zip(MEMBER_STATE, (th.q, th.u, th.du), strict=True):
+                out[prefix + name] = values[:, cols][:, k]
         for point in sorted(member.point_shapes):
             d = member.deflection(point, eta)
             forces = member.section_forces(member.stations[point], eta)

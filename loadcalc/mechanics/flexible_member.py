@@ -361,6 +361,77 @@ def body_member(
     return BodyMember(reduced, a, e, shapes, float(beta), station, tuple(sections), turns)
 
 
+@dataclass(frozen=True)
+class NodalLoads:
+    """Loads at the beam model's nodes, in the body frame."""
+
+    points: np.ndarray  # (n_nodes, 2) where each node is now [m]
+    forces: np.ndarray  # (n_nodes, 2) [N]
+    moments: np.ndarray  # (n_nodes,) [N·m]
+
+
+def _gauss(member: ReducedMember):
+    """Per element: (index, length, ξ, μ·weights) of a 4-point Gauss rule (exact for the
+    degree-6 products of the Hermite fields and shape functions)."""
+    g, wg = np.polynomial.legendre.leggauss(4)
+    xi = 0.5 * (1.0 + g)
+    for e in range(len(member.nodes) - 1):
+        ln = float(member.nodes[e + 1] - member.nodes[e])
+        yield e, ln, xi, 0.5 * ln * wg * member.element_mass_per_length[e]
+
+
+def elastic_inertia_loads(
+    member: BodyMember, eta, rate, acceleration, omega: float, alpha: float
+) -> NodalLoads:
+    """The member's inertia beyond its frame's rigid field as consistent nodal loads (eq F11):
+    a material point's displacement r(x) from its rest place (the beam model's field, body
+    frame) accelerates relative to the frame's rigid field at a_rel = r̈ + 2ω·J·ṙ + (α·J −
+    ω²)·r (J the quarter turn); its load density −μ·a_rel is projected on the element shape
+    functions (linear along the chord, Hermite across it, so each node also gets a moment) by
+    Gauss quadrature, exactly. The resultant is the member's −∫μ·a_rel exactly, and the moment
+    about a point on the chord too; the loads act at the nodes' places now."""
+    red = member.reduced
+    n_nodes = len(red.nodes)
+    f = np.zeros((n_nodes, 3))  # (u, w, θ) of each node, the chord's axes
+    for e, ln, xi, w in _gauss(red):
+        z = fields(red, red.nodes[e] + ln * xi)[:, 1:]
+        r, rd, rdd = (z @ np.asarray(q, float) for q in (eta, rate, acceleration))
+        a_rel = rdd + 2j * omega * rd + (1j * alpha - omega**2) * r
+        along, across = -w * a_rel.real, -w * a_rel.imag
+        f[e, 0] += along @ (1 - xi)
+        f[e + 1, 0] += along @ xi
+        hermite = (1 - 3 * xi**2 + 2 * xi**3, ln * (xi - 2 * xi**2 + xi**3))
+        f[e, 1] += across @ hermite[0]
+        f[e, 2] += across @ hermite[1]
+        f[e + 1, 1] += across @ (3 * xi**2 - 2 * xi**3)
+        f[e + 1, 2] += across @ (ln * (xi**3 - xi**2))
+    e_, n_ = member.axis, np.array([-member.axis[1], member.axis[0]])
+    x = red.shapes @ np.asarray(eta, float)
+    displaced = np.outer(x[0::3], e_) + np.outer(x[1::3], n_)
+    rest = member.root + np.outer(red.nodes, e_)
+    forces = np.outer(f[:, 0], e_) + np.outer(f[:, 1], n_)
+    return NodalLoads(rest + displaced, forces, f[:, 2])
+
+
+def moved_load_couples(member: BodyMember, eta, field) -> np.ndarray:
+    """(n_nodes,) couples [N·m]: the member's weight and rigid-field inertia, μ·field(p) per
+    length (``field``: body-frame p (k, 2) → (k, 2) [m/s²], g − a of the rigid field), acting
+    at each material point's place now rather than at rest, ∫ r × μ·field dx, per element
+    split between its two nodes as ∫ (1 − ξ)·… and ∫ ξ·… (their sum exact)."""
+    red = member.reduced
+    e_, n_ = member.axis, np.array([-member.axis[1], member.axis[0]])
+    out = np.zeros(len(red.nodes))
+    for e, ln, xi, w in _gauss(red):
+        x = red.nodes[e] + ln * xi
+        z = fields(red, x)[:, 1:] @ np.asarray(eta, float)
+        r = np.outer(z.real, e_) + np.outer(z.imag, n_)
+        load = w[:, None] * field(member.root + np.outer(x, e_))
+        density = r[:, 0] * load[:, 1] - r[:, 1] * load[:, 0]
+        out[e] += density @ (1 - xi)
+        out[e + 1] += density @ xi
+    return out
+
+
 def _section_at(sections: tuple[Section, ...], x: float) -> Section:
     """The section at ``x`` [m] from the root."""
     edge = 0.0

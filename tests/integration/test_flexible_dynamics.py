@@ -196,15 +196,27 @@ def test_the_pin_reactions_balance_every_part_with_the_elastic_inertia(tmp_path)
         assert moment.attrs["units"] == "N*m" and moment.shape == h.t.shape
         assert f["members/arm/elastic_coordinates"].shape == (h.t.size, model.n_el)
         assert np.max(moment[()]) == pytest.approx(float(rows["value"].iloc[0]), rel=1e-12)
-    # its free body for FEA is refused, not exported with a rigid inertia relief
+    # its free body for FEA: the pins, the load point and the member's nodes, whose forces
+    # with the frame's inertia relief balance the arm (docs/fea_export.md, "A flexible part")
+    import pandas as pd
     from typer.testing import CliRunner
 
     from loadcalc.cli import app
 
     target = tmp_path / "arm.csv"
     result = CliRunner().invoke(app, ["export", str(out), "--part", "arm", "-o", str(target)])
-    assert result.exit_code == 2 and "'arm' of pendulum_flexible is flexible" in result.output
-    assert len(result.output.strip().splitlines()) == 1 and not target.exists()
+    assert result.exit_code == 0, result.output
+    table = pd.read_csv(target)
+    assert {"J1", "J5", "tip_force", "member_01", "member_05"} <= set(table["point"])
+    for _, case in table.groupby("load_case"):
+        r = case.iloc[0]
+        c = np.array([r["xc [m]"], r["yc [m]"]])
+        a_o = np.array([r["ax_origin [m/s^2]"], r["ay_origin [m/s^2]"]])
+        a_cm = a_o + r["alpha [rad/s^2]"] * np.array([-c[1], c[0]]) - r["omega [rad/s]"] ** 2 * c
+        g = np.array([r["gx [m/s^2]"], r["gy [m/s^2]"]])
+        f = case[["fx [N]", "fy [N]"]].to_numpy()
+        residual = f.sum(axis=0) + r["mass [kg]"] * (g - a_cm)
+        assert np.hypot(*residual) < 1e-9 * np.max(np.hypot(f[:, 0], f[:, 1]))
     # the report shows the members: a table of each point's moment extremes, and a figure
     import html5lib
 

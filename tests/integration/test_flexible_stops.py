@@ -134,3 +134,89 @@ def test_the_flexible_boom_loader_carries_its_block_moment_through_the_hinge_sec
     ratio = np.abs(moment[held]) / block[held]
     print(f"held on the block: M(J12) / F·r·cos Δ from {ratio.min():.4f} to {ratio.max():.4f}")
     assert np.all(np.abs(ratio - 1.0) < 0.01)
+
+
+def test_the_flexible_boom_exports_free_bodies_that_close(tmp_path):
+    """`loadcalc export --part boom` of the flexible-boom dig cycle, read back with pandas: each
+    load case's pin, block and member-node loads (at their rest places, the FE model's nodes,
+    with the couples of where they act now) with the inertia relief of the part frame's rigid
+    motion balance the part: the forces to 1e-9 of the largest load (exact: the member's
+    elastic inertia enters as its momentum rate), the moments about the part's origin to 1e-6
+    of the largest load's moment (the second order in the deflection is left out). The member
+    nodes' loads are not negligible: without them the moments miss by more than 100 times."""
+    import pandas as pd
+    from typer.testing import CliRunner
+
+    from loadcalc import api
+    from loadcalc.cli import app
+
+    sim = api.simulate(ROOT / "configs" / "runs" / "dig_table1_flexible.yaml")
+    out = sim.save(tmp_path / "out")
+    target = tmp_path / "boom.csv"
+    result = CliRunner().invoke(app, ["export", str(out), "--part", "boom", "-o", str(target)])
+    assert result.exit_code == 0, result.output
+    table = pd.read_csv(target)
+    cases = list(table.groupby("load_case"))
+    assert len(cases) > 3
+    assert set(table["point"]) >= {
+        "J1",
+        "J5",
+        "J11",
+        "J12",
+        "stop_rollback",
+        "member_01",
+    }  # root node: J1
+    worst_force = worst_moment = worst_rigid = 0.0
+    for _, rows in cases:
+        first = rows.iloc[0]
+        m, inertia, alpha, omega = (
+            first[k] for k in ("mass [kg]", "inertia [kg*m^2]", "alpha [rad/s^2]", "omega [rad/s]")
+        )
+        c = np.array([first["xc [m]"], first["yc [m]"]])
+        g = np.array([first["gx [m/s^2]"], first["gy [m/s^2]"]])
+        a_o = np.array([first["ax_origin [m/s^2]"], first["ay_origin [m/s^2]"]])
+        a_cm = a_o + alpha * np.array([-c[1], c[0]]) - omega**2 * c
+        inertial = m * (g - a_cm)
+        f = rows[["fx [N]", "fy [N]"]].to_numpy()
+        p = rows[["x [m]", "y [m]"]].to_numpy()
+        moments = p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0] + rows["mz [N*m]"].to_numpy()
+        scale = np.max(np.hypot(f[:, 0], f[:, 1]))
+        arm = np.max(np.abs(moments))
+        force = f.sum(axis=0) + inertial
+        moment = moments.sum() + c[0] * inertial[1] - c[1] * inertial[0] - inertia * alpha
+        nodes = rows["point"].str.startswith("member_").to_numpy()
+        rigid = moment - moments[nodes].sum()
+        worst_force = max(worst_force, float(np.hypot(*force)) / scale)
+        worst_moment = max(worst_moment, abs(moment) / arm)
+        worst_rigid = max(worst_rigid, abs(rigid) / arm)
+    print(f"free bodies: forces {worst_force:.2g}, moments {worst_moment:.2g}", end="")
+    print(f", without the member nodes {worst_rigid:.2g}")
+    assert worst_force < 1e-9
+    assert worst_moment < 1e-6
+    assert worst_rigid > 100 * worst_moment
+    # the SOL 101 deck as pyNastran reads it: the member's nodes are GRIDs with their FORCE and
+    # MOMENT cards, the body's mass on the CONM2; every subcase closes as the CSV's cases do
+    # (moments to 1e-6 of the largest load times the boom's 4 m)
+    from tests.integration.test_fea_decks import _closes, _pynastran, _subcase_loads
+
+    deck = _pynastran(_export_deck(out, tmp_path / "boom.dat"))
+    (conm2,) = deck["masses"].values()
+    cm = np.array(deck["grids"][str(conm2["nid"])][:2])
+    assert len(deck["grids"]) > 10  # the pins, the block and the member's nodes
+    for k in map(int, deck["subcases"]):
+        pts, fs, ms, body, omega, alpha = _subcase_loads(deck, k)
+        f_res, m_res, scale = _closes(
+            pts, fs, ms, body, omega, alpha, conm2["mass"], conm2["I"][-1], cm
+        )
+        assert f_res < 1e-7 * scale and m_res < 1e-6 * scale * 4.0, (k, f_res, m_res, scale)
+
+
+def _export_deck(out, path):
+    from typer.testing import CliRunner
+
+    from loadcalc.cli import app
+
+    args = ["export", str(out), "--part", "boom", "--format", "nastran-deck", "-o", str(path)]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    return path

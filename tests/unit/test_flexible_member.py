@@ -235,3 +235,45 @@ def test_a_pin_off_the_chord_loads_the_member_with_its_moment_exactly():
         m = np.array([member.section_forces(x, eta[None, :])[0, 2] for x in stations])
         error = np.max(np.abs(m - inboard)) / abs(moment)
         assert error < 1e-9 if turning else error > 0.1
+
+
+def test_the_elastic_inertia_loads_are_the_members_momentum_rate():
+    """The member's nodal inertia loads beyond its frame's rigid field (eq F11) against its
+    equivalent particles (built from the member's mass moments, not from the mass matrix):
+    with the frame still (ω = α = 0) and the member at rest position, their resultant is
+    −Σ m·P_k·[0; η''] and their moment about the frame's origin −Σ m·p_k × P_k·[0; η''], to
+    1e-9; with ω, α and η ~ 1e-4, η' too, the resultant is still the particles' −Σ m·a_rel,k
+    (exact: linear), and the moment differs by the second order in η only (1e-6)."""
+    from loadcalc.mechanics.flexible_member import elastic_inertia_loads, member_inertia
+
+    points = {"A": (1.0, 2.0), "B": (1.0 + 0.8 * L, 2.0 + 0.6 * L), "K": (1.0 + 4.0, 2.0 + 3.3)}
+    member = body_member(points, "A", "B", BEAM, ("K", "B"), 2, 0.0, ("K",))
+    mi = member_inertia(member, 12_000.0, (5.0, 6.0), 2.0e5)
+    rng = np.random.default_rng(3)
+    n_q = member.reduced.n_q
+    acc = rng.normal(size=n_q) * 1e-2
+    quarter = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+    def particles(eta, rate, acc, omega, alpha):
+        p = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[1.0], eta]))
+        v = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[0.0], rate]))
+        a = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[0.0], acc]))
+        rel = a + 2 * omega * v @ quarter.T + alpha * (p - mi.particles[:, :, 0]) @ quarter.T
+        rel -= omega**2 * (p - mi.particles[:, :, 0])
+        f = -mi.particle_mass * rel
+        return f.sum(axis=0), float(np.sum(p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0]))
+
+    def nodal(loads):
+        moment = loads.points[:, 0] * loads.forces[:, 1] - loads.points[:, 1] * loads.forces[:, 0]
+        return loads.forces.sum(axis=0), float(moment.sum() + loads.moments.sum())
+
+    zero = np.zeros(n_q)
+    force, moment = nodal(elastic_inertia_loads(member, zero, zero, acc, 0.0, 0.0))
+    want_force, want_moment = particles(zero, zero, acc, 0.0, 0.0)
+    assert force == pytest.approx(want_force, rel=1e-9)
+    assert moment == pytest.approx(want_moment, rel=1e-9)
+    eta, rate = rng.normal(size=n_q) * 1e-4, rng.normal(size=n_q) * 1e-2
+    force, moment = nodal(elastic_inertia_loads(member, eta, rate, acc, 0.7, -1.3))
+    want_force, want_moment = particles(eta, rate, acc, 0.7, -1.3)
+    assert force == pytest.approx(want_force, rel=1e-9)
+    assert moment == pytest.approx(want_moment, rel=1e-6)  # 6e-8 measured
