@@ -67,6 +67,10 @@ def dredge() -> None:
                 w = (t >= a) & (t <= b)
                 pp = [float(np.ptp(_tip(r)[w, 1])) * 1e3 for r in (flex, rigid)]
                 print(f"    {a:4.0f}–{b:.0f} s: {pp[0]:6.0f}  {pp[1]:6.0f}")
+        for body, point in (("boom", "J2"), ("stick", "J3")):
+            across = flex.channels.column(f"member.{body}.{point}.deflection_across")
+            bend = 1e3 * _at(t, across, times[-1])
+            print(f"  {body} at {point}: {bend:+.1f} mm across its chord")
         pr, pf = _cylinder_peaks(rigid), _cylinder_peaks(flex)
         change = ", ".join(f"{c} {100 * (pf[c] / pr[c] - 1):+.2f} %" for c in pr)
         print(f"  largest cylinder force, flexible against rigid: {change}")
