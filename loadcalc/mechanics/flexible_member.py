@@ -29,6 +29,7 @@ Pure: sections and points in, the reduced model out (no I/O, no symbols).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -370,14 +371,23 @@ class NodalLoads:
     moments: np.ndarray  # (n_nodes,) [N·m]
 
 
+class _Element(NamedTuple):
+    """One element's 4-point Gauss rule."""
+
+    index: int
+    length: float  # [m]
+    xi: np.ndarray  # (4,) the points, 0 at the element's first node, 1 at its second
+    weights: np.ndarray  # (4,) μ·dx of each point [kg]
+
+
 def _gauss(member: ReducedMember):
-    """Per element: (index, length, ξ, μ·weights) of a 4-point Gauss rule (exact for the
-    degree-6 products of the Hermite fields and shape functions)."""
+    """Every element's 4-point Gauss rule (exact for the degree-6 products of the Hermite
+    fields and shape functions)."""
     g, wg = np.polynomial.legendre.leggauss(4)
     xi = 0.5 * (1.0 + g)
     for e in range(len(member.nodes) - 1):
         ln = float(member.nodes[e + 1] - member.nodes[e])
-        yield e, ln, xi, 0.5 * ln * wg * member.element_mass_per_length[e]
+        yield _Element(e, ln, xi, 0.5 * ln * wg * member.element_mass_per_length[e])
 
 
 def elastic_inertia_loads(
@@ -393,7 +403,8 @@ def elastic_inertia_loads(
     red = member.reduced
     n_nodes = len(red.nodes)
     f = np.zeros((n_nodes, 3))  # (u, w, θ) of each node, the chord's axes
-    for e, ln, xi, w in _gauss(red):
+    for el in _gauss(red):
+        e, ln, xi, w = el.index, el.length, el.xi, el.weights
         z = fields(red, red.nodes[e] + ln * xi)[:, 1:]
         r, rd, rdd = (z @ np.asarray(q, float) for q in (eta, rate, acceleration))
         a_rel = rdd + 2j * omega * rd + (1j * alpha - omega**2) * r
@@ -421,8 +432,9 @@ def moved_load_couples(member: BodyMember, eta, field) -> np.ndarray:
     red = member.reduced
     e_, n_ = member.axis, np.array([-member.axis[1], member.axis[0]])
     out = np.zeros(len(red.nodes))
-    for e, ln, xi, w in _gauss(red):
-        x = red.nodes[e] + ln * xi
+    for el in _gauss(red):
+        e, xi, w = el.index, el.xi, el.weights
+        x = red.nodes[e] + el.length * xi
         z = fields(red, x)[:, 1:] @ np.asarray(eta, float)
         r = np.outer(z.real, e_) + np.outer(z.imag, n_)
         load = w[:, None] * field(member.root + np.outer(x, e_))
