@@ -143,57 +143,26 @@ def test_the_flexible_boom_exports_free_bodies_that_close(tmp_path):
     motion balance the part: the forces to 1e-9 of the largest load (exact: the member's
     elastic inertia enters as its momentum rate), the moments about the part's origin to 1e-6
     of the largest load's moment (the second order in the deflection is left out). The member
-    nodes' loads are not negligible: without them the moments miss by more than 100 times."""
-    import pandas as pd
-    from typer.testing import CliRunner
-
+    nodes' loads are not negligible: without them the moments miss by more than 100 times.
+    The rigid bucket's free bodies beside it close exactly."""
     from loadcalc import api
-    from loadcalc.cli import app
 
     sim = api.simulate(ROOT / "configs" / "runs" / "dig_table1_flexible.yaml")
     out = sim.save(tmp_path / "out")
-    target = tmp_path / "boom.csv"
-    result = CliRunner().invoke(app, ["export", str(out), "--part", "boom", "-o", str(target)])
-    assert result.exit_code == 0, result.output
-    table = pd.read_csv(target)
-    cases = list(table.groupby("load_case"))
-    assert len(cases) > 3
-    assert set(table["point"]) >= {
-        "J1",
-        "J5",
-        "J11",
-        "J12",
-        "stop_rollback",
-        "member_01",
-    }  # root node: J1
-    worst_force = worst_moment = worst_rigid = 0.0
-    for _, rows in cases:
-        first = rows.iloc[0]
-        m, inertia, alpha, omega = (
-            first[k] for k in ("mass [kg]", "inertia [kg*m^2]", "alpha [rad/s^2]", "omega [rad/s]")
-        )
-        c = np.array([first["xc [m]"], first["yc [m]"]])
-        g = np.array([first["gx [m/s^2]"], first["gy [m/s^2]"]])
-        a_o = np.array([first["ax_origin [m/s^2]"], first["ay_origin [m/s^2]"]])
-        a_cm = a_o + alpha * np.array([-c[1], c[0]]) - omega**2 * c
-        inertial = m * (g - a_cm)
-        f = rows[["fx [N]", "fy [N]"]].to_numpy()
-        p = rows[["x [m]", "y [m]"]].to_numpy()
-        moments = p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0] + rows["mz [N*m]"].to_numpy()
-        scale = np.max(np.hypot(f[:, 0], f[:, 1]))
-        arm = np.max(np.abs(moments))
-        force = f.sum(axis=0) + inertial
-        moment = moments.sum() + c[0] * inertial[1] - c[1] * inertial[0] - inertia * alpha
-        nodes = rows["point"].str.startswith("member_").to_numpy()
-        rigid = moment - moments[nodes].sum()
-        worst_force = max(worst_force, float(np.hypot(*force)) / scale)
-        worst_moment = max(worst_moment, abs(moment) / arm)
-        worst_rigid = max(worst_rigid, abs(rigid) / arm)
+    table = _exported(out, "boom", tmp_path)
+    assert len(table.groupby("load_case")) > 3
+    points = {"J1", "J5", "J11", "J12", "stop_rollback", "member_01"}  # the root node is J1's
+    assert set(table["point"]) >= points
+    worst_force, worst_moment, worst_rigid = _closure(table)
     print(f"free bodies: forces {worst_force:.2g}, moments {worst_moment:.2g}", end="")
     print(f", without the member nodes {worst_rigid:.2g}")
     assert worst_force < 1e-9
     assert worst_moment < 1e-6
     assert worst_rigid > 100 * worst_moment
+    # the rigid bucket beside it, its roll-back pad pressing a block that turns with the boom:
+    # exact in both
+    bucket = _closure(_exported(out, "bucket", tmp_path))
+    assert bucket[0] < 1e-9 and bucket[1] < 1e-9, bucket
     # the SOL 101 deck as pyNastran reads it: the member's nodes are GRIDs with their FORCE and
     # MOMENT cards, the body's mass on the CONM2; every subcase closes as the CSV's cases do
     # (moments to 1e-6 of the largest load times the boom's 4 m)
@@ -209,6 +178,47 @@ def test_the_flexible_boom_exports_free_bodies_that_close(tmp_path):
             pts, fs, ms, body, omega, alpha, conm2["mass"], conm2["I"][-1], cm
         )
         assert f_res < 1e-7 * scale and m_res < 1e-6 * scale * 4.0, (k, f_res, m_res, scale)
+
+
+def _exported(out, part, tmp_path):
+    """The part's load cases as the CSV export writes them, read by pandas."""
+    import pandas as pd
+    from typer.testing import CliRunner
+
+    from loadcalc.cli import app
+
+    target = tmp_path / f"{part}.csv"
+    result = CliRunner().invoke(app, ["export", str(out), "--part", part, "-o", str(target)])
+    assert result.exit_code == 0, result.output
+    return pd.read_csv(target)
+
+
+def _closure(table) -> tuple[float, float, float]:
+    """The worst free-body residual over the cases of an exported CSV: force over the largest
+    load, moment about the origin over the largest load's moment, and that moment without the
+    member nodes' loads."""
+    worst_force = worst_moment = worst_rigid = 0.0
+    for _, rows in table.groupby("load_case"):
+        first = rows.iloc[0]
+        m, inertia = first["mass [kg]"], first["inertia [kg*m^2]"]
+        alpha, omega = first["alpha [rad/s^2]"], first["omega [rad/s]"]
+        c = np.array([first["xc [m]"], first["yc [m]"]])
+        g = np.array([first["gx [m/s^2]"], first["gy [m/s^2]"]])
+        a_o = np.array([first["ax_origin [m/s^2]"], first["ay_origin [m/s^2]"]])
+        a_cm = a_o + alpha * np.array([-c[1], c[0]]) - omega**2 * c
+        inertial = m * (g - a_cm)
+        f = rows[["fx [N]", "fy [N]"]].to_numpy()
+        p = rows[["x [m]", "y [m]"]].to_numpy()
+        moments = p[:, 0] * f[:, 1] - p[:, 1] * f[:, 0] + rows["mz [N*m]"].to_numpy()
+        scale = np.max(np.hypot(f[:, 0], f[:, 1]))
+        arm = np.max(np.abs(moments))
+        force = f.sum(axis=0) + inertial
+        moment = moments.sum() + c[0] * inertial[1] - c[1] * inertial[0] - inertia * alpha
+        nodes = rows["point"].str.startswith("member_").to_numpy()
+        worst_force = max(worst_force, float(np.hypot(*force)) / scale)
+        worst_moment = max(worst_moment, abs(moment) / arm)
+        worst_rigid = max(worst_rigid, abs(moment - moments[nodes].sum()) / arm)
+    return worst_force, worst_moment, worst_rigid
 
 
 def _export_deck(out, path):
