@@ -2,7 +2,10 @@
 # (tests/integration/test_flexible_stops.py): a stop block on the arm that the flap's pad,
 # 0.3 m from the hinge, meets 20 degrees below the arm's line (a soft, elastic block:
 # 2e6 N/m, restitution 1), and a tilt cylinder from the arm (J7, 0.3 m off its chord) to the
-# flap (J8) that gives the flap its coordinate.
+# flap (J8, 0.3 m off its chord) that gives the flap its coordinate. The flap is flexible too
+# (0.8 m, EI 2e4 N·m², 20 kg/m: 27.7 Hz clamped), its frame clamped at its free end so that
+# its section at the hinge turns: the stop has a flexible carrier and a pad on a flexible
+# body, both turning.
 name: flap_flexible
 description: The flexible test arm with a flap hinged at its tip and a stop block
   on the arm
@@ -62,7 +65,20 @@ bodies:
       pad:
       - 3.3
       - 1.0
+      end:
+      - 3.8
+      - 1.0
     angle_guess: 0.0
+    flexible:
+      root: end
+      tip: tip
+      modes: 2
+      damping_ratio: 0.0
+      sections:
+      - length: 0.8
+        bending_stiffness: 20000.0
+        axial_stiffness: 20000000.0
+        mass_per_length: 20.0
 joints:
   J1:
     between:

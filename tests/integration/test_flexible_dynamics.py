@@ -72,39 +72,43 @@ def test_a_tip_load_deflects_the_linkage_as_an_overhanging_beam(model):
 
 def _energy_terms(model: NumericModel, q, u):
     """(kinetic, gravity potential, elastic) energy [J] at (q, u), the kinetic energy from the
-    member's particles and the bodies' mass centres (not from Kane's mass matrix)."""
+    members' particles and the bodies' mass centres (not from Kane's mass matrix)."""
     from loadcalc.analysis.reactions import body_mass_properties
 
     kin = model.body_kinematics(q, u, np.zeros_like(u))
     mass, inertia = body_mass_properties(model)
     names = [b.name for b in model.topology.bodies]
     g = model.machine.gravity
-    ke = 0.0
+    ke = elastic = 0.0
     for i, name in enumerate(names):
-        if name == "arm":
+        if name in model.members:
             continue
         v = kin.cm_vel[i]
         ke += 0.5 * mass[i] * float(v @ v) + 0.5 * inertia[i] * kin.omega[i] ** 2
-    i = names.index("arm")
-    mi = model.member_inertia["arm"]
-    eta, deta = q[model.n_cyl : model.n_ind], u[model.n_cyl : model.n_ind]
-    th, w = kin.angle[i], kin.omega[i]
-    rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
-    p = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[1.0], eta]))
-    pdot = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[0.0], deta]))
-    pts = np.vstack([p, mi.rest_centre])
-    vel = np.vstack([pdot, np.zeros(2)])
-    m = np.concatenate([np.full(len(p), mi.particle_mass), [mi.rest_mass]])
-    c = m @ pts / m.sum()
-    cdot = m @ vel / m.sum()
-    # the frame origin's velocity from the composite mass centre's
-    quarter = np.array([[0.0, -1.0], [1.0, 0.0]])
-    v_o = kin.cm_vel[i] - rot @ (w * quarter @ c + cdot)
-    v = v_o + (rot @ (w * (quarter @ pts.T) + vel.T)).T
-    ke += 0.5 * float(m @ np.sum(v * v, axis=1)) + 0.5 * mi.rest_inertia * w * w
+    start = model.n_cyl
+    for info in model.topology.flexible:
+        i = names.index(info.body)
+        mi = model.member_inertia[info.body]
+        eta, deta = q[start : start + info.n_q], u[start : start + info.n_q]
+        start += info.n_q
+        th, w = kin.angle[i], kin.omega[i]
+        rot = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+        p = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[1.0], eta]))
+        pdot = np.einsum("kaj,j->ka", mi.particles, np.concatenate([[0.0], deta]))
+        pts = np.vstack([p, mi.rest_centre])
+        vel = np.vstack([pdot, np.zeros(2)])
+        m = np.concatenate([np.full(len(p), mi.particle_mass), [mi.rest_mass]])
+        c = m @ pts / m.sum()
+        cdot = m @ vel / m.sum()
+        # the frame origin's velocity from the composite mass centre's
+        quarter = np.array([[0.0, -1.0], [1.0, 0.0]])
+        v_o = kin.cm_vel[i] - rot @ (w * quarter @ c + cdot)
+        v = v_o + (rot @ (w * (quarter @ pts.T) + vel.T)).T
+        ke += 0.5 * float(m @ np.sum(v * v, axis=1)) + 0.5 * mi.rest_inertia * w * w
+        k = model.members[info.body].reduced.stiffness
+        elastic += 0.5 * float(eta @ k @ eta)
     pe = g * float(mass @ kin.cm_pos[:, 1])
-    k = model.members["arm"].reduced.stiffness
-    return ke, pe, 0.5 * float(eta @ k @ eta)
+    return ke, pe, elastic
 
 
 def _free_swing(model: NumericModel, t_end: float, rtol: float = 1e-10):

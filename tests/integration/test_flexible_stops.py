@@ -1,7 +1,8 @@
-"""A stop block carried by a flexible member (docs/flexible.md eq F10): the block turns with the
-member's section at the hinge, and the pad force must then do exactly the work of the contact
-law's potential. Checked on the flexible test arm with a flap hinged at its tip
-(tests/data/flap_flexible.yaml), swung by gravity onto a block on the arm: kinetic + gravity +
+"""A stop block carried by a flexible member, its pad on another (docs/flexible.md eq F10): the
+block and the pad turn with their members' sections at the hinge, and the pad force must then
+do exactly the work of the contact law's potential. Checked on the flexible test arm with a
+flexible flap hinged at its tip (tests/data/flap_flexible.yaml), swung by gravity onto a block
+on the arm: kinetic + gravity +
 elastic + contact energy (and the constant cylinder forces' potential) stays at its initial
 value through the impact, for an elastic block (restitution 1); the pad force's work on the member
 is not negligible (taken with the frame angle alone, the energy does not hold)."""
@@ -77,6 +78,7 @@ def _energy(model, geo, sol, pose, t) -> tuple[float, float]:
 def test_a_flap_meeting_a_block_on_a_flexible_arm_keeps_the_energy(model):
     geo = model.stops["catch"]
     assert np.any(geo.carrier_turn != 0.0)  # the block turns with the arm's tip section
+    assert np.any(geo.body_turn != 0.0)  # and the pad with the flexible flap's root section
     t_end = 0.6
     sol, pose = _swing(model, geo, t_end)
     ts = np.linspace(0.0, t_end, 301)
@@ -88,6 +90,29 @@ def test_a_flap_meeting_a_block_on_a_flexible_arm_keeps_the_energy(model):
     drift = np.max(np.abs(energy - energy[0]))
     print(f"energy drift {drift:.3g} J against {swing:.3g} J of the flap's fall")
     assert drift < 1e-6 * swing
+    # the pin reactions through the impact: every part balances, the pad placed and turned
+    # with both hinge sections (analysis.reactions), to 1e-9 of the largest load
+    worst = max(_reaction_residual(model, geo, pose, sol.sol(t)) for t in ts[force > 1e3])
+    assert worst < 1e-9
+
+
+def _reaction_residual(model: NumericModel, geo, pose, y) -> float:
+    """The Newton–Euler residual of the recovered reactions in the swing's state y, over the
+    largest load."""
+    from loadcalc.analysis.reactions import reactions, spin_rates
+
+    names = list(model.topology.q_ind + model.topology.q_dep)
+    el = slice(model.n_cyl, model.n_ind)
+    q = pose(y)
+    th = q[names.index("th_flap")], q[names.index("th_arm")]
+    lam = model.loads(F_lift=F_LIFT, Fn_catch=K_PAD * float(penetration(geo, *th, q[el])[0]))
+    du, u = model.accelerations(q, y[model.n_ind : 2 * model.n_ind], lam)
+    kin = model.body_kinematics(q, u, du)
+    one = (q[None], u[None], du[None], kin.alpha[None], kin.omega[None])
+    spin = spin_rates(model, *one)
+    args = (kin.cm_pos, kin.cm_acc, kin.alpha, kin.angle, kin.joint_pos, kin.tool_pos)
+    reac = reactions(model, *(a[None] for a in args), lam[None], spin, q[None, el])
+    return float(reac.residual[0] / reac.scale[0])
 
 
 def test_taken_with_the_frame_angle_alone_the_contact_does_work_no_potential_holds(model):
