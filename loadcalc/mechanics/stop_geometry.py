@@ -110,7 +110,9 @@ def stop_geometry(machine: Machine, name: str) -> StopGeometry:
     )
 
 
-def with_members(geo: StopGeometry, machine: Machine, turns: dict[str, np.ndarray], n_el: int):
+def with_members(
+    geo: StopGeometry, machine: Machine, turns: dict[tuple[str, str], np.ndarray], n_el: int
+) -> StopGeometry:
     """``geo`` with the rotation of each flexible side's section at the hinge per elastic
     coordinate: ``turns`` maps (body, point) of a flexible body's point to its (n_el,) row over
     the model's elastic coordinates (zero outside the body's own). A rigid machine's (n_el = 0)
