@@ -174,6 +174,7 @@ def exudyn_swing():
     load = mbs.AddLoad(Force(markerNumber=m_tip, loadVector=[0.0, -P_TIP, 0.0]))
     mbs.Assemble()
     settings = exu.SimulationSettings()
+    settings.solutionSettings.writeSolutionToFile = False  # no solution/ in the caller's folder
     settings.staticSolver.newton.relativeTolerance = 1e-7
     settings.staticSolver.newton.absoluteTolerance = 1e-8
     settings.staticSolver.numberOfLoadSteps = 10
@@ -189,7 +190,6 @@ def exudyn_swing():
     settings.timeIntegration.newton.relativeTolerance = 1e-8
     settings.timeIntegration.newton.absoluteTolerance = 1e-8
     settings.timeIntegration.generalizedAlpha.spectralRadius = 1.0
-    settings.solutionSettings.writeSolutionToFile = False
     settings.timeIntegration.verboseMode = 0
     tips, times = [], iter(TIMES)
     state = {"next": next(times)}

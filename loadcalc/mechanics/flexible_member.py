@@ -555,6 +555,24 @@ def spin_rate(
     return cross @ m + inertia.rest_inertia * alpha
 
 
+def _chord_place(body):
+    """p → (station along the flexible body's chord clipped to [0, L], distance off it) [m]
+    of a point of the body (config.machine.Body)."""
+    import math
+
+    f = body.flexible
+    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
+    length = math.hypot(bx - ax, by - ay)
+    ex, ey = (bx - ax) / length, (by - ay) / length
+
+    def place(p: str) -> tuple[float, float]:
+        px, py = body.points[p]
+        station = min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
+        return station, abs(-(px - ax) * ey + (py - ay) * ex)
+
+    return place
+
+
 def member_interfaces(machine, name: str, loads=()) -> tuple[str, ...]:
     """The points of flexible body ``name`` that are loaded, through joints, cylinder ends
     and a run's prescribed loads (``loads``: (name, body, point)), and lie beyond its root along
@@ -562,22 +580,16 @@ def member_interfaces(machine, name: str, loads=()) -> tuple[str, ...]:
     than MERGE along the chord the first by name (they share a node of the beam model). A stop
     block's pad load reaches the member through the section at its hinge, a joint already
     (mechanics.stop_geometry)."""
-    import math
-
     body = machine.bodies[name]
-    f = body.flexible
     refs = [r for j in machine.joints.values() for r in j.between]
     refs += [r for c in machine.cylinders.values() for r in (c.barrel_end, c.rod_end)]
     jointed = {r.split(".")[1] for r in refs if r.split(".")[0] == name}
     jointed |= {point for _, body_name, point in loads if body_name == name}
-    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
-    length = math.hypot(bx - ax, by - ay)
-    ex, ey = (bx - ax) / length, (by - ay) / length
+    place = _chord_place(body)
     out: dict[float, str] = {}
     for p in sorted(jointed):
-        px, py = body.points[p]
-        s = min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
-        if p != f.root and s > MERGE and all(abs(s - t) > MERGE for t in out):
+        s = place(p)[0]
+        if p != body.flexible.root and s > MERGE and all(abs(s - t) > MERGE for t in out):
             out[s] = p
     return tuple(out[s] for s in sorted(out))
 
@@ -589,32 +601,16 @@ def turning_interfaces(machine, name: str, interfaces: tuple[str, ...]) -> tuple
     chord's node) and the hinge of a stop block the body carries or bears the pad of (the pad
     force's moment about the hinge enters there, mechanics.stop_geometry). The clamped root
     needs none."""
-    import math
+    from loadcalc.mechanics.stop_geometry import hinge_joint
 
-    body = machine.bodies[name]
-    f = body.flexible
-    (ax, ay), (bx, by) = body.points[f.root], body.points[f.tip]
-    length = math.hypot(bx - ax, by - ay)
-    ex, ey = (bx - ax) / length, (by - ay) / length
-
-    def station(p):
-        px, py = body.points[p]
-        return min(max((px - ax) * ex + (py - ay) * ey, 0.0), length)
-
-    def offset(p):
-        px, py = body.points[p]
-        return abs(-(px - ax) * ey + (py - ay) * ex)
-
+    place = _chord_place(machine.bodies[name])
     hinges = set()
     for stop in machine.stops.values():
-        if name not in (stop.body, stop.relative_to):
-            continue
-        for joint in machine.joints.values():
-            refs = [r.split(".") for r in joint.between]
-            if {b for b, _ in refs} == {stop.body, stop.relative_to}:
-                hinges |= {station(p) for b, p in refs if b == name}
+        if name in (stop.body, stop.relative_to):
+            _, on_body, on_carrier = hinge_joint(machine, stop.body, stop.relative_to)
+            hinges.add(place(on_body if name == stop.body else on_carrier)[0])
     return tuple(
         p
         for p in interfaces
-        if offset(p) > MERGE or any(abs(station(p) - h) <= MERGE for h in hinges)
+        if place(p)[1] > MERGE or any(abs(place(p)[0] - h) <= MERGE for h in hinges)
     )
