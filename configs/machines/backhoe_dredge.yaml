@@ -147,6 +147,40 @@ tool:
   cutting_edge: P3
   payload_centre: payload
 # no stop blocks: the bucket cylinder's stroke ends limit the bucket (no toggle within them)
+# Slender members for a run in water (the run's `water:`; docs/water.md, strip theory): each a
+# line of strips between two of its body's points. C_D = C_A = 1 where no data exist ([H]).
+# The boxes are vented and flood, so each displaces its steel only (mass / 7850 kg/m³); the
+# cylinders, rocker and H-link are left out (small beside these, stated in docs/water.md).
+hydrodynamics:
+  boom:
+    body: boom
+    end_a: J1
+    end_b: J2
+    diameter: 1.5                  # [m] illustrative: the box's depth across the flow
+    drag_coefficient: 1.0          # [-] ([H]: 1 where unknown)
+    added_mass_coefficient: 1.0    # [-]: ρ·π·0.75² = 1.8 t/m
+    displaced_volume: 3.57         # [m³]: 28 t of steel
+    buoyancy_centre: [6.5997, 7.2330]   # [m]: the mass centre (its steel)
+  stick:
+    body: stick
+    end_a: J2
+    end_b: J3
+    diameter: 1.2                  # [m] illustrative
+    drag_coefficient: 1.0          # [-]
+    added_mass_coefficient: 1.0    # [-]: ρ·π·0.6² = 1.2 t/m
+    displaced_volume: 1.78         # [m³]: 14 t of steel
+    buoyancy_centre: [12.7423, 6.8000]
+  bucket:
+    body: bucket
+    end_a: J3
+    end_b: P3
+    diameter: 3.0                  # [m] illustrative: the 12 m³ bucket's width across its line
+    drag_coefficient: 1.0          # [-]
+    added_mass_coefficient: 1.0    # [-]: ρ·π·1.5² = 7.2 t/m, 21 t over 2.9 m (the water in
+                                   # and around an open bucket)
+    displaced_volume: 1.66         # [m³]: 13 t of steel
+    buoyancy_centre: [12.7061, -0.0335]
+    strips: 10
 poses:                            # cylinder lengths [m] (loadcalc kinematics --pose, the figures)
   reach: {boom_cyl: 6.6005, stick_cyl: 4.4990, bucket_cyl: 2.4470}    # θ1 ≈ 21°, stick out, bucket open: longest reach
   digging: {boom_cyl: 6.8800, stick_cyl: 7.1103, bucket_cyl: 2.9384}  # [H] case 3: boom 30°, stick −120°, bucket −15°

@@ -123,6 +123,39 @@ def check_machine(data: dict, file: str) -> list[Issue]:
     for sname, stop in _dict(data.get("stops")).items():
         issues += _check_stop(sname, _dict(stop), bodies, joints, joint_edges, points_of, file)
     issues += _check_stop_overlap(_dict(data.get("stops")), file)
+    for mname, member in _dict(data.get("hydrodynamics")).items():
+        issues += _check_hydro_member(mname, _dict(member), bodies, points_of, file)
+    return issues
+
+
+def _check_hydro_member(mname: str, member: dict, bodies: dict, points_of, file: str) -> list:
+    """A hydrodynamic member's body must be a body of the machine and its ends two distinct
+    points of that body (a run in water refuses a member on a flexible body: config.run)."""
+    body = member.get("body")
+    if not isinstance(body, str):
+        return []
+    field = f"hydrodynamics.{mname}"
+    if body not in bodies:
+        why = f"unknown body '{body}'{_suggest(body, list(bodies))}"
+        return [Issue(file, f"{field}.body", why)]
+    issues = []
+    ends = [member.get("end_a"), member.get("end_b")]
+    for key, point in zip(("end_a", "end_b"), ends, strict=True):
+        if isinstance(point, str) and point not in points_of(body):
+            options = list(points_of(body))
+            issues.append(
+                Issue(
+                    file,
+                    f"{field}.{key}",
+                    f"unknown point '{point}' of '{body}'{_suggest(point, options)}",
+                )
+            )
+    if not issues and ends[0] == ends[1]:
+        issues.append(Issue(file, f"{field}.end_b", "the member's two ends are one point"))
+    elif not issues and all(isinstance(e, str) for e in ends):
+        a, b = (points_of(body)[e] for e in ends)
+        if isinstance(a, list | tuple) and isinstance(b, list | tuple) and tuple(a) == tuple(b):
+            issues.append(Issue(file, f"{field}.end_b", "the member's ends coincide: no line"))
     return issues
 
 

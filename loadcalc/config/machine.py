@@ -24,6 +24,7 @@ from pydantic import (
 
 from loadcalc.config.circuit import EndStop, Friction, Hydraulics
 from loadcalc.config.strict import Strict, field_problems
+from loadcalc.config.water import HydroMember
 
 Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
 PointRef = Annotated[
@@ -420,6 +421,10 @@ class Machine(Strict):
     )
     stops: dict[Name, StopBlock] = Field(default_factory=dict, description="stop blocks, by name")
     vehicle: Vehicle | None = Field(default=None, description="vehicle (soil runs)")
+    hydrodynamics: dict[Name, HydroMember] = Field(
+        default_factory=dict,
+        description="slender members that feel the water of a run with ``water`` (docs/water.md)",
+    )
     poses: dict[Name, dict[Name, PositiveFloat]] = Field(
         default_factory=dict,
         description="named poses, each the pin-to-pin length of every cylinder [m] "

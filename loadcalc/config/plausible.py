@@ -122,6 +122,12 @@ MACHINE = (
     Range("vehicle.mass", 1000.0, 5.0e4, "kg", "a vehicle without its linkage"),
     Range("vehicle.tyre_friction", 0.2, 1.0, "-", "tyres on soil"),
     Range("vehicle.first_gear_speed", 0.5, 5.0, "m/s", "a loader's first gear"),
+    Range("hydrodynamics.*.diameter", 0.02, 8.0, "m", "a member's width across the flow"),
+    Range("hydrodynamics.*.drag_coefficient", 0.3, 2.5, "-", "a bluff section across a flow"),
+    Range("hydrodynamics.*.added_mass_coefficient", 0.0, 2.5, "-", "a section moving across"),
+    Range("hydrodynamics.*.added_mass_area", 1.0e-4, 50.0, "m²", "a member's section"),
+    Range("hydrodynamics.*.displaced_volume", 0.0, 100.0, "m³", "a member's steel and spaces"),
+    Range("hydrodynamics.*.strips", 4, 100, "-", "strips along a member"),
 )
 MACHINE_NO_RANGE = (
     ("ground.points.*.*", _GEOMETRY),
@@ -133,6 +139,7 @@ MACHINE_NO_RANGE = (
     ("vehicle.mass_centre.*", _GEOMETRY),
     ("hydraulics.functions.*.valve_throw.*", _THROW),
     ("poses.*.*", _STROKE),
+    ("hydrodynamics.*.buoyancy_centre.*", _GEOMETRY),
 )
 OPERATOR = (
     Range("dig.speed_band.*", 0.0, 3.0, "m/s", "a loader's speed into the pile"),
@@ -179,6 +186,9 @@ RUN = (
     Range("dig.mobilisation_speed", 1.0e-3, 1.0, "m/s", "an edge advance"),
     Range("dig.wedge_transfer_time", 0.0, 5.0, "s", "a wedge joining the payload"),
     Range("dig.settle_time", 0.0, 10.0, "s", "levers closed after full roll"),
+    Range("water.density", 998.0, 1300.0, "kg/m³", "fresh or sea water, or a dredged mixture"),
+    Range("water.current.depth.*", 0.0, 60.0, "m", "a dredging depth"),
+    Range("water.current.speed.*", -3.0, 3.0, "m/s", "a tidal or river current"),
 )
 RUN_NO_RANGE = (
     ("duration", "bounded by limits.max_duration"),
@@ -186,6 +196,7 @@ RUN_NO_RANGE = (
     ("initial_pose.*", _STROKE),
     ("solver.max_order", "1–5, bounded by the schema"),
     ("loads.*.time.*", _TIMES),
+    ("water.level", "any height of the ground frame: where the still water stands"),
     ("loads.*.fx.*", _LOAD),
     ("loads.*.fy.*", _LOAD),
     ("loads.*.mz.*", _LOAD),

@@ -11,6 +11,7 @@ from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
 from loadcalc.config.soil import Soil
 from loadcalc.config.strict import Strict, field_problems
+from loadcalc.config.water import Water
 
 
 class Solver(Strict):
@@ -106,6 +107,8 @@ class PrescribedLoad(Strict):
         return values if values is not None else (0.0,) * len(self.time)
 
 
+WATER_PREFIX = "water_"  # a hydrodynamic member's load channels: Fx_water_<member>, ...
+
 BYTES_PER_SAMPLE = 2048  # a run's histories and channels per output sample, about (in memory)
 
 
@@ -174,6 +177,11 @@ class Run(Strict):
         description="prescribed external loads by name (channels Fx_<name>, Fy_<name>, "
         "Mz_<name>; docs/loads.md)",
     )
+    water: Water | None = Field(
+        default=None,
+        description="the water the machine works in: its hydrodynamic members feel it "
+        "(docs/water.md); none: dry",
+    )
     output_dir: str = Field(default="out", description="where results go (relative to run file)")
     limits: Limits = Field(default_factory=Limits, description="resource bounds (docs/errors.md)")
 
@@ -230,10 +238,40 @@ class Run(Strict):
                     f"loads.{name}.point: '{load.point}' is not a point of {load.body} "
                     f"({', '.join(body.points)})"
                 )
+        if self.water is not None and not self.machine.hydrodynamics:
+            problems.append(
+                "water: the machine has no hydrodynamics members to feel it (machine file, "
+                "docs/water.md)"
+            )
+        for name, member in self.water_members().items():
+            body = self.machine.bodies.get(member.body)
+            if body is not None and body.flexible is not None:
+                problems.append(
+                    f"machine.hydrodynamics.{name.removeprefix(WATER_PREFIX)}.body: "
+                    f"'{member.body}' is flexible: water loads act on rigid bodies only "
+                    "(docs/water.md)"
+                )
+        for name in self.loads:
+            if name.startswith(WATER_PREFIX) and self.water is not None:
+                problems.append(f"loads.{name}: names starting '{WATER_PREFIX}' are the water's")
         if problems:
             raise field_problems(problems)
         return self
 
     def load_points(self) -> tuple[tuple[str, str, str], ...]:
-        """(name, body, point) of every prescribed load: what the model's topology needs."""
-        return tuple((n, ld.body, ld.point) for n, ld in self.loads.items())
+        """(name, body, point) of every prescribed load and, in water, of every hydrodynamic
+        member (water_<member> at its end_a, after the prescribed loads): what the model's
+        topology needs."""
+        points = tuple((n, ld.body, ld.point) for n, ld in self.loads.items())
+        return points + tuple((name, m.body, m.end_a) for name, m in self.water_members().items())
+
+    def water_members(self) -> dict:
+        """The hydrodynamic members by their load name (water_<member>); empty when dry."""
+        if self.water is None:
+            return {}
+        return {WATER_PREFIX + n: m for n, m in self.machine.hydrodynamics.items()}
+
+    def wet_bodies(self) -> tuple[str, ...]:
+        """The bodies carrying a hydrodynamic member of a run in water (file order, once)."""
+        members = self.water_members().values()
+        return tuple(b for b in self.machine.bodies if any(m.body == b for m in members))

@@ -19,6 +19,7 @@ import numpy as np
 import yaml
 
 from loadcalc.config.machine import GROUND, Machine
+from loadcalc.config.run import WATER_PREFIX
 from loadcalc.loads.channels import MEMBER_STATE
 from loadcalc.mechanics.flexible_member import (
     elastic_inertia_loads,
@@ -300,9 +301,16 @@ def needed(kind: str, value: float) -> bool:
 
 
 def prescribed_points(config: str) -> tuple[tuple[str, str, str], ...]:
-    """(name, body, point) of the prescribed loads of a resolved run (its YAML text)."""
-    loads = (yaml.safe_load(config) or {}).get("loads") or {} if config else {}
-    return tuple((name, ld["body"], ld["point"]) for name, ld in loads.items())
+    """(name, body, point) of the prescribed loads of a resolved run (its YAML text) and, in
+    water, of its machine's hydrodynamic members (water_<member> at end_a), as
+    Run.load_points() gives them."""
+    doc = (yaml.safe_load(config) or {}) if config else {}
+    loads = doc.get("loads") or {}
+    points = tuple((name, ld["body"], ld["point"]) for name, ld in loads.items())
+    if not doc.get("water"):
+        return points
+    members = (doc.get("machine") or {}).get("hydrodynamics") or {}
+    return points + tuple((WATER_PREFIX + n, m["body"], m["end_a"]) for n, m in members.items())
 
 
 def part_cases(table, part: str, *, every: bool = False) -> list[PartLoadCase]:

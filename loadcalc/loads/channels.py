@@ -5,7 +5,9 @@ joint's ``on`` body), ``joint.<name>.resultant``; ``cylinder.<name>.force`` etc.
 ``hydraulics.supply_pressure``; in a dig cycle also ``soil.f_v`` … (cutting-edge loads) and
 ``vehicle.speed``; every rigid body's mass-centre acceleration, angle, angular velocity and
 acceleration ``body.<name>.ax|ay|angle|omega|alpha`` (ground frame: a part's inertial load);
-the external loads ``load.<channel>``; the stop blocks' pad forces ``stop.<name>.force`` …
+the external loads ``load.<channel>`` (in water also each hydrodynamic member's resultant
+``load.Fx_water_<member>`` … and its parts ``water.<member>.drag|inertia|buoyancy.fx|fy|mz``,
+:func:`water_channels`); the stop blocks' pad forces ``stop.<name>.force`` …
 (:func:`stop_channels`); with a tool, the motion of its reference point, the cutting edge
 ``tool.x|y|vx|vy|dx|dy|displacement`` (:func:`tool_channels`: a motion, not a load). Units per
 channel in :data:`UNITS` (:data:`TOOL_UNITS` for the tool).
@@ -19,6 +21,7 @@ import numpy as np
 
 from loadcalc.mechanics.stop_geometry import pad_force, penetration
 from loadcalc.numeric.model import NumericModel
+from loadcalc.numeric.water_layout import WATER_COMPONENTS
 from loadcalc.simulation.histories import TimeHistories
 
 UNITS = {
@@ -53,6 +56,7 @@ UNITS = {
     "deflection_across": "m",
     "axial": "N",
     "shear": "N",
+    "mz": "N*m",
 }
 MEMBER_LOADS = ("axial", "shear", "moment")  # a flexible member's section forces
 MEMBER_MOTION = ("deflection_along", "deflection_across")
@@ -153,6 +157,22 @@ def member_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndar
     return out
 
 
+def water_channels(th: TimeHistories) -> dict[str, np.ndarray]:
+    """Each hydrodynamic member's water load by part, drag, inertia (added mass) and buoyancy,
+    each ``fx``, ``fy`` [N] at the member's end A (ground frame) and ``mz`` [N·m]; their sum is
+    the member's load channels (docs/water.md), ``resultant`` its magnitude [N]."""
+    out = {}
+    if th.water is None:
+        return out
+    for m, member in enumerate(th.water_members):
+        for c, part in enumerate(WATER_COMPONENTS):
+            for a, axis in enumerate(("fx", "fy", "mz")):
+                out[f"water.{member}.{part}.{axis}"] = th.water[:, m, c, a]
+        total = th.water[:, m, :, :].sum(axis=1)
+        out[f"water.{member}.resultant"] = np.hypot(total[:, 0], total[:, 1])
+    return out
+
+
 def tool_point(model: NumericModel) -> tuple[str, str, int] | None:
     """The tool's reference point, its cutting edge (P3): (body, point, index into the tool
     points of :class:`~loadcalc.simulation.histories.TimeHistories`); None without a tool."""
@@ -247,7 +267,8 @@ def channels(model: NumericModel, th: TimeHistories, path=None) -> Channels:
     tool = tool_channels(model, th)
     if path is not None and tool:
         tool |= tracking_channels(th, tool_point(model)[2], path)
-    for name, col in (stop_channels(model, th) | tool | member_channels(model, th)).items():
+    more = stop_channels(model, th) | tool | member_channels(model, th) | water_channels(th)
+    for name, col in more.items():
         names.append(name)
         cols.append(col)
     if th.soil is not None:

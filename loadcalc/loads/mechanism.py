@@ -9,13 +9,14 @@ by `` + `` (e.g. ``"pump relief tilt + stop rollback"``); a sample with none of 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
 from loadcalc.config.machine import Machine
 from loadcalc.loads.channels import Channels
+from loadcalc.mechanics.topology import cylinder_joint_names
 
 PRESSURE_TOL = 0.01  # a relief is reached within 1 % of its setting [-]
 TRAPPED = 0.90  # a stall pressure stays trapped while the chamber keeps this share of it [-]
@@ -29,6 +30,7 @@ STATIC_SPEED = 5e-3  # static hold: every cylinder slower than this [m/s]
 STATIC_ACCEL = 0.05  # … and every rigid body's mass centre below this × g
 NO_SOIL_PHASE = "lever cycle"  # the phase of every sample of a run without soil
 SOIL_PHASES = ("crowding", "filling")  # soil loads act in these phases only
+HYDRO_SHARE = 0.05  # a member's drag + added mass counts from 5 % of the largest pin force
 
 ORDER = (
     "relief",  # relief <cylinder> piston port | rod port
@@ -38,6 +40,7 @@ ORDER = (
     "cushion",  # cushion <cylinder> retracted | extended
     "soil loading",
     "prescribed load",  # prescribed load <name> (a run's loads: section, while not zero)
+    "hydrodynamic",  # hydrodynamic <member>: its drag and added mass, a share of the pins'
     "payload transfer",
     "valve reversal",  # valve reversal <function>
     "static hold",  # only when nothing above is active
@@ -59,6 +62,8 @@ class Limits:
     pump_relief: float  # [Pa] (inf: no hydraulics)
     stops: tuple[str, ...]  # bucket stop blocks
     gravity: float  # [m/s²]
+    member_pins: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # per hydrodynamic
+    # member, the joints of its body (machine and cylinder pins)
 
 
 @dataclass(frozen=True)
@@ -95,7 +100,21 @@ def machine_limits(machine: Machine) -> Limits:
         np.inf if hyd is None else hyd.pump.relief_pressure,
         tuple(machine.stops),
         machine.gravity,
+        {m: _body_pins(machine, h.body) for m, h in getattr(machine, "hydrodynamics", {}).items()},
     )
+
+
+def _body_pins(machine: Machine, body: str) -> tuple[str, ...]:
+    """The joints of ``body``: its revolute joints and the pins of cylinders that end on it."""
+    pins = [n for n, j in machine.joints.items() if any(r.split(".")[0] == body for r in j.between)]
+    for cname, (barrel, rod) in cylinder_joint_names(machine).items():
+        cyl = machine.cylinders[cname]
+        pins += [
+            p
+            for p, end in ((barrel, cyl.barrel_end), (rod, cyl.rod_end))
+            if end.startswith(f"{body}.")
+        ]
+    return tuple(pins)
 
 
 def _dead_band(throws, areas) -> float:
@@ -234,6 +253,7 @@ def sample_mechanisms(
         for c in ("Fx", "Fy", "Mz"):
             on |= ch.column(f"load.{c}_{name}") != 0.0
         flags.append((f"prescribed load {name}", on))
+    flags += _hydrodynamic(ch, lim)
     if transfer is not None:
         flags.append(("payload transfer", (ch.t >= transfer[0]) & (ch.t < transfer[1])))
     for c, fname in zip(lim.cylinders, lim.functions, strict=True):
@@ -254,6 +274,22 @@ def sample_mechanisms(
         for i in first
     ]
     return np.array(text, dtype=object)[np.ravel(inverse)]
+
+
+def _hydrodynamic(ch: Channels, lim: Limits) -> list[tuple[str, np.ndarray]]:
+    """``hydrodynamic <member>`` where a hydrodynamic member's moving-water load (drag and
+    added mass; buoyancy is static, as gravity) is at least :data:`HYDRO_SHARE` of the largest
+    pin resultant on its body at that sample (loads.channels.water_channels)."""
+    drag = [n for n in ch.names if n.startswith("water.") and n.endswith(".drag.fx")]
+    out = []
+    for m in (n.split(".")[1] for n in drag):
+        pins = [ch.column(f"joint.{j}.resultant") for j in lim.member_pins.get(m, ())]
+        largest = np.max(pins, axis=0) if pins else np.zeros(ch.t.size)
+        fx = ch.column(f"water.{m}.drag.fx") + ch.column(f"water.{m}.inertia.fx")
+        fy = ch.column(f"water.{m}.drag.fy") + ch.column(f"water.{m}.inertia.fy")
+        moving = np.hypot(fx, fy)
+        out.append((f"hydrodynamic {m}", (moving > 0.0) & (moving >= HYDRO_SHARE * largest)))
+    return out
 
 
 def sample_phases(n: int, codes: np.ndarray | None = None, names=()) -> np.ndarray:

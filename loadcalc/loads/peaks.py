@@ -30,7 +30,7 @@ class PeakTable:
 def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     """Default peaks: max resultant of every joint; max and min of every cylinder's chamber
     pressures and force; the max pad force of every stop block; in a dig cycle the max of every
-    soil load (F_V, F_H, M, F, P, H)."""
+    soil load (F_V, F_H, M, F, P, H); in water the max resultant of every hydrodynamic member."""
     out = [(n, "max") for n in names if n.startswith("joint.") and n.endswith(".resultant")]
     for n in names:
         if n.startswith("cylinder.") and n.rsplit(".", 1)[-1] in (
@@ -41,6 +41,7 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             out += [(n, "max"), (n, "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
     out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
+    out += [(n, "max") for n in names if n.startswith("water.") and n.endswith(".resultant")]
     return out + member_requests(names)
 
 

@@ -64,8 +64,10 @@ class SymbolicModel:
     tool_pos: list[Expr2]  # per external force channel pair point (edge, payload)
     tool_vel: list[Expr2]
     flexible: tuple = ()  # per flexible body a FlexibleFrame (docs/flexible.md eq F5)
-    frame_jac: sm.Matrix | None = None  # (2·n_flex, n_q): ∂(frame origin)/∂q, body by body
-    frame_acc: sm.Matrix | None = None  # (2·n_flex, 1): the origin's acceleration at u' = 0
+    frame_jac: sm.Matrix | None = None  # (2·n_frame, n_q): ∂(frame origin)/∂q, body by body
+    frame_acc: sm.Matrix | None = None  # (2·n_frame, 1): the origin's acceleration at u' = 0
+    frame_pos: sm.Matrix | None = None  # (2·n_frame, 1): the origin's position
+    wet_theta: tuple = ()  # per wet body (after the flexible ones' frames) its angle's q index
 
 
 @dataclass(frozen=True)
@@ -509,7 +511,7 @@ def derive(topo: Topology) -> SymbolicModel:
     alphas = [w.diff(t) for w in omegas]
     joint_pos = [bld.point(j.on, j.on_point) for j in topo.joints]
     tool_vel = [bld.velocity(r) for r in tool_pos]
-    flex, frame_jac, frame_acc = _flexible_frames(bld, topo)
+    flex, wet_theta, frame = _frames(bld, topo)
 
     def p2(pairs):
         return [(p(a), p(b)) for a, b in pairs]
@@ -541,24 +543,38 @@ def derive(topo: Topology) -> SymbolicModel:
         tool_pos=p2(tool_pos),
         tool_vel=p2(tool_vel),
         flexible=flex,
-        frame_jac=frame_jac.xreplace(plain),
-        frame_acc=frame_acc.xreplace(plain),
+        frame_jac=frame.jac.xreplace(plain),
+        frame_acc=frame.acc.xreplace(plain),
+        frame_pos=frame.pos.xreplace(plain),
+        wet_theta=wet_theta,
     )
 
 
-def _flexible_frames(bld: _Builder, topo: Topology):
-    """Per flexible body its :class:`FlexibleFrame` and its frame origin's velocity Jacobian
-    ∂o/∂q and acceleration at u' = 0, (∂(∂o/∂q·u)/∂q)·u, stacked (two rows a body; two zero
-    rows for a rigid machine, never read)."""
+class _Frames(NamedTuple):
+    jac: sm.Matrix  # (2·n, n_q): ∂o/∂q of every frame origin o, two rows a body
+    acc: sm.Matrix  # (2·n, 1): (∂(∂o/∂q·u)/∂q)·u, the origin's acceleration at u' = 0
+    pos: sm.Matrix  # (2·n, 1): o
+
+
+def _frames(bld: _Builder, topo: Topology):
+    """The frames whose motion the kernels need: per flexible body its :class:`FlexibleFrame`,
+    per wet body (topology.wet, the water loads) its angle's index in q, and of them all, in
+    that order, the origin's position, velocity Jacobian ∂o/∂q and acceleration at u' = 0
+    (:class:`_Frames`; two zero rows when there are none, never read)."""
     q, u = sm.Matrix(bld.q), sm.Matrix(bld.u)
     names = list(topo.q_ind) + list(topo.q_dep)
-    frames, jac, acc = [], [], []
-    for info in topo.flexible:
-        start = bld.particle_block(info.body, info.n_particles)
-        o = sm.Matrix(bld.origin[info.body])
+    frames, jac, acc, pos = [], [], [], []
+
+    def frame_of(body: str) -> None:
+        o = sm.Matrix(bld.origin[body])
         j = o.jacobian(q)
+        pos.append(o)
         jac.append(j)
         acc.append((j * u).jacobian(q) * u)
+
+    for info in topo.flexible:
+        start = bld.particle_block(info.body, info.n_particles)
+        frame_of(info.body)
         frames.append(
             FlexibleFrame(
                 names.index(f"th_{info.body}"),
@@ -568,6 +584,10 @@ def _flexible_frames(bld: _Builder, topo: Topology):
                 info.n_particles,
             )
         )
-    if not frames:
-        return (), sm.zeros(2, len(bld.q)), sm.zeros(2, 1)
-    return tuple(frames), sm.Matrix.vstack(*jac), sm.Matrix.vstack(*acc)
+    for body in topo.wet:
+        frame_of(body)
+    wet_theta = tuple(names.index(f"th_{b}") for b in topo.wet)
+    if not jac:
+        return (), (), _Frames(sm.zeros(2, len(bld.q)), sm.zeros(2, 1), sm.zeros(2, 1))
+    stack = sm.Matrix.vstack
+    return tuple(frames), wet_theta, _Frames(stack(*jac), stack(*acc), stack(*pos))

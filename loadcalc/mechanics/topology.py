@@ -91,6 +91,7 @@ class Topology:
     ground_points: tuple[str, ...] = ()
     external_loads: tuple[ExternalLoad, ...] = ()
     flexible: tuple[FlexibleInfo, ...] = ()
+    wet: tuple[str, ...] = ()  # bodies under water: the model gives their frames' motion
 
     @property
     def q_ind(self) -> tuple[str, ...]:
@@ -127,6 +128,8 @@ class Topology:
         structure.pop("machine")
         if not structure["flexible"]:  # a rigid machine keeps the key it always had
             structure.pop("flexible")
+        if not structure["wet"]:  # and so does a dry one
+            structure.pop("wet")
         payload = json.dumps(structure, sort_keys=True, default=str)
         return hashlib.sha256(payload.encode()).hexdigest()
 
@@ -151,12 +154,16 @@ def _cylinder_pins(machine: Machine) -> list[PinJoint]:
     return pins
 
 
-def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = ()) -> Topology:
+def build_topology(
+    machine: Machine, loads: tuple[tuple[str, str, str], ...] = (), wet: tuple[str, ...] = ()
+) -> Topology:
     """Bodies, joints, spanning tree (breadth first from ground, file order) and cut joints.
 
-    ``loads``: (name, body, point) of a run's prescribed loads (config.run.PrescribedLoad),
-    each three channels Fx_<name>, Fy_<name> (ground frame, at the point) and Mz_<name>, after
-    the tool's and before the stop blocks' (which stay last)."""
+    ``loads``: (name, body, point) of a run's prescribed loads (config.run.PrescribedLoad) and
+    hydrodynamic members (Run.load_points()), each three channels Fx_<name>, Fy_<name> (ground
+    frame, at the point) and Mz_<name>, after the tool's and before the stop blocks' (which
+    stay last). ``wet``: the bodies under water (Run.wet_bodies()), whose frames' motion the
+    model then gives (mechanics.kane, the water loads of numeric.kernels.water)."""
     bodies = [BodyInfo(name, "rigid") for name in machine.bodies]
     for cname in machine.cylinders:
         bodies += [
@@ -241,6 +248,7 @@ def build_topology(machine: Machine, loads: tuple[tuple[str, str, str], ...] = (
         ground_points=tuple(sorted(ground_points)),
         external_loads=tuple(external),
         flexible=flexible,
+        wet=tuple(b for b in machine.bodies if b in wet),
     )
 
 

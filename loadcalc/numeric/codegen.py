@@ -46,11 +46,13 @@ FLEX_ETA = np.array({flex_eta}, dtype=np.int64)
 FLEX_NQ = np.array({flex_nq}, dtype=np.int64)
 FLEX_PRM = np.array({flex_prm}, dtype=np.int64)
 FLEX_NPART = np.array({flex_npart}, dtype=np.int64)
+N_WET = {n_wet}
+WET_THETA = np.array({wet_theta}, dtype=np.int64)
 '''
 
 
 KERNELS = "loadcalc.numeric.kernels"  # hand-written kernels spliced after the generated code
-VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha", "ao"})
+VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha", "ao", "op"})
 
 
 class _Printer(PythonCodePrinter):
@@ -133,6 +135,8 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
         flex_nq=[f.n_q for f in model.flexible],
         flex_prm=[f.params for f in model.flexible],
         flex_npart=[f.n_particles for f in model.flexible],
+        n_wet=len(model.wet_theta),
+        wet_theta=list(model.wet_theta),
     )
     parts = [header]
     parts.append(
@@ -153,7 +157,7 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
         function_source(
             "frames",
             [("q", q), ("u", u), ("prm", model.params)],
-            [("jo", model.frame_jac), ("ao", model.frame_acc)],
+            [("jo", model.frame_jac), ("ao", model.frame_acc), ("op", model.frame_pos)],
         )
     )
     parts.append(

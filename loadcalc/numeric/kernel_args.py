@@ -12,6 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from loadcalc.numeric import dig_layout as L
+from loadcalc.numeric import water_layout as W
 from loadcalc.physics.soil import cutting as C
 
 
@@ -81,6 +82,18 @@ class Servo(NamedTuple):
     n: np.ndarray  # (n_cyl,) int: table lengths
 
 
+class Water(NamedTuple):
+    """The water and the hydrodynamic members of a run (columns: water_layout WI_*, WP_*,
+    WG_*); ``active`` 0: a dry run."""
+
+    active: int
+    gpar: np.ndarray  # (N_WG,) level, density
+    depth: np.ndarray  # (k,) the current table: depth below the level [m]
+    speed: np.ndarray  # (k,) current speed, + along x [m/s]
+    mint: np.ndarray  # (n_member, N_WI) int
+    mpar: np.ndarray  # (n_member, N_WP)
+
+
 class Case(NamedTuple):
     """Everything a right-hand side needs besides the time, the state and the warm start."""
 
@@ -91,6 +104,7 @@ class Case(NamedTuple):
     dig: Dig
     loads: Prescribed  # added to ext at every time (loadcalc.numeric.kernels.loads)
     servo: Servo  # the cylinders' forces when active (loadcalc.numeric.kernels.servo)
+    water: Water  # the water loads when active (loadcalc.numeric.kernels.water)
 
 
 def no_loads() -> Prescribed:
@@ -98,6 +112,18 @@ def no_loads() -> Prescribed:
     e = np.zeros((0, 1))
     i = np.zeros(0, dtype=np.int64)
     return Prescribed(e, e, e, e, i, i, i)
+
+
+def no_water() -> Water:
+    """The Water of a dry run (inactive; arrays of the right types, never read)."""
+    return Water(
+        0,
+        np.zeros(W.N_WG),
+        np.zeros(0),
+        np.zeros(0),
+        np.zeros((0, W.N_WI), dtype=np.int64),
+        np.zeros((0, W.N_WP)),
+    )
 
 
 def no_servo(n_cyl: int) -> Servo:

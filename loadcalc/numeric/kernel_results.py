@@ -90,6 +90,7 @@ class Samples(NamedTuple):
     joint_pos: np.ndarray  # (ns, n_joint, 2) [m]
     tool_pos: np.ndarray  # (ns, n_tool, 2) [m]
     tool_vel: np.ndarray  # (ns, n_tool, 2) [m/s]
+    water: np.ndarray  # (ns, n_member, 3, 3) water loads by component (water_layout)
     assembled: bool  # the linkage assembled at every sample
 
 

@@ -142,10 +142,12 @@ class NumericModel:
         compiled: CompiledModel | None = None,
         jit=None,
         loads: tuple[tuple[str, str, str], ...] = (),
+        wet: tuple[str, ...] = (),
     ):
-        """``loads``: the (name, body, point) of a run's prescribed loads (Run.load_points())."""
+        """``loads``: the (name, body, point) of a run's prescribed loads and hydrodynamic
+        members (Run.load_points()); ``wet``: the bodies under water (Run.wet_bodies())."""
         self.machine = machine
-        self.topology: Topology = build_topology(machine, loads)
+        self.topology: Topology = build_topology(machine, loads, wet)
         self.compiled = compiled or load_or_derive(self.topology, jit=jit)
         self.k = self.compiled.module
         self.members = {

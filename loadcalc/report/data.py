@@ -30,11 +30,13 @@ from loadcalc.core.atomic import atomic_write
 from loadcalc.core.errors import ConfigError, Issue
 from loadcalc.loads.channels import channel_unit
 from loadcalc.loads.stall_margin import stall_margins
+from loadcalc.numeric.water_layout import WATER_COMPONENTS as WATER_PARTS
 from loadcalc.report.plotting import (
     envelope_figure,
     history_figure,
     member_figure,
     stall_set_figure,
+    water_figure,
     workspace_peaks_figure,
 )
 from loadcalc.store.output_dir import read_marker
@@ -615,6 +617,7 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     histories = {"run": results / RESULTS}
     blocks += _history_blocks(results, table, histories, figures, {"run": inputs})
     blocks += _member_blocks(results / RESULTS, figures)
+    blocks += _water_blocks(results / RESULTS, figures)
     blocks += [("h2", "Every peak row"), ("table", _every_row(table, "peaks.csv"))]
     return blocks
 
@@ -657,6 +660,38 @@ def _member_blocks(path: Path, figures: Path) -> list[Block]:
     return [
         ("h2", "Flexible members"),
         ("table", Table(header, rows, "Section moment and deflection at each member point")),
+        ("img", Figure(png, alt)),
+    ]
+
+
+def _water_blocks(path: Path, figures: Path) -> list[Block]:
+    """A run in water (results.h5 ``/water``): each hydrodynamic member's drag, inertia and
+    buoyancy over time, and a table of their peaks; nothing for a dry run."""
+    with h5py.File(path, "r") as f:
+        if "water" not in f:
+            return []
+        t = f["time"][()]
+        level, density = f["water"].attrs["level"], f["water"].attrs["density"]
+        members = {m: {p: g[p][()] for p in g} for m, g in f["water"].items()}
+    png = figures / "water.png"
+    _save(water_figure(t, members, title="water loads"), png)
+    rows = [
+        (
+            member,
+            *(f"{np.hypot(v[p][:, 0], v[p][:, 1]).max() / 1e3:.1f}" for p in WATER_PARTS),
+            f"{np.abs(v['total'][:, 2]).max() / 1e3:.1f}",
+        )
+        for member, v in members.items()
+    ]
+    header = ("member", *(f"{p} max [kN]" for p in WATER_PARTS), "|moment| max [kN·m]")
+    alt = (
+        f"Drag, inertia (added mass) and buoyancy force magnitudes in kN and the moment of "
+        f"their sum about each member's end A in kN·m over time ({', '.join(members)})."
+    )
+    caption = f"Water loads per member (level {level:g} m, density {density:g} kg/m³)"
+    return [
+        ("h2", "Water loads"),
+        ("table", Table(header, rows, caption)),
         ("img", Figure(png, alt)),
     ]
 

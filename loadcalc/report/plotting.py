@@ -202,6 +202,28 @@ def member_figure(t: np.ndarray, members: dict[str, dict[str, np.ndarray]], titl
     return fig
 
 
+def water_figure(t: np.ndarray, members: dict[str, dict[str, np.ndarray]], title: str = ""):
+    """Per hydrodynamic member (a row): the magnitude of its drag, inertia (added mass) and
+    buoyancy forces [kN] and the moment of their sum about the member's end A [kN·m] over time;
+    ``members[member][part]`` is the (n, 3) of fx, fy [N], mz [N·m] (results.h5 ``/water``)."""
+    fig, axes = plt.subplots(
+        len(members), 2, figsize=(9, 2.6 * len(members)), layout="constrained", squeeze=False
+    )
+    if title:
+        fig.suptitle(title, fontsize=10)
+    for (member, parts), (ax, bx) in zip(members.items(), axes, strict=True):
+        for part in ("drag", "inertia", "buoyancy"):
+            ax.plot(t, np.hypot(parts[part][:, 0], parts[part][:, 1]) / 1e3, label=part)
+        bx.plot(t, parts["total"][:, 2] / 1e3, color="k")
+        ax.set_ylabel(f"{member}: force [kN]")
+        bx.set_ylabel(f"{member}: moment about A [kN·m]")
+        for a in (ax, bx):
+            a.set_xlabel("time [s]")
+            a.grid(alpha=0.3)
+        ax.legend(fontsize=7, ncol=3, loc="best")
+    return fig
+
+
 def tool_figure(t, position, displacement, phase=None, phase_names=(), title: str = "") -> Figure:
     """The tool panels (:func:`tool_panels`) as a figure of their own."""
     fig = plt.figure(figsize=(9, _TOOL_HEIGHT), layout="constrained")

@@ -57,7 +57,16 @@ from loadcalc.numeric.circuit_layout import (
     SP_REF,
     SP_SIGN,
 )
-from loadcalc.numeric.kernel_args import Circuit, Levers, Prescribed, Servo, no_loads, no_servo
+from loadcalc.numeric.kernel_args import (
+    Circuit,
+    Levers,
+    Prescribed,
+    Servo,
+    Water,
+    no_loads,
+    no_servo,
+    no_water,
+)
 from loadcalc.physics.contact import hunt_crossley_alpha
 from loadcalc.physics.hydraulics.chamber import piston_area, rod_side_area
 
@@ -80,6 +89,7 @@ class CircuitArrays:
     stop_turn: np.ndarray  # (n_stop, n_el): φ per elastic coordinate (StopGeometry.turn)
     loads: Prescribed = field(default_factory=no_loads)  # the run's (simulation/load_arrays)
     servo: Servo | None = None  # a servo operator's (simulation/servo_arrays); None: valves
+    water: Water = field(default_factory=no_water)  # a run's in water (simulation/water_arrays)
 
     @property
     def servo_args(self) -> Servo:

@@ -143,6 +143,7 @@ def simulate_dig(
             dig.phase(phase, t0, wedge_end, t_filled),
             arrays.loads,
             arrays.servo_args,
+            arrays.water,
         )
         fun, observe = _callbacks(k, case, qd, count, now, last, progress, duration, budget)
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]

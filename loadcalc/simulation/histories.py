@@ -54,6 +54,9 @@ class TimeHistories:
     loads: np.ndarray  # (n, n_load) load channels
     reactions: Reactions
     soil: SoilHistories | None = None  # dig cycles only
+    water: np.ndarray | None = None  # (n, n_member, 3, 3): per hydrodynamic member its drag,
+    # inertia (added mass) and buoyancy, each fx, fy [N] at its end A and mz [N·m] (in water)
+    water_members: tuple[str, ...] = ()  # the members' names (machine file), in that order
 
 
 def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
@@ -80,6 +83,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             no_dig(n),
             arrays.loads,
             arrays.servo_args,
+            arrays.water,
         )
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
@@ -93,6 +97,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             dig.phase(0, 0.0),
             arrays.loads,
             arrays.servo_args,
+            arrays.water,
         )
         inputs = k.dig_sample_inputs(
             sol.t,
@@ -153,6 +158,8 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         loads=s.loads,
         reactions=reac,
         soil=soil,
+        water=s.water if prepared.run.water is not None else None,
+        water_members=tuple(prepared.run.machine.hydrodynamics) if prepared.run.water else (),
     )
 
 

@@ -142,6 +142,7 @@ def simulate(
         no_dig(n),
         arrays.loads,
         arrays.servo_args,
+        arrays.water,
     )
     count, now = [0], [0.0]
     budget = Budget.of(run.limits)

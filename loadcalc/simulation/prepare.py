@@ -19,6 +19,7 @@ from loadcalc.simulation.dig_arrays import DigArrays, dig_arrays
 from loadcalc.simulation.initial import elastic_equilibrium, holding_forces, static_pressures
 from loadcalc.simulation.load_arrays import prescribed_arrays
 from loadcalc.simulation.servo_arrays import PathReference, servo_arrays
+from loadcalc.simulation.water_arrays import static_water_loads, water_arrays
 
 
 class InitialStateError(LoadcalcError):
@@ -39,8 +40,9 @@ class PreparedCase:
 
 
 def run_model(run: Run) -> NumericModel:
-    """The numeric model a run needs: its machine, with its prescribed loads' points."""
-    return NumericModel(run.machine, loads=run.load_points())
+    """The numeric model a run needs: its machine, with its prescribed loads' points and, in
+    water, its hydrodynamic members' points and bodies."""
+    return NumericModel(run.machine, loads=run.load_points(), wet=run.wet_bodies())
 
 
 def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
@@ -55,10 +57,13 @@ def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
 
 def initial_loads(model: NumericModel, run: Run, q0: np.ndarray) -> np.ndarray | None:
     """The external-load vector at t = 0 [N, N·m] of a run's prescribed loads (their value
-    at t = 0, turned with the body at q0 when in its frame), or None without loads."""
-    if not run.loads:
+    at t = 0, turned with the body at q0 when in its frame) and, in water, of the water on
+    the machine at rest (buoyancy, the current's drag), or None without either."""
+    if not run.loads and run.water is None:
         return None
-    ext = np.zeros(model.n_ext)
+    ext = static_water_loads(model, water_arrays(model, run), q0)
+    if not run.loads:
+        return ext
     return model.k.prescribed_loads(0.0, q0, prescribed_arrays(model, run.loads), ext)
 
 
@@ -110,6 +115,8 @@ def run_arrays(model: NumericModel, run: Run, q0: np.ndarray) -> tuple[CircuitAr
     arrays = circuit_arrays(run.machine, run.operator, model.stops, model.n_ind)
     if run.loads:
         arrays = replace(arrays, loads=prescribed_arrays(model, run.loads))
+    if run.water is not None:
+        arrays = replace(arrays, water=water_arrays(model, run))
     servo = run.operator.servo
     if servo is None:
         return arrays, None

@@ -14,6 +14,8 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
     /tool/position, velocity, displacement (n×2), displacement_magnitude: the tool's reference
           point, its cutting edge; attrs body, point (a machine with a tool)
     /soil/phase (int, attr names), soil loads and states, transitions (dig cycles only)
+    /water/<member>/drag, inertia, buoyancy, total (n×3: fx, fy at the member's end A, mz);
+          attrs body, point; /water attrs level, density (runs in water only)
     /peaks (compound table: channel, kind, time, value, unit, phase, mechanism, then every
             concurrent channel; attr units: one entry per field)
     root attrs (:func:`write_root_attrs`): loadcalc_version, created_utc, inputs_sha256,
@@ -47,6 +49,7 @@ from loadcalc.analysis.reactions import body_mass_properties
 from loadcalc.loads.channels import Channels, channel_unit, tool_point
 from loadcalc.loads.peaks import PeakTable
 from loadcalc.loads.suspect import suspects
+from loadcalc.numeric.water_layout import WATER_COMPONENTS, WG_DENSITY, WG_LEVEL
 from loadcalc.physics.soil.cutting import OUT_MEANING, OUT_NAMES, OUT_UNITS
 from loadcalc.pipeline.case import CaseResult
 from loadcalc.simulation.histories import TimeHistories
@@ -154,6 +157,7 @@ def fill_results(f: h5py.File, result: CaseResult, config_yaml: str) -> None:
     _write_stops(f, model, ch)
     _write_tool(f, model, ch)
     _write_members(f, model, ch, th)
+    _write_water(f, model, result.arrays, ch)
     if th.soil is not None:
         _write_soil(f, th)
     write_peak_table(f, "peaks", peaks, ch)
@@ -311,6 +315,37 @@ def _write_members(f: h5py.File, model, ch: Channels, th: TimeHistories) -> None
             _ds(p, "deflection", np.column_stack(d), "m", meaning="along, across the chord")
             for name in ("axial", "shear", "moment"):
                 _ds(p, name, ch.column(prefix + name), channel_unit(prefix + name))
+
+
+def _write_water(f: h5py.File, model, arrays, ch: Channels) -> None:
+    """``/water/<member>``: each hydrodynamic member's water load by part (drag, inertia,
+    buoyancy; each (n, 3): fx, fy [N] at the member's end A, ground frame, and mz [N·m]) and
+    their sum ``total`` (loads.channels.water_channels; docs/water.md); the water's level and
+    density as attributes. Nothing for a dry run."""
+    water = arrays.water
+    if not water.active:
+        return
+    g = f.create_group("water")
+    g.attrs["level"] = float(water.gpar[WG_LEVEL])
+    g.attrs["level_unit"] = "m"
+    g.attrs["density"] = float(water.gpar[WG_DENSITY])
+    g.attrs["density_unit"] = "kg/m^3"
+    by_name = {e.name: e for e in model.topology.external_loads}
+    members = [
+        n.split(".")[1] for n in ch.names if n.startswith("water.") and n.endswith(".drag.fx")
+    ]
+    for member in members:
+        ext = by_name[f"Fx_water_{member}"]
+        m = g.create_group(member)
+        m.attrs["body"], m.attrs["point"] = ext.body, ext.point
+        total = 0.0
+        for part in WATER_COMPONENTS:
+            v = np.column_stack(
+                [ch.column(f"water.{member}.{part}.{a}") for a in ("fx", "fy", "mz")]
+            )
+            total = total + v
+            _ds(m, part, v, "N, N, N*m", meaning="fx, fy at the point (ground frame), mz")
+        _ds(m, "total", total, "N, N, N*m", meaning="the member's load channels Fx, Fy, Mz")
 
 
 def _write_tool(f: h5py.File, model, ch: Channels) -> None:

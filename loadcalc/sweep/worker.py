@@ -34,15 +34,15 @@ def _peak_rss() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # Linux: kB
 
 
-def _model(machine, loads=()):
+def _model(machine, loads=(), wet=()):
     from loadcalc.mechanics.topology import build_topology
     from loadcalc.numeric.cache import load_or_derive
     from loadcalc.numeric.model import NumericModel
 
-    digest = build_topology(machine, loads).digest()
+    digest = build_topology(machine, loads, wet).digest()
     if digest not in _COMPILED:
-        _COMPILED[digest] = load_or_derive(build_topology(machine, loads))
-    return NumericModel(machine, compiled=_COMPILED[digest], loads=loads)
+        _COMPILED[digest] = load_or_derive(build_topology(machine, loads, wet))
+    return NumericModel(machine, compiled=_COMPILED[digest], loads=loads, wet=wet)
 
 
 def watch_parent(pid: int, period: float = 1.0) -> None:
@@ -81,7 +81,7 @@ def run_task(task: Task) -> Outcome:
             assignments=case.assignments,
             source=f"sweep case {case.name}",
         )
-        model = _model(loaded.run.machine, loaded.run.load_points())
+        model = _model(loaded.run.machine, loaded.run.load_points(), loaded.run.wet_bodies())
         result = run_case(loaded.run, model)
         ch = result.channels
         joints, env = pin_envelope(ch)

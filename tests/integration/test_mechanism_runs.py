@@ -60,6 +60,8 @@ def _known(part: str, machine) -> bool:
         return len(w) == 3 and w[2] in funcs
     if w[:2] == ["prescribed", "load"]:  # a load of the run's loads: section
         return len(w) == 3 and w[2].isidentifier()
+    if w[0] == "hydrodynamic":  # a hydrodynamic member of the machine
+        return len(w) == 2 and w[1] in machine.hydrodynamics
     return False
 
 

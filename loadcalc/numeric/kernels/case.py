@@ -3,7 +3,9 @@
 ``case`` is a loadcalc.numeric.kernel_args.Case; its prescribed loads (``case.loads``,
 loadcalc.numeric.kernels.loads) are added to the external loads at every time and sample;
 with ``case.servo.active`` the cylinder forces are the servo's (loadcalc.numeric.kernels.servo)
-and the chamber pressures are held.
+and the chamber pressures are held; with ``case.water.active`` the hydrodynamic members' water
+loads join the load channels and their added mass the mass matrix
+(loadcalc.numeric.kernels.water).
 ``case.dig.phase`` 0 is a run without
 soil (states [L, dL/dt, P_pis, P_rod]), 1–4 a dig phase (two more states, the vehicle's
 travel and the payload area; loadcalc.numeric.kernels.dig).
@@ -59,6 +61,7 @@ from loadcalc.numeric.kernels.linkage import (
 )
 from loadcalc.numeric.kernels.loads import prescribed_loads
 from loadcalc.numeric.kernels.servo import servo_forces
+from loadcalc.numeric.kernels.water import add_added_mass, complete_inertia, water_loads
 from loadcalc.numeric.state_layout import (
     LENGTH,
     P_PISTON,
@@ -123,6 +126,9 @@ def case_rhs(t, y, qd_guess, case):
     if case.servo.active:
         lam[1 : 1 + n] = servo_forces(t, y, case.servo, case.circuit.fpar)
     mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
+    if case.water.active:  # eq W4: the added mass joins the mass matrix
+        lam, cm, _ = water_loads(q, u, prm, case.water, lam)
+        add_added_mass(mm, b, cm, case.water)
     du = solve(mm, forcing(f0, b, lam))
     if ok and np.max(np.abs(q[N_IND:] - qd_guess)) < 0.05:
         qd_guess[:] = q[N_IND:]
@@ -221,6 +227,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     jp = np.empty((ns, N_JOINT, 2))
     tp = np.empty((ns, N_TOOL, 2))
     tv = np.empty((ns, N_TOOL, 2))
+    water = np.zeros((ns, case.water.mint.shape[0], 3, 3))
     ok_all = True
     qd = qd0.copy()
     for s in range(ns):
@@ -245,7 +252,16 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
             force = servo_forces(ts[s], y, case.servo, case.circuit.fpar)
             lam[1 : 1 + n] = force
         prm_s = payload_parameters(prm, payload[s], digi, digf)
-        du, u = accelerations(q, independent(y, RATE, n, N_EL), prm_s, lam)
+        if case.water.active:  # as case_rhs: eq W4, then the inertia's part in u'
+            u, x = dependent_speeds(q, independent(y, RATE, n, N_EL), prm_s)
+            mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
+            lam, cm, comp = water_loads(q, u, prm, case.water, lam)
+            add_added_mass(mm, b, cm, case.water)
+            du = solve(mm, forcing(f0, b, lam))
+            complete_inertia(cm, du, case.water, lam, comp)
+            water[s] = comp
+        else:
+            du, u = accelerations(q, independent(y, RATE, n, N_EL), prm_s, lam)
         k = body_kinematics(q, u, du, prm)
         out_q[s], out_u[s], out_du[s], out_lam[s] = q, u, du, lam
         out_throw[s], out_ps[s], out_qvp[s], out_qvr[s], out_f[s] = throw, ps, qvp, qvr, force
@@ -271,6 +287,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         jp,
         tp,
         tv,
+        water,
         ok_all,
     )
 

@@ -24,6 +24,8 @@ FLEX_ETA = None  # the index of its first elastic coordinate in q
 FLEX_NQ = None  # its elastic coordinates
 FLEX_PRM = None  # the index of its particle block in the parameters
 FLEX_NPART = None  # its particles
+N_WET = 0  # bodies under water (their frames follow the flexible bodies' in ``frames``)
+WET_THETA = None  # per wet body, the index of its angle in q (int64 array)
 
 
 def njit(*args, **kwargs):
@@ -46,8 +48,9 @@ def kane_mass_forcing(q, u, x, prm):
 
 
 def frames(q, u, prm):
-    """Per flexible body, its frame origin's velocity Jacobian ∂o/∂q (2·N_FLEX, N_Q) and its
-    acceleration at u' = 0 (2·N_FLEX,)."""
+    """Per flexible body, then per wet body, its frame origin's velocity Jacobian ∂o/∂q
+    (2·(N_FLEX + N_WET), N_Q), its acceleration at u' = 0 and its position (2·(N_FLEX + N_WET),)
+    [m]."""
     raise NotImplementedError("defined by the generated model module")
 
 

@@ -35,7 +35,7 @@ def member_inertia(q, u, x, prm, mm, f0):
 
     Numbers, not symbols: the particles never enter the symbolic derivation, whose size stays
     that of the rigid machine."""
-    jo, ao = frames(q, u, prm)
+    jo, ao, _ = frames(q, u, prm)
     n_dep = N_Q - N_IND
     jk = np.zeros((2, N_Q))
     jr = np.zeros((2, N_IND))
