@@ -1,0 +1,96 @@
+"""Miedema's generic cutting equations (loadcalc.physics.soil.miedema, docs/cutting.md) against
+closed forms nobody here wrote: Coulomb's passive earth pressure with wall friction, Rankine's
+with a uniform pore under-pressure, and the flow-type clay cut."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from loadcalc.physics.soil import miedema as m
+
+W = 1.0  # [m] width
+
+
+def _sand(phi, delta, p=0.0, gamma=0.0, rho_v2=0.0):
+    return (0.0, math.radians(phi), math.radians(delta), p, 0.0, gamma, rho_v2)
+
+
+def _clay(c, a=0.0):
+    return (1.0, 0.0, 0.0, c, a, 0.0, 0.0)
+
+
+@pytest.mark.parametrize(("phi", "delta"), [(30.0, 0.0), (30.0, 15.0), (35.0, 20.0), (25.0, 10.0)])
+def test_a_vertical_blade_in_dry_sand_is_coulombs_passive_pressure(phi, delta):
+    """α = 90°, the layer's weight alone, h_b = h_i: the least F_h over β is the horizontal
+    part of Coulomb's passive thrust on a vertical wall with friction δ and a level surface,
+    ½·γ·h²·K_p·cos δ, K_p = cos²φ / (cos δ·(1 − √(sin(φ+δ)·sin φ / cos δ))²)."""
+    gamma, h = 18000.0, 0.8
+    soil = _sand(phi, delta, gamma=gamma)
+    fh, fv, beta = m.cutting_forces(math.pi / 2, h, h, W, soil)
+    p, d = math.radians(phi), math.radians(delta)
+    kp = math.cos(p) ** 2 / (
+        math.cos(d) * (1.0 - math.sqrt(math.sin(p + d) * math.sin(p) / math.cos(d))) ** 2
+    )
+    assert fh == pytest.approx(0.5 * gamma * h**2 * kp * math.cos(d), rel=1e-9)
+    # the thrust is inclined at δ: the friction of the layer rising on the blade lifts it
+    assert fv == pytest.approx(-fh * math.tan(d), rel=1e-9, abs=1e-9 * fh)
+    if delta == 0.0:
+        assert beta == pytest.approx(math.pi / 4 - p / 2, abs=1e-6)  # Rankine's plane
+
+
+def test_fully_cavitating_sand_on_a_vertical_blade_is_rankine_with_the_suction():
+    """α = 90°, δ = 0, weightless, h_b = h_i, the pore water at the vapour pressure: the
+    under-pressure p_c adds p_c to every effective stress, so the passive pressure on the blade
+    is K_p·p_c less the suction p_c itself: F_h = (K_p − 1)·p_c·h·w, F_v = 0."""
+    phi, h = 30.0, 0.3
+    p_c = m.cavitation_pressure(1025.0, 9.81, 15.0)
+    assert p_c == pytest.approx(1025.0 * 9.81 * 25.0, rel=1e-15)
+    fh, fv, _ = m.cutting_forces(math.pi / 2, h, h, W, _sand(phi, 0.0, p=p_c))
+    kp = math.tan(math.pi / 4 + math.radians(phi) / 2) ** 2
+    assert fh == pytest.approx((kp - 1.0) * p_c * h * W, rel=1e-9)
+    assert fv == pytest.approx(0.0, abs=1e-6 * fh)
+
+
+def test_cavitating_sand_force_grows_with_the_water_depth_as_z_plus_ten():
+    """F ∝ ρ_w·g·(z + 10)·h_i·w ([H]: the digging force set by the water depth)."""
+    soil = [_sand(30.0, 20.0, p=m.cavitation_pressure(1025.0, 9.81, z)) for z in (5.0, 20.0)]
+    f = [m.cutting_forces(math.radians(50.0), 0.2, 0.5, 2.0, s)[0] for s in soil]
+    assert f[1] / f[0] == pytest.approx(30.0 / 15.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("alpha_deg", [45.0, 55.0, 70.0, 90.0])
+def test_flow_type_clay_without_adhesion_is_two_c_h_tan_half_alpha(alpha_deg):
+    """φ = δ = 0, cohesion only: F_h = c·h·w·sin α / (sin β·sin(α + β)), least at
+    β = (π − α)/2, where it is 2·c·h·w·tan(α/2) (at α = 90° Rankine's 2·c·h)."""
+    c, h, alpha = 40e3, 0.25, math.radians(alpha_deg)
+    fh, fv, beta = m.cutting_forces(alpha, h, 0.6, W, _clay(c))
+    assert beta == pytest.approx((math.pi - alpha) / 2, abs=1e-6)
+    assert fh == pytest.approx(2 * c * h * W * math.tan(alpha / 2), rel=1e-9)
+    assert fv == pytest.approx(fh / math.tan(alpha), rel=1e-9)  # K2 normal to the blade
+
+
+def test_the_shear_angle_search_finds_the_least_force_of_a_dense_scan():
+    """Clay with adhesion and sand with weight and inertia: the golden-section β gives the
+    smallest F_h of 20 001 shear angles over the admissible range (to the scan's spacing)."""
+    cases = [
+        (math.radians(55.0), 0.3, 0.8, _clay(30e3, 12e3)),
+        (math.radians(45.0), 0.2, 0.5, _sand(32.0, 21.0, p=2.4e5, gamma=9000.0, rho_v2=2000.0)),
+    ]
+    for alpha, hi, hb, soil in cases:
+        fh, _, beta = m.cutting_forces(alpha, hi, hb, W, soil)
+        top = math.pi - alpha - soil[1] - soil[2]
+        scan = np.linspace(1e-3, top - 1e-3, 20001)
+        values = [m.horizontal_force(b, alpha, hi, hb, W, soil) for b in scan]
+        assert fh <= min(values) * (1 + 1e-9)
+        assert fh == pytest.approx(min(values), rel=1e-6)
+        assert abs(beta - scan[int(np.argmin(values))]) < 2 * (scan[1] - scan[0]) + 1e-3
+
+
+def test_rock_by_specific_energy_and_no_cut_above_the_surface():
+    """[H] eq 14: F = E·b·h along the cut; nothing when the edge is not in the bed."""
+    soil = (2.0, 0.0, 0.0, 5.0e6, 0.0, 0.0, 0.0)
+    assert m.cutting_forces(math.radians(50.0), 0.1, 0.5, 3.0, soil) == (1.5e6, 0.0, 0.0)
+    assert m.cutting_forces(math.radians(50.0), 0.0, 0.5, 3.0, _clay(1e4)) == (0.0, 0.0, 0.0)
