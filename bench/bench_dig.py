@@ -38,7 +38,7 @@ def _rhs_cost(model, run, calls: int = 20000) -> tuple[float, float]:
     y = np.concatenate([initial_state(model, run), [0.9, 0.0]])  # 0.9 m travelled: in the pile
     qd = model.assemble(y[:n])[n:].copy()
     ext = np.zeros(model.n_ext)
-    more = (arrays.loads, arrays.servo_args, arrays.water)
+    more = (arrays.loads, arrays.servo_args, arrays.water, arrays.seabed)
     filling = Case(
         model.linkage, arrays.circuit, digs.levers(2), ext, digs.phase(2, 0.0, 0.05), *more
     )

@@ -39,12 +39,15 @@ def _ringing(t, tip, t0: float, t1: float):
     amp = 0.5 * (x.max(axis=0) - x.min(axis=0)) * 1e3
     s = x[:, 0]
     up = np.flatnonzero((s[:-1] < 0) & (s[1:] >= 0))
-    freq = (len(up) - 1) / (t[m][up[-1]] - t[m][up[0]]) if len(up) > 2 else float("nan")
+    freq = (len(up) - 1) / (t[m][up[-1]] - t[m][up[0]]) if len(up) >= 2 else float("nan")
     return amp, freq
 
 
-def _pin_peak(result, pin: str) -> float:
-    return float(np.max(result.channels.column(f"joint.{pin}.resultant"))) / 1e3
+def _pin_peak(result, pin: str) -> tuple[float, float]:
+    """The pin's largest resultant [kN] and when [s]."""
+    col = result.channels.column(f"joint.{pin}.resultant")
+    i = int(np.argmax(col))
+    return float(col[i]) / 1e3, float(result.channels.t[i])
 
 
 def _water_peak(result, member: str) -> float:
@@ -82,10 +85,10 @@ def case1() -> None:
 
 
 def _loads(wet, dry) -> None:
-    print("  pin resultant peaks [kN]: dry, wet, change")
+    print("  pin resultant peaks [kN] (at [s]): dry, wet, change")
     for pin in PINS:
-        a, b = _pin_peak(dry, pin), _pin_peak(wet, pin)
-        print(f"    {pin:4s} {a:9.1f} {b:9.1f} {100 * (b / a - 1):+6.1f} %")
+        (a, ta), (b, tb) = _pin_peak(dry, pin), _pin_peak(wet, pin)
+        print(f"    {pin:4s} {a:9.1f} ({ta:6.3f}) {b:9.1f} ({tb:6.3f}) {100 * (b / a - 1):+6.1f} %")
     for m in MEMBERS:
         print(f"  water on the {m}: peak resultant {_water_peak(wet, m):.1f} kN")
     for result, label in ((dry, "dry"), (wet, "wet")):

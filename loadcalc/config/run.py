@@ -9,6 +9,7 @@ from pydantic import Field, PositiveFloat, model_validator
 
 from loadcalc.config.machine import Machine
 from loadcalc.config.operator import Operator
+from loadcalc.config.seabed import Seabed
 from loadcalc.config.soil import Soil
 from loadcalc.config.strict import Strict, field_problems
 from loadcalc.config.water import Water
@@ -182,6 +183,10 @@ class Run(Strict):
         description="the water the machine works in: its hydrodynamic members feel it "
         "(docs/water.md); none: dry",
     )
+    seabed: Seabed | None = Field(
+        default=None,
+        description="the seabed the tool's cutting edge cuts (docs/cutting.md); none: no cut",
+    )
     output_dir: str = Field(default="out", description="where results go (relative to run file)")
     limits: Limits = Field(default_factory=Limits, description="resource bounds (docs/errors.md)")
 
@@ -243,6 +248,16 @@ class Run(Strict):
                 "water: the machine has no hydrodynamics members to feel it (machine file, "
                 "docs/water.md)"
             )
+        if self.seabed is not None:
+            if self.machine.tool is None:
+                problems.append("seabed: the machine has no tool (its cutting edge cuts the bed)")
+            if self.seabed.material == "sand" and self.water is None:
+                problems.append(
+                    "seabed.material: sand is cut water-saturated: the run needs its water "
+                    "(water.level, the depth that sets the cavitation pressure)"
+                )
+            if self.soil is not None:
+                problems.append("seabed: a run cuts a seabed or a loader's pile, not both")
         for name, member in self.water_members().items():
             body = self.machine.bodies.get(member.body)
             if body is not None and body.flexible is not None:

@@ -21,6 +21,7 @@ import numpy as np
 
 from loadcalc.mechanics.stop_geometry import pad_force, penetration
 from loadcalc.numeric.model import NumericModel
+from loadcalc.numeric.seabed_layout import SEABED_OUT
 from loadcalc.numeric.water_layout import WATER_COMPONENTS
 from loadcalc.simulation.histories import TimeHistories
 
@@ -57,6 +58,12 @@ UNITS = {
     "axial": "N",
     "shear": "N",
     "mz": "N*m",
+    "cut_depth": "m",
+    "blade_angle": "rad",
+    "shear_angle": "rad",
+    "cut_rate": "m^3/s",
+    "cut_volume": "m^3",
+    "mobilised": "-",
 }
 MEMBER_LOADS = ("axial", "shear", "moment")  # a flexible member's section forces
 MEMBER_MOTION = ("deflection_along", "deflection_across")
@@ -173,6 +180,20 @@ def water_channels(th: TimeHistories) -> dict[str, np.ndarray]:
     return out
 
 
+def seabed_channels(th: TimeHistories) -> dict[str, np.ndarray]:
+    """The cut of a run with a seabed (docs/cutting.md): ``seabed.cut_depth`` h_i [m],
+    ``blade_angle`` α and ``shear_angle`` β [rad], ``f_h`` (against the edge's motion) and
+    ``f_v`` (towards the bed) [N], ``cut_rate`` [m³/s], ``mobilised`` [-] and the volume cut
+    so far, ``cut_volume`` [m³] (the trapezoid rule over the samples)."""
+    if th.seabed is None:
+        return {}
+    out = {f"seabed.{name}": th.seabed[:, k] for k, name in enumerate(SEABED_OUT)}
+    rate = out["seabed.cut_rate"]
+    volume = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(th.t))])
+    out["seabed.cut_volume"] = volume
+    return out
+
+
 def tool_point(model: NumericModel) -> tuple[str, str, int] | None:
     """The tool's reference point, its cutting edge (P3): (body, point, index into the tool
     points of :class:`~loadcalc.simulation.histories.TimeHistories`); None without a tool."""
@@ -268,6 +289,7 @@ def channels(model: NumericModel, th: TimeHistories, path=None) -> Channels:
     if path is not None and tool:
         tool |= tracking_channels(th, tool_point(model)[2], path)
     more = stop_channels(model, th) | tool | member_channels(model, th) | water_channels(th)
+    more |= seabed_channels(th)
     for name, col in more.items():
         names.append(name)
         cols.append(col)

@@ -41,6 +41,7 @@ ORDER = (
     "soil loading",
     "prescribed load",  # prescribed load <name> (a run's loads: section, while not zero)
     "hydrodynamic",  # hydrodynamic <member>: its drag and added mass, a share of the pins'
+    "seabed cutting",  # the cutting edge cuts the run's seabed (docs/cutting.md)
     "payload transfer",
     "valve reversal",  # valve reversal <function>
     "static hold",  # only when nothing above is active
@@ -254,6 +255,8 @@ def sample_mechanisms(
             on |= ch.column(f"load.{c}_{name}") != 0.0
         flags.append((f"prescribed load {name}", on))
     flags += _hydrodynamic(ch, lim)
+    if "seabed.f_h" in ch.names:
+        flags.append(("seabed cutting", ch.column("seabed.f_h") > 0.0))
     if transfer is not None:
         flags.append(("payload transfer", (ch.t >= transfer[0]) & (ch.t < transfer[1])))
     for c, fname in zip(lim.cylinders, lim.functions, strict=True):

@@ -42,6 +42,7 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
     out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
     out += [(n, "max") for n in names if n.startswith("water.") and n.endswith(".resultant")]
+    out += [(n, "max") for n in ("seabed.f_h", "seabed.f_v") if n in names]
     return out + member_requests(names)
 
 

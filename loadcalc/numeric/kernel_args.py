@@ -12,6 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from loadcalc.numeric import dig_layout as L
+from loadcalc.numeric import seabed_layout as S
 from loadcalc.numeric import water_layout as W
 from loadcalc.physics.soil import cutting as C
 
@@ -94,6 +95,17 @@ class Water(NamedTuple):
     mpar: np.ndarray  # (n_member, N_WP)
 
 
+class Seabed(NamedTuple):
+    """The seabed a run's cutting edge cuts (columns: seabed_layout SB_*, SI_*); ``active``
+    0: no seabed."""
+
+    active: int
+    x: np.ndarray  # (k,) the surface's positions [m]
+    y: np.ndarray  # (k,) its heights [m]
+    par: np.ndarray  # (N_SB,)
+    idx: np.ndarray  # (N_SI,) int
+
+
 class Case(NamedTuple):
     """Everything a right-hand side needs besides the time, the state and the warm start."""
 
@@ -105,6 +117,7 @@ class Case(NamedTuple):
     loads: Prescribed  # added to ext at every time (loadcalc.numeric.kernels.loads)
     servo: Servo  # the cylinders' forces when active (loadcalc.numeric.kernels.servo)
     water: Water  # the water loads when active (loadcalc.numeric.kernels.water)
+    seabed: Seabed  # the cut's loads when active (loadcalc.numeric.kernels.seabed)
 
 
 def no_loads() -> Prescribed:
@@ -124,6 +137,11 @@ def no_water() -> Water:
         np.zeros((0, W.N_WI), dtype=np.int64),
         np.zeros((0, W.N_WP)),
     )
+
+
+def no_seabed() -> Seabed:
+    """The Seabed of a run without one (inactive; arrays of the right types, never read)."""
+    return Seabed(0, np.zeros(1), np.zeros(1), np.zeros(S.N_SB), np.zeros(S.N_SI, dtype=np.int64))
 
 
 def no_servo(n_cyl: int) -> Servo:

@@ -91,6 +91,7 @@ class Samples(NamedTuple):
     tool_pos: np.ndarray  # (ns, n_tool, 2) [m]
     tool_vel: np.ndarray  # (ns, n_tool, 2) [m/s]
     water: np.ndarray  # (ns, n_member, 3, 3) water loads by component (water_layout)
+    seabed: np.ndarray  # (ns, N_SEABED_OUT) the cut's state (seabed_layout.SEABED_OUT)
     assembled: bool  # the linkage assembled at every sample
 
 

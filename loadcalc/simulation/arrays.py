@@ -61,9 +61,11 @@ from loadcalc.numeric.kernel_args import (
     Circuit,
     Levers,
     Prescribed,
+    Seabed,
     Servo,
     Water,
     no_loads,
+    no_seabed,
     no_servo,
     no_water,
 )
@@ -90,6 +92,7 @@ class CircuitArrays:
     loads: Prescribed = field(default_factory=no_loads)  # the run's (simulation/load_arrays)
     servo: Servo | None = None  # a servo operator's (simulation/servo_arrays); None: valves
     water: Water = field(default_factory=no_water)  # a run's in water (simulation/water_arrays)
+    seabed: Seabed = field(default_factory=no_seabed)  # a run's (simulation/seabed_arrays)
 
     @property
     def servo_args(self) -> Servo:

@@ -144,6 +144,7 @@ def simulate_dig(
             arrays.loads,
             arrays.servo_args,
             arrays.water,
+            arrays.seabed,
         )
         fun, observe = _callbacks(k, case, qd, count, now, last, progress, duration, budget)
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]

@@ -57,6 +57,7 @@ class TimeHistories:
     water: np.ndarray | None = None  # (n, n_member, 3, 3): per hydrodynamic member its drag,
     # inertia (added mass) and buoyancy, each fx, fy [N] at its end A and mz [N·m] (in water)
     water_members: tuple[str, ...] = ()  # the members' names (machine file), in that order
+    seabed: np.ndarray | None = None  # (n, N_SEABED_OUT): the cut (seabed_layout.SEABED_OUT)
 
 
 def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
@@ -84,6 +85,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             arrays.loads,
             arrays.servo_args,
             arrays.water,
+            arrays.seabed,
         )
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
@@ -98,6 +100,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             arrays.loads,
             arrays.servo_args,
             arrays.water,
+            arrays.seabed,
         )
         inputs = k.dig_sample_inputs(
             sol.t,
@@ -160,6 +163,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         soil=soil,
         water=s.water if prepared.run.water is not None else None,
         water_members=tuple(prepared.run.machine.hydrodynamics) if prepared.run.water else (),
+        seabed=s.seabed if prepared.run.seabed is not None else None,
     )
 
 

@@ -143,6 +143,7 @@ def simulate(
         arrays.loads,
         arrays.servo_args,
         arrays.water,
+        arrays.seabed,
     )
     count, now = [0], [0.0]
     budget = Budget.of(run.limits)

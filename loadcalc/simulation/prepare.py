@@ -9,8 +9,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from loadcalc.analysis.assembly import assemble_path
 from loadcalc.config.run import Run
-from loadcalc.core.errors import LoadcalcError
+from loadcalc.core.errors import AssemblyError, LoadcalcError
 from loadcalc.mechanics.stop_geometry import relative_rotation
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.state_layout import LENGTH, N_DIG, P_PISTON, P_ROD, RATE, columns, size
@@ -18,6 +19,7 @@ from loadcalc.simulation.arrays import CircuitArrays, circuit_arrays
 from loadcalc.simulation.dig_arrays import DigArrays, dig_arrays
 from loadcalc.simulation.initial import elastic_equilibrium, holding_forces, static_pressures
 from loadcalc.simulation.load_arrays import prescribed_arrays
+from loadcalc.simulation.seabed_arrays import seabed_arrays
 from loadcalc.simulation.servo_arrays import PathReference, servo_arrays
 from loadcalc.simulation.water_arrays import static_water_loads, water_arrays
 
@@ -49,10 +51,39 @@ def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
     """q at the run's initial cylinder lengths (of a flexible machine, with its members at rest
     under gravity and the loads at t = 0: elastic_equilibrium)."""
     lengths = [run.initial_pose[c] for c in model.topology.cylinders]
-    q = model.assemble(lengths)
+    q = assembled(model, lengths)
     if model.n_el:
         q = elastic_equilibrium(model, lengths, initial_loads(model, run, q))
     return q
+
+
+def assembled(model: NumericModel, lengths) -> np.ndarray:
+    """q at cylinder ``lengths`` [m] on the design pose's branch: Newton from the design pose,
+    checked against continuation along the straight line of lengths from the design pose's
+    (analysis.assembly). Far from the design pose (the dredge's bucket 13 m below the deck)
+    Newton alone can converge on another assembly of the loops (a boom folded down, a
+    four-bar crossed); then the continued pose is the one. Raises AssemblyError when neither
+    assembles. A flexible machine takes Newton's pose (its members' coordinates are not on
+    the line)."""
+    try:
+        direct = model.assemble(lengths)
+    except AssemblyError:
+        direct = None
+        if model.n_el:
+            raise
+    if model.n_el:
+        return direct
+    design = model.design_pose()
+    path = np.linspace(design[: model.n_cyl], np.asarray(lengths, float), 50)
+    try:
+        continued = assemble_path(model, path, q_start=design)[-1]
+    except AssemblyError:
+        if direct is None:
+            raise
+        return direct
+    if direct is not None and np.max(np.abs(direct - continued)) < 1e-6:
+        return direct
+    return continued
 
 
 def initial_loads(model: NumericModel, run: Run, q0: np.ndarray) -> np.ndarray | None:
@@ -117,6 +148,8 @@ def run_arrays(model: NumericModel, run: Run, q0: np.ndarray) -> tuple[CircuitAr
         arrays = replace(arrays, loads=prescribed_arrays(model, run.loads))
     if run.water is not None:
         arrays = replace(arrays, water=water_arrays(model, run))
+    if run.seabed is not None:
+        arrays = replace(arrays, seabed=seabed_arrays(model, run))
     servo = run.operator.servo
     if servo is None:
         return arrays, None

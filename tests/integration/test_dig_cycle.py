@@ -378,6 +378,7 @@ def test_dig_right_hand_side_without_numba_matches(dig):
                 arrays.loads,
                 arrays.servo_args,
                 arrays.water,
+                arrays.seabed,
             )
             out.append(m.k.case_rhs(sol.t[i], y, qd, case))
         scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))

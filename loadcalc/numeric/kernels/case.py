@@ -5,7 +5,8 @@ loadcalc.numeric.kernels.loads) are added to the external loads at every time an
 with ``case.servo.active`` the cylinder forces are the servo's (loadcalc.numeric.kernels.servo)
 and the chamber pressures are held; with ``case.water.active`` the hydrodynamic members' water
 loads join the load channels and their added mass the mass matrix
-(loadcalc.numeric.kernels.water).
+(loadcalc.numeric.kernels.water); with ``case.seabed.active`` the cut's force acts on the
+cutting edge (loadcalc.numeric.kernels.seabed).
 ``case.dig.phase`` 0 is a run without
 soil (states [L, dL/dt, P_pis, P_rod]), 1–4 a dig phase (two more states, the vehicle's
 travel and the payload area; loadcalc.numeric.kernels.dig).
@@ -60,8 +61,10 @@ from loadcalc.numeric.kernels.linkage import (
     solve_positions,
 )
 from loadcalc.numeric.kernels.loads import prescribed_loads
+from loadcalc.numeric.kernels.seabed import seabed_loads
 from loadcalc.numeric.kernels.servo import servo_forces
 from loadcalc.numeric.kernels.water import add_added_mass, complete_inertia, water_loads
+from loadcalc.numeric.seabed_layout import N_SEABED_OUT
 from loadcalc.numeric.state_layout import (
     LENGTH,
     P_PISTON,
@@ -125,6 +128,8 @@ def case_rhs(t, y, qd_guess, case):
     )
     if case.servo.active:
         lam[1 : 1 + n] = servo_forces(t, y, case.servo, case.circuit.fpar)
+    if case.seabed.active:  # the cut's force on the cutting edge (Fx_edge, Fy_edge)
+        lam = seabed_loads(q, u, prm, case.seabed, lam)[0]
     mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
     if case.water.active:  # eq W4: the added mass joins the mass matrix
         lam, cm, _ = water_loads(q, u, prm, case.water, lam)
@@ -228,6 +233,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     tp = np.empty((ns, N_TOOL, 2))
     tv = np.empty((ns, N_TOOL, 2))
     water = np.zeros((ns, case.water.mint.shape[0], 3, 3))
+    cut = np.zeros((ns, N_SEABED_OUT))
     ok_all = True
     qd = qd0.copy()
     for s in range(ns):
@@ -251,6 +257,9 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         if case.servo.active:
             force = servo_forces(ts[s], y, case.servo, case.circuit.fpar)
             lam[1 : 1 + n] = force
+        if case.seabed.active:
+            lam, state = seabed_loads(q, u, prm, case.seabed, lam)
+            cut[s] = state
         prm_s = payload_parameters(prm, payload[s], digi, digf)
         if case.water.active:  # as case_rhs: eq W4, then the inertia's part in u'
             u, x = dependent_speeds(q, independent(y, RATE, n, N_EL), prm_s)
@@ -288,6 +297,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         tp,
         tv,
         water,
+        cut,
         ok_all,
     )
 

@@ -1,0 +1,106 @@
+"""The seabed cut of the backhoe dredge in water (docs/cutting.md): the force on the cutting
+edge is Miedema's law at the cut's sampled state, the volume cut is the area the edge swept
+below the bed, the reactions balance with it, and the stroke in cavitating sand stalls at the
+pump relief where the clay's goes through."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from loadcalc import api
+from loadcalc.config.loader import load_run
+from loadcalc.core.errors import ConfigError
+from loadcalc.physics.soil.miedema import cavitation_pressure, cutting_forces
+
+RUNS = Path(__file__).parents[2] / "configs" / "runs"
+_done: dict[str, api.Simulation] = {}
+
+
+def _sim(name: str) -> api.Simulation:
+    if name not in _done:
+        _done[name] = api.simulate(RUNS / name)
+    return _done[name]
+
+
+@pytest.mark.parametrize("name", ["backhoe_dig_clay.yaml", "backhoe_dig_sand.yaml"])
+def test_the_edge_load_is_miedemas_law_at_the_sampled_cut(name):
+    """At every cutting sample the edge channels are F_h against the cut and F_v into the
+    level bed, and F_h, F_v are cutting_forces at the sampled depth and blade angle (sand:
+    with the cavitation pressure at the edge's water depth) times the mobilisation."""
+    sim = _sim(name)
+    run, ch = sim.loaded.run, sim.result.channels
+    bed = run.seabed
+    on = ch.column("seabed.f_h") > 0.0
+    assert on.sum() > 100
+    fx, fy = ch.column("load.Fx_edge")[on], ch.column("load.Fy_edge")[on]
+    fh, fv = ch.column("seabed.f_h")[on], ch.column("seabed.f_v")[on]
+    assert np.allclose(np.hypot(fx, fy), np.hypot(fh, fv), rtol=1e-12)
+    assert np.allclose(np.abs(fx), fh, rtol=1e-12) and np.allclose(-fy, fv, rtol=1e-12)
+    kind = {"sand": 0.0, "clay": 1.0}[bed.material]
+    phi = math.radians(bed.friction_angle_deg) if kind == 0.0 else 0.0
+    delta = math.radians(bed.interface_friction_deg) if kind == 0.0 else 0.0
+    rho_w, g = run.water.density, run.machine.gravity
+    picks = np.flatnonzero(on)[:: max(1, on.sum() // 25)]
+    for i in picks:
+        depth, alpha = ch.column("seabed.cut_depth")[i], ch.column("seabed.blade_angle")[i]
+        y = ch.column("tool.y")[i]
+        strength = (
+            cavitation_pressure(rho_w, g, run.water.level - y) if kind == 0.0 else bed.cohesion
+        )
+        speed = abs(ch.column("tool.vx")[i])  # along the level bed
+        soil = (kind, phi, delta, strength, bed.adhesion, (bed.density - rho_w) * g,
+                bed.density * speed**2)  # fmt: skip
+        law = cutting_forces(alpha, depth, bed.blade_height, bed.cut_width, soil)
+        mob = ch.column("seabed.mobilised")[i]
+        assert ch.column("seabed.f_h")[i] == pytest.approx(mob * law[0], rel=1e-9)
+        assert ch.column("seabed.f_v")[i] == pytest.approx(mob * law[1], rel=1e-9, abs=1e-6)
+
+
+def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance():
+    """The clay stroke: ∫ w·h_i·v_d·m dt (the cut rate's integral) against the area between
+    the level bed and the edge's path, w·∫ h_i |dx| (a second formulation, from the tip's
+    positions), to 1 % (both on 2 ms samples; the mobilisation ramp is below 1 % of the
+    stroke); the reactions balance every body with the cut's force on the edge (1e-9)."""
+    sim = _sim("backhoe_dig_clay.yaml")
+    ch, run = sim.result.channels, sim.loaded.run
+    x, h = ch.column("tool.x"), ch.column("seabed.cut_depth")
+    swept = run.seabed.cut_width * np.sum(0.5 * (h[1:] + h[:-1]) * np.abs(np.diff(x)))
+    volume = ch.column("seabed.cut_volume")[-1]
+    assert volume > 1.0  # a cut, m³
+    assert volume == pytest.approx(swept, rel=0.01)
+    reac = sim.result.histories.reactions
+    assert np.max(reac.residual / reac.scale) < 1e-9
+    assert any("seabed cutting" in m for m in sim.result.peaks.mechanism)
+
+
+def test_cavitating_sand_stalls_the_stroke_at_the_pump_relief_where_clay_goes_through():
+    """0.33 m of fully cavitating sand under 11 m of water resists with ~500 kN: the stick
+    cylinder's piston side reaches the pump relief (31.4 MPa) and the tip moves less than
+    0.2 m of the clay stroke's 3 m."""
+    sand, clay = _sim("backhoe_dig_sand.yaml").result, _sim("backhoe_dig_clay.yaml").result
+    stick = list(sand.model.topology.cylinders).index("stick_cyl")
+    relief = sand.model.machine.hydraulics.pump.relief_pressure
+    assert sand.histories.pressure_piston[:, stick].max() > 0.99 * relief
+    travel = [np.ptp(r.channels.column("tool.x")) for r in (sand, clay)]
+    assert travel[0] < 0.2 < 2.5 < travel[1]
+    assert any(m.startswith("pump relief stick_cyl") for m in sand.labels.mechanism)
+
+
+@pytest.mark.parametrize(
+    ("assignments", "field", "reason"),
+    [
+        ({"water": None}, "seabed.material", "sand is cut water-saturated"),
+        ({"seabed.material": "clay"}, "seabed.cohesion", "undrained shear strength"),
+        ({"seabed.material": "rock"}, "seabed.specific_energy", "needs its specific energy"),
+        ({"seabed.profile": {"x": [0.0, 1.0], "y": [0.0]}}, "seabed.profile", "heights"),
+    ],
+)
+def test_seabed_input_errors_name_the_field(assignments, field, reason):
+    with pytest.raises(ConfigError) as err:
+        load_run(RUNS / "backhoe_dig_sand.yaml", assignments=assignments)
+    text = str(err.value)
+    assert field in text and reason in text, text
