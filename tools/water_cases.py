@@ -7,7 +7,8 @@ a current (configs/runs/backhoe_case1_water.yaml), each run as shipped and with 
 
 The runs are simulated in memory (loadcalc.api.simulate); it prints, and with ``--figure``
 draws case 3's tip and stick-cylinder pressures wet and dry (docs/figures/
-backhoe_case3_water.png). Lengths in mm, forces in kN, pressures in MPa, as the docs print them.
+backhoe_case3_water.png); then the seabed cuts in sand and clay (configs/runs/backhoe_dig_*.yaml,
+docs/cutting.md). Lengths in mm, forces in kN, pressures in MPa, as the docs print them.
 """
 
 from __future__ import annotations
@@ -100,6 +101,49 @@ def _loads(wet, dry) -> None:
         print(f"  lowest chamber pressure [MPa], {label}: {low}")
 
 
+def cuts() -> None:
+    """The seabed cuts in sand and clay (configs/runs/backhoe_dig_*.yaml): the cut, the water's
+    share of the pin loads, the chamber pressures."""
+    for name in ("backhoe_dig_sand.yaml", "backhoe_dig_clay.yaml"):
+        result = api.simulate(RUNS / name).result
+        ch, h = result.channels, result.histories
+        x = ch.column("tool.x")
+        fh, fv = ch.column("seabed.f_h"), ch.column("seabed.f_v")
+        i = int(np.argmax(fh))
+        print(
+            f"\n{name}: edge travel {np.ptp(x):.2f} m, cut volume "
+            f"{ch.column('seabed.cut_volume')[-1]:.2f} m³"
+        )
+        print(
+            f"  F_h max {fh[i] / 1e3:.1f} kN at {ch.t[i]:.3f} s (h_i "
+            f"{ch.column('seabed.cut_depth')[i]:.3f} m, α "
+            f"{np.degrees(ch.column('seabed.blade_angle')[i]):.1f}°, β "
+            f"{np.degrees(ch.column('seabed.shear_angle')[i]):.1f}°), F_v "
+            f"{fv.min() / 1e3:.1f} … {fv.max() / 1e3:.1f} kN"
+        )
+        for pin in ("J1", "J2", "J3", "J9", "J11"):
+            col = ch.column(f"joint.{pin}.resultant")
+            k = int(np.argmax(col))
+            water = sum(
+                np.hypot(ch.column(f"load.Fx_water_{m}")[k], ch.column(f"load.Fy_water_{m}")[k])
+                for m in MEMBERS
+            )
+            print(
+                f"  {pin}: peak {col[k] / 1e3:.1f} kN at {ch.t[k]:.3f} s "
+                f"({result.labels.mechanism[k]}); water on stick + bucket then "
+                f"{water / 1e3:.1f} kN, cut {np.hypot(fh[k], fv[k]) / 1e3:.1f} kN"
+            )
+        for m in MEMBERS:
+            print(f"  water on the {m}: peak resultant {_water_peak(result, m):.1f} kN")
+        for k, c in enumerate(result.model.topology.cylinders):
+            print(
+                f"  {c}: piston {h.pressure_piston[:, k].min() / 1e6:.2f} … "
+                f"{h.pressure_piston[:, k].max() / 1e6:.2f} MPa, rod "
+                f"{h.pressure_rod[:, k].min() / 1e6:.2f} … "
+                f"{h.pressure_rod[:, k].max() / 1e6:.2f} MPa"
+            )
+
+
 def _figure(wet, dry, path: Path) -> None:
     import matplotlib
 
@@ -134,3 +178,4 @@ if __name__ == "__main__":
     args = parser.parse_args()
     case3(args.figure)
     case1()
+    cuts()

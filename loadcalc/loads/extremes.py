@@ -11,7 +11,13 @@ import numpy as np
 
 from loadcalc.loads.channels import Channels
 from loadcalc.loads.mechanism import SampleLabels
-from loadcalc.loads.peaks import PeakTable, member_requests, peak_table, tool_requests
+from loadcalc.loads.peaks import (
+    PeakTable,
+    member_requests,
+    peak_table,
+    tool_requests,
+    water_cut_requests,
+)
 
 N_SECTORS = 36  # envelope resolution: 10° sectors of the pin-force direction
 
@@ -19,8 +25,10 @@ N_SECTORS = 36  # envelope resolution: 10° sectors of the pin-force direction
 def extreme_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     """Max and min of every pin's resultant and body-frame components, every cylinder's
     chamber pressures and force, and every soil load; the max of every stop block's pad force
-    (its min is 0 whenever the stop is clear); a flexible member's section forces and
-    deflections (peaks.member_requests); then the tool's rows (peaks.tool_requests)."""
+    (its min is 0 whenever the stop is clear); in water or a seabed the max of every
+    hydrodynamic member's resultant and of the cut's forces (peaks.water_cut_requests); a
+    flexible member's section forces and deflections (peaks.member_requests); then the tool's
+    rows (peaks.tool_requests)."""
     wanted = []
     for n in names:
         kind, _, field = n.partition(".")
@@ -33,6 +41,7 @@ def extreme_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             wanted.append(n)
     out = [(n, k) for n in wanted for k in ("max", "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
+    out += water_cut_requests(names)
     return out + member_requests(names) + tool_requests(names)
 
 

@@ -30,7 +30,7 @@ STATIC_SPEED = 5e-3  # static hold: every cylinder slower than this [m/s]
 STATIC_ACCEL = 0.05  # … and every rigid body's mass centre below this × g
 NO_SOIL_PHASE = "lever cycle"  # the phase of every sample of a run without soil
 SOIL_PHASES = ("crowding", "filling")  # soil loads act in these phases only
-HYDRO_SHARE = 0.05  # a member's drag + added mass counts from 5 % of the largest pin force
+HYDRO_SHARE = 0.05  # a water or cutting load counts from 5 % of the largest pin force on its body
 
 ORDER = (
     "relief",  # relief <cylinder> piston port | rod port
@@ -65,6 +65,7 @@ class Limits:
     gravity: float  # [m/s²]
     member_pins: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # per hydrodynamic
     # member, the joints of its body (machine and cylinder pins)
+    tool_pins: tuple[str, ...] = ()  # the joints of the tool body
 
 
 @dataclass(frozen=True)
@@ -102,6 +103,7 @@ def machine_limits(machine: Machine) -> Limits:
         tuple(machine.stops),
         machine.gravity,
         {m: _body_pins(machine, h.body) for m, h in getattr(machine, "hydrodynamics", {}).items()},
+        _body_pins(machine, machine.tool.body) if getattr(machine, "tool", None) else (),
     )
 
 
@@ -256,7 +258,7 @@ def sample_mechanisms(
         flags.append((f"prescribed load {name}", on))
     flags += _hydrodynamic(ch, lim)
     if "seabed.f_h" in ch.names:
-        flags.append(("seabed cutting", ch.column("seabed.f_h") > 0.0))
+        flags.append(("seabed cutting", _share(ch, lim.tool_pins, "seabed.f_h", "seabed.f_v")))
     if transfer is not None:
         flags.append(("payload transfer", (ch.t >= transfer[0]) & (ch.t < transfer[1])))
     for c, fname in zip(lim.cylinders, lim.functions, strict=True):
@@ -277,6 +279,15 @@ def sample_mechanisms(
         for i in first
     ]
     return np.array(text, dtype=object)[np.ravel(inverse)]
+
+
+def _share(ch: Channels, pins: tuple[str, ...], fx: str, fy: str) -> np.ndarray:
+    """Where the force (fx, fy) is nonzero and at least :data:`HYDRO_SHARE` of the largest pin
+    resultant among ``pins`` at that sample."""
+    cols = [ch.column(f"joint.{j}.resultant") for j in pins]
+    largest = np.max(cols, axis=0) if cols else np.zeros(ch.t.size)
+    force = np.hypot(ch.column(fx), ch.column(fy))
+    return (force > 0.0) & (force >= HYDRO_SHARE * largest)
 
 
 def _hydrodynamic(ch: Channels, lim: Limits) -> list[tuple[str, np.ndarray]]:

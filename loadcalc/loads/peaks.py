@@ -41,9 +41,14 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             out += [(n, "max"), (n, "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
     out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
-    out += [(n, "max") for n in names if n.startswith("water.") and n.endswith(".resultant")]
-    out += [(n, "max") for n in ("seabed.f_h", "seabed.f_v") if n in names]
-    return out + member_requests(names)
+    return out + water_cut_requests(names) + member_requests(names)
+
+
+def water_cut_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
+    """The max of every hydrodynamic member's resultant (loads.channels.water_channels) and
+    of the seabed cut's forces (seabed_channels); none for a dry run without a seabed."""
+    out = [(n, "max") for n in names if n.startswith("water.") and n.endswith(".resultant")]
+    return out + [(n, "max") for n in ("seabed.f_h", "seabed.f_v") if n in names]
 
 
 def member_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:

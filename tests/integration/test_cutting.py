@@ -104,3 +104,32 @@ def test_seabed_input_errors_name_the_field(assignments, field, reason):
         load_run(RUNS / "backhoe_dig_sand.yaml", assignments=assignments)
     text = str(err.value)
     assert field in text and reason in text, text
+
+
+def test_a_sweep_over_clay_current_and_water_level_runs_through_the_tables(tmp_path):
+    """configs/sweeps/dredge_water.yaml through `sweep` (12 cases), read with pandas: the
+    water's and the cut's extremes are rows of the extreme table, the bucket hinge's largest
+    load comes from a stiff-clay case (cohesion 100 kPa: the cut sets it) and is labelled
+    `seabed cutting`, and `export --part bucket` writes its load cases."""
+    import pandas as pd
+    from typer.testing import CliRunner
+
+    from loadcalc.cli import app
+
+    sweep = Path(__file__).parents[2] / "configs" / "sweeps" / "dredge_water.yaml"
+    out = tmp_path / "dredge"
+    runner = CliRunner()
+    result = runner.invoke(app, ["sweep", str(sweep), "-o", str(out), "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    extremes = pd.read_csv(out / "extremes.csv")
+    cases = pd.read_csv(out / "cases.csv").set_index("case")
+    rows = set(extremes["channel"])
+    assert {"seabed.f_h", "water.bucket.resultant", "water.stick.resultant"} <= rows
+    j3 = extremes[(extremes["channel"] == "joint.J3.resultant") & (extremes["kind"] == "max")]
+    (case,) = j3["case"]
+    assert "seabed.cohesion=100000.0" in cases.loc[case, "parameters"]
+    assert "seabed cutting" in j3["mechanism"].iloc[0]
+    target = tmp_path / "bucket.csv"
+    result = runner.invoke(app, ["export", str(out), "--part", "bucket", "-o", str(target)])
+    assert result.exit_code == 0, result.output
+    assert "water_bucket" in set(pd.read_csv(target)["point"])
