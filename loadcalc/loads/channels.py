@@ -183,14 +183,13 @@ def water_channels(th: TimeHistories) -> dict[str, np.ndarray]:
 def seabed_channels(th: TimeHistories) -> dict[str, np.ndarray]:
     """The cut of a run with a seabed (docs/cutting.md): ``seabed.cut_depth`` h_i [m],
     ``blade_angle`` α and ``shear_angle`` β [rad], ``f_h`` (against the edge's motion) and
-    ``f_v`` (towards the bed) [N], ``cut_rate`` [m³/s], ``mobilised`` [-] and the volume cut
-    so far, ``cut_volume`` [m³] (the trapezoid rule over the samples)."""
+    ``f_v`` (towards the bed) [N], ``cut_rate`` [m³/s], ``mobilised`` [-], the bank volume cut
+    so far ``cut_volume`` [m³] (a state of the run: the integral of the cut rate) and its mass
+    in the bucket ``payload_mass`` [kg]."""
     if th.seabed is None:
         return {}
     out = {f"seabed.{name}": th.seabed[:, k] for k, name in enumerate(SEABED_OUT)}
-    rate = out["seabed.cut_rate"]
-    volume = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(th.t))])
-    out["seabed.cut_volume"] = volume
+    out["seabed.payload_mass"] = th.payload
     return out
 
 

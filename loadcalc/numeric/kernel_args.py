@@ -104,6 +104,8 @@ class Seabed(NamedTuple):
     y: np.ndarray  # (k,) its heights [m]
     par: np.ndarray  # (N_SB,)
     idx: np.ndarray  # (N_SI,) int
+    digi: np.ndarray  # (N_DI,) int: the tool body's prm indices (dig_layout DI_MASS…DI_CY)
+    digf: np.ndarray  # (N_DF,) its mass properties and payload centre (DF_PX…DF_CY)
 
 
 class Case(NamedTuple):
@@ -141,7 +143,15 @@ def no_water() -> Water:
 
 def no_seabed() -> Seabed:
     """The Seabed of a run without one (inactive; arrays of the right types, never read)."""
-    return Seabed(0, np.zeros(1), np.zeros(1), np.zeros(S.N_SB), np.zeros(S.N_SI, dtype=np.int64))
+    return Seabed(
+        0,
+        np.zeros(1),
+        np.zeros(1),
+        np.zeros(S.N_SB),
+        np.zeros(S.N_SI, dtype=np.int64),
+        np.zeros(L.N_DI, dtype=np.int64),
+        np.zeros(L.N_DF),
+    )
 
 
 def no_servo(n_cyl: int) -> Servo:

@@ -25,6 +25,15 @@ SI_SLOT = 1  # index of Fx_edge in the external-load vector (Fy_edge next)
 N_SI = 2
 
 # the cut at one instant (Samples.seabed[:, k])
-SEABED_OUT = ("cut_depth", "blade_angle", "shear_angle", "f_h", "f_v", "cut_rate", "mobilised")
-CUT_DEPTH, BLADE_ANGLE, SHEAR_ANGLE, F_H, F_V, CUT_RATE, MOBILISED = range(7)
-N_SEABED_OUT = 7
+SEABED_OUT = (
+    "cut_depth",
+    "blade_angle",
+    "shear_angle",
+    "f_h",
+    "f_v",
+    "cut_rate",
+    "mobilised",
+    "cut_volume",
+)
+CUT_DEPTH, BLADE_ANGLE, SHEAR_ANGLE, F_H, F_V, CUT_RATE, MOBILISED, CUT_VOLUME = range(8)
+N_SEABED_OUT = 8

@@ -8,8 +8,9 @@ dig cycle two more states after them ([W] §2.2–2.3):
     block RATE       their rates dL/dt                   [m/s]
     block P_PISTON   piston-side chamber pressures       [Pa]
     block P_ROD      rod-side chamber pressures          [Pa]
-    travel_index(n)  the vehicle's travel s              [m]    (dig cycles)
-    payload_index(n) the payload area P                  [m²]   (dig cycles)
+    travel_index(n)  the vehicle's travel s              [m]    (dig cycles; 0 in a seabed cut)
+    payload_index(n) the payload area P                  [m²]   (dig cycles), or the bank
+                     volume cut V                        [m³]   (a seabed cut)
 
 and, last, the ``n_el`` elastic coordinates η of the flexible bodies (m or rad) and their
 rates η' (:func:`elastic_start`; none for a rigid machine, whose layout is unchanged).
@@ -27,7 +28,8 @@ LENGTH, RATE, P_PISTON, P_ROD = 0, 1, 2, 3
 """The blocks of ``y``, each ``n`` values long (one per cylinder)."""
 N_BLOCKS = 4
 N_DIG = 2
-"""States a dig cycle adds after the blocks: the travel, then the payload area."""
+"""States a dig cycle (or a seabed cut) adds after the blocks: the travel, then the payload
+area (the volume cut)."""
 
 
 @inline_kernel

@@ -88,6 +88,26 @@ def _tables(model: NumericModel, run: Run) -> tuple[np.ndarray, np.ndarray, np.n
     return np.stack(lt), np.stack(lw), np.stack(ln)
 
 
+def payload_layout(model: NumericModel) -> tuple[np.ndarray, np.ndarray]:
+    """(digi, digf) with what the kernels' payload_parameters needs to merge a payload into
+    the tool body: the prm indices of its mass, inertia and mass centre, and its mass, inertia,
+    mass centre and payload centre (dig_layout DI_MASS…DI_CY, DF_PX…DF_CY); the rest zero. A
+    dig cycle fills in the rest; a seabed cut takes these alone (simulation.seabed_arrays)."""
+    machine, keys = model.machine, list(model.compiled.param_keys)
+    tool = machine.tool
+    body = machine.bodies[tool.body]
+    digi = np.zeros(L.N_DI, dtype=np.int64)
+    digi[L.DI_MASS] = keys.index(("mass", tool.body))
+    digi[L.DI_INERTIA] = keys.index(("inertia", tool.body))
+    digi[L.DI_CX] = keys.index(("cm", tool.body, "x"))
+    digi[L.DI_CY] = keys.index(("cm", tool.body, "y"))
+    digf = np.zeros(L.N_DF)
+    digf[[L.DF_PX, L.DF_PY]] = body.points[tool.payload_centre]
+    digf[[L.DF_MB, L.DF_IB]] = body.mass, body.inertia
+    digf[[L.DF_CX, L.DF_CY]] = body.mass_centre
+    return digi, digf
+
+
 def dig_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> DigArrays:
     """Arrays for a dig run (the run has passed ``check_run``: soil, dig, bucket, vehicle);
     q0 the assembled initial pose (solved here if not given)."""
@@ -124,16 +144,11 @@ def dig_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> D
     dp[C.DP_TRANSFER] = dig.wedge_transfer_time
     dp[C.DP_VMAX] = ops.speed_band[1]
 
-    keys = list(model.compiled.param_keys)
     n = model.n_cyl
     q_dep = list(model.topology.q_dep)
     ext_names = list(model.load_names[1 + n :])
-    digi = np.zeros(L.N_DI, dtype=np.int64)
+    digi, digf = payload_layout(model)
     digi[L.DI_BUCKET] = model.n_ind + q_dep.index(f"th_{tool.body}")
-    digi[L.DI_MASS] = keys.index(("mass", tool.body))
-    digi[L.DI_INERTIA] = keys.index(("inertia", tool.body))
-    digi[L.DI_CX] = keys.index(("cm", tool.body, "x"))
-    digi[L.DI_CY] = keys.index(("cm", tool.body, "y"))
     stops = [  # the roll-back stop: on the tool, closing as the bucket curls (+ rotation)
         k
         for k, s in enumerate(machine.stops.values())
@@ -146,12 +161,7 @@ def dig_arrays(model: NumericModel, run: Run, q0: np.ndarray | None = None) -> D
     digi[L.DI_FY] = ext_names.index("Fy_edge")
     digi[L.DI_MZ] = ext_names.index("Mz_tool")
 
-    body = machine.bodies[tool.body]
-    digf = np.zeros(L.N_DF)
     digf[L.DF_ALPHA0] = math.radians(bucket.edge_angle_deg)
-    digf[[L.DF_PX, L.DF_PY]] = body.points[tool.payload_centre]
-    digf[[L.DF_MB, L.DF_IB]] = body.mass, body.inertia
-    digf[[L.DF_CX, L.DF_CY]] = body.mass_centre
     digf[L.DF_ENDTOL] = END_TOLERANCE
     digf[[L.DF_BAND_LO, L.DF_BAND_HI]] = ops.speed_band
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from loadcalc.analysis.reactions import Reactions, reactions, spin_rates
 from loadcalc.numeric.kernel_args import Case, no_dig
-from loadcalc.numeric.state_layout import P_PISTON, P_ROD, columns, travel_index
+from loadcalc.numeric.state_layout import P_PISTON, P_ROD, columns, payload_index, travel_index
 from loadcalc.simulation.integrate import SimulationError, Solution
 from loadcalc.simulation.prepare import PreparedCase
 
@@ -58,6 +58,7 @@ class TimeHistories:
     # inertia (added mass) and buoyancy, each fx, fy [N] at its end A and mz [N·m] (in water)
     water_members: tuple[str, ...] = ()  # the members' names (machine file), in that order
     seabed: np.ndarray | None = None  # (n, N_SEABED_OUT): the cut (seabed_layout.SEABED_OUT)
+    payload: np.ndarray | None = None  # (n,) a seabed cut's mass in the bucket [kg]
 
 
 def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
@@ -90,6 +91,8 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
         payload = np.zeros(ns)
+        if prepared.run.seabed is not None:  # the bank volume cut, at the bed's density
+            payload = prepared.run.seabed.density * sol.y[:, payload_index(n)]
     else:
         case = Case(
             model.linkage,
@@ -119,8 +122,9 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
     s = k.sample_histories(sol.t, sol.y, qd0, case, throws, exts, payload)
     if not s.assembled:
         raise SimulationError("the linkage left its assembly between output samples")
-    if dig is not None:
+    if dig is not None or prepared.run.seabed is not None:
         _apply_payload(model, s.loads, payload, s.cm_pos, s.cm_acc, s.omega, s.alpha, s.tool_pos)
+    if dig is not None:
         from loadcalc.physics.soil.cutting import DP_RIMPULL, OUT_NAMES
         from loadcalc.simulation.dig import PHASE_NAMES
 
@@ -164,6 +168,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         water=s.water if prepared.run.water is not None else None,
         water_members=tuple(prepared.run.machine.hydrodynamics) if prepared.run.water else (),
         seabed=s.seabed if prepared.run.seabed is not None else None,
+        payload=payload if prepared.run.seabed is not None else None,
     )
 
 

@@ -151,7 +151,7 @@ def simulate(
 
     t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
     t_eval = t_eval[t_eval <= duration]
-    atol = tolerances(n, solver, model.n_el)
+    atol = tolerances(n, solver, model.n_el, dig=run.seabed is not None)
     start = time.perf_counter()
     if solver.method == "NDF":
         try:

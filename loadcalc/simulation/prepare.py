@@ -167,6 +167,7 @@ def prepare(run: Run, model: NumericModel | None = None) -> PreparedCase:
     dig = None
     if run.soil is not None:
         dig = dig_arrays(model, run, q0)
-        y0 = np.concatenate([y0, np.zeros(N_DIG)])  # travel and payload area start at 0
+    if run.soil is not None or run.seabed is not None:
+        y0 = np.concatenate([y0, np.zeros(N_DIG)])  # travel and payload (area, volume) at 0
     y0 = with_elastic(model, y0, q0)
     return PreparedCase(run, model, q0, arrays, path, y0, dig)

@@ -11,6 +11,7 @@ from loadcalc.config.run import Run
 from loadcalc.numeric import seabed_layout as S
 from loadcalc.numeric.kernel_args import Seabed, no_seabed
 from loadcalc.numeric.model import NumericModel
+from loadcalc.simulation.dig_arrays import payload_layout
 
 KINDS = {"sand": 0.0, "clay": 1.0, "rock": 2.0}
 
@@ -53,4 +54,6 @@ def seabed_arrays(model: NumericModel, run: Run) -> Seabed:
     idx[S.SI_THETA] = (*topo.q_ind, *topo.q_dep).index(f"th_{tool.body}")
     idx[S.SI_SLOT] = topo.load_names.index("Fx_edge") - 1 - model.n_cyl
     profile = bed.profile
-    return Seabed(1, np.asarray(profile.x, float), np.asarray(profile.y, float), par, idx)
+    digi, digf = payload_layout(model)
+    x, y = np.asarray(profile.x, float), np.asarray(profile.y, float)
+    return Seabed(1, x, y, par, idx, digi, digf)

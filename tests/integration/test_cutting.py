@@ -61,10 +61,11 @@ def test_the_edge_load_is_miedemas_law_at_the_sampled_cut(name):
 
 
 def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance():
-    """The clay stroke: ∫ w·h_i·v_d·m dt (the cut rate's integral) against the area between
+    """The clay stroke: the volume cut (a state, ∫ w·h_i·v_d·m dt) against the area between
     the level bed and the edge's path, w·∫ h_i |dx| (a second formulation, from the tip's
-    positions), to 1 % (both on 2 ms samples; the mobilisation ramp is below 1 % of the
-    stroke); the reactions balance every body with the cut's force on the edge (1e-9)."""
+    positions), to 1 % (on 2 ms samples; the mobilisation ramp is below 1 % of the stroke);
+    its mass is in the bucket, and the reactions balance every body with the cut's force on
+    the edge and the payload (1e-9)."""
     sim = _sim("backhoe_dig_clay.yaml")
     ch, run = sim.result.channels, sim.loaded.run
     x, h = ch.column("tool.x"), ch.column("seabed.cut_depth")
@@ -72,6 +73,11 @@ def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance():
     volume = ch.column("seabed.cut_volume")[-1]
     assert volume > 1.0  # a cut, m³
     assert volume == pytest.approx(swept, rel=0.01)
+    mass = ch.column("seabed.payload_mass")
+    assert np.allclose(mass, run.seabed.density * ch.column("seabed.cut_volume"), rtol=1e-12)
+    # the payload's weight and inertia are in the accelerations (merged into the bucket) and
+    # in the reactions (the payload channels): were one without it, the bodies would not balance
+    assert np.max(np.abs(ch.column("load.Fy_payload"))) > 0.9 * mass[-1] * run.machine.gravity
     reac = sim.result.histories.reactions
     assert np.max(reac.residual / reac.scale) < 1e-9
     assert any("seabed cutting" in m for m in sim.result.peaks.mechanism)

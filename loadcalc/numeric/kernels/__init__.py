@@ -9,4 +9,4 @@ Role: the compiled right-hand side, integrator and sample loops.
 May import: numeric, physics, core (and the generated names).
 """
 
-SOURCES = ("linkage", "circuit", "loads", "water", "seabed", "servo", "dig", "case", "bdf")
+SOURCES = ("linkage", "circuit", "loads", "water", "servo", "dig", "seabed", "case", "bdf")

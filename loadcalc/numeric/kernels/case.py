@@ -61,10 +61,10 @@ from loadcalc.numeric.kernels.linkage import (
     solve_positions,
 )
 from loadcalc.numeric.kernels.loads import prescribed_loads
-from loadcalc.numeric.kernels.seabed import seabed_loads
+from loadcalc.numeric.kernels.seabed import seabed_loads, seabed_payload
 from loadcalc.numeric.kernels.servo import servo_forces
 from loadcalc.numeric.kernels.water import add_added_mass, complete_inertia, water_loads
-from loadcalc.numeric.seabed_layout import N_SEABED_OUT
+from loadcalc.numeric.seabed_layout import CUT_RATE, CUT_VOLUME, N_SEABED_OUT
 from loadcalc.numeric.state_layout import (
     LENGTH,
     P_PISTON,
@@ -128,8 +128,11 @@ def case_rhs(t, y, qd_guess, case):
     )
     if case.servo.active:
         lam[1 : 1 + n] = servo_forces(t, y, case.servo, case.circuit.fpar)
-    if case.seabed.active:  # the cut's force on the cutting edge (Fx_edge, Fy_edge)
-        lam = seabed_loads(q, u, prm, case.seabed, lam)[0]
+    cut_rate = 0.0
+    if case.seabed.active:  # the cut's force on the edge, the volume cut filling the bucket
+        lam, cut = seabed_loads(q, u, prm, case.seabed, lam)
+        cut_rate = cut[CUT_RATE]
+        prm_s = seabed_payload(prm, y[payload_index(n)], case.seabed)
     mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
     if case.water.active:  # eq W4: the added mass joins the mass matrix
         lam, cm, _ = water_loads(q, u, prm, case.water, lam)
@@ -148,6 +151,9 @@ def case_rhs(t, y, qd_guess, case):
     if DIGGING[phase]:
         dy[travel_index(n)] = o[O_VEHICLE_SPEED]
         dy[payload_index(n)] = o[O_PAYLOAD_RATE]
+    elif case.seabed.active:  # no vehicle; the bank volume cut [m³/s]
+        dy[travel_index(n)] = 0.0
+        dy[payload_index(n)] = cut_rate
     e = elastic_start(y, N_EL)
     for j in range(N_EL):  # η' and η'' of the flexible bodies
         dy[e + j] = y[e + N_EL + j]
@@ -259,8 +265,12 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
             lam[1 : 1 + n] = force
         if case.seabed.active:
             lam, state = seabed_loads(q, u, prm, case.seabed, lam)
+            state[CUT_VOLUME] = y[payload_index(n)]
             cut[s] = state
-        prm_s = payload_parameters(prm, payload[s], digi, digf)
+        if case.seabed.active:  # the cut's volume in the bucket (payload: its mass [kg])
+            prm_s = payload_parameters(prm, payload[s], case.seabed.digi, case.seabed.digf)
+        else:
+            prm_s = payload_parameters(prm, payload[s], digi, digf)
         if case.water.active:  # as case_rhs: eq W4, then the inertia's part in u'
             u, x = dependent_speeds(q, independent(y, RATE, n, N_EL), prm_s)
             mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)

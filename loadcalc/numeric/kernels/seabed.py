@@ -5,11 +5,13 @@ loadcalc.numeric.seabed_layout). The loads go into the edge's channels Fx_edge, 
 import numpy as np
 
 from loadcalc.core.smooth import smoothstep
+from loadcalc.numeric.kernels.dig import payload_parameters
 from loadcalc.numeric.kernels.generated import N_CYL, njit, tool_motion
 from loadcalc.numeric.seabed_layout import (
     BLADE_ANGLE,
     CUT_DEPTH,
     CUT_RATE,
+    CUT_VOLUME,
     F_H,
     F_V,
     MOBILISED,
@@ -33,6 +35,13 @@ from loadcalc.numeric.seabed_layout import (
     SI_THETA,
 )
 from loadcalc.physics.soil.miedema import cavitation_pressure, cutting_forces
+
+
+@njit(cache=True)
+def seabed_payload(prm, volume, seabed):
+    """prm with the bank volume cut so far [m³] (its mass at the bed's saturated density)
+    merged into the tool body (loadcalc.numeric.kernels.dig.payload_parameters)."""
+    return payload_parameters(prm, seabed.par[SB_DENSITY] * volume, seabed.digi, seabed.digf)
 
 
 @njit(cache=True)
@@ -60,6 +69,7 @@ def seabed_loads(q, u, prm, seabed, lam):
     layer's weight its submerged weight, its inertia ρ_s·v_d²."""
     out = lam.copy()
     res = np.zeros(N_SEABED_OUT)
+    res[CUT_VOLUME] = np.nan  # the state's (the caller's): not known here
     p = seabed.par
     tp, tv = tool_motion(q, u, prm)
     x, y = tp[0, 0], tp[0, 1]
