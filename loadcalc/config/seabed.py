@@ -8,7 +8,7 @@ from typing import Literal
 
 from pydantic import Field, PositiveFloat, model_validator
 
-from loadcalc.config.strict import Strict, field_problems
+from loadcalc.config.strict import Strict, field_problems, table_problem
 
 
 class Profile(Strict):
@@ -20,10 +20,9 @@ class Profile(Strict):
 
     @model_validator(mode="after")
     def _table(self) -> Profile:
-        if len(self.y) != len(self.x):
-            raise ValueError(f"y: {len(self.y)} heights for {len(self.x)} positions")
-        if any(b <= a for a, b in zip(self.x, self.x[1:], strict=False)):
-            raise ValueError("x must increase")
+        why = table_problem(self.x, self.y, "x", "y")
+        if why:
+            raise ValueError(why)
         return self
 
 

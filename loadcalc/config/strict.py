@@ -114,3 +114,13 @@ class Strict(BaseModel):
                 text = "; ".join(f"{'.'.join(map(str, loc))}: {why}" for loc, why in problems)
                 raise PydanticCustomError(PLACED, text, {"problems": problems})
         return data
+
+
+def table_problem(keys, values, key_name: str, value_name: str) -> str | None:
+    """Why a table of ``values`` over increasing ``keys`` is malformed (None: it is not): the
+    counts differ or the keys do not increase (a current over depth, a seabed profile)."""
+    if len(values) != len(keys):
+        return f"{value_name}: {len(values)} values for {len(keys)} {key_name} entries"
+    if any(b <= a for a, b in zip(keys, keys[1:], strict=False)):
+        return f"{key_name} must increase"
+    return None

@@ -10,7 +10,7 @@ from typing import Annotated
 
 from pydantic import Field, NonNegativeFloat, PositiveFloat, model_validator
 
-from loadcalc.config.strict import Strict
+from loadcalc.config.strict import Strict, table_problem
 
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 
@@ -69,10 +69,9 @@ class Current(Strict):
 
     @model_validator(mode="after")
     def _table(self) -> Current:
-        if len(self.speed) != len(self.depth):
-            raise ValueError(f"speed: {len(self.speed)} values for {len(self.depth)} depths")
-        if any(b <= a for a, b in zip(self.depth, self.depth[1:], strict=False)):
-            raise ValueError("depth must increase")
+        why = table_problem(self.depth, self.speed, "depth", "speed")
+        if why:
+            raise ValueError(why)
         if any(abs(v) > 10.0 for v in self.speed):
             raise ValueError("speed: a current beyond 10 m/s is not a dredging site")
         return self

@@ -180,15 +180,19 @@ def tool_panels(into, t, position, displacement, phase=None, phase_names=()) -> 
         a.grid(alpha=0.3)
 
 
+def _two_per_row(rows: int, title: str):
+    """A figure of ``rows`` rows of two panels (one row per member), with its title."""
+    fig, axes = plt.subplots(rows, 2, figsize=(9, 2.6 * rows), layout="constrained", squeeze=False)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return fig, axes
+
+
 def member_figure(t: np.ndarray, members: dict[str, dict[str, np.ndarray]], title: str = ""):
     """Per flexible member (a row): the bending moment at each of its points [kN·m] and
     each point's deflection across the chord [mm] over time; ``members[body][point]`` is the
     (n, 2) of (moment [N·m], deflection across [m]) (results.h5 ``/members``)."""
-    fig, axes = plt.subplots(
-        len(members), 2, figsize=(9, 2.6 * len(members)), layout="constrained", squeeze=False
-    )
-    if title:
-        fig.suptitle(title, fontsize=10)
+    fig, axes = _two_per_row(len(members), title)
     for (body, points), (ax, bx) in zip(members.items(), axes, strict=True):
         for point, values in points.items():
             ax.plot(t, values[:, 0] / 1e3, label=point)
@@ -206,11 +210,7 @@ def water_figure(t: np.ndarray, members: dict[str, dict[str, np.ndarray]], title
     """Per hydrodynamic member (a row): the magnitude of its drag, inertia (added mass) and
     buoyancy forces [kN] and the moment of their sum about the member's end A [kN·m] over time;
     ``members[member][part]`` is the (n, 3) of fx, fy [N], mz [N·m] (results.h5 ``/water``)."""
-    fig, axes = plt.subplots(
-        len(members), 2, figsize=(9, 2.6 * len(members)), layout="constrained", squeeze=False
-    )
-    if title:
-        fig.suptitle(title, fontsize=10)
+    fig, axes = _two_per_row(len(members), title)
     for (member, parts), (ax, bx) in zip(members.items(), axes, strict=True):
         for part in ("drag", "inertia", "buoyancy"):
             ax.plot(t, np.hypot(parts[part][:, 0], parts[part][:, 1]) / 1e3, label=part)

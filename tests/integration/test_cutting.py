@@ -102,7 +102,7 @@ def test_cavitating_sand_stalls_the_stroke_at_the_pump_relief_where_clay_goes_th
         ({"water": None}, "seabed.material", "sand is cut water-saturated"),
         ({"seabed.material": "clay"}, "seabed.cohesion", "undrained shear strength"),
         ({"seabed.material": "rock"}, "seabed.specific_energy", "needs its specific energy"),
-        ({"seabed.profile": {"x": [0.0, 1.0], "y": [0.0]}}, "seabed.profile", "heights"),
+        ({"seabed.profile": {"x": [0.0, 1.0], "y": [0.0]}}, "seabed.profile", "1 values for 2 x"),
     ],
 )
 def test_seabed_input_errors_name_the_field(assignments, field, reason):
