@@ -35,6 +35,7 @@ from loadcalc.report.plotting import (
     envelope_figure,
     history_figure,
     member_figure,
+    seabed_figure,
     stall_set_figure,
     water_figure,
     workspace_peaks_figure,
@@ -618,6 +619,7 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     blocks += _history_blocks(results, table, histories, figures, {"run": inputs})
     blocks += _member_blocks(results / RESULTS, figures)
     blocks += _water_blocks(results / RESULTS, figures)
+    blocks += _seabed_blocks(results / RESULTS, figures)
     blocks += [("h2", "Every peak row"), ("table", _every_row(table, "peaks.csv"))]
     return blocks
 
@@ -692,6 +694,43 @@ def _water_blocks(path: Path, figures: Path) -> list[Block]:
     return [
         ("h2", "Water loads"),
         ("table", Table(header, rows, caption)),
+        ("img", Figure(png, alt)),
+    ]
+
+
+def _seabed_blocks(path: Path, figures: Path) -> list[Block]:
+    """A run with a seabed (results.h5 ``/seabed``): the cut's forces, depth and volume over
+    time and a table of its extremes; nothing without one."""
+    with h5py.File(path, "r") as f:
+        if "seabed" not in f:
+            return []
+        t = f["time"][()]
+        cut = {k: f["seabed"][k][()] for k in f["seabed"]}
+    png = figures / "seabed.png"
+    _save(seabed_figure(t, cut, title="seabed cut"), png)
+    rows = [
+        (
+            f"{cut['f_h'].max() / 1e3:.1f}",
+            f"{cut['f_v'].min() / 1e3:.1f} … {cut['f_v'].max() / 1e3:.1f}",
+            f"{cut['cut_depth'].max():.3f}",
+            f"{cut['cut_volume'][-1]:.3f}",
+            f"{cut['payload_mass'][-1]:.0f}",
+        )
+    ]
+    header = (
+        "F_h max [kN]",
+        "F_v [kN]",
+        "cut depth max [m]",
+        "volume cut [m³]",
+        "in the bucket [kg]",
+    )
+    alt = (
+        "The seabed cut's horizontal and vertical forces in kN, its depth in m and the volume "
+        "cut in m³ over time."
+    )
+    return [
+        ("h2", "Seabed cut"),
+        ("table", Table(header, rows, "The cut (docs/cutting.md)")),
         ("img", Figure(png, alt)),
     ]
 

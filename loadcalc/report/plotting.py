@@ -224,6 +224,25 @@ def water_figure(t: np.ndarray, members: dict[str, dict[str, np.ndarray]], title
     return fig
 
 
+def seabed_figure(t: np.ndarray, cut: dict[str, np.ndarray], title: str = ""):
+    """The seabed cut over time (results.h5 ``/seabed``): F_h and F_v [kN]; the cut depth
+    [m] and the volume cut [m³]."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 2.8), layout="constrained")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    ax.plot(t, cut["f_h"] / 1e3, label="F_h (against the cut)")
+    ax.plot(t, cut["f_v"] / 1e3, label="F_v (into the bed)")
+    ax.set_ylabel("force [kN]")
+    ax.legend(fontsize=7, loc="best")
+    bx.plot(t, cut["cut_depth"], label="cut depth h_i [m]")
+    bx.plot(t, cut["cut_volume"], label="volume cut [m³]")
+    bx.legend(fontsize=7, loc="best")
+    for a in (ax, bx):
+        a.set_xlabel("time [s]")
+        a.grid(alpha=0.3)
+    return fig
+
+
 def tool_figure(t, position, displacement, phase=None, phase_names=(), title: str = "") -> Figure:
     """The tool panels (:func:`tool_panels`) as a figure of their own."""
     fig = plt.figure(figsize=(9, _TOOL_HEIGHT), layout="constrained")

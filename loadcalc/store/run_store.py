@@ -16,6 +16,8 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
     /soil/phase (int, attr names), soil loads and states, transitions (dig cycles only)
     /water/<member>/drag, inertia, buoyancy, total (n×3: fx, fy at the member's end A, mz);
           attrs body, point; /water attrs level, density (runs in water only)
+    /seabed/cut_depth, blade_angle, shear_angle, f_h, f_v, cut_rate, mobilised, cut_volume,
+          payload_mass (runs with a seabed only)
     /peaks (compound table: channel, kind, time, value, unit, phase, mechanism, then every
             concurrent channel; attr units: one entry per field)
     root attrs (:func:`write_root_attrs`): loadcalc_version, created_utc, inputs_sha256,
@@ -158,6 +160,7 @@ def fill_results(f: h5py.File, result: CaseResult, config_yaml: str) -> None:
     _write_tool(f, model, ch)
     _write_members(f, model, ch, th)
     _write_water(f, model, result.arrays, ch)
+    _write_seabed(f, ch)
     if th.soil is not None:
         _write_soil(f, th)
     write_peak_table(f, "peaks", peaks, ch)
@@ -394,6 +397,18 @@ def _write_tool(f: h5py.File, model, ch: Channels) -> None:
             "m",
             meaning="length of tracking_error",
         )
+
+
+def _write_seabed(f: h5py.File, ch: Channels) -> None:
+    """``/seabed/<quantity>``: the cut of a run with a seabed (loads.channels.seabed_channels:
+    cut depth, blade and shear angles, F_h, F_v, cut rate, mobilisation, volume cut and its
+    mass in the bucket; docs/cutting.md). Nothing without a seabed."""
+    names = [n for n in ch.names if n.startswith("seabed.")]
+    if not names:
+        return
+    g = f.create_group("seabed")
+    for name in names:
+        _ds(g, name.split(".", 1)[1], ch.column(name), channel_unit(name))
 
 
 def _write_soil(f: h5py.File, th: TimeHistories) -> None:

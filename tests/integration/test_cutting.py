@@ -14,7 +14,11 @@ import pytest
 from loadcalc import api
 from loadcalc.config.loader import load_run
 from loadcalc.core.errors import ConfigError
-from loadcalc.physics.soil.miedema import cavitation_pressure, cutting_forces
+from loadcalc.physics.soil.miedema import (
+    cavitation_pressure,
+    cutting_forces,
+    wetted_blade_height,
+)
 
 RUNS = Path(__file__).parents[2] / "configs" / "runs"
 _done: dict[str, api.Simulation] = {}
@@ -54,7 +58,8 @@ def test_the_edge_load_is_miedemas_law_at_the_sampled_cut(name):
         speed = abs(ch.column("tool.vx")[i])  # along the level bed
         soil = (kind, phi, delta, strength, bed.adhesion, (bed.density - rho_w) * g,
                 bed.density * speed**2)  # fmt: skip
-        law = cutting_forces(alpha, depth, bed.blade_height, bed.cut_width, soil)
+        hb = wetted_blade_height(depth, bed.blade_height, alpha)
+        law = cutting_forces(alpha, depth, hb, bed.cut_width, soil)
         mob = ch.column("seabed.mobilised")[i]
         assert ch.column("seabed.f_h")[i] == pytest.approx(mob * law[0], rel=1e-9)
         assert ch.column("seabed.f_v")[i] == pytest.approx(mob * law[1], rel=1e-9, abs=1e-6)
@@ -81,6 +86,13 @@ def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance():
     reac = sim.result.histories.reactions
     assert np.max(reac.residual / reac.scale) < 1e-9
     assert any("seabed cutting" in m for m in sim.result.peaks.mechanism)
+    # the forces vanish with the cut as the edge leaves the bed (no jump at the last sample)
+    cutting = np.flatnonzero(h > 0.0)
+    last = cutting[-1]
+    assert h[last] < 0.01
+    scale = ch.column("seabed.f_h").max()
+    assert abs(ch.column("seabed.f_h")[last]) < 0.05 * scale
+    assert abs(ch.column("seabed.f_v")[last]) < 0.05 * scale
 
 
 def test_cavitating_sand_stalls_the_stroke_at_the_pump_relief_where_clay_goes_through():

@@ -94,3 +94,16 @@ def test_rock_by_specific_energy_and_no_cut_above_the_surface():
     soil = (2.0, 0.0, 0.0, 5.0e6, 0.0, 0.0, 0.0)
     assert m.cutting_forces(math.radians(50.0), 0.1, 0.5, 3.0, soil) == (1.5e6, 0.0, 0.0)
     assert m.cutting_forces(math.radians(50.0), 0.0, 0.5, 3.0, _clay(1e4)) == (0.0, 0.0, 0.0)
+
+
+def test_every_force_vanishes_with_the_layer_as_the_edge_leaves_the_bed():
+    """Clay with adhesion and cavitating sand: the blade height the layer wets is h_i / sin α
+    at most h_b, so F_h and F_v go to 0 with h_i (no jump as the edge leaves the bed) and are
+    unchanged once the layer is thick enough to wet the whole blade."""
+    alpha, hb = math.radians(50.0), 0.5
+    for soil in (_clay(1e5, 2e4), _sand(30.0, 20.0, p=2e5, gamma=9000.0)):
+        small = [m.cutting_forces(alpha, h, m.wetted_blade_height(h, hb, alpha), W, soil)
+                 for h in (1e-3, 1e-4)]  # fmt: skip
+        assert abs(small[1][0]) < 0.2 * abs(small[0][0]) and abs(small[1][1]) < 1e-3 * 1e5
+        thick = 0.6
+        assert m.wetted_blade_height(thick, hb, alpha) == hb

@@ -34,7 +34,11 @@ from loadcalc.numeric.seabed_layout import (
     SI_SLOT,
     SI_THETA,
 )
-from loadcalc.physics.soil.miedema import cavitation_pressure, cutting_forces
+from loadcalc.physics.soil.miedema import (
+    cavitation_pressure,
+    cutting_forces,
+    wetted_blade_height,
+)
 
 
 @njit(cache=True)
@@ -109,7 +113,8 @@ def seabed_loads(q, u, prm, seabed, lam):
         (p[SB_DENSITY] - rho_w) * g,
         p[SB_DENSITY] * speed * speed,
     )
-    fh, fv, beta = cutting_forces(alpha, hi, p[SB_BLADE], p[SB_WIDTH], soil)
+    hb = wetted_blade_height(hi, p[SB_BLADE], alpha)
+    fh, fv, beta = cutting_forces(alpha, hi, hb, p[SB_WIDTH], soil)
     fh, fv = mob * fh, mob * fv
     nx, ny = -dy, dx  # normal to the bed, turned to point into it
     if ny > 0.0:

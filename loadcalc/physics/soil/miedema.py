@@ -130,6 +130,15 @@ def cutting_forces(
 
 
 @kernel
+def wetted_blade_height(hi: float, hb: float, alpha: float) -> float:
+    """The blade height the layer acts on [m]: the layer's thickness measured along the blade,
+    h_i / sin α, at most the blade's h_b. Miedema takes the whole blade height; a layer that
+    thins to nothing (the edge leaving the bed) then keeps its adhesion and its pore-pressure
+    force on the blade, a jump as the edge leaves; this makes every force vanish with h_i."""
+    return min(hb, hi / math.sin(alpha))
+
+
+@kernel
 def cavitation_pressure(density: float, gravity: float, depth: float) -> float:
     """p_c = ρ_w·g·(z + 10) [Pa]: how far the pore water at water depth z [m] can fall below
     its hydrostatic pressure before it boils (eq M4)."""
