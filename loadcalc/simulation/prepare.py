@@ -58,32 +58,37 @@ def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
 
 
 def assembled(model: NumericModel, lengths) -> np.ndarray:
-    """q at cylinder ``lengths`` [m] on the design pose's branch: Newton from the design pose,
-    checked against continuation along the straight line of lengths from the design pose's
-    (analysis.assembly). Far from the design pose (the dredge's bucket 13 m below the deck)
-    Newton alone can converge on another assembly of the loops (a boom folded down, a
-    four-bar crossed); then the continued pose is the one. Raises AssemblyError when neither
-    assembles. A flexible machine takes Newton's pose (its members' coordinates are not on
-    the line)."""
+    """q at cylinder ``lengths`` [m] on the design pose's branch. Newton from the design pose;
+    far from it (the dredge's bucket 13 m below the deck) Newton can converge on another
+    assembly of the loops (a boom folded down, a four-bar crossed), which shows as the other
+    sign of det(∂Φ/∂q_dep): the branches meet only where it vanishes. Then the pose is
+    continued along the straight line of lengths from the design pose's (analysis.assembly),
+    which stays on its branch. Raises AssemblyError when neither assembles. A flexible
+    machine takes Newton's pose (its members' coordinates are not on the line)."""
+    design = model.design_pose()
     try:
         direct = model.assemble(lengths)
     except AssemblyError:
-        direct = None
         if model.n_el:
             raise
-    if model.n_el:
+        direct = None
+    if model.n_el or (direct is not None and _same_branch(model, direct, design)):
         return direct
-    design = model.design_pose()
     path = np.linspace(design[: model.n_cyl], np.asarray(lengths, float), 50)
     try:
-        continued = assemble_path(model, path, q_start=design)[-1]
+        return assemble_path(model, path, q_start=design)[-1]
     except AssemblyError:
         if direct is None:
             raise
         return direct
-    if direct is not None and np.max(np.abs(direct - continued)) < 1e-6:
-        return direct
-    return continued
+
+
+def _same_branch(model: NumericModel, q: np.ndarray, design: np.ndarray) -> bool:
+    """Is q on the design pose's assembly branch: the same sign of det(∂Φ/∂q_dep)?"""
+    jd_q, jd_design = model.closure(q)[1], model.closure(design)[1]
+    if jd_q.size == 0:  # an open chain: one assembly
+        return True
+    return np.sign(np.linalg.det(jd_q)) == np.sign(np.linalg.det(jd_design))
 
 
 def initial_loads(model: NumericModel, run: Run, q0: np.ndarray) -> np.ndarray | None:

@@ -151,3 +151,24 @@ def test_a_sweep_over_clay_current_and_water_level_runs_through_the_tables(tmp_p
     result = runner.invoke(app, ["export", str(out), "--part", "bucket", "-o", str(target)])
     assert result.exit_code == 0, result.output
     assert "water_bucket" in set(pd.read_csv(target)["point"])
+
+
+def test_a_pose_far_from_the_design_is_assembled_on_the_design_branch():
+    """The dredge's bucket 13 m below the deck: Newton from the design pose converges on
+    another assembly (det ∂Φ/∂q_dep changes sign; the tip lands 12 m off), so the initial pose
+    is continued from the design pose instead, and its tip is where [H]'s chain puts it
+    (analysis.chain, the Denavit–Hartenberg forward kinematics) to 1e-6 m."""
+    from loadcalc.analysis import chain as hchain
+    from loadcalc.analysis.tool_motion import tool_pose
+    from loadcalc.simulation.prepare import assembled, run_model
+
+    run = load_run(RUNS / "backhoe_case1_dig.yaml").run
+    model = run_model(run)
+    chain = hchain.build_chain(run.machine)
+    theta = hchain.inverse(chain, (10.5, -13.0), math.radians(-135.0))
+    lengths = hchain.cylinder_lengths(chain, theta)
+    direct = model.assemble(lengths)
+    assert np.hypot(*(tool_pose(model, direct)[0] - (10.5, -13.0))) > 1.0  # the other branch
+    q = assembled(model, lengths)
+    assert np.allclose(tool_pose(model, q)[0], (10.5, -13.0), atol=1e-6)
+    assert np.allclose(tool_pose(model, q)[0], hchain.forward(chain, theta)[0][:2], atol=1e-6)

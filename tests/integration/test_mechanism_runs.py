@@ -44,7 +44,7 @@ def _known(part: str, machine) -> bool:
     cyl, stops = set(machine.cylinders), set(machine.stops)
     funcs = set(machine.hydraulics.functions)
     w = part.split(" ")
-    if part in ("soil loading", "payload transfer", "static hold", "motion"):
+    if part in ("soil loading", "payload transfer", "static hold", "motion", "seabed cutting"):
         return True
     if w[0] == "relief":
         return len(w) == 4 and w[1] in cyl and w[2] in ("piston", "rod") and w[3] == "port"
