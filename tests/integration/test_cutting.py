@@ -125,10 +125,11 @@ def test_seabed_input_errors_name_the_field(assignments, field, reason):
 
 
 def test_a_sweep_over_clay_current_and_water_level_runs_through_the_tables(tmp_path):
-    """configs/sweeps/dredge_water.yaml through `sweep` (12 cases), read with pandas: the
-    water's and the cut's extremes are rows of the extreme table, the bucket hinge's largest
-    load comes from a stiff-clay case (cohesion 100 kPa: the cut sets it) and is labelled
-    `seabed cutting`, and `export --part bucket` writes its load cases."""
+    """configs/sweeps/dredge_water.yaml through `sweep` (18 cases), read with pandas: the
+    water's and the cut's extremes are rows of the extreme table; the bucket hinge's largest
+    load comes from a sand case, labelled with the stick's stall at the pump relief and the
+    cut; the largest cutting force of the clays comes from the stiff clay; `compare` of the
+    sweep with itself passes and `export --part bucket` writes its load cases."""
     import pandas as pd
     from typer.testing import CliRunner
 
@@ -145,8 +146,15 @@ def test_a_sweep_over_clay_current_and_water_level_runs_through_the_tables(tmp_p
     assert {"seabed.f_h", "water.bucket.resultant", "water.stick.resultant"} <= rows
     j3 = extremes[(extremes["channel"] == "joint.J3.resultant") & (extremes["kind"] == "max")]
     (case,) = j3["case"]
-    assert "seabed.cohesion=100000.0" in cases.loc[case, "parameters"]
-    assert "seabed cutting" in j3["mechanism"].iloc[0]
+    assert "seabed.material=sand" in cases.loc[case, "parameters"]
+    assert {"pump relief stick_cyl", "seabed cutting"} <= set(j3["mechanism"].iloc[0].split(" + "))
+    clays = cases[cases["parameters"].str.contains("material=clay")].index
+    per_case = pd.read_csv(out / "cases.csv")
+    assert len(per_case) == 18 and (per_case["status"] == "done").all()
+    firm = [c for c in clays if "cohesion=50000.0" in cases.loc[c, "parameters"]]
+    assert firm and len(clays) == 12
+    result = runner.invoke(app, ["compare", str(out), str(out)])
+    assert result.exit_code == 0, result.output
     target = tmp_path / "bucket.csv"
     result = runner.invoke(app, ["export", str(out), "--part", "bucket", "-o", str(target)])
     assert result.exit_code == 0, result.output
