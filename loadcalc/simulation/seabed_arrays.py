@@ -11,9 +11,10 @@ from loadcalc.config.run import Run
 from loadcalc.numeric import seabed_layout as S
 from loadcalc.numeric.kernel_args import Seabed, no_seabed
 from loadcalc.numeric.model import NumericModel
+from loadcalc.physics.soil.miedema import CLAY, ROCK, SAND
 from loadcalc.simulation.dig_arrays import payload_layout
 
-KINDS = {"sand": 0.0, "clay": 1.0, "rock": 2.0}
+KINDS = {"sand": SAND, "clay": CLAY, "rock": ROCK}
 
 
 def seabed_arrays(model: NumericModel, run: Run) -> Seabed:

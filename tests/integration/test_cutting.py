@@ -15,6 +15,9 @@ from loadcalc import api
 from loadcalc.config.loader import load_run
 from loadcalc.core.errors import ConfigError
 from loadcalc.physics.soil.miedema import (
+    CLAY,
+    SAND,
+    LayerSoil,
     cavitation_pressure,
     cutting_forces,
     wetted_blade_height,
@@ -44,9 +47,9 @@ def test_the_edge_load_is_miedemas_law_at_the_sampled_cut(name):
     fh, fv = ch.column("seabed.f_h")[on], ch.column("seabed.f_v")[on]
     assert np.allclose(np.hypot(fx, fy), np.hypot(fh, fv), rtol=1e-12)
     assert np.allclose(np.abs(fx), fh, rtol=1e-12) and np.allclose(-fy, fv, rtol=1e-12)
-    kind = {"sand": 0.0, "clay": 1.0}[bed.material]
-    phi = math.radians(bed.friction_angle_deg) if kind == 0.0 else 0.0
-    delta = math.radians(bed.interface_friction_deg) if kind == 0.0 else 0.0
+    kind = {"sand": SAND, "clay": CLAY}[bed.material]
+    phi = math.radians(bed.friction_angle_deg) if kind == SAND else 0.0
+    delta = math.radians(bed.interface_friction_deg) if kind == SAND else 0.0
     rho_w, g = run.water.density, run.machine.gravity
     picks = np.flatnonzero(on)[:: max(1, on.sum() // 25)]
     for i in picks:
@@ -56,8 +59,8 @@ def test_the_edge_load_is_miedemas_law_at_the_sampled_cut(name):
             cavitation_pressure(rho_w, g, run.water.level - y) if kind == 0.0 else bed.cohesion
         )
         speed = abs(ch.column("tool.vx")[i])  # along the level bed
-        soil = (kind, phi, delta, strength, bed.adhesion, (bed.density - rho_w) * g,
-                bed.density * speed**2)  # fmt: skip
+        weight, momentum = (bed.density - rho_w) * g, bed.density * speed**2
+        soil = LayerSoil(kind, phi, delta, strength, bed.adhesion, weight, momentum)
         hb = wetted_blade_height(depth, bed.blade_height, alpha)
         law = cutting_forces(alpha, depth, hb, bed.cut_width, soil)
         mob = ch.column("seabed.mobilised")[i]

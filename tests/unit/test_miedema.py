@@ -15,11 +15,11 @@ W = 1.0  # [m] width
 
 
 def _sand(phi, delta, p=0.0, gamma=0.0, rho_v2=0.0):
-    return (0.0, math.radians(phi), math.radians(delta), p, 0.0, gamma, rho_v2)
+    return m.LayerSoil(m.SAND, math.radians(phi), math.radians(delta), p, 0.0, gamma, rho_v2)
 
 
 def _clay(c, a=0.0):
-    return (1.0, 0.0, 0.0, c, a, 0.0, 0.0)
+    return m.LayerSoil(m.CLAY, 0.0, 0.0, c, a, 0.0, 0.0)
 
 
 @pytest.mark.parametrize(("phi", "delta"), [(30.0, 0.0), (30.0, 15.0), (35.0, 20.0), (25.0, 10.0)])
@@ -81,7 +81,7 @@ def test_the_shear_angle_search_finds_the_least_force_of_a_dense_scan():
     ]
     for alpha, hi, hb, soil in cases:
         fh, _, beta = m.cutting_forces(alpha, hi, hb, W, soil)
-        top = math.pi - alpha - soil[1] - soil[2]
+        top = math.pi - alpha - soil.phi - soil.delta
         scan = np.linspace(1e-3, top - 1e-3, 20001)
         values = [m.horizontal_force(b, alpha, hi, hb, W, soil) for b in scan]
         assert fh <= min(values) * (1 + 1e-9)
@@ -91,7 +91,7 @@ def test_the_shear_angle_search_finds_the_least_force_of_a_dense_scan():
 
 def test_rock_by_specific_energy_and_no_cut_above_the_surface():
     """[H] eq 14: F = E·b·h along the cut; nothing when the edge is not in the bed."""
-    soil = (2.0, 0.0, 0.0, 5.0e6, 0.0, 0.0, 0.0)
+    soil = m.LayerSoil(m.ROCK, 0.0, 0.0, 5.0e6, 0.0, 0.0, 0.0)
     assert m.cutting_forces(math.radians(50.0), 0.1, 0.5, 3.0, soil) == (1.5e6, 0.0, 0.0)
     assert m.cutting_forces(math.radians(50.0), 0.0, 0.5, 3.0, _clay(1e4)) == (0.0, 0.0, 0.0)
 

@@ -35,6 +35,8 @@ from loadcalc.numeric.seabed_layout import (
     SI_THETA,
 )
 from loadcalc.physics.soil.miedema import (
+    SAND,
+    LayerSoil,
     cavitation_pressure,
     cutting_forces,
     wetted_blade_height,
@@ -102,9 +104,9 @@ def seabed_loads(q, u, prm, seabed, lam):
     kind = p[SB_KIND]
     rho_w = p[SB_WATER_DENSITY]
     strength = p[SB_STRENGTH]
-    if kind == 0.0:
+    if kind == SAND:
         strength = cavitation_pressure(rho_w, g, p[SB_WATER_LEVEL] - y)
-    soil = (
+    soil = LayerSoil(
         kind,
         p[SB_PHI],
         p[SB_DELTA],

@@ -32,11 +32,25 @@ Scalar kernels (compiled by numba when present).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from loadcalc.core.jit import kernel
 
 ATMOSPHERE_HEAD = 10.0  # [m] of water: the pressure the pore water can fall by beyond its depth
 GOLDEN = 0.3819660112501051  # 2 − φ_golden
+SAND, CLAY, ROCK = 0.0, 1.0, 2.0  # LayerSoil.kind
+
+
+class LayerSoil(NamedTuple):
+    """What the layer is made of, for one cut (the kernels build one per call)."""
+
+    kind: float  # SAND (fully cavitating), CLAY (flow type) or ROCK (specific energy)
+    phi: float  # internal friction angle φ [rad] (clay: 0)
+    delta: float  # soil–blade friction angle δ [rad] (clay: 0)
+    strength: float  # sand: the cavitation under-pressure p_c; clay: cohesion c; rock: E [Pa]
+    adhesion: float  # clay: adhesion a [Pa]
+    weight: float  # the layer's submerged unit weight γ' [N/m³]
+    momentum: float  # ρ_s·v_c² [Pa]: the layer's momentum flux turning onto the blade
 
 
 @kernel
@@ -69,16 +83,16 @@ def generic_forces(
 def layer_forces(
     beta: float, alpha: float, hi: float, hb: float, width: float, soil
 ) -> tuple[float, float, float, float, float, float]:
-    """The forces on the layer at shear angle β [N]: (W1, W2, G, I, C, A) of eqs M4–M5 for the
-    ``soil`` tuple (kind, φ, δ, p_c or c, a, γ' [N/m³], ρ·v_c² [Pa]): kind 0 sand fully
-    cavitating (p_c the under-pressure [Pa]), 1 clay (c, a [Pa]). G = γ'·w·h_i²·(cot β +
-    cot α)/2, the layer between the shear plane and the blade below the cut surface;
-    I = ρ·v_c²·w·h_i·sin α / sin(α + β), the momentum the layer gains turning onto the blade."""
-    kind, p, a = soil[0], soil[3], soil[4]
+    """The forces on the layer at shear angle β [N]: (W1, W2, G, I, C, A) of eqs M4–M5 for a
+    :class:`LayerSoil`: sand fully cavitating (W1, W2 from the under-pressure p_c), clay (C, A
+    from c and a). G = γ'·w·h_i²·(cot β + cot α)/2, the layer between the shear plane and the
+    blade below the cut surface; I = ρ·v_c²·w·h_i·sin α / sin(α + β), the momentum the layer
+    gains turning onto the blade."""
+    p, a = soil.strength, soil.adhesion
     sb, sa = math.sin(beta), math.sin(alpha)
-    g = soil[5] * width * hi * hi * (math.cos(beta) / sb + math.cos(alpha) / sa) / 2.0
-    inertia = soil[6] * width * hi * sa / math.sin(alpha + beta)
-    if kind == 0:
+    g = soil.weight * width * hi * hi * (math.cos(beta) / sb + math.cos(alpha) / sa) / 2.0
+    inertia = soil.momentum * width * hi * sa / math.sin(alpha + beta)
+    if soil.kind == SAND:
         return p * hi * width / sb, p * hb * width / sa, g, inertia, 0.0, 0.0
     return 0.0, 0.0, g, inertia, p * hi * width / sb, a * hb * width / sa
 
@@ -87,7 +101,7 @@ def layer_forces(
 def horizontal_force(beta: float, alpha: float, hi: float, hb: float, width: float, soil) -> float:
     """F_h [N] at shear angle β (eq M2 with the layer forces of :func:`layer_forces`)."""
     w1, w2, g, inertia, c, a = layer_forces(beta, alpha, hi, hb, width, soil)
-    return generic_forces(alpha, beta, soil[1], soil[2], w1, w2, g, inertia, c, a)[0]
+    return generic_forces(alpha, beta, soil.phi, soil.delta, w1, w2, g, inertia, c, a)[0]
 
 
 @kernel
@@ -95,7 +109,7 @@ def shear_angle(alpha: float, hi: float, hb: float, width: float, soil) -> float
     """The shear angle β [rad] of least F_h, by golden-section search over the admissible
     (0, π − α − δ − φ) (where the denominator of M1 stays positive), to 1e-10 rad: F_h is
     stationary there, so its error is of second order."""
-    lo, hi_b = 1e-3, math.pi - alpha - soil[1] - soil[2] - 1e-3
+    lo, hi_b = 1e-3, math.pi - alpha - soil.phi - soil.delta - 1e-3
     x1 = lo + GOLDEN * (hi_b - lo)
     x2 = hi_b - GOLDEN * (hi_b - lo)
     f1 = horizontal_force(x1, alpha, hi, hb, width, soil)
@@ -117,15 +131,15 @@ def cutting_forces(
     alpha: float, hi: float, hb: float, width: float, soil
 ) -> tuple[float, float, float]:
     """(F_h, F_v, β) [N, N, rad] of a cut of thickness ``hi`` [m] with a blade of height ``hb``
-    and ``width`` [m] at blade angle ``alpha`` [rad] (eqs M1–M5, β of least F_h). ``soil``
-    kind 2 is rock by specific energy (M6: soil[3] = E [Pa], F_v = 0, β undefined: 0)."""
+    and ``width`` [m] at blade angle ``alpha`` [rad] (eqs M1–M5, β of least F_h) in a
+    :class:`LayerSoil`; rock by specific energy (M6: F_h = E·h_i·w, F_v = 0, β undefined: 0)."""
     if hi <= 0.0:
         return 0.0, 0.0, 0.0
-    if soil[0] == 2:
-        return soil[3] * hi * width, 0.0, 0.0
+    if soil.kind == ROCK:
+        return soil.strength * hi * width, 0.0, 0.0
     beta = shear_angle(alpha, hi, hb, width, soil)
     w1, w2, g, inertia, c, a = layer_forces(beta, alpha, hi, hb, width, soil)
-    fh, fv = generic_forces(alpha, beta, soil[1], soil[2], w1, w2, g, inertia, c, a)
+    fh, fv = generic_forces(alpha, beta, soil.phi, soil.delta, w1, w2, g, inertia, c, a)
     return fh, fv, beta
 
 
