@@ -1,5 +1,6 @@
 """Assembly of the linkage: poses at given cylinder lengths by continuation along a path
-(each pose warm-starts the next, the step halved when Newton fails), the machine's named
+(each pose warm-starts the next, the step halved when Newton fails), a pose on the design
+pose's assembly branch, the machine's named
 poses, point positions and velocities, the constraint Jacobian's conditioning. Lengths in m,
 angles in rad."""
 
@@ -25,6 +26,40 @@ def assemble_path(model: NumericModel, lengths: np.ndarray, q_start=None, max_ha
         q = reach_lengths(model, q, target, max_halvings)
         out[k] = q
     return out
+
+
+def assemble_on_design_branch(model: NumericModel, lengths) -> np.ndarray:
+    """q at cylinder ``lengths`` [m] on the design pose's branch. Newton from the design pose;
+    far from it (the dredge's bucket 13 m below the deck) Newton can converge on another
+    assembly of the loops (a boom folded down, a four-bar crossed), which shows as the other
+    sign of det(∂Φ/∂q_dep): the branches meet only where it vanishes. Then the pose is
+    continued along the straight line of lengths from the design pose's (analysis.assembly),
+    which stays on its branch. Raises AssemblyError when neither assembles. A flexible
+    machine takes Newton's pose (its members' coordinates are not on the line)."""
+    design = model.design_pose()
+    try:
+        direct = model.assemble(lengths)
+    except AssemblyError:
+        if model.n_el:
+            raise
+        direct = None
+    if model.n_el or (direct is not None and _same_branch(model, direct, design)):
+        return direct
+    path = np.linspace(design[: model.n_cyl], np.asarray(lengths, float), 50)
+    try:
+        return assemble_path(model, path, q_start=design)[-1]
+    except AssemblyError:
+        if direct is None:
+            raise
+        return direct
+
+
+def _same_branch(model: NumericModel, q: np.ndarray, design: np.ndarray) -> bool:
+    """Is q on the design pose's assembly branch: the same sign of det(∂Φ/∂q_dep)?"""
+    jd_q, jd_design = model.closure(q)[1], model.closure(design)[1]
+    if jd_q.size == 0:  # an open chain: one assembly
+        return True
+    return np.sign(np.linalg.det(jd_q)) == np.sign(np.linalg.det(jd_design))
 
 
 def start_pose(model: NumericModel, q_start):

@@ -9,9 +9,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from loadcalc.analysis.assembly import assemble_path
+from loadcalc.analysis.assembly import assemble_on_design_branch
 from loadcalc.config.run import Run
-from loadcalc.core.errors import AssemblyError, LoadcalcError
+from loadcalc.core.errors import LoadcalcError
 from loadcalc.mechanics.stop_geometry import relative_rotation
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.state_layout import LENGTH, N_DIG, P_PISTON, P_ROD, RATE, columns, size
@@ -51,44 +51,10 @@ def initial_pose(model: NumericModel, run: Run) -> np.ndarray:
     """q at the run's initial cylinder lengths (of a flexible machine, with its members at rest
     under gravity and the loads at t = 0: elastic_equilibrium)."""
     lengths = [run.initial_pose[c] for c in model.topology.cylinders]
-    q = assembled(model, lengths)
+    q = assemble_on_design_branch(model, lengths)
     if model.n_el:
         q = elastic_equilibrium(model, lengths, initial_loads(model, run, q))
     return q
-
-
-def assembled(model: NumericModel, lengths) -> np.ndarray:
-    """q at cylinder ``lengths`` [m] on the design pose's branch. Newton from the design pose;
-    far from it (the dredge's bucket 13 m below the deck) Newton can converge on another
-    assembly of the loops (a boom folded down, a four-bar crossed), which shows as the other
-    sign of det(∂Φ/∂q_dep): the branches meet only where it vanishes. Then the pose is
-    continued along the straight line of lengths from the design pose's (analysis.assembly),
-    which stays on its branch. Raises AssemblyError when neither assembles. A flexible
-    machine takes Newton's pose (its members' coordinates are not on the line)."""
-    design = model.design_pose()
-    try:
-        direct = model.assemble(lengths)
-    except AssemblyError:
-        if model.n_el:
-            raise
-        direct = None
-    if model.n_el or (direct is not None and _same_branch(model, direct, design)):
-        return direct
-    path = np.linspace(design[: model.n_cyl], np.asarray(lengths, float), 50)
-    try:
-        return assemble_path(model, path, q_start=design)[-1]
-    except AssemblyError:
-        if direct is None:
-            raise
-        return direct
-
-
-def _same_branch(model: NumericModel, q: np.ndarray, design: np.ndarray) -> bool:
-    """Is q on the design pose's assembly branch: the same sign of det(∂Φ/∂q_dep)?"""
-    jd_q, jd_design = model.closure(q)[1], model.closure(design)[1]
-    if jd_q.size == 0:  # an open chain: one assembly
-        return True
-    return np.sign(np.linalg.det(jd_q)) == np.sign(np.linalg.det(jd_design))
 
 
 def initial_loads(model: NumericModel, run: Run, q0: np.ndarray) -> np.ndarray | None:

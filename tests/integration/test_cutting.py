@@ -68,7 +68,7 @@ def test_the_edge_load_is_miedemas_law_at_the_sampled_cut(name):
         assert ch.column("seabed.f_v")[i] == pytest.approx(mob * law[1], rel=1e-9, abs=1e-6)
 
 
-def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance():
+def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance(tmp_path):
     """The clay stroke: the volume cut (a state, ∫ w·h_i·v_d·m dt) against the area between
     the level bed and the edge's path, w·∫ h_i |dx| (a second formulation, from the tip's
     positions), to 1 % (on 2 ms samples; the mobilisation ramp is below 1 % of the stroke);
@@ -89,6 +89,12 @@ def test_the_volume_cut_is_the_area_swept_below_the_bed_and_the_pins_balance():
     reac = sim.result.histories.reactions
     assert np.max(reac.residual / reac.scale) < 1e-9
     assert any("seabed cutting" in m for m in sim.result.peaks.mechanism)
+    import h5py  # results.h5 /seabed as a user reads it
+
+    out = sim.save(tmp_path / "out")
+    with h5py.File(out / "results.h5", "r") as f:
+        assert f["seabed/cut_volume"][-1] == pytest.approx(volume, rel=1e-12)
+        assert f["seabed/f_h"].attrs["units"] == "N"
     # the forces vanish with the cut as the edge leaves the bed (no jump at the last sample)
     cutting = np.flatnonzero(h > 0.0)
     last = cutting[-1]
@@ -170,8 +176,9 @@ def test_a_pose_far_from_the_design_is_assembled_on_the_design_branch():
     is continued from the design pose instead, and its tip is where [H]'s chain puts it
     (analysis.chain, the Denavit–Hartenberg forward kinematics) to 1e-6 m."""
     from loadcalc.analysis import chain as hchain
+    from loadcalc.analysis.assembly import assemble_on_design_branch
     from loadcalc.analysis.tool_motion import tool_pose
-    from loadcalc.simulation.prepare import assembled, run_model
+    from loadcalc.simulation.prepare import run_model
 
     run = load_run(RUNS / "backhoe_case1_dig.yaml").run
     model = run_model(run)
@@ -180,6 +187,6 @@ def test_a_pose_far_from_the_design_is_assembled_on_the_design_branch():
     lengths = hchain.cylinder_lengths(chain, theta)
     direct = model.assemble(lengths)
     assert np.hypot(*(tool_pose(model, direct)[0] - (10.5, -13.0))) > 1.0  # the other branch
-    q = assembled(model, lengths)
+    q = assemble_on_design_branch(model, lengths)
     assert np.allclose(tool_pose(model, q)[0], (10.5, -13.0), atol=1e-6)
     assert np.allclose(tool_pose(model, q)[0], hchain.forward(chain, theta)[0][:2], atol=1e-6)

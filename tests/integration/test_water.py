@@ -162,6 +162,14 @@ def test_the_dredge_in_water_starts_at_rest_and_its_free_bodies_close(tmp_path):
     assert ch.column("water.bucket.buoyancy.fy")[0] == pytest.approx(RHO * G * 1.66, rel=1e-12)
     assert "hydrodynamic bucket" in " ".join(result.labels.mechanism)
     out = sim.save(tmp_path / "out")
+    import h5py  # results.h5 as a user reads it: the parts sum to the member's load channels
+
+    with h5py.File(out / "results.h5", "r") as f:
+        g = f["water/bucket"]
+        total = g["drag"][()] + g["inertia"][()] + g["buoyancy"][()]
+        assert np.allclose(total, g["total"][()], rtol=0, atol=1e-6)
+        assert np.allclose(total[:, 0], f["loads/Fx_water_bucket"][()], rtol=0, atol=1e-6)
+        assert f["water"].attrs["level"] == -1.5 and g.attrs["point"] == "J3"
     for part in ("bucket", "stick"):
         table = _exported(out, part, tmp_path)
         assert f"water_{part}" in set(table["point"])
