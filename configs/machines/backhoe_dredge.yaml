@@ -6,8 +6,12 @@
 #
 # FIXED BASE: the pontoon is held on its spuds, as [H] assumes for its cases, so the upper
 # structure is the inertial frame (`ground`: the boom foot pin J1 and the boom cylinders' base
-# pin J7). Pontoon heave, roll and the spuds' compliance are not modelled; neither is swing
-# (loadcalc is planar: the working plane only, [H]'s "reduced" chain).
+# pin J7). Pontoon heave, roll and the spuds' compliance are not modelled. Swing ([H] case 4)
+# is the `swing:` section: the working plane on a turntable about the vertical through the
+# slewing centre, with a hydraulic drive; runs slew only with `swing: true` (docs/swing.md).
+# out_of_plane_inertia (swing only): a box L long, h deep in the plane, w wide across it, about
+# its line m·(h² + w²)/12 and across it inertia − m·h²/12 + m·w²/12, turned to the line's angle
+# at the design pose (illustrative dimensions stated per body).
 #
 # ILLUSTRATIVE GEOMETRY AND MASSES: not a manufacturer's design. Boom and stick lengths are [H]'s;
 # everything else is chosen for a 12 m³ class dredge bucket and stated below. Pin layout:
@@ -33,6 +37,7 @@ bodies:                           # points in the body frame = ground coordinate
   boom:                            # J1 foot, J2 stick pin (12 m from J1, [H]), J8 boom-cylinder eyes, J9 stick-cylinder base
     mass: 28000.0                  # [kg] illustrative: a 12 m box boom of a 200–250 t class machine
     inertia: 300000.0              # about the mass centre [kg·m²] ≈ m·(L² + h²)/12, 12 m × 1.5 m, tapered
+    out_of_plane_inertia: [80985.0, 225735.0, -125357.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: 12 m × 1.5 m deep × 1.2 m wide, line at 30°
     mass_centre: [6.5997, 7.2330]   # [m] 5.6 m along J1→J2, 0.5 m above the line (banana boom)
     points:
       J1: [2.0000, 4.0000]
@@ -42,6 +47,7 @@ bodies:                           # points in the body frame = ground coordinate
   stick:                           # J2 boom pin, J3 bucket hinge (8.5 m, [H]), J10 stick top, J11 bucket-cylinder base, J4 rocker pivot
     mass: 14000.0                  # [kg] illustrative
     inertia: 120000.0              # about the mass centre [kg·m²] ≈ m·L²/12, 10.8 m overall
+    out_of_plane_inertia: [119487.0, 2847.0, 0.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: 10.8 × 1.2 × 1.0 m, line vertical
     mass_centre: [12.7423, 6.8000]   # [m] 3.2 m along J2→J3, 0.35 m to the top side
     points:
       J2: [12.3923, 10.0000]
@@ -52,6 +58,7 @@ bodies:                           # points in the body frame = ground coordinate
   rocker:                          # side link of the bucket four-bar: J4 on the stick, J5 H-link and bucket-cylinder eye
     mass: 1200.0                   # [kg] illustrative: two plates and bosses, 1.2 m
     inertia: 180.0                 # about the mass centre [kg·m²] ≈ m·L²/12 + bosses
+    out_of_plane_inertia: [109.0, 271.0, -5.9]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: two plates 1.0 m apart
     mass_centre: [13.3219, 2.4018]   # [m] mid-way J4–J5
     points:
       J4: [12.7223, 2.3800]
@@ -59,6 +66,7 @@ bodies:                           # points in the body frame = ground coordinate
   h_link:                          # H-link: J5 rocker, J6 bucket
     mass: 1600.0                   # [kg] illustrative
     inertia: 300.0                 # about the mass centre [kg·m²]
+    out_of_plane_inertia: [306.0, 261.0, -136.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: two plates 1.0 m apart
     mass_centre: [13.4687, 1.8899]   # [m] mid-way J5–J6
     points:
       J5: [13.9215, 2.4237]
@@ -66,6 +74,7 @@ bodies:                           # points in the body frame = ground coordinate
   bucket:                          # J3 hinge, J6 H-link ears (0.64 m from J3), P3 tooth tip (2.9 m from J3), payload
     mass: 13000.0                  # [kg] illustrative: 12 m³ dredging bucket with teeth
     inertia: 18000.0               # about the mass centre [kg·m²] ≈ m·(2.9² + 2.5²)/12
+    out_of_plane_inertia: [22024.0, 18163.0, -1115.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: 2.9 × 2.5 m in the plane, 3.2 m wide
     mass_centre: [12.7061, -0.0335]   # [m] 1.4 m along J3→P3, 0.7 m to the back
     points:
       J3: [12.3923, 1.5000]
@@ -141,6 +150,17 @@ cylinders:
       cushion_entry: 0.050         # [m]
       cushion_area_piston: 7.52e-6   # [m²]
       cushion_area_rod: 1.74e-6      # [m²]
+swing:                            # the turntable ([H] case 4); a run slews with `swing: true`
+  axis_x: 0.0                     # [m] the slewing centre, the frame origin
+  upper_inertia: 2.5e6            # [kg·m²] illustrative: house, engine, counterweight, ~120 t at 4.5 m
+  motor:                          # illustrative: 4 motors × 0.50 L/rev through 180:1 to the ring
+    displacement: 0.0573          # [m³/rad] = 4 × 0.50e-3 × 180 / 2π: 1.79 MN·m at the 31.4 MPa relief
+    dead_volume_a: 0.025          # [m³] the motors' A sides, manifold and hoses
+    dead_volume_b: 0.025          # [m³]: β·D²·(1/V_A + 1/V_B) = 3.9e8 N·m/rad at β = 1.5 GPa
+    valve_throw: [0.0, 0.1, 1.0]  # [-]
+    valve_area: [0.0, 2.0e-5, 3.3e-4]   # [m²]: 0.30 rad/s (17 L/s) at the 2.5 MPa margin
+    port_relief_pressure: 3.14e7  # [Pa] the lines' reliefs
+    friction: {coulomb: 20000.0, viscous: 2.0e5}   # [N·m], [N·m·s/rad] slew ring and motors, illustrative
 tool:
   body: bucket
   hinge_joint: J3

@@ -10,6 +10,7 @@ import re
 from difflib import get_close_matches
 from typing import Any
 
+from loadcalc.config.swing import SWING_FUNCTION
 from loadcalc.core.errors import Issue
 
 GROUND = "ground"
@@ -292,6 +293,8 @@ def check_run(run, files: dict[str, str]) -> list[Issue]:
         functions: list[str] = []
     else:
         functions = list(machine.hydraulics.functions)
+    if run.swing and machine.swing is not None and machine.swing.motor is not None:
+        functions.append(SWING_FUNCTION)
     levers = [f"levers.{k}" for k in run.operator.levers]
     if run.operator.dig is not None:
         dig = run.operator.dig
@@ -300,7 +303,16 @@ def check_run(run, files: dict[str, str]) -> list[Issue]:
         levers += [f"dig.band_gain.{k}" for k in dig.band_gain]
     for where in levers:
         lever = where.rsplit(".", 1)[1]
-        if functions and lever not in functions:
+        if lever == SWING_FUNCTION and SWING_FUNCTION not in functions:
+            issues.append(
+                Issue(
+                    operator_file,
+                    where,
+                    "the swing lever needs a run that swings (swing: true) on a machine with a "
+                    "swing motor",
+                )
+            )
+        elif functions and lever not in functions:
             issues.append(
                 Issue(
                     operator_file,

@@ -24,6 +24,7 @@ from pydantic import (
 
 from loadcalc.config.circuit import EndStop, Friction, Hydraulics
 from loadcalc.config.strict import Strict, field_problems
+from loadcalc.config.swing import Swing
 from loadcalc.config.water import HydroMember
 
 Vec2 = Annotated[tuple[float, float], Field(description="planar coordinates (x, y) [m]")]
@@ -95,9 +96,26 @@ class Body(Strict):
     flexible: FlexibleMember | None = Field(
         default=None, description="the body's member bends (none: rigid)"
     )
+    out_of_plane_inertia: tuple[NonNegativeFloat, NonNegativeFloat, float] | None = Field(
+        default=None,
+        description="(I_xx, I_yy, I_xy): the inertia tensor's in-plane components about the "
+        "mass centre, on axes parallel to the body frame's x and y [kg·m²] (I_xy = −∫x·y dm); "
+        "needed when a run swings: the body's yaw inertia follows its angle (docs/swing.md "
+        "eq S1)",
+    )
 
     @model_validator(mode="after")
     def _member(self) -> Body:
+        if self.out_of_plane_inertia is not None:
+            ixx, iyy, ixy = self.out_of_plane_inertia
+            mean, half = 0.5 * (ixx + iyy), math.hypot(0.5 * (ixx - iyy), ixy)
+            low, high, izz = mean - half, mean + half, self.inertia
+            if low < 0.0 or izz > low + high or high > low + izz:
+                raise ValueError(
+                    f"out_of_plane_inertia: principal moments {low:.4g}, {high:.4g} with "
+                    f"inertia {izz:.4g} kg·m² are not a body's (each at most the sum of the "
+                    "other two, none negative)"
+                )
         f = self.flexible
         if f is None:
             return self
@@ -424,6 +442,10 @@ class Machine(Strict):
     hydrodynamics: dict[Name, HydroMember] = Field(
         default_factory=dict,
         description="slender members that feel the water of a run with ``water`` (docs/water.md)",
+    )
+    swing: Swing | None = Field(
+        default=None,
+        description="the turntable and its drive (docs/swing.md); a run slews with ``swing: true``",
     )
     poses: dict[Name, dict[Name, PositiveFloat]] = Field(
         default_factory=dict,

@@ -86,6 +86,12 @@ class PrescribedLoad(Strict):
     mz: tuple[float, ...] | None = Field(
         default=None, description="moment on the body, counter-clockwise [N·m]"
     )
+    lateral: tuple[float, ...] | None = Field(
+        default=None,
+        description="force across the working plane at the point, positive to the left of an "
+        "operator looking forward (the way a positive slew moves the tip), turning with the "
+        "turntable [N]; a run that swings only (docs/swing.md)",
+    )
 
     @model_validator(mode="after")
     def _table(self) -> PrescribedLoad:
@@ -94,9 +100,9 @@ class PrescribedLoad(Strict):
             raise ValueError("time: needs one breakpoint at least")
         if any(b <= a for a, b in zip(self.time, self.time[1:], strict=False)):
             raise ValueError("time must increase")
-        if self.fx is None and self.fy is None and self.mz is None:
-            raise ValueError("give fx, fy or mz (a table of values at the breakpoints)")
-        for name in ("fx", "fy", "mz"):
+        if all(v is None for v in (self.fx, self.fy, self.mz, self.lateral)):
+            raise ValueError("give fx, fy, mz or lateral (a table of values at the breakpoints)")
+        for name in ("fx", "fy", "mz", "lateral"):
             values = getattr(self, name)
             if values is not None and len(values) != n:
                 raise ValueError(f"{name}: {len(values)} values for {n} breakpoints of time")
@@ -187,6 +193,11 @@ class Run(Strict):
         default=None,
         description="the seabed the tool's cutting edge cuts (docs/cutting.md); none: no cut",
     )
+    swing: bool = Field(
+        default=False,
+        description="true: the working plane slews on the machine's turntable, driven by its "
+        "swing motor (machine `swing:`, docs/swing.md); false: the swing brake holds it",
+    )
     output_dir: str = Field(default="out", description="where results go (relative to run file)")
     limits: Limits = Field(default_factory=Limits, description="resource bounds (docs/errors.md)")
 
@@ -266,12 +277,46 @@ class Run(Strict):
                     f"'{member.body}' is flexible: water loads act on rigid bodies only "
                     "(docs/water.md)"
                 )
+        problems += self._swing_problems()
         for name in self.loads:
             if name.startswith(WATER_PREFIX) and self.water is not None:
                 problems.append(f"loads.{name}: names starting '{WATER_PREFIX}' are the water's")
         if problems:
             raise field_problems(problems)
         return self
+
+    def _swing_problems(self) -> list[str]:
+        """What a run that swings (or carries a lateral load) lacks."""
+        problems = [
+            f"loads.{name}.lateral: a load across the working plane needs a run that swings "
+            "(swing: true); with the swing braked the planar model has nothing to carry it"
+            for name, load in self.loads.items()
+            if load.lateral is not None and not self.swing
+        ]
+        if not self.swing:
+            return problems
+        machine = self.machine
+        if machine.swing is None:
+            return [*problems, "swing: the machine has no swing section (turntable and drive)"]
+        for name, body in machine.bodies.items():
+            if body.out_of_plane_inertia is None:
+                problems.append(
+                    f"machine.bodies.{name}.out_of_plane_inertia: missing; a run that swings "
+                    "needs every body's (I_xx, I_yy, I_xy) for its yaw inertia"
+                )
+            if body.flexible is not None:
+                problems.append(
+                    f"machine.bodies.{name}.flexible: a run that swings takes a rigid machine "
+                    "(docs/swing.md)"
+                )
+        if self.water is not None:
+            problems.append(
+                "water: a run that swings is dry: the water's loads across the working plane "
+                "are not modelled (docs/swing.md)"
+            )
+        if self.operator.servo is not None:
+            problems.append("swing: a servo operator drives the cylinders only; use levers")
+        return problems
 
     def load_points(self) -> tuple[tuple[str, str, str], ...]:
         """(name, body, point) of every prescribed load and, in water, of every hydrodynamic

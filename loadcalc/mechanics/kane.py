@@ -68,6 +68,7 @@ class SymbolicModel:
     frame_acc: sm.Matrix | None = None  # (2·n_frame, 1): the origin's acceleration at u' = 0
     frame_pos: sm.Matrix | None = None  # (2·n_frame, 1): the origin's position
     wet_theta: tuple = ()  # per wet body (after the flexible ones' frames) its angle's q index
+    cm_x_jac: sm.Matrix | None = None  # (n_body, n_q): ∂x_c/∂q, the mass centres' x (swing)
 
 
 @dataclass(frozen=True)
@@ -547,6 +548,7 @@ def derive(topo: Topology) -> SymbolicModel:
         frame_acc=frame.acc.xreplace(plain),
         frame_pos=frame.pos.xreplace(plain),
         wet_theta=wet_theta,
+        cm_x_jac=sm.Matrix([p(r[0]) for r in cm_pos]).jacobian(qs),
     )
 
 

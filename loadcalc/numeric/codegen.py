@@ -52,7 +52,7 @@ WET_THETA = np.array({wet_theta}, dtype=np.int64)
 
 
 KERNELS = "loadcalc.numeric.kernels"  # hand-written kernels spliced after the generated code
-VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha", "ao", "op"})
+VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha", "ao", "op", "xc"})
 
 
 class _Printer(PythonCodePrinter):
@@ -182,6 +182,13 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
             "tool_motion",
             [("q", q), ("u", u), ("prm", model.params)],
             [("tool_pos", _pairs(model.tool_pos)), ("tool_vel", _pairs(model.tool_vel))],
+        )
+    )
+    parts.append(
+        function_source(
+            "mass_centre_x",
+            [("q", q), ("prm", model.params)],
+            [("xc", _col([a for a, _ in model.cm_pos])), ("jxc", model.cm_x_jac)],
         )
     )
     parts.extend(kernel_source(name) for name in kernel_names())

@@ -13,6 +13,7 @@ import numpy as np
 
 from loadcalc.numeric import dig_layout as L
 from loadcalc.numeric import seabed_layout as S
+from loadcalc.numeric import swing_layout as SW
 from loadcalc.numeric import water_layout as W
 from loadcalc.physics.soil import cutting as C
 
@@ -108,6 +109,26 @@ class Seabed(NamedTuple):
     digf: np.ndarray  # (N_DF,) its mass properties and payload centre (DF_PX…DF_CY)
 
 
+class Swing(NamedTuple):
+    """The turntable, its motor and the lateral loads of a run that swings (columns:
+    swing_layout SW_*); ``active`` 0: the swing braked, the plane fixed."""
+
+    active: int
+    par: np.ndarray  # (N_SW,)
+    mass: np.ndarray  # (n_body,) every body's mass [kg] (a cylinder's × count)
+    tensor: np.ndarray  # (n_body, 3) I_xx, I_yy, I_xy about the mass centre, body axes [kg·m²]
+    angle: np.ndarray  # (n_body,) int: q index of the body's frame angle
+    valve_throw: np.ndarray  # (k,) the swing valve's area table: throw [-]
+    valve_area: np.ndarray  # (k,) [m²]
+    lever_time: np.ndarray  # (k,) the swing lever [s]
+    lever_throw: np.ndarray  # (k,) [-]
+    lever_n: int  # its length (0: closed)
+    lat_time: np.ndarray  # (m, k) the lateral loads' tables [s]
+    lat_value: np.ndarray  # (m, k) [N], + to the left
+    lat_n: np.ndarray  # (m,) int: table lengths
+    lat_tool: np.ndarray  # (m,) int: the row of the load's point in the tool points
+
+
 class Case(NamedTuple):
     """Everything a right-hand side needs besides the time, the state and the warm start."""
 
@@ -120,6 +141,7 @@ class Case(NamedTuple):
     servo: Servo  # the cylinders' forces when active (loadcalc.numeric.kernels.servo)
     water: Water  # the water loads when active (loadcalc.numeric.kernels.water)
     seabed: Seabed  # the cut's loads when active (loadcalc.numeric.kernels.seabed)
+    swing: Swing  # the slew when active (loadcalc.numeric.kernels.swing)
 
 
 def no_loads() -> Prescribed:
@@ -151,6 +173,28 @@ def no_seabed() -> Seabed:
         np.zeros(S.N_SI, dtype=np.int64),
         np.zeros(L.N_DI, dtype=np.int64),
         np.zeros(L.N_DF),
+    )
+
+
+def no_swing() -> Swing:
+    """The Swing of a run whose swing is braked (inactive; arrays of the right types)."""
+    i = np.zeros(0, dtype=np.int64)
+    z = np.zeros(2)
+    return Swing(
+        0,
+        np.zeros(SW.N_SW),
+        np.zeros(0),
+        np.zeros((0, 3)),
+        i,
+        z,
+        z,
+        z,
+        z,
+        0,
+        np.zeros((0, 1)),
+        np.zeros((0, 1)),
+        i,
+        i,
     )
 
 

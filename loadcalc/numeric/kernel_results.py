@@ -92,6 +92,7 @@ class Samples(NamedTuple):
     tool_vel: np.ndarray  # (ns, n_tool, 2) [m/s]
     water: np.ndarray  # (ns, n_member, 3, 3) water loads by component (water_layout)
     seabed: np.ndarray  # (ns, N_SEABED_OUT) the cut's state (seabed_layout.SEABED_OUT)
+    swing: np.ndarray  # (ns, N_SWING_OUT) the slew (swing_layout.SWING_OUT)
     assembled: bool  # the linkage assembled at every sample
 
 

@@ -63,10 +63,12 @@ from loadcalc.numeric.kernel_args import (
     Prescribed,
     Seabed,
     Servo,
+    Swing,
     Water,
     no_loads,
     no_seabed,
     no_servo,
+    no_swing,
     no_water,
 )
 from loadcalc.physics.contact import hunt_crossley_alpha
@@ -93,6 +95,7 @@ class CircuitArrays:
     servo: Servo | None = None  # a servo operator's (simulation/servo_arrays); None: valves
     water: Water = field(default_factory=no_water)  # a run's in water (simulation/water_arrays)
     seabed: Seabed = field(default_factory=no_seabed)  # a run's (simulation/seabed_arrays)
+    swing: Swing = field(default_factory=no_swing)  # a run's that swings (simulation/swing_arrays)
 
     @property
     def servo_args(self) -> Servo:

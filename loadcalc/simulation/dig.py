@@ -119,7 +119,7 @@ def simulate_dig(
     duration, dt = run.duration, run.output_interval
     qd = prepared.q0[model.n_ind :].copy()
     ext = np.zeros(model.n_ext)
-    atol = tolerances(n, solver, model.n_el, dig=True)
+    atol = tolerances(n, solver, model.n_el, dig=True, swing=run.swing)
     grid = np.arange(0.0, duration + 0.5 * dt, dt)
     grid = grid[grid <= duration]
     exits = _exits(run)
@@ -145,6 +145,7 @@ def simulate_dig(
             arrays.servo_args,
             arrays.water,
             arrays.seabed,
+            arrays.swing,
         )
         fun, observe = _callbacks(k, case, qd, count, now, last, progress, duration, budget)
         events = [_event(observe, *spec[1:]) for spec in exits[phase]]

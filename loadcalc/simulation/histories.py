@@ -8,8 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.analysis.reactions import Reactions, reactions, spin_rates
+from loadcalc.analysis.turntable import SlewingInertia, slewing_inertia, yaw_properties
 from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.state_layout import P_PISTON, P_ROD, columns, payload_index, travel_index
+from loadcalc.numeric.swing_layout import SO_ACC, SO_RATE
 from loadcalc.simulation.integrate import SimulationError, Solution
 from loadcalc.simulation.prepare import PreparedCase
 
@@ -59,6 +61,8 @@ class TimeHistories:
     water_members: tuple[str, ...] = ()  # the members' names (machine file), in that order
     seabed: np.ndarray | None = None  # (n, N_SEABED_OUT): the cut (seabed_layout.SEABED_OUT)
     payload: np.ndarray | None = None  # (n,) a seabed cut's mass in the bucket [kg]
+    swing: np.ndarray | None = None  # (n, N_SWING_OUT): the slew (swing_layout.SWING_OUT)
+    slewing: SlewingInertia | None = None  # the bodies' inertia on the slewing turntable
 
 
 def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
@@ -87,6 +91,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             arrays.servo_args,
             arrays.water,
             arrays.seabed,
+            arrays.swing,
         )
         throws = k.lever_table(sol.t, arrays.levers)
         exts = np.zeros((ns, n_ext))
@@ -104,6 +109,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             arrays.servo_args,
             arrays.water,
             arrays.seabed,
+            arrays.swing,
         )
         inputs = k.dig_sample_inputs(
             sol.t,
@@ -139,8 +145,23 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         )
     spin = spin_rates(model, s.q, s.u, s.du, s.alpha, s.omega) if model.n_el else None
     eta = s.q[:, model.n_cyl : model.n_ind] if model.n_el else None
+    acc, slewing = s.cm_acc, None
+    if prepared.run.swing:  # eqs S7–S8: the in-plane inertia on the slewing turntable
+        slewing = slewing_inertia(
+            yaw_properties(model),
+            prepared.run.machine.swing.axis_x,
+            s.cm_pos,
+            s.cm_vel,
+            s.cm_acc,
+            s.angle,
+            s.omega,
+            s.alpha,
+            s.swing[:, SO_RATE],
+            s.swing[:, SO_ACC],
+        )
+        acc, spin = slewing.acc, slewing.spin
     reac = reactions(
-        model, s.cm_pos, s.cm_acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads, spin, eta
+        model, s.cm_pos, acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads, spin, eta
     )
     return TimeHistories(
         t=sol.t,
@@ -169,6 +190,8 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         water_members=tuple(prepared.run.machine.hydrodynamics) if prepared.run.water else (),
         seabed=s.seabed if prepared.run.seabed is not None else None,
         payload=payload if prepared.run.seabed is not None else None,
+        swing=s.swing if prepared.run.swing else None,
+        slewing=slewing,
     )
 
 

@@ -47,12 +47,15 @@ def failure_message(exc: Exception, t: float) -> str:
     return f"failed near t = {t:.4f} s: {exc}"
 
 
-def tolerances(n_cyl: int, solver: Solver, n_el: int = 0, dig: bool = False) -> np.ndarray:
+def tolerances(
+    n_cyl: int, solver: Solver, n_el: int = 0, dig: bool = False, swing: bool = False
+) -> np.ndarray:
     """Absolute tolerance per state: lengths, rates, pressures, (``dig``) the travel and the
-    payload area, then the elastic coordinates and their rates (``n_el`` each) with the
-    length and velocity tolerances. On [H] case 1 of the flexible dredge a thousandth of them
-    took 17× the right-hand-side calls for a tip path 8 µm and cylinder-force peaks 1.2e-6
-    closer (docs/flexible.md)."""
+    payload area, (``swing``) the slew angle, its rate and the motor's line pressures with the
+    length, velocity and pressure tolerances, then the elastic coordinates and their rates
+    (``n_el`` each) with the length and velocity tolerances. On [H] case 1 of the flexible
+    dredge a thousandth of them took 17× the right-hand-side calls for a tip path 8 µm and
+    cylinder-force peaks 1.2e-6 closer (docs/flexible.md)."""
     parts = [
         np.full(n_cyl, solver.atol_length),
         np.full(n_cyl, solver.atol_velocity),
@@ -60,6 +63,9 @@ def tolerances(n_cyl: int, solver: Solver, n_el: int = 0, dig: bool = False) -> 
     ]
     if dig:
         parts.append(np.full(2, solver.atol_length))
+    if swing:
+        parts.append(np.array([solver.atol_length, solver.atol_velocity]))
+        parts.append(np.full(2, solver.atol_pressure))
     if n_el:
         parts += [np.full(n_el, solver.atol_length)]
         parts += [np.full(n_el, solver.atol_velocity)]
@@ -144,6 +150,7 @@ def simulate(
         arrays.servo_args,
         arrays.water,
         arrays.seabed,
+        arrays.swing,
     )
     count, now = [0], [0.0]
     budget = Budget.of(run.limits)
@@ -151,7 +158,7 @@ def simulate(
 
     t_eval = np.arange(0.0, duration + 0.5 * output_interval, output_interval)
     t_eval = t_eval[t_eval <= duration]
-    atol = tolerances(n, solver, model.n_el, dig=run.seabed is not None)
+    atol = tolerances(n, solver, model.n_el, dig=run.seabed is not None, swing=run.swing)
     start = time.perf_counter()
     if solver.method == "NDF":
         try:

@@ -21,6 +21,7 @@ from loadcalc.simulation.initial import elastic_equilibrium, holding_forces, sta
 from loadcalc.simulation.load_arrays import prescribed_arrays
 from loadcalc.simulation.seabed_arrays import seabed_arrays
 from loadcalc.simulation.servo_arrays import PathReference, servo_arrays
+from loadcalc.simulation.swing_arrays import initial_swing_state, swing_arrays
 from loadcalc.simulation.water_arrays import static_water_loads, water_arrays
 
 
@@ -121,6 +122,8 @@ def run_arrays(model: NumericModel, run: Run, q0: np.ndarray) -> tuple[CircuitAr
         arrays = replace(arrays, water=water_arrays(model, run))
     if run.seabed is not None:
         arrays = replace(arrays, seabed=seabed_arrays(model, run))
+    if run.swing:
+        arrays = replace(arrays, swing=swing_arrays(model, run))
     servo = run.operator.servo
     if servo is None:
         return arrays, None
@@ -140,5 +143,8 @@ def prepare(run: Run, model: NumericModel | None = None) -> PreparedCase:
         dig = dig_arrays(model, run, q0)
     if run.soil is not None or run.seabed is not None:
         y0 = np.concatenate([y0, np.zeros(N_DIG)])  # travel and payload (area, volume) at 0
+    if run.swing:  # at ψ = 0, at rest, the lines holding the lateral loads at t = 0
+        lateral = model.k.lateral_torque(0.0, q0, np.zeros(q0.size), model.prm, arrays.swing)
+        y0 = np.concatenate([y0, initial_swing_state(run, lateral)])
     y0 = with_elastic(model, y0, q0)
     return PreparedCase(run, model, q0, arrays, path, y0, dig)

@@ -9,4 +9,15 @@ Role: the compiled right-hand side, integrator and sample loops.
 May import: numeric, physics, core (and the generated names).
 """
 
-SOURCES = ("linkage", "circuit", "loads", "water", "servo", "dig", "seabed", "case", "bdf")
+SOURCES = (
+    "linkage",
+    "circuit",
+    "loads",
+    "water",
+    "servo",
+    "dig",
+    "seabed",
+    "swing",
+    "case",
+    "bdf",
+)

@@ -63,6 +63,12 @@ from loadcalc.numeric.kernels.linkage import (
 from loadcalc.numeric.kernels.loads import prescribed_loads
 from loadcalc.numeric.kernels.seabed import seabed_loads, seabed_payload
 from loadcalc.numeric.kernels.servo import servo_forces
+from loadcalc.numeric.kernels.swing import (
+    add_centrifugal,
+    swing_fed_pressure,
+    swing_rates,
+    swing_start,
+)
 from loadcalc.numeric.kernels.water import add_added_mass, complete_inertia, water_loads
 from loadcalc.numeric.seabed_layout import CUT_RATE, CUT_VOLUME, N_SEABED_OUT
 from loadcalc.numeric.state_layout import (
@@ -77,6 +83,7 @@ from loadcalc.numeric.state_layout import (
     start,
     travel_index,
 )
+from loadcalc.numeric.swing_layout import N_SWING_OUT, N_SWING_STATES
 from loadcalc.physics.soil.cutting import (
     DP_T_END,
     DP_WEDGE_END,
@@ -123,8 +130,10 @@ def case_rhs(t, y, qd_guess, case):
         ext = case.ext
     if case.loads.n.shape[0] > 0:
         ext = prescribed_loads(t, q, case.loads, ext)
+    swing = case.swing
+    fed = swing_fed_pressure(t, y, N_EL, swing) if swing.active else -np.inf
     lam, throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = load_channels(
-        throw, y, q, u, case.circuit, ext
+        throw, y, q, u, case.circuit, ext, fed
     )
     if case.servo.active:
         lam[1 : 1 + n] = servo_forces(t, y, case.servo, case.circuit.fpar)
@@ -137,6 +146,9 @@ def case_rhs(t, y, qd_guess, case):
     if case.water.active:  # eq W4: the added mass joins the mass matrix
         lam, cm, _ = water_loads(q, u, prm, case.water, lam)
         add_added_mass(mm, b, cm, case.water)
+    if swing.active:  # eqs S2–S5: the slew, and its centrifugal load on the plane
+        swing_dy, dj, _ = swing_rates(t, y, N_EL, q, u, prm, ps, case.circuit.gpar, swing)
+        add_centrifugal(f0, x.ravel(), y[swing_start(y, N_EL) + 1], dj)
     du = solve(mm, forcing(f0, b, lam))
     if ok and np.max(np.abs(q[N_IND:] - qd_guess)) < 0.05:
         qd_guess[:] = q[N_IND:]
@@ -154,6 +166,9 @@ def case_rhs(t, y, qd_guess, case):
     elif case.seabed.active:  # no vehicle; the bank volume cut [m³/s]
         dy[travel_index(n)] = 0.0
         dy[payload_index(n)] = cut_rate
+    if swing.active:
+        k = swing_start(y, N_EL)
+        dy[k : k + N_SWING_STATES] = swing_dy
     e = elastic_start(y, N_EL)
     for j in range(N_EL):  # η' and η'' of the flexible bodies
         dy[e + j] = y[e + N_EL + j]
@@ -240,6 +255,8 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
     tv = np.empty((ns, N_TOOL, 2))
     water = np.zeros((ns, case.water.mint.shape[0], 3, 3))
     cut = np.zeros((ns, N_SEABED_OUT))
+    slew = np.zeros((ns, N_SWING_OUT))
+    swing = case.swing
     ok_all = True
     qd = qd0.copy()
     for s in range(ns):
@@ -257,8 +274,9 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         ext = exts[s]
         if case.loads.n.shape[0] > 0:
             ext = prescribed_loads(ts[s], q, case.loads, ext)
+        fed = swing_fed_pressure(ts[s], y, N_EL, swing) if swing.active else -np.inf
         lam, throw, ps, qvp, qvr, q_pis, q_rod, force = load_channels(
-            throws[s], y, q, u, case.circuit, ext
+            throws[s], y, q, u, case.circuit, ext, fed
         )
         if case.servo.active:
             force = servo_forces(ts[s], y, case.servo, case.circuit.fpar)
@@ -279,6 +297,12 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
             du = solve(mm, forcing(f0, b, lam))
             complete_inertia(cm, du, case.water, lam, comp)
             water[s] = comp
+        elif swing.active:  # as case_rhs: eqs S2–S5
+            u, x = dependent_speeds(q, independent(y, RATE, n, N_EL), prm_s)
+            mm, f0, b = mass_forcing(q, u, x.ravel(), prm_s)
+            _, dj, slew[s] = swing_rates(ts[s], y, N_EL, q, u, prm, ps, case.circuit.gpar, swing)
+            add_centrifugal(f0, x.ravel(), y[swing_start(y, N_EL) + 1], dj)
+            du = solve(mm, forcing(f0, b, lam))
         else:
             du, u = accelerations(q, independent(y, RATE, n, N_EL), prm_s, lam)
         k = body_kinematics(q, u, du, prm)
@@ -308,6 +332,7 @@ def sample_histories(ts, ys, qd0, case, throws, exts, payload):
         tv,
         water,
         cut,
+        slew,
         ok_all,
     )
 

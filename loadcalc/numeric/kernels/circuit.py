@@ -92,14 +92,15 @@ def lever_table(ts, levers):
 
 
 @njit(cache=True, inline="always")
-def _supply(throw, p_pis, p_rod, circuit):
+def _supply(throw, p_pis, p_rod, circuit, fed_other):
     """(open area of every valve [m²], leakage included; the load-sensing supply pressure
-    [Pa]) at the lever throws."""
+    [Pa]) at the lever throws; ``fed_other`` is the signal of a valve besides the cylinders'
+    (the swing's; −inf: none)."""
     n = N_CYL
     fpar, gpar = circuit.fpar, circuit.gpar
     vt, va, nv = circuit.valve_throw, circuit.valve_area, circuit.valve_n
     area = np.zeros(n)
-    highest = -np.inf
+    highest = fed_other
     for i in range(n):
         a = np.interp(abs(throw[i]), vt[i, : nv[i]], va[i, : nv[i]]) if nv[i] > 0 else 0.0
         area[i] = a + fpar[i, FP_LEAK]
@@ -226,19 +227,20 @@ def _forces(lengths, rates, p_pis, p_rod, fpar):
 
 
 @njit(cache=True)
-def circuit_state(throw, y, circuit):
+def circuit_state(throw, y, circuit, fed_other):
     """Supply pressure, net chamber flows and cylinder axial forces at state y and lever throws.
 
     Returns (throw, p_supply, q_valve_pis, q_valve_rod, q_pis_net, q_rod_net, force) where the
     valve flows are [W] (15)-(16), the net flows add port reliefs and make-up valves (q_pis into
     the piston chamber, q_rod out of the rod chamber), and force is A_pis·P_pis − A_rod·P_rod
     ([W] 19) minus seal friction plus the end-stop contact force, all cylinders of a function.
+    ``fed_other``: the load-sensing signal of the swing valve (−inf: none) [Pa].
     """
     n = N_CYL
     fpar, gpar = circuit.fpar, circuit.gpar
     lengths, rates = block(y, LENGTH, n), block(y, RATE, n)
     p_pis, p_rod = block(y, P_PISTON, n), block(y, P_ROD, n)
-    area, ps = _supply(throw, p_pis, p_rod, circuit)
+    area, ps = _supply(throw, p_pis, p_rod, circuit, fed_other)
     qv_pis, qv_rod, g_pis, g_rod = _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar)
     q_pis, q_rod = _net_flows(
         throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar
@@ -278,12 +280,13 @@ def stop_rotation(k, q, u, circuit):
 
 
 @njit(cache=True)
-def load_channels(throw, y, q, u, circuit, ext):
+def load_channels(throw, y, q, u, circuit, ext, fed_other):
     """Load-channel vector: gravity, cylinder forces, external loads, then the stop blocks'
     pad forces (loadcalc/mechanics/stop_geometry.py: relative rotation of body sidx[k, 0] to its
-    carrier sidx[k, 1] (-1: ground) past contact, penetration r·sin, Hunt-Crossley law)."""
+    carrier sidx[k, 1] (-1: ground) past contact, penetration r·sin, Hunt-Crossley law);
+    ``fed_other`` the swing valve's load-sensing signal (−inf: none) [Pa]."""
     n = N_CYL
-    throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(throw, y, circuit)
+    throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(throw, y, circuit, fed_other)
     sidx, spar = circuit.stop_index, circuit.stop_par
     lam = np.zeros(N_LOAD)
     lam[0] = circuit.gpar[GP_G]

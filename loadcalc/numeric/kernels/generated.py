@@ -64,3 +64,9 @@ def body_kinematics(q, u, du, prm):
 def tool_motion(q, u, prm):
     """Tool points (N_TOOL, 2) [m] and their velocities (N_TOOL, 2) [m/s]."""
     raise NotImplementedError("defined by the generated model module")
+
+
+def mass_centre_x(q, prm):
+    """The mass centres' x (N_BODY,) [m] and their Jacobian ∂x_c/∂q (N_BODY, N_Q): the yaw
+    inertia of a run that swings (numeric.kernels.swing, docs/swing.md eq S1)."""
+    raise NotImplementedError("defined by the generated model module")

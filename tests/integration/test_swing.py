@@ -1,0 +1,145 @@
+"""Swing on the dredge's turntable (docs/swing.md) against closed forms and conservation laws:
+a lateral load held statically by the motor's pressure difference, the closed lines' torsional
+stiffness β·D²·(1/V_A + 1/V_B) in the slew's period, a free turntable's yaw angular momentum
+J(q)·ω while the linkage moves, the energy balance that the centrifugal coupling (eq S2) keeps,
+and the ground pins carrying the centrifugal force (eq S7)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import cumulative_trapezoid
+
+from loadcalc.analysis.reactions import body_mass_properties
+from loadcalc.config.loader import load_run
+from loadcalc.numeric.swing_layout import SO_ANGLE, SO_J, SO_LOAD, SO_PA, SO_PB, SO_RATE
+from loadcalc.pipeline.case import run_case
+
+RUN = Path(__file__).parents[2] / "configs" / "runs" / "backhoe_case4_swing.yaml"
+X_TIP = 11.6417  # the tooth tip P3's x at the pose `digging` [m]; the slew axis is at x = 0
+
+
+def _run(**assignments):
+    base = {"output_interval": 0.002, "solver.max_step": 0.002}
+    return run_case(load_run(RUN, assignments={**base, **assignments}).run)
+
+
+def test_a_lateral_load_at_rest_is_held_by_the_lines_pressure_difference():
+    """A constant 60 kN to the left at the tip from t = 0: the run starts in static balance,
+    D·(p_B − p_A) = F·x_tip (eq S3 at rest), and stays there (the slew within 1e-9 rad)."""
+    force = 60000.0
+    res = _run(duration=0.5, **{"loads.tip_force": _lateral((0.0,), (force,))})
+    sw = res.histories.swing
+    d = res.model.machine.swing.motor.displacement
+    x_tip = res.histories.tool_pos[0, 0, 0]
+    assert x_tip == pytest.approx(X_TIP, abs=1e-3)
+    assert sw[0, SO_LOAD] == pytest.approx(force * x_tip, rel=1e-12)
+    assert d * (sw[0, SO_PB] - sw[0, SO_PA]) == pytest.approx(force * x_tip, rel=1e-12)
+    assert np.max(np.abs(sw[:, SO_ANGLE])) < 1e-9
+
+
+def _lateral(time, values):
+    return {"body": "bucket", "point": "P3", "time": list(time), "lateral": list(values)}
+
+
+def test_closed_lines_period_is_that_of_the_torsional_stiffness():
+    """Friction off, the lines at 10 MPa (no make-up), a 0.2 s lateral pulse: the slew rings
+    at ω_n = √(K/J), K = β·D²·(1/V_A + 1/V_B) (eq S6, the cylinders' β·A²/V with D for A) and
+    J(q) the yaw inertia (eq S1), to 2e-3 (the half-periods between 2 ms samples, read by
+    linear interpolation at the rate's zero crossings, over 6 cycles)."""
+    res = _run(
+        duration=8.0,
+        initial_rod_pressure=1.0e7,
+        **{
+            "machine.swing.motor.friction": {},
+            "loads.tip_force": _lateral((0.0, 0.1, 0.2), (0.0, 20000.0, 0.0)),
+        },
+    )
+    th = res.histories
+    sw = th.swing
+    motor = res.model.machine.swing.motor
+    k = motor.stiffness(res.model.machine.hydraulics.bulk_modulus)
+    j = sw[-1, SO_J]
+    rate, t = sw[:, SO_RATE], th.t
+    late = t > 0.5
+    s = np.flatnonzero(np.diff(np.sign(rate[late])) != 0)
+    tt, rr = t[late], rate[late]
+    crossings = tt[s] - rr[s] * (tt[s + 1] - tt[s]) / (rr[s + 1] - rr[s])
+    period = 2.0 * np.mean(np.diff(crossings))
+    assert len(crossings) > 10
+    assert period == pytest.approx(2.0 * np.pi * np.sqrt(j / k), rel=2e-3)
+    assert np.min(sw[:, [SO_PA, SO_PB]]) > 1e6  # the lines stayed charged: no make-up flow
+
+
+def _free_spin():
+    """A free turntable (no drive) spun up by a lateral push over 0.5 s, then the boom raised by
+    its lever from 0.6 s: the yaw inertia changes while nothing turns the plane."""
+    boom = {"time": [0.6, 0.8, 2.6, 2.8], "throw": [0.0, 1.0, 1.0, 0.0]}
+    return _run(
+        duration=3.5,
+        **{
+            "machine.swing.motor": None,
+            "operator.levers": {"boom": boom},
+            "loads.tip_force": _lateral((0.0, 0.05, 0.45, 0.5), (0.0, 4.0e5, 4.0e5, 0.0)),
+        },
+    )
+
+
+@pytest.fixture(scope="module")
+def free_spin():
+    return _free_spin()
+
+
+def test_a_free_turntable_keeps_its_yaw_angular_momentum(free_spin):
+    """After the push, J(q)·ω is constant (eq S3 with no torque) to 2e-5 (the integrator's
+    tolerance on ω ≈ 0.22 rad/s, 1e-6 rad/s absolute, over 1,500 steps) while the boom's rise
+    changes J by several per cent: the slew's rate follows the yaw inertia (the skater's
+    pirouette), J' = ∂J/∂q·u consistent with J."""
+    sw = free_spin.histories.swing
+    t = free_spin.histories.t
+    after = t >= 0.52
+    h = sw[after, SO_J] * sw[after, SO_RATE]
+    assert np.ptp(sw[after, SO_J]) / sw[after, SO_J][0] > 0.03
+    assert np.ptp(sw[after, SO_RATE]) / abs(sw[after, SO_RATE][0]) > 0.03
+    assert np.ptp(h) / abs(h[0]) < 2e-5
+
+
+def test_energy_balance_on_the_slewing_turntable_holds_the_centrifugal_coupling(free_spin):
+    """T_plane + ½·J·ω² + V changes by the cylinders' work ∫Σ F·L' and the push's ∫T·ω: the
+    centrifugal generalised force ½·ω²·∂J/∂q (eq S2) is the exchange between the slew's and
+    the plane's kinetic energy, ∫½·ω²·J' dt; the balance closes to 1 % of that exchange (the
+    trapezoid rule over 2 ms samples)."""
+    res = free_spin
+    th = res.histories
+    sw = th.swing
+    mass, inertia = body_mass_properties(res.model)
+    n = res.model.n_cyl
+    t_plane = 0.5 * np.sum(mass * np.sum(th.cm_vel**2, axis=2) + inertia * th.omega**2, axis=1)
+    g = res.model.machine.gravity
+    energy = t_plane + 0.5 * sw[:, SO_J] * sw[:, SO_RATE] ** 2 + g * th.cm_pos[:, :, 1] @ mass
+    power = np.sum(th.loads[:, 1 : 1 + n] * th.u[:, :n], axis=1) + sw[:, SO_LOAD] * sw[:, SO_RATE]
+    work = cumulative_trapezoid(power, th.t, initial=0.0)
+    jdot = np.gradient(sw[:, SO_J], th.t)
+    exchange = cumulative_trapezoid(0.5 * sw[:, SO_RATE] ** 2 * jdot, th.t, initial=0.0)
+    residual = energy - energy[0] - work
+    assert np.max(np.abs(exchange)) > 1e3  # [J]: the coupling is not negligible here
+    assert np.max(np.abs(residual)) < 0.01 * np.max(np.abs(exchange))
+
+
+def test_the_ground_pins_carry_the_centrifugal_force(free_spin):
+    """Summed over the bodies, the pins to ground carry Σ m·(a_rel − ω²·(x − x_s)·x̂) less
+    gravity (eq S7): the planar reactions see the turntable's centripetal acceleration."""
+    res = free_spin
+    th, model = res.histories, res.model
+    mass, _ = body_mass_properties(model)
+    w = th.swing[:, SO_RATE]
+    need = th.cm_acc[:, :, 0] @ mass - w**2 * ((th.cm_pos[:, :, 0] - 0.0) @ mass)
+    ground = np.zeros_like(need)
+    for k, j in enumerate(model.topology.joints):
+        if j.by == "ground":
+            ground += th.reactions.force[:, k, 0]
+        elif j.on == "ground":
+            ground -= th.reactions.force[:, k, 0]
+    centrifugal = w**2 * (th.cm_pos[:, :, 0] @ mass)
+    assert np.max(centrifugal) > 2e4  # [N]
+    np.testing.assert_allclose(ground, need, atol=1e-8 * np.max(np.abs(need)) + 1e-6)
