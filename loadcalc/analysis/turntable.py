@@ -96,3 +96,85 @@ def slewing_inertia(
     spin_x = t_xy * wd + (t_xx - t_yy) * omega * w + i_zz * omega * w
     spin_y = t_yy * wd + 2.0 * t_xy * omega * w
     return SlewingInertia(acc, spin, lateral, spin_x, spin_y)
+
+
+class LateralSection(NamedTuple):
+    """The bodies outboard of a joint of the boom–stick–bucket chain, and the pins of the
+    inboard body that pass their loads across the working plane (the joint's among them)."""
+
+    joint: str  # the chain joint the resultant is taken about
+    bodies: tuple[int, ...]  # the outboard bodies (topology order)
+    pins: tuple[str, ...]  # the joints between them and the inboard side
+
+
+def lateral_sections(model: NumericModel) -> tuple[LateralSection, ...]:
+    """Per joint of the chain from ground to the tool (analysis.chain): the bodies connected to
+    the joint's child link once its parent link (and ground) are taken away, a cylinder's barrel
+    and rod together. Empty for a machine without such a chain."""
+    from loadcalc.analysis.chain import ChainError, build_chain
+    from loadcalc.config.machine import GROUND
+
+    try:
+        chain = build_chain(model.machine)
+    except ChainError:
+        return ()
+    topo = model.topology
+    names = [b.name for b in topo.bodies]
+    links: dict[str, set[str]] = {n: set() for n in [*names, GROUND]}
+    for j in topo.joints:
+        links[j.on].add(j.by)
+        links[j.by].add(j.on)
+    for b in topo.bodies:
+        if b.kind == "barrel":
+            links[b.name].add(f"{b.cylinder}_rod")
+            links[f"{b.cylinder}_rod"].add(b.name)
+    out = []
+    for i, (body, joint) in enumerate(zip(chain.bodies, chain.joints, strict=True)):
+        cut = {GROUND, chain.bodies[i - 1] if i else GROUND}
+        seen, todo = {body}, [body]
+        while todo:
+            for other in links[todo.pop()] - cut - seen:
+                seen.add(other)
+                todo.append(other)
+        pins = tuple(
+            j.name
+            for j in topo.joints
+            if (j.on in seen) != (j.by in seen) and not {j.on, j.by} - (seen | cut)
+        )
+        out.append(LateralSection(joint, tuple(k for k, n in enumerate(names) if n in seen), pins))
+    return tuple(out)
+
+
+def lateral_resultants(
+    sections: tuple[LateralSection, ...],
+    props: YawProperties,
+    slewing: SlewingInertia,
+    cm_pos: np.ndarray,
+    joint_pos: np.ndarray,
+    joint_names: tuple[str, ...],
+    loads: tuple[tuple[int, np.ndarray, np.ndarray], ...],
+) -> dict[str, np.ndarray]:
+    """Eq S9: per section, what its inboard pins pass to the outboard bodies across the
+    working plane, the force F_s along s (+ to the left) [N] and its moments about the chain
+    joint on T's x and y axes [N·m], (n, 3): the bodies' d'Alembert loads −m·a_s and
+    −dH_x,y/dt (eqs S7–S8) less the lateral loads on them (``loads``: per lateral load its
+    body, its point (n, 2) and its force (n,)), with the sign of a reaction (the force the
+    pins apply). A force F_s at r − P = (dx, dy) has the moments (−dy·F_s, dx·F_s)."""
+    out = {}
+    for sec in sections:
+        p = joint_pos[:, joint_names.index(sec.joint), :]
+        total = np.zeros((cm_pos.shape[0], 3))
+        for b in sec.bodies:
+            f = props.mass[b] * slewing.lateral_acc[:, b]  # the pins' share of m·a_s
+            d = cm_pos[:, b, :] - p
+            total[:, 0] += f
+            total[:, 1] += -d[:, 1] * f + slewing.spin_x[:, b]
+            total[:, 2] += d[:, 0] * f + slewing.spin_y[:, b]
+        for body, point, force in loads:
+            if body in sec.bodies:
+                d = point - p
+                total[:, 0] -= force
+                total[:, 1] -= -d[:, 1] * force
+                total[:, 2] -= d[:, 0] * force
+        out[sec.joint] = total
+    return out

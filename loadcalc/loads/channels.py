@@ -22,6 +22,7 @@ import numpy as np
 from loadcalc.mechanics.stop_geometry import pad_force, penetration
 from loadcalc.numeric.model import NumericModel
 from loadcalc.numeric.seabed_layout import SEABED_OUT
+from loadcalc.numeric.swing_layout import SO_ANGLE, SO_RATE, SWING_OUT
 from loadcalc.numeric.water_layout import WATER_COMPONENTS
 from loadcalc.simulation.histories import TimeHistories
 
@@ -64,6 +65,21 @@ UNITS = {
     "cut_rate": "m^3/s",
     "cut_volume": "m^3",
     "mobilised": "-",
+    "rate": "rad/s",
+    "acceleration": "rad/s^2",
+    "yaw_inertia": "kg*m^2",
+    "torque": "N*m",
+    "friction_torque": "N*m",
+    "load_torque": "N*m",
+    "pressure_a": "Pa",
+    "pressure_b": "Pa",
+    "valve_flow_a": "m^3/s",
+    "valve_flow_b": "m^3/s",
+    "throw": "-",
+    "fs": "N",
+    "mx": "N*m",
+    "my": "N*m",
+    "as": "m/s^2",
 }
 MEMBER_LOADS = ("axial", "shear", "moment")  # a flexible member's section forces
 MEMBER_MOTION = ("deflection_along", "deflection_across")
@@ -80,6 +96,8 @@ TOOL_UNITS = {
     "ex": "m",
     "ey": "m",
     "tracking_error": "m",
+    "lateral": "m",
+    "lateral_velocity": "m/s",
 }
 TOOL = "tool."  # the prefix of the tool channels: the tip's motion, not a load
 
@@ -193,6 +211,40 @@ def seabed_channels(th: TimeHistories) -> dict[str, np.ndarray]:
     return out
 
 
+def swing_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarray]:
+    """The slew of a run that swings (docs/swing.md): ``swing.<q>`` for every quantity of
+    numeric.swing_layout.SWING_OUT (angle [rad], rate, yaw inertia J, the motor's torque on
+    the turntable, its lines' pressures, ...); the cutting edge's displacement across the
+    initial working plane ``tool.lateral`` = (x − x_s)·sin ψ [m] and its rate
+    ``tool.lateral_velocity``; every rigid body's mass-centre acceleration across the plane
+    ``body.<b>.as`` [m/s²] (eq S7: its ``ax``, ``ay`` are the in-plane part of the inertial
+    acceleration, the turntable's centripetal term included); per joint of the
+    boom–stick–bucket chain what its pins pass outboard across the plane,
+    ``lateral.<joint>.fs`` [N] (+ to the left), ``.mx``, ``.my``
+    about the joint [N·m] (eq S9); each lateral load ``load.Fs_<name>`` [N]. Empty for a run
+    whose swing is braked."""
+    if th.swing is None:
+        return {}
+    out = {f"swing.{name}": th.swing[:, k] for k, name in enumerate(SWING_OUT)}
+    ref = tool_point(model)
+    if ref is not None:
+        arm = th.tool_pos[:, ref[2], 0] - model.machine.swing.axis_x
+        psi, rate = th.swing[:, SO_ANGLE], th.swing[:, SO_RATE]
+        out["tool.lateral"] = arm * np.sin(psi)
+        out["tool.lateral_velocity"] = th.tool_vel[:, ref[2], 0] * np.sin(psi) + (
+            arm * np.cos(psi) * rate
+        )
+    for joint, values in (th.lateral or {}).items():
+        for k, axis in enumerate(("fs", "mx", "my")):
+            out[f"lateral.{joint}.{axis}"] = values[:, k]
+    for name, force in (th.lateral_loads or {}).items():
+        out[f"load.Fs_{name}"] = force
+    for b, body in enumerate(model.topology.bodies):
+        if body.kind == "rigid" and th.slewing is not None:
+            out[f"body.{body.name}.as"] = th.slewing.lateral_acc[:, b]
+    return out
+
+
 def tool_point(model: NumericModel) -> tuple[str, str, int] | None:
     """The tool's reference point, its cutting edge (P3): (body, point, index into the tool
     points of :class:`~loadcalc.simulation.histories.TimeHistories`); None without a tool."""
@@ -288,7 +340,7 @@ def channels(model: NumericModel, th: TimeHistories, path=None) -> Channels:
     if path is not None and tool:
         tool |= tracking_channels(th, tool_point(model)[2], path)
     more = stop_channels(model, th) | tool | member_channels(model, th) | water_channels(th)
-    more |= seabed_channels(th)
+    more |= seabed_channels(th) | swing_channels(model, th)
     for name, col in more.items():
         names.append(name)
         cols.append(col)

@@ -15,6 +15,7 @@ from loadcalc.loads.peaks import (
     PeakTable,
     member_requests,
     peak_table,
+    swing_requests,
     tool_requests,
     water_cut_requests,
 )
@@ -27,8 +28,9 @@ def extreme_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
     chamber pressures and force, and every soil load; the max of every stop block's pad force
     (its min is 0 whenever the stop is clear); in water or a seabed the max of every
     hydrodynamic member's resultant and of the cut's forces (peaks.water_cut_requests); a
-    flexible member's section forces and deflections (peaks.member_requests); then the tool's
-    rows (peaks.tool_requests)."""
+    flexible member's section forces and deflections (peaks.member_requests); of a run that
+    swings the swing torque, its lines' pressures and the chain's loads across the plane
+    (peaks.swing_requests); then the tool's rows (peaks.tool_requests)."""
     wanted = []
     for n in names:
         kind, _, field = n.partition(".")
@@ -41,7 +43,7 @@ def extreme_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             wanted.append(n)
     out = [(n, k) for n in wanted for k in ("max", "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
-    out += water_cut_requests(names)
+    out += water_cut_requests(names) + swing_requests(names)
     return out + member_requests(names) + tool_requests(names)
 
 

@@ -42,6 +42,8 @@ ORDER = (
     "prescribed load",  # prescribed load <name> (a run's loads: section, while not zero)
     "hydrodynamic",  # hydrodynamic <member>: its drag and added mass, a share of the pins'
     "seabed cutting",  # the cutting edge cuts the run's seabed (docs/cutting.md)
+    "swing relief",  # a swing motor line at its relief (docs/swing.md)
+    "swing make-up",  # a swing motor line drawn to tank pressure: its make-up valve feeds it
     "payload transfer",
     "valve reversal",  # valve reversal <function>
     "static hold",  # only when nothing above is active
@@ -66,6 +68,8 @@ class Limits:
     member_pins: Mapping[str, tuple[str, ...]] = field(default_factory=dict)  # per hydrodynamic
     # member, the joints of its body (machine and cylinder pins)
     tool_pins: tuple[str, ...] = ()  # the joints of the tool body
+    swing_relief: float = np.inf  # the swing motor lines' relief [Pa] (inf: no swing motor)
+    tank_pressure: float = 0.0  # [Pa]
 
 
 @dataclass(frozen=True)
@@ -104,7 +108,15 @@ def machine_limits(machine: Machine) -> Limits:
         machine.gravity,
         {m: _body_pins(machine, h.body) for m, h in getattr(machine, "hydrodynamics", {}).items()},
         _body_pins(machine, machine.tool.body) if getattr(machine, "tool", None) else (),
+        _swing_relief(machine),
+        hyd.tank_pressure if hyd is not None else 0.0,
     )
+
+
+def _swing_relief(machine: Machine) -> float:
+    """The swing motor lines' relief [Pa], inf without a swing motor."""
+    swing = getattr(machine, "swing", None)
+    return swing.motor.port_relief_pressure if swing and swing.motor else np.inf
 
 
 def _body_pins(machine: Machine, body: str) -> tuple[str, ...]:
@@ -216,7 +228,7 @@ def _held(stall: np.ndarray, high: np.ndarray) -> np.ndarray:
 
 def _static(ch: Channels, lim: Limits) -> np.ndarray:
     """(n,) bool: every cylinder slower than STATIC_SPEED and every rigid body's mass centre
-    accelerating less than STATIC_ACCEL·g."""
+    accelerating less than STATIC_ACCEL·g (in a run that swings, across the plane too)."""
     still = np.ones(ch.t.size, dtype=bool)
     for c in lim.cylinders:
         still &= np.abs(ch.column(f"cylinder.{c}.velocity")) <= STATIC_SPEED
@@ -224,6 +236,8 @@ def _static(ch: Channels, lim: Limits) -> np.ndarray:
         if name.startswith("body.") and name.endswith(".ax"):
             body = name[: -len(".ax")]
             acc = np.hypot(ch.column(name), ch.column(f"{body}.ay"))
+            if f"{body}.as" in ch.names:  # a run that swings: across the plane too
+                acc = np.hypot(acc, ch.column(f"{body}.as"))
             still &= acc <= STATIC_ACCEL * lim.gravity
     return still
 
@@ -253,10 +267,11 @@ def sample_mechanisms(
     flags.append(("soil loading", soil & np.isin(phase, SOIL_PHASES)))
     for name in loads:
         on = np.zeros(n, dtype=bool)
-        for c in ("Fx", "Fy", "Mz"):
-            on |= ch.column(f"load.{c}_{name}") != 0.0
+        for c in ("Fx", "Fy", "Mz", "Fs"):
+            if f"load.{c}_{name}" in ch.names:
+                on |= ch.column(f"load.{c}_{name}") != 0.0
         flags.append((f"prescribed load {name}", on))
-    flags += _hydrodynamic(ch, lim)
+    flags += _hydrodynamic(ch, lim) + _swing_lines(ch, lim)
     if "seabed.f_h" in ch.names:
         flags.append(("seabed cutting", _share(ch, lim.tool_pins, "seabed.f_h", "seabed.f_v")))
     if transfer is not None:
@@ -288,6 +303,18 @@ def _share(ch: Channels, pins: tuple[str, ...], fx: str, fy: str) -> np.ndarray:
     largest = np.max(cols, axis=0) if cols else np.zeros(ch.t.size)
     force = np.hypot(ch.column(fx), ch.column(fy))
     return (force > 0.0) & (force >= HYDRO_SHARE * largest)
+
+
+def _swing_lines(ch: Channels, lim: Limits) -> list[tuple[str, np.ndarray]]:
+    """``swing relief`` where a swing motor line is at or above its relief's cracking
+    pressure, ``swing make-up`` where one is at or below tank pressure (a run that swings)."""
+    if "swing.pressure_a" not in ch.names or not np.isfinite(lim.swing_relief):
+        return []
+    p = np.vstack([ch.column("swing.pressure_a"), ch.column("swing.pressure_b")])
+    return [
+        ("swing relief", np.any(p >= lim.swing_relief, axis=0)),
+        ("swing make-up", np.any(p <= lim.tank_pressure, axis=0)),
+    ]
 
 
 def _hydrodynamic(ch: Channels, lim: Limits) -> list[tuple[str, np.ndarray]]:

@@ -41,7 +41,21 @@ def peak_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
             out += [(n, "max"), (n, "min")]
     out += [(n, "max") for n in names if n.startswith("stop.") and n.endswith(".force")]
     out += [(n, "max") for n in names if n.startswith("soil.") and n != "soil.payload_mass"]
-    return out + water_cut_requests(names) + member_requests(names)
+    return out + water_cut_requests(names) + member_requests(names) + swing_requests(names)
+
+
+def swing_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
+    """Of a run that swings (loads.channels.swing_channels): max and min of the swing torque
+    and of every chain joint's load across the plane, the max of the motor's line pressures;
+    none for a run whose swing is braked."""
+    out = [(n, k) for n in ("swing.torque",) if n in names for k in ("max", "min")]
+    out += [(n, "max") for n in ("swing.pressure_a", "swing.pressure_b") if n in names]
+    return out + [
+        (n, k)
+        for n in names
+        if n.startswith("lateral.") and n.rsplit(".", 1)[-1] in ("fs", "mx", "my")
+        for k in ("max", "min")
+    ]
 
 
 def water_cut_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
@@ -75,6 +89,8 @@ def tool_requests(names: tuple[str, ...]) -> list[tuple[str, str]]:
         return []
     out = [(f"{TOOL}{c}", k) for c in TOOL_EXTREMES for k in ("max", "min")]
     out += [(f"{TOOL}displacement", "max")]
+    if f"{TOOL}lateral" in names:  # a run that swings: the edge across the plane
+        out += [(f"{TOOL}lateral", k) for k in ("max", "min")]
     if f"{TOOL}tracking_error" in names:  # a servo operator's path
         out += [(f"{TOOL}{c}", k) for c in ("ex", "ey") for k in ("max", "min")]
         out += [(f"{TOOL}tracking_error", "max")]

@@ -8,7 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from loadcalc.analysis.reactions import Reactions, reactions, spin_rates
-from loadcalc.analysis.turntable import SlewingInertia, slewing_inertia, yaw_properties
+from loadcalc.analysis.turntable import (
+    SlewingInertia,
+    lateral_resultants,
+    lateral_sections,
+    slewing_inertia,
+    yaw_properties,
+)
 from loadcalc.numeric.kernel_args import Case, no_dig
 from loadcalc.numeric.state_layout import P_PISTON, P_ROD, columns, payload_index, travel_index
 from loadcalc.numeric.swing_layout import SO_ACC, SO_RATE
@@ -40,7 +46,8 @@ class TimeHistories:
     du: np.ndarray  # (n, n_q) speed derivatives
     cm_pos: np.ndarray  # (n, n_body, 2) [m]
     cm_vel: np.ndarray  # (n, n_body, 2) [m/s]
-    cm_acc: np.ndarray  # (n, n_body, 2) [m/s²]
+    cm_acc: np.ndarray  # (n, n_body, 2) [m/s²] (a run that swings: the in-plane part of the
+    # inertial acceleration, the turntable's centripetal term included, eq S7)
     angle: np.ndarray  # (n, n_body) [rad]
     omega: np.ndarray  # (n, n_body) [rad/s]
     alpha: np.ndarray  # (n, n_body) [rad/s²]
@@ -63,6 +70,9 @@ class TimeHistories:
     payload: np.ndarray | None = None  # (n,) a seabed cut's mass in the bucket [kg]
     swing: np.ndarray | None = None  # (n, N_SWING_OUT): the slew (swing_layout.SWING_OUT)
     slewing: SlewingInertia | None = None  # the bodies' inertia on the slewing turntable
+    lateral: dict | None = None  # per chain joint the pins' load across the plane (n, 3):
+    # F_s [N], M_x, M_y [N·m] (analysis.turntable.lateral_resultants)
+    lateral_loads: dict | None = None  # per prescribed load across the plane its force (n,) [N]
 
 
 def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
@@ -145,7 +155,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         )
     spin = spin_rates(model, s.q, s.u, s.du, s.alpha, s.omega) if model.n_el else None
     eta = s.q[:, model.n_cyl : model.n_ind] if model.n_el else None
-    acc, slewing = s.cm_acc, None
+    acc, slewing, lateral, lateral_loads = s.cm_acc, None, {}, {}
     if prepared.run.swing:  # eqs S7–S8: the in-plane inertia on the slewing turntable
         slewing = slewing_inertia(
             yaw_properties(model),
@@ -160,6 +170,16 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
             s.swing[:, SO_ACC],
         )
         acc, spin = slewing.acc, slewing.spin
+        lateral_loads = _lateral_loads(prepared, sol.t, s.tool_pos)
+        lateral = lateral_resultants(
+            lateral_sections(model),
+            yaw_properties(model),
+            slewing,
+            s.cm_pos,
+            s.joint_pos,
+            tuple(j.name for j in model.topology.joints),
+            tuple(lateral_loads.values()),
+        )
     reac = reactions(
         model, s.cm_pos, acc, s.alpha, s.angle, s.joint_pos, s.tool_pos, s.loads, spin, eta
     )
@@ -170,7 +190,7 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         du=s.du,
         cm_pos=s.cm_pos,
         cm_vel=s.cm_vel,
-        cm_acc=s.cm_acc,
+        cm_acc=acc,
         angle=s.angle,
         omega=s.omega,
         alpha=s.alpha,
@@ -192,7 +212,26 @@ def time_histories(prepared: PreparedCase, sol: Solution) -> TimeHistories:
         payload=payload if prepared.run.seabed is not None else None,
         swing=s.swing if prepared.run.swing else None,
         slewing=slewing,
+        lateral=lateral,
+        lateral_loads={name: v[2] for name, v in lateral_loads.items()},
     )
+
+
+def _lateral_loads(prepared: PreparedCase, t: np.ndarray, tool_pos: np.ndarray) -> dict:
+    """Per prescribed load across the plane: (its body's index, its point (n, 2) [m], its
+    force (n,) [N], + to the left) at the samples."""
+    model = prepared.model
+    bodies = [b.name for b in model.topology.bodies]
+    points = [e.name for e in model.topology.external_loads if e.kind == "fx"]
+    return {
+        name: (
+            bodies.index(ld.body),
+            tool_pos[:, points.index(f"Fx_{name}"), :],
+            np.interp(t, ld.time, ld.lateral),
+        )
+        for name, ld in prepared.run.loads.items()
+        if ld.lateral is not None
+    }
 
 
 def _apply_payload(model, lam, payload, cm_p, cm_a, om, al, tp) -> None:

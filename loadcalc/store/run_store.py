@@ -18,6 +18,10 @@ Layout (every dataset has a ``units`` attribute; see docs/results.md):
           attrs body, point; /water attrs level, density (runs in water only)
     /seabed/cut_depth, blade_angle, shear_angle, f_h, f_v, cut_rate, mobilised, cut_volume,
           payload_mass (runs with a seabed only)
+    /swing/angle, rate, acceleration, yaw_inertia, torque, friction_torque, load_torque,
+          pressure_a, pressure_b, valve_flow_a, valve_flow_b, throw, tool_lateral,
+          tool_lateral_velocity; /swing/lateral/<joint> (n×3: F_s, M_x, M_y, attr pins);
+          /swing/loads/<load> (n: the lateral force); attrs axis_x (runs that swing only)
     /peaks (compound table: channel, kind, time, value, unit, phase, mechanism, then every
             concurrent channel; attr units: one entry per field)
     root attrs (:func:`write_root_attrs`): loadcalc_version, created_utc, inputs_sha256,
@@ -48,6 +52,7 @@ import yaml
 
 from loadcalc import __version__
 from loadcalc.analysis.reactions import body_mass_properties
+from loadcalc.analysis.turntable import lateral_sections
 from loadcalc.loads.channels import Channels, channel_unit, tool_point
 from loadcalc.loads.peaks import PeakTable
 from loadcalc.loads.suspect import suspects
@@ -161,6 +166,7 @@ def fill_results(f: h5py.File, result: CaseResult, config_yaml: str) -> None:
     _write_members(f, model, ch, th)
     _write_water(f, model, result.arrays, ch)
     _write_seabed(f, ch)
+    _write_swing(f, model, ch)
     if th.soil is not None:
         _write_soil(f, th)
     write_peak_table(f, "peaks", peaks, ch)
@@ -409,6 +415,40 @@ def _write_seabed(f: h5py.File, ch: Channels) -> None:
     g = f.create_group("seabed")
     for name in names:
         _ds(g, name.split(".", 1)[1], ch.column(name), channel_unit(name))
+
+
+def _write_swing(f: h5py.File, model, ch: Channels) -> None:
+    """``/swing``: the slew of a run that swings (loads.channels.swing_channels; docs/swing.md):
+    its quantities, the cutting edge's displacement across the initial working plane, per
+    chain joint what its pins pass outboard across the plane (eq S9, with the pins that share
+    it) and each lateral load. Nothing for a run whose swing is braked."""
+    if "swing.angle" not in ch.names:
+        return
+    g = f.create_group("swing")
+    g.attrs["axis_x"] = float(model.machine.swing.axis_x)
+    g.attrs["lateral_direction"] = "+ to the left of an operator looking forward (−z)"
+    for name in (n for n in ch.names if n.startswith("swing.")):
+        _ds(g, name.split(".", 1)[1], ch.column(name), channel_unit(name))
+    for name in ("tool.lateral", "tool.lateral_velocity"):
+        if name in ch.names:
+            _ds(g, name.replace(".", "_"), ch.column(name), channel_unit(name))
+    pins = {s.joint: s.pins for s in lateral_sections(model)}
+    lat = g.create_group("lateral")
+    for joint in (
+        n.split(".")[1] for n in ch.names if n.startswith("lateral.") and n.endswith(".fs")
+    ):
+        v = np.column_stack([ch.column(f"lateral.{joint}.{a}") for a in ("fs", "mx", "my")])
+        _ds(
+            lat,
+            joint,
+            v,
+            "N, N*m, N*m",
+            pins=list(pins.get(joint, ())),
+            meaning="F_s, M_x, M_y about the joint: what these pins pass outboard across the plane",
+        )
+    loads = g.create_group("loads")
+    for name in (n for n in ch.names if n.startswith("load.Fs_")):
+        _ds(loads, name.removeprefix("load.Fs_"), ch.column(name), "N")
 
 
 def _write_soil(f: h5py.File, th: TimeHistories) -> None:

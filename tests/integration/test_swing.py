@@ -12,7 +12,16 @@ from scipy.integrate import cumulative_trapezoid
 
 from loadcalc.analysis.reactions import body_mass_properties
 from loadcalc.config.loader import load_run
-from loadcalc.numeric.swing_layout import SO_ANGLE, SO_J, SO_LOAD, SO_PA, SO_PB, SO_RATE
+from loadcalc.numeric.swing_layout import (
+    SO_ACC,
+    SO_ANGLE,
+    SO_J,
+    SO_LOAD,
+    SO_PA,
+    SO_PB,
+    SO_RATE,
+    SO_TORQUE,
+)
 from loadcalc.pipeline.case import run_case
 
 RUN = Path(__file__).parents[2] / "configs" / "runs" / "backhoe_case4_swing.yaml"
@@ -127,19 +136,49 @@ def test_energy_balance_on_the_slewing_turntable_holds_the_centrifugal_coupling(
 
 
 def test_the_ground_pins_carry_the_centrifugal_force(free_spin):
-    """Summed over the bodies, the pins to ground carry Σ m·(a_rel − ω²·(x − x_s)·x̂) less
-    gravity (eq S7): the planar reactions see the turntable's centripetal acceleration."""
+    """Summed over the bodies, the pins to ground carry Σ m·(a_rel − ω²·(x − x_s)·x̂) in x
+    (eq S7): a_rel from the sampled relative velocities by central differences, where the
+    boom's valve is steady (1.0–2.5 s: their error there, largest where the relief cracks, below
+    5e-3 of the centrifugal force), so
+    the planar reactions see the turntable's centripetal acceleration."""
     res = free_spin
     th, model = res.histories, res.model
     mass, _ = body_mass_properties(model)
     w = th.swing[:, SO_RATE]
-    need = th.cm_acc[:, :, 0] @ mass - w**2 * ((th.cm_pos[:, :, 0] - 0.0) @ mass)
+    a_rel = np.gradient(th.cm_vel[:, :, 0], th.t, axis=0)
+    centrifugal = w**2 * ((th.cm_pos[:, :, 0] - model.machine.swing.axis_x) @ mass)
+    need = a_rel @ mass - centrifugal
     ground = np.zeros_like(need)
     for k, j in enumerate(model.topology.joints):
         if j.by == "ground":
             ground += th.reactions.force[:, k, 0]
         elif j.on == "ground":
             ground -= th.reactions.force[:, k, 0]
-    centrifugal = w**2 * (th.cm_pos[:, :, 0] @ mass)
+    inner = (th.t > 1.0) & (th.t < 2.5)
     assert np.max(centrifugal) > 2e4  # [N]
-    np.testing.assert_allclose(ground, need, atol=1e-8 * np.max(np.abs(need)) + 1e-6)
+    np.testing.assert_allclose(ground[inner], need[inner], atol=5e-3 * np.max(centrifugal))
+
+
+def test_the_slew_ring_carries_the_motor_torque_and_the_pins_the_lateral_load():
+    """[H] case 4 as shipped: across the plane, the loads of every body about the slew axis
+    (what the pins at J1, J7 pass to the linkage, eq S9, moved from J1 to the axis) are the
+    motor's torque less the upper works' own J_0·ω' (eq S3, the kernel's path), to 1e-6; while
+    the 98.1 kN lateral load is held, the lateral force through each chain joint is the load
+    and the stick's root J2 bends out of the plane by M_x ≈ F·(y_tip − y_J2) (the tip 11.3 m
+    below J2), both to 5 %: the slew still rings after the ramp, and the bodies' lateral
+    inertia swings the joints' share by ±4 %."""
+    res = run_case(load_run(RUN).run)
+    th, machine = res.histories, res.model.machine
+    sw, lat = th.swing, th.lateral
+    x_j1 = machine.ground.points["J1"][0]
+    about_axis = lat["J1"][:, 2] + (x_j1 - machine.swing.axis_x) * lat["J1"][:, 0]
+    expected = sw[:, SO_TORQUE] - machine.swing.upper_inertia * sw[:, SO_ACC]
+    assert np.max(np.abs(expected)) > 1e6  # [N·m]
+    np.testing.assert_allclose(about_axis, expected, atol=1e-6 * np.max(np.abs(expected)))
+    held = (th.t > 4.0) & (th.t < 5.0)
+    force = 98100.0
+    for joint in ("J1", "J2", "J3"):
+        np.testing.assert_allclose(lat[joint][held, 0], -force, rtol=0.05)
+    y_j2 = machine.bodies["stick"].points["J2"][1]
+    arm = th.tool_pos[held, 0, 1] - y_j2
+    np.testing.assert_allclose(lat["J2"][held, 1], force * arm, rtol=0.05)
