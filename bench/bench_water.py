@@ -1,6 +1,8 @@
-"""What the water and the seabed cost on the backhoe dredge: the solve and the histories of
-[H] case 3 in water against the same run dry (``water=null``), and of the crowd stroke in clay
-(docs/water.md, docs/cutting.md). Best of three warm calls each, after one to compile; the
+"""What the water, the seabed and the swing cost on the backhoe dredge: the solve and the
+histories of [H] case 3 in water against the same run dry (``water=null``), of the crowd
+stroke in clay, and of case 4 on the turntable beside case 3b braked and swinging (the same
+run: the swing's own cost) (docs/water.md,
+docs/cutting.md, docs/swing.md). Best of three warm calls each, after one to compile; the
 first call's time includes the topology's derivation and compilation when its cache is cold.
 
     python bench/bench_water.py
@@ -21,6 +23,9 @@ CASES = (
     ("case 3 in water", "backhoe_case3_water.yaml", ()),
     ("case 3 dry", "backhoe_case3_water.yaml", ("water=null",)),
     ("crowd stroke in clay", "backhoe_dig_clay.yaml", ()),
+    ("case 4, swinging", "backhoe_case4_swing.yaml", ()),
+    ("case 3b, braked", "backhoe_case3_hydraulic.yaml", ()),
+    ("case 3b, swinging", "backhoe_case3_hydraulic.yaml", ("swing=true",)),
 )
 
 
@@ -43,7 +48,7 @@ def measure(path: Path, sets: tuple[str, ...]) -> tuple[float, float, float, flo
 
 
 def main() -> None:
-    print("dredge in water      first call [s]  solve [s]  histories [s]  simulated [s]")
+    print("dredge                first call [s]  solve [s]  histories [s]  simulated [s]")
     for label, name, sets in CASES:
         first, solve, hist, duration = measure(RUNS / name, sets)
         print(f"{label:22s} {first:12.2f} {solve:10.3f} {hist:14.3f} {duration:14.1f}")
