@@ -37,6 +37,7 @@ from loadcalc.report.plotting import (
     member_figure,
     seabed_figure,
     stall_set_figure,
+    swing_figure,
     water_figure,
     workspace_peaks_figure,
 )
@@ -620,6 +621,7 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     blocks += _member_blocks(results / RESULTS, figures)
     blocks += _water_blocks(results / RESULTS, figures)
     blocks += _seabed_blocks(results / RESULTS, figures)
+    blocks += _swing_blocks(results / RESULTS, figures)
     blocks += [("h2", "Every peak row"), ("table", _every_row(table, "peaks.csv"))]
     return blocks
 
@@ -731,6 +733,53 @@ def _seabed_blocks(path: Path, figures: Path) -> list[Block]:
     return [
         ("h2", "Seabed cut"),
         ("table", Table(header, rows, "The cut (docs/cutting.md)")),
+        ("img", Figure(png, alt)),
+    ]
+
+
+def _swing_blocks(path: Path, figures: Path) -> list[Block]:
+    """A run that swings (results.h5 ``/swing``): the edge across the plane, the slew, the
+    motor's lines and torque over time; a table per chain section of its largest load across
+    the plane and the pins that share it; nothing for a run whose swing is braked."""
+    with h5py.File(path, "r") as f:
+        if "swing" not in f:
+            return []
+        t = f["time"][()]
+        g = f["swing"]
+        swing = {k: g[k][()] for k in g if isinstance(g[k], h5py.Dataset)}
+        sections = {j: (d[()], list(d.attrs["pins"])) for j, d in g["lateral"].items()}
+    png = figures / "swing.png"
+    _save(swing_figure(t, swing, title="swing"), png)
+    rows = [
+        (
+            joint,
+            ", ".join(str(p) for p in pins),
+            f"{np.abs(v[:, 0]).max() / 1e3:.1f}",
+            f"{np.abs(v[:, 1]).max() / 1e3:.0f}",
+            f"{np.abs(v[:, 2]).max() / 1e3:.0f}",
+        )
+        for joint, (v, pins) in sections.items()
+    ]
+    header = (
+        "section",
+        "pins sharing it",
+        "|F_s| max [kN]",
+        "|M_x| max [kN·m]",
+        "|M_y| max [kN·m]",
+    )
+    largest = np.abs(swing["tool_lateral"]).max() * 1e3
+    alt = (
+        f"The cutting edge across the working plane in mm (largest {largest:.1f} mm) and the "
+        "slew angle in mrad; the swing motor's line pressures in MPa and its torque "
+        "in MN·m, over time."
+    )
+    caption = (
+        "Loads across the working plane through each section of the boom–stick–bucket chain "
+        "(docs/swing.md eq S9; how they divide among the pins is not determined by a planar model)"
+    )
+    return [
+        ("h2", "Swing"),
+        ("table", Table(header, rows, caption)),
         ("img", Figure(png, alt)),
     ]
 

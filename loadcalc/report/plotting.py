@@ -243,6 +243,26 @@ def seabed_figure(t: np.ndarray, cut: dict[str, np.ndarray], title: str = ""):
     return fig
 
 
+def swing_figure(t: np.ndarray, swing: dict[str, np.ndarray], title: str = ""):
+    """The slew of a run that swings (results.h5 ``/swing``): the cutting edge across the
+    initial working plane [mm] and the slew angle [mrad]; the motor lines' pressures [MPa] and
+    the swing torque on the turntable [MN·m] (docs/swing.md)."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(9, 2.8), layout="constrained")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    ax.plot(t, swing["tool_lateral"] * 1e3, label="edge across the plane [mm]")
+    ax.plot(t, swing["angle"] * 1e3, label="slew angle [mrad]")
+    ax.legend(fontsize=7, loc="best")
+    bx.plot(t, swing["pressure_a"] / 1e6, label="line A [MPa]")
+    bx.plot(t, swing["pressure_b"] / 1e6, label="line B [MPa]")
+    bx.plot(t, swing["torque"] / 1e6, color="k", label="torque [MN·m]")
+    bx.legend(fontsize=7, loc="best")
+    for a in (ax, bx):
+        a.set_xlabel("time [s]")
+        a.grid(alpha=0.3)
+    return fig
+
+
 def tool_figure(t, position, displacement, phase=None, phase_names=(), title: str = "") -> Figure:
     """The tool panels (:func:`tool_panels`) as a figure of their own."""
     fig = plt.figure(figsize=(9, _TOOL_HEIGHT), layout="constrained")

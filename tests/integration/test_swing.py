@@ -6,11 +6,16 @@ and the ground pins carrying the centrifugal force (eq S7)."""
 
 from pathlib import Path
 
+import h5py
+import html5lib
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.integrate import cumulative_trapezoid
+from typer.testing import CliRunner
 
 from loadcalc.analysis.reactions import body_mass_properties
+from loadcalc.cli import app
 from loadcalc.config.loader import load_run
 from loadcalc.numeric.swing_layout import (
     SO_ACC,
@@ -25,6 +30,7 @@ from loadcalc.numeric.swing_layout import (
 from loadcalc.pipeline.case import run_case
 
 RUN = Path(__file__).parents[2] / "configs" / "runs" / "backhoe_case4_swing.yaml"
+runner = CliRunner()
 X_TIP = 11.6417  # the tooth tip P3's x at the pose `digging` [m]; the slew axis is at x = 0
 
 
@@ -182,3 +188,72 @@ def test_the_slew_ring_carries_the_motor_torque_and_the_pins_the_lateral_load():
     y_j2 = machine.bodies["stick"].points["J2"][1]
     arm = th.tool_pos[held, 0, 1] - y_j2
     np.testing.assert_allclose(lat["J2"][held, 1], force * arm, rtol=0.05)
+
+
+def test_results_h5_and_the_report_carry_the_swing(tmp_path):
+    """`run` writes /swing (read with h5py: its quantities, the edge across the plane, each
+    chain section with the pins that share it) and the peak table has the swing's rows (read
+    with pandas); `report` (parsed as a browser does, html5lib) has a Swing table whose
+    values are those of /swing/lateral."""
+    out = tmp_path / "case4"
+    res = runner.invoke(app, ["run", str(RUN), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    with h5py.File(out / "results.h5", "r") as f:
+        g = f["swing"]
+        assert g.attrs["axis_x"] == 0.0
+        assert g["angle"].attrs["units"] == "rad"
+        assert g["pressure_b"].attrs["units"] == "Pa"
+        assert list(g["lateral"]["J2"].attrs["pins"]) == ["J2", "J9"]
+        assert list(g["lateral"]["J3"].attrs["pins"]) == ["J3", "J4", "J11"]
+        sections = {j: d[()] for j, d in g["lateral"].items()}
+        lateral = g["tool_lateral"][()]
+        assert np.max(lateral) == pytest.approx(0.0734, abs=5e-4)
+        np.testing.assert_array_equal(g["loads"]["tip_force"][()].max(), 98100.0)
+    peaks = pd.read_csv(out / "peaks.csv")
+    row = peaks[(peaks.channel == "lateral.J2.mx") & (peaks.kind == "min")].iloc[0]
+    assert row["value"] == pytest.approx(sections["J2"][:, 1].min(), rel=1e-8)
+    assert "prescribed load tip_force" in row["mechanism"]
+    assert {"swing.torque", "tool.lateral", "swing.pressure_b"} <= set(peaks.channel)
+    html = tmp_path / "report.html"
+    res = runner.invoke(app, ["report", str(out), "-o", str(html)])
+    assert res.exit_code == 0, res.output
+    root = html5lib.parse(html.read_text(encoding="utf-8"), namespaceHTMLElements=False)
+    (table,) = [
+        t
+        for t in root.iter("table")
+        if t.find("caption") is not None
+        and "".join(t.find("caption").itertext()).startswith("Loads across the working plane")
+    ]
+    rows = {
+        "".join(tr.findall("td")[0].itertext()): ["".join(td.itertext()) for td in tr.findall("td")]
+        for tr in table.find("tbody").findall("tr")
+    }
+    assert set(rows) == {"J1", "J2", "J3"}
+    assert float(rows["J2"][3]) == pytest.approx(np.abs(sections["J2"][:, 1]).max() / 1e3, abs=0.5)
+
+
+@pytest.mark.parametrize(
+    ("sets", "field", "reason"),
+    [
+        (("machine.swing=null",), "swing", "no swing section"),
+        (("machine.bodies.boom.out_of_plane_inertia=null",), "out_of_plane_inertia", "missing"),
+        (("swing=false",), "loads.tip_force.lateral", "needs a run that swings"),
+        (
+            ("machine.bodies.boom.out_of_plane_inertia=[1.0, 1.0, 0.0]",),
+            "out_of_plane_inertia",
+            "not a body's",
+        ),
+    ],
+)
+def test_a_run_that_cannot_swing_is_refused_in_one_line(sets, field, reason, tmp_path):
+    """Exit code 2, one line naming the field and the reason, no traceback, no output."""
+    out = tmp_path / "out"
+    args = ["run", str(RUN), "-o", str(out)]
+    for s in sets:
+        args += ["--set", s]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 2, res.output
+    lines = [ln for ln in res.output.splitlines() if field in ln]
+    assert lines and reason in lines[0], res.output
+    assert "Traceback" not in res.output
+    assert not out.exists()
