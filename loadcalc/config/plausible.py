@@ -128,6 +128,30 @@ MACHINE = (
     Range("hydrodynamics.*.added_mass_area", 1.0e-4, 50.0, "m²", "a member's section"),
     Range("hydrodynamics.*.displaced_volume", 0.0, 100.0, "m³", "a member's steel and spaces"),
     Range("hydrodynamics.*.strips", 4, 100, "-", "strips along a member"),
+    Range(
+        "bodies.*.out_of_plane_inertia.*",
+        -2000000.0,
+        2000000.0,
+        "kg·m²",
+        "a linkage body's in-plane inertia tensor",
+    ),
+    Range("swing.upper_inertia", 0.0, 50000000.0, "kg·m²", "the upper works of a 1–1000 t machine"),
+    Range("swing.motor.displacement", 0.0001, 0.2, "m³/rad", "swing motors through their gear"),
+    Range("swing.motor.dead_volume_a", 0.0001, 0.2, "m³", "a swing line"),
+    Range("swing.motor.dead_volume_b", 0.0001, 0.2, "m³", "a swing line"),
+    Range("swing.motor.valve_area.*", 0.0, 0.001, "m²", "a spool's metering area"),
+    Range("swing.motor.c_in", 0.4, 1.0, "-", "an orifice's discharge coefficient"),
+    Range("swing.motor.c_out", 0.4, 1.0, "-", "an orifice's discharge coefficient"),
+    Range("swing.motor.port_relief_pressure", 5000000.0, 60000000.0, "Pa", "a port relief"),
+    Range("swing.motor.relief_conductance", 1e-12, 1e-07, "m³/(s·Pa)", "a port relief"),
+    Range("swing.motor.makeup_conductance", 1e-12, 1e-07, "m³/(s·Pa)", "a make-up valve"),
+    Range("swing.motor.leakage_area", 0.0, 1e-05, "m²", "a spool's leakage"),
+    Range("swing.motor.friction.coulomb", 0.0, 500000.0, "N·m", "slew ring and motor friction"),
+    Range("swing.motor.friction.load_coefficient", 0.0, 0.2, "-", "friction per N·m of torque"),
+    Range(
+        "swing.motor.friction.viscous", 0.0, 10000000.0, "N·m·s/rad", "slew ring and motor friction"
+    ),
+    Range("swing.motor.friction.velocity_scale", 1e-05, 0.1, "rad/s", "a friction build-up"),
 )
 MACHINE_NO_RANGE = (
     ("ground.points.*.*", _GEOMETRY),
@@ -140,6 +164,8 @@ MACHINE_NO_RANGE = (
     ("hydraulics.functions.*.valve_throw.*", _THROW),
     ("poses.*.*", _STROKE),
     ("hydrodynamics.*.buoyancy_centre.*", _GEOMETRY),
+    ("swing.axis_x", _GEOMETRY),
+    ("swing.motor.valve_throw.*", _THROW),
 )
 OPERATOR = (
     Range("dig.speed_band.*", 0.0, 3.0, "m/s", "a loader's speed into the pile"),
@@ -212,6 +238,7 @@ RUN_NO_RANGE = (
     ("loads.*.fx.*", _LOAD),
     ("loads.*.fy.*", _LOAD),
     ("loads.*.mz.*", _LOAD),
+    ("loads.*.lateral.*", _LOAD),
     ("limits.max_samples", _LIMIT),
     ("limits.max_duration", _LIMIT),
     ("limits.min_step", _LIMIT),
