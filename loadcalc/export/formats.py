@@ -49,6 +49,23 @@ CSV_COLUMNS = (
 )
 """One schema: a row per point load of a case; the case's inertia-relief data and the part's
 mass properties repeated on each of its rows, each in its own column with its unit."""
+CSV_LATERAL_COLUMNS = (
+    "fs [N]",
+    "mx [N*m]",
+    "my [N*m]",
+    "as_cm [m/s^2]",
+    "hx [N*m]",
+    "hy [N*m]",
+)
+"""Appended when a case carries loads across the working plane (a run that swings,
+docs/swing.md): each point's lateral force (+ to the left, −z) and couple about the part
+frame's x and y; the mass centre's lateral acceleration and the x, y rate of angular
+momentum."""
+
+
+def _across(cases: list[PartLoadCase]) -> bool:
+    """Whether any case carries loads across the working plane."""
+    return any(p.lateral or p.moment_xy != (0.0, 0.0) for lc in cases for p in lc.loads)
 
 
 def _points(cases: list[PartLoadCase]) -> list[tuple[str, tuple[float, float]]]:
@@ -75,7 +92,8 @@ def _describe(lc: PartLoadCase) -> str:
 def to_csv(part: str, cases: list[PartLoadCase]) -> str:
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(CSV_COLUMNS)
+    across = _across(cases)
+    w.writerow(CSV_COLUMNS + (CSV_LATERAL_COLUMNS if across else ()))
     for k, lc in enumerate(cases, 1):
         head = [k, lc.title, lc.case, repr(float(lc.time)), lc.phase, lc.mechanism]
         tail = [
@@ -89,6 +107,8 @@ def to_csv(part: str, cases: list[PartLoadCase]) -> str:
         ]
         for p in lc.loads:  # every number as the shortest text that reads back exactly
             nums = [*p.point, *p.force, p.moment, *tail]
+            if across:
+                nums += [p.lateral, *p.moment_xy, lc.lateral_accel, *lc.spin_xy]
             w.writerow(head + [p.name] + [repr(float(v)) for v in nums])
     return buf.getvalue()
 
@@ -162,11 +182,13 @@ def nastran_bulk(part: str, cases: list[PartLoadCase], *, grids: bool) -> list[s
         sid = 100 * k
         out += comment(f"load case {k} (SUBCASE {k}, LOAD = {sid}): {_describe(lc)}")
         out.append(card16("LOAD", sid, 1.0, 1.0, sid + 1, 1.0, sid + 2, 1.0, sid + 3))
-        for p in lc.loads:
-            if p.force != (0.0, 0.0):
-                out.append(card16("FORCE", sid + 1, nodes[p.name], 0, 1.0, *p.force, 0.0))
-            if p.moment:
-                out.append(card16("MOMENT", sid + 1, nodes[p.name], 0, 1.0, 0.0, 0.0, p.moment))
+        for p in lc.loads:  # across the plane (a run that swings): z = −(+ to the left)
+            if p.force != (0.0, 0.0) or p.lateral:
+                force = (*p.force, -p.lateral if p.lateral else 0.0)
+                out.append(card16("FORCE", sid + 1, nodes[p.name], 0, 1.0, *force))
+            if p.moment or p.moment_xy != (0.0, 0.0):
+                moment = (*p.moment_xy, p.moment)
+                out.append(card16("MOMENT", sid + 1, nodes[p.name], 0, 1.0, *moment))
         bx, by = _body_accel(lc)
         mag = math.hypot(bx, by)
         out.append(card16("GRAV", sid + 2, 0, mag, bx / mag, by / mag, 0.0))
@@ -215,6 +237,12 @@ def to_nastran_deck(part: str, cases: list[PartLoadCase]) -> str:
         out += [f"SUBCASE {k}", "  LABEL = " + textwrap.shorten(governs, 62, placeholder=" ...")]
         out += ["  SUBTITLE = " + textwrap.shorten(why, 59, placeholder=" ...")] if why else []
         out += [f"  LOAD = {100 * k}"]
+    if _across(cases):
+        out += comment(
+            "WARNING: these cases carry loads across the working plane (FORCE z, MOMENT x, y); "
+            "the stick model below is planar (PS 345) and its constraints take them: run them "
+            "on the part's 3D mesh with inertia relief of all six freedoms (docs/swing.md)"
+        )
     out += ["BEGIN BULK", card16("PARAM", "INREL", -1)]
     props = {(lc.mass, lc.inertia, lc.mass_centre) for lc in cases}
     if len(props) > 1:

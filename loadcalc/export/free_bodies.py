@@ -38,6 +38,8 @@ class PointLoad:
     point: tuple[float, float]  # [m]
     force: tuple[float, float]  # [N]
     moment: float  # [N·m]
+    lateral: float = 0.0  # force across the plane, + to the left (−z) [N] (a run that swings)
+    moment_xy: tuple[float, float] = (0.0, 0.0)  # couple about the part frame's x, y [N·m]
 
 
 @dataclass(frozen=True)
@@ -54,6 +56,8 @@ class PartLoadCase:
     accel_cm: tuple[float, float]  # mass-centre acceleration, part frame [m/s²]
     omega: float  # [rad/s]
     alpha: float  # [rad/s²]
+    lateral_accel: float = 0.0  # mass-centre acceleration across the plane, + to the left [m/s²]
+    spin_xy: tuple[float, float] = (0.0, 0.0)  # x, y rate of angular momentum, part frame [N·m]
     phase: str = ""  # dig phase of the row ("lever cycle" without soil)
     mechanism: str = ""  # what governs the row, e.g. "pump relief tilt + stop rollback"
     governs: tuple[str, ...] = ()  # every "channel extreme" this instant governs
@@ -173,6 +177,9 @@ def part_load_case(
         rest_of |= {f"member_{i:02d}": tuple(p) for i, p in enumerate(rest)}
         out_loads = [_at_rest(p, rest_of.get(p.name, p.point)) for p in out_loads]
     merged = _merge(out_loads, {j for j, _, _ in part_pins(machine, part)})
+    across = _across_plane(machine, part, v, col, to_part, at, loads)
+    if across is not None:
+        merged = _with_lateral(merged, across[0])
     return PartLoadCase(
         label,
         case,
@@ -186,9 +193,76 @@ def part_load_case(
         (a_cm[0], a_cm[1]),
         omega,
         alpha,
+        across[1] if across else 0.0,
+        across[2] if across else (0.0, 0.0),
         phase,
         mechanism,
     )
+
+
+def _across_plane(machine: Machine, part: str, v, col, to_part, at, loads):
+    """A chain link's free body across the working plane in a run that swings (docs/swing.md,
+    eq S9), or None: (its lateral point loads by name: (point, F_s, (m_x, m_y)) in the part
+    frame; its mass centre's lateral acceleration; its x, y spin rate, part frame). At its
+    outboard chain joint the link carries minus that section's load (``lateral.<J>.*``); the
+    lateral loads on it are its own; at its inboard chain joint the load that balances them
+    with its own inertia. So the members between the sections (cylinders, links: pinned,
+    carrying their lateral inertia to pins the planar model cannot resolve) are left out."""
+    if f"body.{part}.as" not in col:
+        return None
+    from loadcalc.analysis.chain import ChainError, build_chain
+
+    try:
+        chain = build_chain(machine)
+    except ChainError:
+        return None
+    if part not in chain.bodies:
+        return None
+    i = chain.bodies.index(part)
+    joint_in = chain.joints[i]
+    joint_out = chain.joints[i + 1] if i + 1 < len(chain.joints) else None
+    points = {j: p for j, p, _ in part_pins(machine, part)}
+    body = machine.bodies[part]
+    mass, a_s = body.mass, v(f"body.{part}.as")
+    spin = to_part @ np.array([v(f"body.{part}.hx"), v(f"body.{part}.hy")])
+    origin = np.asarray(at(part, points[joint_in]))
+    out: dict[str, tuple] = {}
+
+    def moment_of(point, force):  # a lateral force's (m_x, m_y) about the inboard joint
+        d = np.asarray(point) - origin
+        return np.array([-d[1] * force, d[0] * force])
+
+    need_f = mass * a_s  # Σ F_s on the part = m·a_s; Σ M = r_c × m·a_s + dH/dt
+    need_m = moment_of(body.mass_centre, need_f) + spin
+    if joint_out is not None:
+        p_out = at(part, points[joint_out])
+        f = -v(f"lateral.{joint_out}.fs")
+        m = to_part @ -np.array([v(f"lateral.{joint_out}.mx"), v(f"lateral.{joint_out}.my")])
+        out[joint_out] = (p_out, f, (float(m[0]), float(m[1])))
+        need_f -= f
+        need_m -= moment_of(p_out, f) + m
+    for name, body_name, pt in loads:
+        if body_name == part and f"load.Fs_{name}" in col:
+            f = v(f"load.Fs_{name}")
+            out[name] = (at(part, pt), f, (0.0, 0.0))
+            need_f -= f
+            need_m -= moment_of(at(part, pt), f)
+    out[joint_in] = (tuple(origin), need_f, (float(need_m[0]), float(need_m[1])))
+    return out, a_s, (float(spin[0]), float(spin[1]))
+
+
+def _with_lateral(loads: list[PointLoad], lateral: dict) -> list[PointLoad]:
+    """The point loads with the lateral ones joined at their names (a new point load where a
+    lateral load has no in-plane one)."""
+    out = []
+    for p in loads:
+        if p.name in lateral:
+            _, f, m = lateral.pop(p.name)
+            p = replace(p, lateral=float(f), moment_xy=m)
+        out.append(p)
+    for name, (point, f, m) in lateral.items():
+        out.append(PointLoad(name, tuple(point), (0.0, 0.0), 0.0, float(f), m))
+    return out
 
 
 def _members(machine: Machine, loads, v) -> dict:
@@ -363,7 +437,21 @@ def governs_part(machine: Machine, part: str, channel: str) -> bool:
     if kind == "stop":
         stop = machine.stops.get(rest.split(".")[0])
         return stop is not None and part in (stop.body, stop.relative_to)
+    if kind == "lateral":  # a chain section's load across the plane: the links either side
+        return rest.split(".")[0] in joints
     return kind == "soil" and machine.tool is not None and machine.tool.body == part
+
+
+def lateral_residual(lc: PartLoadCase) -> tuple[float, np.ndarray]:
+    """Free-body residual across the plane (F_s [N], (m_x, m_y) about the part origin [N·m]):
+    Σ F_s − m·a_s and Σ (−y·F_s, x·F_s) + Σ M − r_c × m·a_s − dH/dt; zero if balanced."""
+    f = sum(p.lateral for p in lc.loads) - lc.mass * lc.lateral_accel
+    m = sum(np.array([-p.point[1] * p.lateral, p.point[0] * p.lateral]) for p in lc.loads)
+    m = m + sum(np.asarray(p.moment_xy) for p in lc.loads)
+    inertial = lc.mass * lc.lateral_accel
+    c = np.asarray(lc.mass_centre)
+    m = m - np.array([-c[1] * inertial, c[0] * inertial]) - np.asarray(lc.spin_xy)
+    return float(f), m
 
 
 def residual(lc: PartLoadCase) -> tuple[np.ndarray, float]:

@@ -80,6 +80,8 @@ UNITS = {
     "mx": "N*m",
     "my": "N*m",
     "as": "m/s^2",
+    "hx": "N*m",
+    "hy": "N*m",
 }
 MEMBER_LOADS = ("axial", "shear", "moment")  # a flexible member's section forces
 MEMBER_MOTION = ("deflection_along", "deflection_across")
@@ -218,7 +220,8 @@ def swing_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarr
     initial working plane ``tool.lateral`` = (x − x_s)·sin ψ [m] and its rate
     ``tool.lateral_velocity``; every rigid body's mass-centre acceleration across the plane
     ``body.<b>.as`` [m/s²] (eq S7: its ``ax``, ``ay`` are the in-plane part of the inertial
-    acceleration, the turntable's centripetal term included); per joint of the
+    acceleration, the turntable's centripetal term included) and the x, y rates of its
+    angular momentum ``body.<b>.hx``, ``hy`` [N·m] (eq S8, T's axes); per joint of the
     boom–stick–bucket chain what its pins pass outboard across the plane,
     ``lateral.<joint>.fs`` [N] (+ to the left), ``.mx``, ``.my``
     about the joint [N·m] (eq S9); each lateral load ``load.Fs_<name>`` [N]. Empty for a run
@@ -242,6 +245,8 @@ def swing_channels(model: NumericModel, th: TimeHistories) -> dict[str, np.ndarr
     for b, body in enumerate(model.topology.bodies):
         if body.kind == "rigid" and th.slewing is not None:
             out[f"body.{body.name}.as"] = th.slewing.lateral_acc[:, b]
+            out[f"body.{body.name}.hx"] = th.slewing.spin_x[:, b]
+            out[f"body.{body.name}.hy"] = th.slewing.spin_y[:, b]
     return out
 
 

@@ -190,14 +190,21 @@ def test_the_slew_ring_carries_the_motor_torque_and_the_pins_the_lateral_load():
     np.testing.assert_allclose(lat["J2"][held, 1], force * arm, rtol=0.05)
 
 
-def test_results_h5_and_the_report_carry_the_swing(tmp_path):
+@pytest.fixture(scope="module")
+def case4_dir(tmp_path_factory):
+    """[H] case 4 as shipped, run by the CLI."""
+    out = tmp_path_factory.mktemp("swing") / "case4"
+    res = runner.invoke(app, ["run", str(RUN), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    return out
+
+
+def test_results_h5_and_the_report_carry_the_swing(case4_dir, tmp_path):
     """`run` writes /swing (read with h5py: its quantities, the edge across the plane, each
     chain section with the pins that share it) and the peak table has the swing's rows (read
     with pandas); `report` (parsed as a browser does, html5lib) has a Swing table whose
     values are those of /swing/lateral."""
-    out = tmp_path / "case4"
-    res = runner.invoke(app, ["run", str(RUN), "-o", str(out)])
-    assert res.exit_code == 0, res.output
+    out = case4_dir
     with h5py.File(out / "results.h5", "r") as f:
         g = f["swing"]
         assert g.attrs["axis_x"] == 0.0
@@ -257,3 +264,44 @@ def test_a_run_that_cannot_swing_is_refused_in_one_line(sets, field, reason, tmp
     assert lines and reason in lines[0], res.output
     assert "Traceback" not in res.output
     assert not out.exists()
+
+
+def test_the_stick_free_body_across_the_plane(case4_dir, tmp_path):
+    """`export --part stick` (read with pandas): in every case the stick carries at J3 minus
+    the J3 section's load (/swing/lateral, read with h5py, at that instant), at J2 the load
+    that balances it with the stick's own lateral inertia (the CSV's rows close: Σ F_s =
+    m·a_s and the moments about the part origin, to 1e-6 of the largest), and the J2 load is
+    the J2 section's less the lateral inertia of the members between the sections (the stick
+    cylinder's: within 5 % while the load is held; in the ringing after the release, where
+    inertia is all there is, their share is larger)."""
+    csv = tmp_path / "stick.csv"
+    res = runner.invoke(app, ["export", str(case4_dir), "--part", "stick", "-o", str(csv)])
+    assert res.exit_code == 0, res.output
+    d = pd.read_csv(csv)
+    with h5py.File(case4_dir / "results.h5", "r") as f:
+        t = f["time"][()]
+        sections = {j: f["swing"]["lateral"][j][()] for j in ("J2", "J3")}
+        theta = f["bodies"]["stick"]["angle"][()]
+    checked = 0
+    for _, rows in d.groupby("load_case"):
+        k = int(np.argmin(np.abs(t - rows["time [s]"].iloc[0])))
+        j2, j3 = rows[rows.point == "J2"].iloc[0], rows[rows.point == "J3"].iloc[0]
+        c, s_ = np.cos(theta[k]), np.sin(theta[k])
+        mx, my = sections["J3"][k, 1], sections["J3"][k, 2]
+        assert j3["fs [N]"] == pytest.approx(-sections["J3"][k, 0], rel=1e-9)
+        assert j3["mx [N*m]"] == pytest.approx(-(c * mx + s_ * my), rel=1e-9, abs=1e-6)
+        assert j3["my [N*m]"] == pytest.approx(-(-s_ * mx + c * my), rel=1e-9, abs=1e-6)
+        m, a_s = rows["mass [kg]"].iloc[0], rows["as_cm [m/s^2]"].iloc[0]
+        fs = rows["fs [N]"].to_numpy()
+        scale = np.max(np.abs(fs))
+        assert abs(fs.sum() - m * a_s) < 1e-6 * scale
+        xc, yc = rows["xc [m]"].iloc[0], rows["yc [m]"].iloc[0]
+        moment_x = np.sum(-rows["y [m]"] * fs + rows["mx [N*m]"]) + yc * m * a_s
+        moment_y = np.sum(rows["x [m]"] * fs + rows["my [N*m]"]) - xc * m * a_s
+        arm = np.max(np.abs(rows[["x [m]", "y [m]"]].to_numpy()))
+        assert abs(moment_x - rows["hx [N*m]"].iloc[0]) < 1e-6 * scale * arm
+        assert abs(moment_y - rows["hy [N*m]"].iloc[0]) < 1e-6 * scale * arm
+        if 2.5 <= t[k] <= 5.0:  # while the lateral load is held (not inertia alone)
+            assert j2["fs [N]"] == pytest.approx(sections["J2"][k, 0], rel=0.05)
+            checked += 1
+    assert checked >= 1
