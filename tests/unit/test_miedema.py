@@ -107,3 +107,33 @@ def test_every_force_vanishes_with_the_layer_as_the_edge_leaves_the_bed():
         assert abs(small[1][0]) < 0.2 * abs(small[0][0]) and abs(small[1][1]) < 1e-3 * 1e5
         thick = 0.6
         assert m.wetted_blade_height(thick, hb, alpha) == hb
+
+
+def test_the_cavitating_shear_angle_is_that_of_miedemas_appendix_h():
+    """Miedema's Appendix H tabulates β of the fully cavitating cut for h_b/h_i = 1 over α,
+    δ and φ (120 entries, tests/data/miedema_appendix_h.csv). The search finds each within
+    0.05° (0.04° at worst, always a little below: F_h is flat at its minimum, so β is its most
+    sensitive figure), and F_h at the book's β exceeds ours by at most 5e-6 of it: the same
+    least force. Gravity and inertia off, as the book's pure cavitation coefficients have them."""
+    import csv
+    from pathlib import Path
+
+    path = Path(__file__).parents[1] / "data" / "miedema_appendix_h.csv"
+    lines = [ln for ln in path.read_text().splitlines() if not ln.startswith("#")]
+    rows = list(csv.reader(lines))
+    header, body = rows[0], rows[1:]
+    phis = [float(h.removeprefix("phi")) for h in header[2:]]
+    worst_beta = worst_force = 0.0
+    for row in body:
+        alpha, delta = math.radians(float(row[0])), math.radians(float(row[1]))
+        for phi, book in zip(phis, map(float, row[2:]), strict=True):
+            soil = m.LayerSoil(m.SAND, math.radians(phi), delta, 1.0e5, 0.0, 0.0, 0.0)
+            beta = m.shear_angle(alpha, 1.0, 1.0, 1.0, soil)
+            ours = m.horizontal_force(beta, alpha, 1.0, 1.0, 1.0, soil)
+            theirs = m.horizontal_force(math.radians(book), alpha, 1.0, 1.0, 1.0, soil)
+            worst_beta = max(worst_beta, abs(math.degrees(beta) - book))
+            worst_force = max(worst_force, theirs / ours - 1.0)
+            assert theirs >= ours * (1.0 - 1e-12)
+    assert len(body) * len(phis) == 120
+    assert worst_beta < 0.05
+    assert worst_force < 5e-6
