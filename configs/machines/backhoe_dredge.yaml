@@ -37,7 +37,7 @@ bodies:                           # points in the body frame = ground coordinate
   boom:                            # J1 foot, J2 stick pin (12 m from J1, [H]), J8 boom-cylinder eyes, J9 stick-cylinder base
     mass: 28000.0                  # [kg] illustrative: a 12 m box boom of a 200–250 t class machine
     inertia: 300000.0              # about the mass centre [kg·m²] ≈ m·(L² + h²)/12, 12 m × 1.5 m, tapered
-    out_of_plane_inertia: [80985.0, 225735.0, -125357.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: 12 m × 1.5 m deep × 1.2 m wide, line at 30°
+    out_of_plane_inertia: {xx: 80985.0, yy: 225735.0, xy: -125357.0}   # [kg·m²], swing only: 12 m × 1.5 m deep × 1.2 m wide, line at 30°
     mass_centre: [6.5997, 7.2330]   # [m] 5.6 m along J1→J2, 0.5 m above the line (banana boom)
     points:
       J1: [2.0000, 4.0000]
@@ -47,7 +47,7 @@ bodies:                           # points in the body frame = ground coordinate
   stick:                           # J2 boom pin, J3 bucket hinge (8.5 m, [H]), J10 stick top, J11 bucket-cylinder base, J4 rocker pivot
     mass: 14000.0                  # [kg] illustrative
     inertia: 120000.0              # about the mass centre [kg·m²] ≈ m·L²/12, 10.8 m overall
-    out_of_plane_inertia: [119487.0, 2847.0, 0.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: 10.8 × 1.2 × 1.0 m, line vertical
+    out_of_plane_inertia: {xx: 119487.0, yy: 2847.0, xy: 0.0}   # [kg·m²], swing only: 10.8 × 1.2 × 1.0 m, line vertical
     mass_centre: [12.7423, 6.8000]   # [m] 3.2 m along J2→J3, 0.35 m to the top side
     points:
       J2: [12.3923, 10.0000]
@@ -58,7 +58,7 @@ bodies:                           # points in the body frame = ground coordinate
   rocker:                          # side link of the bucket four-bar: J4 on the stick, J5 H-link and bucket-cylinder eye
     mass: 1200.0                   # [kg] illustrative: two plates and bosses, 1.2 m
     inertia: 180.0                 # about the mass centre [kg·m²] ≈ m·L²/12 + bosses
-    out_of_plane_inertia: [109.0, 271.0, -5.9]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: two plates 1.0 m apart
+    out_of_plane_inertia: {xx: 109.0, yy: 271.0, xy: -5.9}   # [kg·m²], swing only: two plates 1.0 m apart
     mass_centre: [13.3219, 2.4018]   # [m] mid-way J4–J5
     points:
       J4: [12.7223, 2.3800]
@@ -66,7 +66,7 @@ bodies:                           # points in the body frame = ground coordinate
   h_link:                          # H-link: J5 rocker, J6 bucket
     mass: 1600.0                   # [kg] illustrative
     inertia: 300.0                 # about the mass centre [kg·m²]
-    out_of_plane_inertia: [306.0, 261.0, -136.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: two plates 1.0 m apart
+    out_of_plane_inertia: {xx: 306.0, yy: 261.0, xy: -136.0}   # [kg·m²], swing only: two plates 1.0 m apart
     mass_centre: [13.4687, 1.8899]   # [m] mid-way J5–J6
     points:
       J5: [13.9215, 2.4237]
@@ -74,7 +74,7 @@ bodies:                           # points in the body frame = ground coordinate
   bucket:                          # J3 hinge, J6 H-link ears (0.64 m from J3), P3 tooth tip (2.9 m from J3), payload
     mass: 13000.0                  # [kg] illustrative: 12 m³ dredging bucket with teeth
     inertia: 18000.0               # about the mass centre [kg·m²] ≈ m·(2.9² + 2.5²)/12
-    out_of_plane_inertia: [22024.0, 18163.0, -1115.0]   # (I_xx, I_yy, I_xy) [kg·m²], swing only: 2.9 × 2.5 m in the plane, 3.2 m wide
+    out_of_plane_inertia: {xx: 22024.0, yy: 18163.0, xy: -1115.0}   # [kg·m²], swing only: 2.9 × 2.5 m in the plane, 3.2 m wide
     mass_centre: [12.7061, -0.0335]   # [m] 1.4 m along J3→P3, 0.7 m to the back
     points:
       J3: [12.3923, 1.5000]

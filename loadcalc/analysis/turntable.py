@@ -41,7 +41,7 @@ def yaw_properties(model: NumericModel) -> YawProperties:
     tensor, angle = [], []
     for b, i_zz in zip(topo.bodies, inertia, strict=True):
         if b.kind == "rigid":
-            tensor.append(machine.bodies[b.name].out_of_plane_inertia)
+            tensor.append(machine.bodies[b.name].out_of_plane_inertia.tensor())
             angle.append(q_names.index(f"th_{b.name}"))
         else:
             tensor.append((0.0, i_zz, 0.0))

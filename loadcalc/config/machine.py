@@ -78,6 +78,20 @@ class FlexibleMember(Strict):
     )
 
 
+class PlaneInertia(Strict):
+    """A body's inertia tensor components on axes through its mass centre parallel to its
+    frame's x and y (in the working plane); with ``inertia`` (I_zz) the whole tensor of a body
+    symmetric about the plane (docs/swing.md)."""
+
+    xx: NonNegativeFloat = Field(description="I_xx = ∫(y² + z²) dm [kg·m²]")
+    yy: NonNegativeFloat = Field(description="I_yy = ∫(x² + z²) dm [kg·m²]")
+    xy: float = Field(default=0.0, description="the product term I_xy = −∫x·y dm [kg·m²]")
+
+    def tensor(self) -> tuple[float, float, float]:
+        """(I_xx, I_yy, I_xy) [kg·m²]."""
+        return (self.xx, self.yy, self.xy)
+
+
 class Body(Strict):
     """A body of the linkage; its frame is fixed to it, points given in that frame. A body with
     ``flexible`` bends along its member (docs/flexible.md)."""
@@ -96,18 +110,16 @@ class Body(Strict):
     flexible: FlexibleMember | None = Field(
         default=None, description="the body's member bends (none: rigid)"
     )
-    out_of_plane_inertia: tuple[NonNegativeFloat, NonNegativeFloat, float] | None = Field(
+    out_of_plane_inertia: PlaneInertia | None = Field(
         default=None,
-        description="(I_xx, I_yy, I_xy): the inertia tensor's in-plane components about the "
-        "mass centre, on axes parallel to the body frame's x and y [kg·m²] (I_xy = −∫x·y dm); "
-        "needed when a run swings: the body's yaw inertia follows its angle (docs/swing.md "
-        "eq S1)",
+        description="the inertia tensor's in-plane components about the mass centre; needed "
+        "when a run swings: the body's yaw inertia follows its angle (docs/swing.md eq S1)",
     )
 
     @model_validator(mode="after")
     def _member(self) -> Body:
         if self.out_of_plane_inertia is not None:
-            ixx, iyy, ixy = self.out_of_plane_inertia
+            ixx, iyy, ixy = self.out_of_plane_inertia.tensor()
             mean, half = 0.5 * (ixx + iyy), math.hypot(0.5 * (ixx - iyy), ixy)
             low, high, izz = mean - half, mean + half, self.inertia
             if low < 0.0 or izz > low + high or high > low + izz:

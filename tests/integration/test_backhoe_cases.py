@@ -90,7 +90,7 @@ def _path_end(res):
 
 
 def test_every_case_run_and_operator_validates_strictly():
-    assert len(SHIPPED) == 10, SHIPPED  # six runs (two in water), four operators
+    assert len(SHIPPED) == 11, SHIPPED  # seven runs (two in water, one swinging), 4 operators
     for path in SHIPPED:
         result = runner.invoke(app, ["validate", "--strict", str(path)])
         assert result.exit_code == 0, (path, result.output)

@@ -52,7 +52,7 @@ def _loads(model, arrays, y, q):
     n = model.n_ind
     ext = np.zeros(model.n_ext)  # the stop channels are overwritten
     u = model.speeds(q, np.zeros(n))
-    return model.k.load_channels(np.zeros(n), y, q, u, arrays.circuit, ext)[0]
+    return model.k.load_channels(np.zeros(n), y, q, u, arrays.circuit, ext, -np.inf)[0]
 
 
 def test_bucket_clamped_on_its_stop_matches_hand_statics(clamp):

@@ -379,6 +379,7 @@ def test_dig_right_hand_side_without_numba_matches(dig):
                 arrays.servo_args,
                 arrays.water,
                 arrays.seabed,
+                arrays.swing,
             )
             out.append(m.k.case_rhs(sol.t[i], y, qd, case))
         scale = np.abs(out[0]) + 1e-9 * np.max(np.abs(out[0]))

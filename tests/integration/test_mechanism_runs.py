@@ -44,7 +44,8 @@ def _known(part: str, machine) -> bool:
     cyl, stops = set(machine.cylinders), set(machine.stops)
     funcs = set(machine.hydraulics.functions)
     w = part.split(" ")
-    if part in ("soil loading", "payload transfer", "static hold", "motion", "seabed cutting"):
+    fixed = ("soil loading", "payload transfer", "static hold", "motion", "seabed cutting")
+    if part in (*fixed, "swing relief", "swing make-up"):
         return True
     if w[0] == "relief":
         return len(w) == 4 and w[1] in cyl and w[2] in ("piston", "rod") and w[3] == "port"

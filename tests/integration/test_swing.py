@@ -246,7 +246,7 @@ def test_results_h5_and_the_report_carry_the_swing(case4_dir, tmp_path):
         (("machine.bodies.boom.out_of_plane_inertia=null",), "out_of_plane_inertia", "missing"),
         (("swing=false",), "loads.tip_force.lateral", "needs a run that swings"),
         (
-            ("machine.bodies.boom.out_of_plane_inertia=[1.0, 1.0, 0.0]",),
+            ("machine.bodies.boom.out_of_plane_inertia={xx: 1.0, yy: 1.0}",),
             "out_of_plane_inertia",
             "not a body's",
         ),
