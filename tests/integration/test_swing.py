@@ -305,3 +305,39 @@ def test_the_stick_free_body_across_the_plane(case4_dir, tmp_path):
             assert j2["fs [N]"] == pytest.approx(sections["J2"][k, 0], rel=0.05)
             checked += 1
     assert checked >= 1
+
+
+def test_a_swing_sweep_runs_through_sweep_compare_report_and_export(tmp_path):
+    """Two cases of [H] case 4 (6 t and 14 t across the plane) as a sweep: its extremes (read
+    with pandas) hold each chain section's rows with their mechanism, the larger load governs
+    J2's out-of-plane moment, the gate compares the sweep with itself, and the report and the
+    stick's export are written from it."""
+    sweep = tmp_path / "swing.yaml"
+    sweep.write_text(
+        "name: swing_pair\n"
+        f"base: {RUN}\n"
+        "parameters:\n"
+        "  - grid:\n"
+        "      loads.tip_force.lateral:\n"
+        "        - [0.0, 0.0, 58860.0, 58860.0, 0.0]\n"
+        "        - [0.0, 0.0, 137340.0, 137340.0, 0.0]\n"
+    )
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["sweep", str(sweep), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    from loadcalc.store import frames
+
+    ext = frames.read_extremes(out)
+    row = ext[(ext.channel == "lateral.J2.mx") & (ext.kind == "min")].iloc[0]
+    cases = pd.read_csv(out / "cases.csv")
+    assert "137340" in str(cases[cases.case == row.case].iloc[0].to_dict())
+    assert "prescribed load tip_force" in row.mechanism
+    assert {"swing.torque", "tool.lateral", "lateral.J3.fs"} <= set(ext.channel)
+    res = runner.invoke(app, ["compare", str(out), str(out)])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["report", str(out), "-o", str(tmp_path / "r.html")])
+    assert res.exit_code == 0, res.output
+    csv = tmp_path / "stick.csv"
+    res = runner.invoke(app, ["export", str(out), "--part", "stick", "-o", str(csv)])
+    assert res.exit_code == 0, res.output
+    assert {"fs [N]", "mx [N*m]", "my [N*m]"} <= set(pd.read_csv(csv).columns)
