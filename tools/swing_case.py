@@ -57,9 +57,10 @@ def _report(label: str, res) -> None:
         f"{np.mean((pa >= 31.4) | (pb >= 31.4)) * 100:.1f} %"
     )
     tq = ch.column("swing.torque") / 1e3
+    angle = ch.column("swing.angle") * 1e3
     print(
         f"  swing torque {tq.min():.0f}…{tq.max():.0f} kN·m; angle "
-        f"{ch.column('swing.angle').min() * 1e3:.2f}…{ch.column('swing.angle').max() * 1e3:.2f} mrad"
+        f"{angle.min():.2f}…{angle.max():.2f} mrad"
     )
     for j in ("J1", "J2", "J3"):
         fs, mx, my = (ch.column(f"lateral.{j}.{a}") for a in ("fs", "mx", "my"))
