@@ -7,7 +7,7 @@ May import: api, report, sweep, gate, export, store, pipeline, loads, statics, s
 analysis, numeric, mechanics, config, physics, core.
 """
 
-from loadcalc.cli import commands, listing, schema, sensitivity, statics, workflow
+from loadcalc.cli import commands, envelope, listing, schema, sensitivity, statics, workflow
 from loadcalc.cli.common import app
 
 for command in (commands.validate, commands.kinematics, commands.run):
@@ -19,5 +19,6 @@ for command in (statics.breakout, statics.tipping, statics.loadcases):
 for command in (workflow.sweep, workflow.compare, workflow.export, workflow.report):
     app.command()(command)
 app.command()(sensitivity.sensitivity)
+app.command()(envelope.envelope)
 
 __all__ = ["app"]

@@ -98,7 +98,9 @@ def validate(
             from loadcalc.config.catalogue import load_catalogue
 
             load_catalogue(machine_file)
-        if kind in ("soil", "operator", "run", "sweep", "catalogue"):
+        elif kind == "tolerances":  # schema only: its paths are checked against a run
+            loader.load_tolerances(machine_file)
+        if kind in ("soil", "operator", "run", "sweep", "catalogue", "tolerances"):
             out.print("ok")
             return
         machine = loader.load_machine(machine_file)

@@ -241,14 +241,22 @@ def load_sweep(path: str | Path):
     return parse_model(Sweep, read_yaml(path), str(path))
 
 
+def load_tolerances(path: str | Path):
+    """Load and check a tolerance file (docs/robustness.md): schema only; its paths are
+    checked against a run by loadcalc.sweep.envelope."""
+    from loadcalc.config.tolerances import ToleranceFile
+
+    return parse_model(ToleranceFile, read_yaml(path), str(path))
+
+
 def load_soil(path: str | Path) -> Soil:
     """Load and check a soil file."""
     return parse_model(Soil, read_yaml(path), str(path))
 
 
 def file_kind(data: Any) -> str:
-    """Which input file this is: machine, soil, operator, run, sweep or load-case catalogue (by
-    its keys)."""
+    """Which input file this is: machine, soil, operator, run, sweep, load-case catalogue or
+    tolerance file (by its keys)."""
     if isinstance(data, dict):
         if "bodies" in data:
             return "machine"
@@ -258,6 +266,8 @@ def file_kind(data: Any) -> str:
             return "soil"
         if "base" in data and "parameters" in data:
             return "sweep"
+        if "bands" in data:
+            return "tolerances"
         if "machine" in data:
             return "run"
         if "levers" in data or "dig" in data or "servo" in data:

@@ -82,6 +82,12 @@ def _leaf(doc: dict, validated: dict, keys: Sequence[str]) -> tuple[Any, str] | 
     return (value, "default") if value is not None else None
 
 
+def value_at(doc: dict, validated: dict, path: str) -> tuple[Any, str] | None:
+    """The value at a dotted ``path`` of a resolved run and its source ("run" or "default");
+    None where ``--set`` could not reach it."""
+    return _leaf(doc, validated, path.split("."))
+
+
 def _expand(doc: dict, pattern: str) -> list[list[str]]:
     """Key lists matching ``pattern`` (``*``: every key of a section of the document)."""
     paths: list[list[str]] = [[]]
