@@ -108,6 +108,7 @@ def compare(
     from loadcalc.gate.compare import compare as compare_tables
     from loadcalc.gate.tolerances import Tolerances, load_tolerances, parse_tolerance
     from loadcalc.gate.verdict_files import write_json, write_junit
+    from loadcalc.store.envelope_store import read_verdict
 
     try:
         tol = parse_tolerance(tolerance)
@@ -121,7 +122,7 @@ def compare(
     source = "" if tolerances is None else str(tolerances)
     for path, write, args in (
         (junit, write_junit, (changes, baseline, current, source)),
-        (json_file, write_json, (changes, baseline, current, tol, source)),
+        (json_file, write_json, (changes, baseline, current, tol, source, read_verdict(current))),
     ):
         if path is not None:
             try:

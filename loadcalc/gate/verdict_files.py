@@ -116,9 +116,15 @@ def junit_xml(changes: list[Change], baseline: Path, current: Path, tolerances: 
 
 
 def json_text(
-    changes: list[Change], baseline: Path, current: Path, default: float, tolerances: str = ""
+    changes: list[Change],
+    baseline: Path,
+    current: Path,
+    default: float,
+    tolerances: str = "",
+    robustness: dict | None = None,
 ) -> str:
-    """The JSON document of a comparison: the verdict, counts and every row."""
+    """The JSON document of a comparison: the verdict, counts and every row; with the current
+    results' robustness verdict (an envelope's robustness.json), its flagged peaks too."""
     statuses = ("grew", "missing", "shrank", "same", "new", "skipped", "moved")
     doc = {
         "schema": SCHEMA,
@@ -128,6 +134,7 @@ def json_text(
         "default_tolerance": default,
         "tolerances_file": tolerances or None,
         "passed": not any(c.status in FAILING for c in changes),
+        "robustness": robustness,
         "counts": {s: sum(c.status == s for c in changes) for s in statuses},
         "rows": [
             {

@@ -1,9 +1,10 @@
 """The result store of ``loadcalc envelope`` (docs/robustness.md); every file is written
 atomically.
 
-    DIR/envelope.csv        one row per governing peak: its nominal and worst value over the
-                            bands, the excess, whether it is flagged, the drivers, the mechanism
-                            and the case at the worst point, each parameter's value there
+    DIR/envelope.csv        one row per governing peak: its nominal value and its worst over
+                            the bands (``value``: what the CI gate compares), the excess,
+                            whether it is flagged, the drivers, the mechanism and the case at
+                            the worst point, its results folder, each parameter's value there
     DIR/evaluations.csv     every run of the search: its stage and case, each parameter's value
                             and every governing peak's value (the convergence record)
     DIR/robustness.json     the verdict: the margin and every flagged peak with its driver (what
@@ -67,7 +68,7 @@ def envelope_rows(result: EnvelopeResult, out_dir: Path) -> tuple[list[str], lis
         "kind",
         "unit",
         "nominal",
-        "worst",
+        "value",
         "excess",
         "flagged",
         "drivers",

@@ -45,7 +45,7 @@ def test_the_worst_pivot_load_is_at_the_mass_bands_end_and_reproduces(envelope_d
     row = env[(env.channel == "joint.J1.resultant") & (env.kind == "max")].iloc[0]
     assert row["at worst: machine.bodies.arm.mass"] == 1800.0 * 1.1
     assert "machine.bodies.arm.mass" in row["at_bound"]
-    assert row["worst"] > row["nominal"]
+    assert row["value"] > row["nominal"]
     assert row["reproduced"] == 1
     assert row["drivers"].startswith("machine.bodies.arm.mass")
     direct = run_case(
@@ -58,7 +58,7 @@ def test_the_worst_pivot_load_is_at_the_mass_bands_end_and_reproduces(envelope_d
         ).run
     )
     ch = direct.channels
-    assert float(np.max(ch.column("joint.J1.resultant"))) == row["worst"]
+    assert float(np.max(ch.column("joint.J1.resultant"))) == row["value"]
 
 
 def test_the_evaluations_record_the_convergence_and_the_verdict_reads(envelope_dir):
@@ -67,7 +67,7 @@ def test_the_evaluations_record_the_convergence_and_the_verdict_reads(envelope_d
     assert ev.stage.str.startswith("refine_").sum() > 0
     col = "joint.J1.resultant max [N]"
     env = pd.read_csv(envelope_dir / "envelope.csv")
-    worst = env[(env.channel == "joint.J1.resultant") & (env.kind == "max")].iloc[0]["worst"]
+    worst = env[(env.channel == "joint.J1.resultant") & (env.kind == "max")].iloc[0]["value"]
     assert ev[col].max() == worst
     verdict = json.loads((envelope_dir / "robustness.json").read_text())
     assert verdict["runs"] == len(ev) and verdict["margin"] == 0.10
@@ -86,7 +86,7 @@ def test_export_takes_the_worst_cases_folder(envelope_dir, tmp_path):
     assert res.exit_code == 0, res.output
     cases = pd.read_csv(csv)
     j1 = cases[(cases.point == "J1") & cases.title.str.startswith("J1.resultant max")]
-    assert np.hypot(j1["fx [N]"], j1["fy [N]"]).max() == pytest.approx(row["worst"], rel=1e-9)
+    assert np.hypot(j1["fx [N]"], j1["fy [N]"]).max() == pytest.approx(row["value"], rel=1e-9)
 
 
 def test_a_band_the_run_has_no_number_for_is_refused_in_one_line(tmp_path):
@@ -99,3 +99,17 @@ def test_a_band_the_run_has_no_number_for_is_refused_in_one_line(tmp_path):
     assert res.exit_code == 2, res.output
     assert "bands.machine.bodies.arm.colour" in res.output and "no number" in res.output
     assert "Traceback" not in res.output
+
+
+def test_the_gate_compares_worst_cases_and_reports_the_verdict(envelope_dir, tmp_path):
+    """`compare` takes an envelope folder as it takes a sweep's: its worst-case rows compared
+    with themselves pass, and the JSON carries the robustness verdict (read with json)."""
+    report = tmp_path / "gate.json"
+    res = runner.invoke(
+        app, ["compare", str(envelope_dir), str(envelope_dir), "--json", str(report)]
+    )
+    assert res.exit_code == 0, res.output
+    doc = json.loads(report.read_text())
+    assert doc["passed"] and any(r["file"] == "envelope.csv" for r in doc["rows"])
+    verdict = json.loads((envelope_dir / "robustness.json").read_text())
+    assert doc["robustness"] == verdict
