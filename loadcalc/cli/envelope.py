@@ -112,8 +112,21 @@ def _figures(work: Path, result) -> list[str]:
     from loadcalc.store.envelope_store import write_figure
 
     pins = [w for w in result.worst if w.objective.channel.startswith("joint.")]
-    write_figure(work / "envelope.png", envelope_bars_figure(pins, result.margin))
-    write_figure(work / "convergence.png", convergence_figure(result.worst, result.margin))
+    names = [w.objective.channel.removeprefix("joint.").removesuffix(".resultant") for w in pins]
+    bars = envelope_bars_figure(
+        names,
+        [w.objective.nominal for w in pins],
+        [w.worst for w in pins],
+        [w.excess for w in pins],
+        result.margin,
+    )
+    write_figure(work / "envelope.png", bars)
+    labels = [f"{w.objective.channel} {w.objective.kind}" for w in result.worst]
+    running = [w.relative_running() for w in result.worst]
+    excess = [w.excess for w in result.worst]
+    write_figure(
+        work / "convergence.png", convergence_figure(labels, running, excess, result.margin)
+    )
     return ["envelope.png", "convergence.png"]
 
 

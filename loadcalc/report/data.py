@@ -575,6 +575,133 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> li
 # --- a run ----------------------------------------------------------------------------------
 
 
+def envelope_blocks(results: Path, figures: Path) -> list[Block]:
+    """The report of ``loadcalc envelope``'s results (docs/robustness.md): its inputs and
+    verdict, the bands, per governing peak its nominal and worst value with the excess, the
+    flag, the drivers and the mechanism at the worst point, and the figures (worst against
+    nominal per pin; the convergence of the search)."""
+    import json
+
+    from loadcalc.report.plotting import convergence_figure, envelope_bars_figure
+
+    verdict = json.loads((results / "robustness.json").read_text(encoding="utf-8"))
+    with (results / "envelope.csv").open(encoding="utf-8", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    with (results / "evaluations.csv").open(encoding="utf-8", newline="") as fh:
+        runs = list(csv.DictReader(fh))
+    margin = float(verdict["margin"])
+    flagged = verdict["flagged"]
+    facts = Facts(
+        [
+            ("Run file", str(verdict.get("run_file", ""))),
+            ("Tolerance file", str(verdict.get("tolerances", ""))),
+            (
+                "Runs",
+                f"{verdict['runs']} ({verdict.get('samples')} hypercube samples, "
+                f"seed {verdict.get('seed')}, then the compass search)",
+            ),
+            ("Margin", f"{margin:.0%}"),
+            (
+                "Verdict",
+                "robust: no governing peak beyond its nominal by more than the margin"
+                if not flagged
+                else f"{len(flagged)} governing peaks beyond the margin",
+            ),
+            ("Report written (UTC)", _now()),
+        ]
+    )
+    bands = Table(
+        ("field", "kind", "nominal", "low", "high", "source"),
+        [
+            (
+                b["path"],
+                b["kind"],
+                f"{b['nominal']:.6g}",
+                f"{b['low']:.6g}",
+                f"{b['high']:.6g}",
+                b["source"],
+            )
+            for b in verdict["bands"]
+        ],
+        "The tolerance bands searched",
+    )
+    table = Table(
+        (
+            "peak",
+            "nominal",
+            "worst",
+            "unit",
+            "excess",
+            "flag",
+            "driven by",
+            "mechanism at the worst",
+        ),
+        [
+            (
+                f"{r['channel']} {r['kind']}",
+                *(_scaled(float(r[k]), r["unit"])[0] for k in ("nominal", "value")),
+                _scaled(float(r["nominal"]), r["unit"])[1],
+                f"{float(r['excess']):+.1%}",
+                "beyond the margin" if int(r["flagged"]) else "",
+                r["drivers"] or "no parameter significant",
+                r["mechanism"],
+            )
+            for r in rows
+        ],
+        f"Worst case of each governing peak over the bands (flagged beyond +{margin:.0%})",
+    )
+    pins = [r for r in rows if r["channel"].startswith("joint.") and r["kind"] == "max"]
+    names = [r["channel"].removeprefix("joint.").removesuffix(".resultant") for r in pins]
+    bars = figures / "envelope.png"
+    _save(
+        envelope_bars_figure(
+            names,
+            [float(r["nominal"]) for r in pins],
+            [float(r["value"]) for r in pins],
+            [float(r["excess"]) for r in pins],
+            margin,
+        ),
+        bars,
+    )
+    curves = figures / "convergence.png"
+    labels, running, excess = [], [], []
+    for r in rows:
+        col = f"{r['channel']} {r['kind']} [{r['unit']}]"
+        sign = 1.0 if r["kind"] == "max" else -1.0
+        values = np.array([float(x[col]) if x[col] else np.nan for x in runs])
+        best = sign * np.fmax.accumulate(np.nan_to_num(sign * values, nan=-np.inf))
+        nominal = float(r["nominal"])
+        labels.append(f"{r['channel']} {r['kind']}")
+        running.append(sign * (best - nominal) / max(abs(nominal), 1e-300))
+        excess.append(float(r["excess"]))
+    _save(convergence_figure(labels, running, excess, margin), curves)
+    return [
+        ("h1", f"loadcalc robustness report: {results.resolve().name}"),
+        ("facts", facts),
+        ("h2", "Worst cases over the tolerance bands"),
+        ("table", table),
+        (
+            "img",
+            Figure(
+                bars,
+                "Per pin, the nominal and the worst-case resultant in kN, red where "
+                "the worst exceeds the nominal by more than the margin.",
+            ),
+        ),
+        (
+            "img",
+            Figure(
+                curves,
+                "Per governing peak, the worst value found so far against the "
+                "number of runs, in per cent beyond its nominal: flat at the end where "
+                "the search has converged.",
+            ),
+        ),
+        ("h2", "Bands"),
+        ("table", bands),
+    ]
+
+
 def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     """Report blocks of a run directory."""
     table = read_table(results)

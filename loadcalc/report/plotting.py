@@ -427,23 +427,21 @@ def tornado_figure(
     return fig
 
 
-def envelope_bars_figure(worst, margin: float) -> Figure:
+def envelope_bars_figure(names, nominal, worst, excess, margin: float) -> Figure:
     """Worst case against nominal per pin (docs/robustness.md): for each joint resultant its
-    nominal and worst value over the tolerance bands [kN], the excess written beside it, red
-    where it is beyond ``margin``."""
-    n = max(len(worst), 1)
+    nominal and worst value over the tolerance bands [N, drawn in kN], the excess written
+    beside it, red where it is beyond ``margin``."""
+    n = max(len(names), 1)
     fig = Figure(figsize=(9, 1.2 + 0.42 * n), layout="constrained")
     ax = fig.add_subplot()
-    y = np.arange(len(worst))[::-1].astype(float)
-    nominal = np.array([w.objective.nominal for w in worst]) / 1e3
-    high = np.array([w.worst for w in worst]) / 1e3
-    bad = np.array([w.excess > margin for w in worst])
-    ax.barh(y + 0.2, nominal, 0.4, color="0.65", label="nominal")
-    ax.barh(y - 0.2, high, 0.4, color=np.where(bad, "tab:red", "tab:blue"), label="worst case")
-    for yi, h, w in zip(y, high, worst, strict=True):
-        ax.text(h, yi - 0.2, f" {w.excess:+.0%}", va="center", fontsize=7)
-    names = [w.objective.channel.removeprefix("joint.").removesuffix(".resultant") for w in worst]
-    ax.set_yticks(y, names, fontsize=8)
+    y = np.arange(len(names))[::-1].astype(float)
+    nominal, worst, excess = (np.asarray(a, float) for a in (nominal, worst, excess))
+    bad = excess > margin
+    ax.barh(y + 0.2, nominal / 1e3, 0.4, color="0.65", label="nominal")
+    ax.barh(y - 0.2, worst / 1e3, 0.4, color=np.where(bad, "tab:red", "tab:blue"), label="worst")
+    for yi, h, e in zip(y, worst / 1e3, excess, strict=True):
+        ax.text(h, yi - 0.2, f" {e:+.0%}", va="center", fontsize=7)
+    ax.set_yticks(y, list(names), fontsize=8)
     ax.set_xlabel("pin resultant [kN]")
     ax.set_title(f"worst case over the tolerance bands against nominal (red: > +{margin:.0%})")
     ax.legend(fontsize=8, loc="lower right")
@@ -451,27 +449,27 @@ def envelope_bars_figure(worst, margin: float) -> Figure:
     return fig
 
 
-def convergence_figure(worst, margin: float) -> Figure:
+def convergence_figure(labels, running, excess, margin: float) -> Figure:
     """The search's convergence (docs/robustness.md): for every governing peak its worst value
-    so far over the runs, relative to its nominal [%]; the flagged ones labelled."""
+    so far over the runs, beyond its nominal [-, drawn in %] (``running``: one array a peak);
+    the peaks flagged beyond ``margin`` drawn bold and labelled."""
     fig = Figure(figsize=(9, 4.2), layout="constrained")
     ax = fig.add_subplot()
-    for w in worst:
-        o = w.objective
-        rel = o.sign * (np.asarray(w.running) - o.nominal) / max(abs(o.nominal), 1e-300)
-        flagged = w.excess > margin
+    for label, rel, e in zip(labels, running, excess, strict=True):
+        rel = np.asarray(rel, float)
+        flagged = e > margin
         ax.plot(
             np.arange(1, rel.size + 1),
             100.0 * rel,
             lw=1.2 if flagged else 0.6,
             alpha=1.0 if flagged else 0.35,
-            label=f"{o.channel} {o.kind}" if flagged else None,
+            label=label if flagged else None,
         )
     ax.axhline(100.0 * margin, color="0.4", ls="--", lw=0.8)
     ax.set_xlabel("runs")
     ax.set_ylabel("worst so far, beyond nominal [%]")
     ax.set_title("convergence of the worst case per governing peak")
-    if any(w.excess > margin for w in worst):
+    if any(e > margin for e in excess):
         ax.legend(fontsize=7, loc="lower right")
     ax.grid(alpha=0.3)
     return fig

@@ -27,6 +27,7 @@ from loadcalc.report.data import (
     Facts,
     Figure,
     Table,
+    envelope_blocks,
     governing_cases,
     run_blocks,
     sweep_blocks,
@@ -112,7 +113,9 @@ def write_report(
     stage = output.parent / f".{output.name}.next"
     _finish_or_clear(stage, output.parent)
     figures = stage / f"{output.stem}_files"
-    if (results / "extremes.h5").exists():
+    if (results / "envelope.csv").exists():
+        blocks = envelope_blocks(results, figures)
+    elif (results / "extremes.h5").exists():
         blocks = sweep_blocks(results, figures, histories, top, stall)
     elif (results / "results.h5").exists():
         blocks = run_blocks(results, figures, top)

@@ -132,8 +132,21 @@ def verdict(result: EnvelopeResult, about: dict) -> dict:
         for w in result.worst
         if w.excess > result.margin
     ]
+    bands = [
+        {
+            "path": p.path,
+            "kind": p.band.kind,
+            "nominal": p.nominal,
+            "low": p.low,
+            "high": p.high,
+            "distribution": p.band.distribution,
+            "source": p.band.source,
+        }
+        for p in result.params
+    ]
     return {
         **about,
+        "bands": bands,
         "margin": result.margin,
         "runs": len(result.case_names),
         "governing_peaks": len(result.worst),

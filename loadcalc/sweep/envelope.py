@@ -227,6 +227,11 @@ class WorstCase:
     running: tuple[float, ...]  # the worst value after each evaluation [unit]
     lhs_worst: float  # the worst of the hypercube alone [unit]
 
+    def relative_running(self) -> np.ndarray:
+        """The worst value so far after each run, beyond nominal in the bad direction [-]."""
+        o = self.objective
+        return o.sign * (np.asarray(self.running) - o.nominal) / max(abs(o.nominal), 1e-300)
+
     @property
     def excess(self) -> float:
         """(worst − nominal)/|nominal| in the peak's bad direction [-]."""

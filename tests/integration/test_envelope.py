@@ -113,3 +113,26 @@ def test_the_gate_compares_worst_cases_and_reports_the_verdict(envelope_dir, tmp
     assert doc["passed"] and any(r["file"] == "envelope.csv" for r in doc["rows"])
     verdict = json.loads((envelope_dir / "robustness.json").read_text())
     assert doc["robustness"] == verdict
+
+
+def test_the_report_of_an_envelope_states_the_verdict_and_the_worst_cases(envelope_dir, tmp_path):
+    """`report` on an envelope folder (parsed as a browser does, html5lib): its worst-case
+    table holds a row per governing peak whose flag agrees with robustness.json."""
+    import html5lib
+
+    html = tmp_path / "robust.html"
+    res = runner.invoke(app, ["report", str(envelope_dir), "-o", str(html)])
+    assert res.exit_code == 0, res.output
+    root = html5lib.parse(html.read_text(encoding="utf-8"), namespaceHTMLElements=False)
+    (table,) = [
+        t
+        for t in root.iter("table")
+        if t.find("caption") is not None
+        and "".join(t.find("caption").itertext()).startswith("Worst case of each governing")
+    ]
+    rows = [["".join(td.itertext()) for td in tr.findall("td")] for tr in table.find("tbody")]
+    env = pd.read_csv(envelope_dir / "envelope.csv")
+    assert len(rows) == len(env)
+    verdict = json.loads((envelope_dir / "robustness.json").read_text())
+    flagged = {f"{f['channel']} {f['kind']}" for f in verdict["flagged"]}
+    assert {r[0] for r in rows if r[5]} == flagged
