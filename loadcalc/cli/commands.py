@@ -356,8 +356,23 @@ def run(
     strict: Annotated[
         bool, typer.Option("--strict", help="values outside their plausible ranges are errors")
     ] = False,
+    tolerances: Annotated[
+        Path | None,
+        typer.Option(
+            "--tolerances",
+            help="also search a tolerance file's bands for each peak's worst case "
+            "(OUTPUT/robustness, as `loadcalc envelope`) and flag the peaks that are not robust",
+        ),
+    ] = None,
+    samples: Annotated[
+        int, typer.Option(min=2, max=100_000, help="with --tolerances: hypercube samples")
+    ] = 64,
+    workers: Annotated[
+        int, typer.Option(min=1, max=256, help="with --tolerances: local worker processes")
+    ] = 1,
 ):
-    """Simulate a run file; write results.h5 and peaks.csv."""
+    """Simulate a run file; write results.h5 and peaks.csv. With --tolerances, also the worst
+    case of every governing peak over the bands (docs/robustness.md)."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from loadcalc import api
@@ -374,6 +389,11 @@ def run(
         if plot is not None and loaded.run.soil is None:  # before anything runs
             fail(f"{run_file}: --plot draws dig cycles; this run has no soil")
         plausibility(loaded.plausibility(), strict)
+        if tolerances is not None:  # its bands checked against the run before anything runs
+            from loadcalc.config.loader import load_tolerances
+            from loadcalc.sweep.envelope import parameters
+
+            parameters(loaded, load_tolerances(tolerances), str(tolerances))
         out_dir = output if output is not None else loaded.output_dir
         for key, file in loaded.files.items():
             detail(f"{key} file: {file}")
@@ -429,6 +449,28 @@ def run(
         else ""
     )
     out.print(f"wrote {out_dir / 'results.h5'} and {out_dir / 'peaks.csv'}{note}")
+    if tolerances is not None:
+        from loadcalc.cli.envelope import print_flags, study
+
+        try:
+            robust = study(
+                loaded,
+                run_file,
+                tuple(set_ or ()),
+                tolerances,
+                Path(out_dir) / "robustness",
+                samples=samples,
+                workers=workers,
+            )
+        except LoadcalcError as exc:
+            fail(str(exc))
+        print_flags(robust)
+        flagged = sum(w.excess > robust.margin for w in robust.worst)
+        out.print(
+            f"robustness: {flagged} of {len(robust.worst)} governing peaks beyond "
+            f"{robust.margin:.0%} over the bands ({len(robust.case_names)} runs); wrote "
+            f"{Path(out_dir) / 'robustness'}"
+        )
     if plot is not None:
         from loadcalc.report.plotting import dig_cycle_figure
 

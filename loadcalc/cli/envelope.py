@@ -52,59 +52,111 @@ def envelope(
     Latin hypercube of runs, a compass search from the worst ones, the worst points re-run with
     their full histories; each peak's worst value, where it occurs, what drives it and what
     governs it there; peaks beyond their nominal by more than the margin are flagged."""
-    from loadcalc.config.loader import load_run, load_tolerances
+    from loadcalc.config.loader import load_run
     from loadcalc.gate.tolerances import parse_tolerance
-    from loadcalc.store import envelope_store as store
-    from loadcalc.store.output_dir import claim, complete
-    from loadcalc.sweep.envelope import search
-    from loadcalc.sweep.runner import run_sweep
 
     try:
         sets = tuple(set_ or ())
         loaded = load_run(run_file, sets)
-        bands = load_tolerances(tolerances)
         limit = parse_tolerance(margin)
-        own = [store.CSV, store.EVALUATIONS, store.VERDICT, "envelope.png", "convergence.png"]
-        work = claim(output, "envelope", own, overwrite=overwrite, fresh=True, field="--output")
-        with case_progress("runs", last=False) as bar:
-            task = bar.add_task("envelope", total=None)
-            count = [0]
-
-            def on_case(outcome, done, total):
-                count[0] += 1
-                bar.update(task, completed=count[0])
-
-            result = search(
-                loaded,
-                run_file,
-                sets,
-                bands,
-                str(tolerances),
-                work,
-                run_sweep,
-                samples=samples,
-                seed=seed,
-                margin=limit,
-                refine=refine,
-                workers=workers,
-                scheduler=scheduler,
-                on_case=on_case,
-            )
-        about = {
-            "run_file": str(run_file.resolve()),
-            "tolerances": str(tolerances.resolve()),
-            "samples": samples,
-            "seed": seed,
-            "refine": refine,
-        }
-        names = store.write_tables(work, result, about)
-        figures = _figures(work, result)
-        complete(output, "envelope", names + figures, work)
+        result = study(
+            loaded,
+            run_file,
+            sets,
+            tolerances,
+            output,
+            samples=samples,
+            seed=seed,
+            refine=refine,
+            margin=limit,
+            workers=workers,
+            scheduler=scheduler,
+            overwrite=overwrite,
+        )
     except LoadcalcError as exc:
         fail(str(exc))
     except OSError as exc:
         fail(f"{exc.filename or output}: cannot write results: {exc.strerror or exc}")
     _print(result, output)
+
+
+def study(
+    loaded,
+    run_file: Path,
+    sets: tuple[str, ...],
+    tolerances: Path,
+    output: Path,
+    *,
+    samples: int = 64,
+    seed: int = 1,
+    refine: int = 10,
+    margin: float = 0.10,
+    workers: int = 1,
+    scheduler: str | None = None,
+    overwrite: bool = False,
+):
+    """The search over the bands into ``output`` (loadcalc.sweep.envelope.search), its tables
+    and figures, with a progress bar of the runs: what ``envelope`` and ``run --tolerances``
+    do. Raises LoadcalcError on bad input."""
+    from loadcalc.config.loader import load_tolerances
+    from loadcalc.store import envelope_store as store
+    from loadcalc.store.output_dir import claim, complete
+    from loadcalc.sweep.envelope import search
+    from loadcalc.sweep.runner import run_sweep
+
+    bands = load_tolerances(tolerances)
+    own = [store.CSV, store.EVALUATIONS, store.VERDICT, "envelope.png", "convergence.png"]
+    work = claim(output, "envelope", own, overwrite=overwrite, fresh=True, field="--output")
+    with case_progress("runs", last=False) as bar:
+        task = bar.add_task("envelope", total=None)
+        count = [0]
+
+        def on_case(outcome, done, total):
+            count[0] += 1
+            bar.update(task, completed=count[0])
+
+        result = search(
+            loaded,
+            run_file,
+            sets,
+            bands,
+            str(tolerances),
+            work,
+            run_sweep,
+            samples=samples,
+            seed=seed,
+            margin=margin,
+            refine=refine,
+            workers=workers,
+            scheduler=scheduler,
+            on_case=on_case,
+        )
+    about = {
+        "run_file": str(run_file.resolve()),
+        "tolerances": str(tolerances.resolve()),
+        "samples": samples,
+        "seed": seed,
+        "refine": refine,
+    }
+    names = store.write_tables(work, result, about)
+    figures = _figures(work, result)
+    complete(output, "envelope", names + figures, work)
+    return result
+
+
+def print_flags(result) -> None:
+    """One line per governing peak beyond its nominal by more than the margin."""
+    for w in result.worst:
+        if w.excess > result.margin:
+            o = w.objective
+            driver = f", driven by {w.drivers[0][0]}" if w.drivers else ""
+            out.print(
+                f"not robust: {o.channel} {o.kind} {_scaled(o.nominal, o.unit)} → "
+                f"{_scaled(w.worst, o.unit)} ({w.excess:+.1%}) over the bands{driver}; "
+                f"at the worst: {w.mechanism}",
+                markup=False,
+                soft_wrap=True,
+            )
 
 
 def _figures(work: Path, result) -> list[str]:

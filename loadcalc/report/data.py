@@ -575,6 +575,46 @@ def stall_blocks(table: TableRows, stall: Path, figures: Path, found=None) -> li
 # --- a run ----------------------------------------------------------------------------------
 
 
+def _robustness_blocks(folder: Path) -> list[Block]:
+    """A run made with ``--tolerances`` (its ``robustness/`` folder, docs/robustness.md): the
+    verdict and every governing peak beyond its nominal by more than the margin, with its
+    driver and the mechanism at its worst; nothing for a run without."""
+    import json
+
+    try:
+        verdict = json.loads((folder / "robustness.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return []
+    margin = float(verdict["margin"])
+    rows = [
+        (
+            f"{f['channel']} {f['kind']}",
+            *(_scaled(float(f[k]), f["unit"])[0] for k in ("nominal", "worst")),
+            _scaled(float(f["nominal"]), f["unit"])[1],
+            f"{float(f['excess']):+.1%}",
+            ", ".join(d["path"] for d in f["drivers"]) or "no parameter significant",
+            f["mechanism"],
+        )
+        for f in verdict["flagged"]
+    ]
+    text = (
+        f"Over the bands of {verdict.get('tolerances', 'the tolerance file')} "
+        f"({verdict['runs']} runs), "
+        + (
+            f"no governing peak exceeds its nominal by more than {margin:.0%}."
+            if not rows
+            else f"{len(rows)} of {verdict['governing_peaks']} governing peaks exceed their "
+            f"nominal by more than {margin:.0%}: they are not robust design loads; the worst "
+            "cases are in robustness/ (envelope.csv, stages/worst)."
+        )
+    )
+    blocks: list[Block] = [("h2", "Robustness over the tolerance bands"), ("p", text)]
+    if rows:
+        header = ("peak", "nominal", "worst", "unit", "excess", "driven by", "mechanism")
+        blocks.append(("table", Table(header, rows, "Governing peaks that are not robust")))
+    return blocks
+
+
 def envelope_blocks(results: Path, figures: Path) -> list[Block]:
     """The report of ``loadcalc envelope``'s results (docs/robustness.md): its inputs and
     verdict, the bands, per governing peak its nominal and worst value with the excess, the
@@ -749,6 +789,7 @@ def run_blocks(results: Path, figures: Path, top: int) -> list[Block]:
     blocks += _water_blocks(results / RESULTS, figures)
     blocks += _seabed_blocks(results / RESULTS, figures)
     blocks += _swing_blocks(results / RESULTS, figures)
+    blocks += _robustness_blocks(results / "robustness")
     blocks += [("h2", "Every peak row"), ("table", _every_row(table, "peaks.csv"))]
     return blocks
 

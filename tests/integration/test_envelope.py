@@ -136,3 +136,37 @@ def test_the_report_of_an_envelope_states_the_verdict_and_the_worst_cases(envelo
     verdict = json.loads((envelope_dir / "robustness.json").read_text())
     flagged = {f"{f['channel']} {f['kind']}" for f in verdict["flagged"]}
     assert {r[0] for r in rows if r[5]} == flagged
+
+
+def test_run_with_tolerances_flags_what_is_not_robust_and_its_report_says_so(tmp_path):
+    """`run --tolerances` writes the run, then the search into OUTPUT/robustness, and prints one
+    'not robust' line per peak robustness.json flags; the run's report (html5lib) carries the
+    robustness section."""
+    import html5lib
+
+    bands = tmp_path / "bands.yaml"
+    bands.write_text(BANDS)
+    out = tmp_path / "run"
+    args = ["run", str(RUN), "-o", str(out), "--tolerances", str(bands), "--samples", "6"]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 0, res.output
+    verdict = json.loads((out / "robustness" / "robustness.json").read_text())
+    lines = [ln for ln in res.output.splitlines() if ln.startswith("not robust:")]
+    assert len(lines) == len(verdict["flagged"])
+    html = tmp_path / "r.html"
+    res = runner.invoke(app, ["report", str(out), "-o", str(html)])
+    assert res.exit_code == 0, res.output
+    root = html5lib.parse(html.read_text(encoding="utf-8"), namespaceHTMLElements=False)
+    heads = ["".join(h.itertext()) for h in root.iter("h2")]
+    assert "Robustness over the tolerance bands" in heads
+
+
+def test_run_with_a_bad_tolerance_file_writes_nothing(tmp_path):
+    bands = tmp_path / "bands.yaml"
+    bands.write_text(
+        "name: x\nbands:\n  machine.bodies.arm.mass: {kind: scale, low: 1.1, high: 0.9, source: s}\n"
+    )
+    out = tmp_path / "run"
+    res = runner.invoke(app, ["run", str(RUN), "-o", str(out), "--tolerances", str(bands)])
+    assert res.exit_code == 2, res.output
+    assert "must be below high" in res.output and not out.exists()
