@@ -163,9 +163,8 @@ def test_run_with_tolerances_flags_what_is_not_robust_and_its_report_says_so(tmp
 
 def test_run_with_a_bad_tolerance_file_writes_nothing(tmp_path):
     bands = tmp_path / "bands.yaml"
-    bands.write_text(
-        "name: x\nbands:\n  machine.bodies.arm.mass: {kind: scale, low: 1.1, high: 0.9, source: s}\n"
-    )
+    band = "  machine.bodies.arm.mass: {kind: scale, low: 1.1, high: 0.9, source: s}\n"
+    bands.write_text("name: x\nbands:\n" + band)
     out = tmp_path / "run"
     res = runner.invoke(app, ["run", str(RUN), "-o", str(out), "--tolerances", str(bands)])
     assert res.exit_code == 2, res.output
