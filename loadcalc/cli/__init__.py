@@ -7,7 +7,16 @@ May import: api, report, sweep, gate, export, store, pipeline, loads, statics, s
 analysis, numeric, mechanics, config, physics, core.
 """
 
-from loadcalc.cli import commands, envelope, listing, schema, sensitivity, statics, workflow
+from loadcalc.cli import (
+    commands,
+    envelope,
+    listing,
+    return_level,
+    schema,
+    sensitivity,
+    statics,
+    workflow,
+)
 from loadcalc.cli.common import app
 
 for command in (commands.validate, commands.kinematics, commands.run):
@@ -20,5 +29,6 @@ for command in (workflow.sweep, workflow.compare, workflow.export, workflow.repo
     app.command()(command)
 app.command()(sensitivity.sensitivity)
 app.command()(envelope.envelope)
+app.command("return-level")(return_level.return_level)
 
 __all__ = ["app"]

@@ -166,37 +166,34 @@ def profile_interval(
     y = -np.log1p(-probability) / cycles
     best = return_level(fit, probability, cycles)
     drop = 0.5 * stats.chi2.ppf(level, 1)
-    state = {"start": np.array([fit.xi, np.log(fit.sigma)])}
+    starts = (np.array([fit.xi, np.log(fit.sigma)]), np.array([0.0, np.log(fit.sigma)]))
 
-    def profile(level_x: float) -> float:
+    def profile(level_x: float) -> float:  # a function of level_x alone (fixed starts)
         def nll(theta, *_):
             xi, log_sigma = theta
             sigma = np.exp(log_sigma)
             shift = -np.log(y) if abs(xi) < 1e-9 else np.expm1(-xi * np.log(y)) / xi
             return _nll(np.array([xi, level_x - sigma * shift, log_sigma]), x, weight)
 
-        res = _minimise(nll, state["start"], ())
-        state["start"] = res.x
-        return -res.fun
+        return -min(_minimise(nll, s, ()).fun for s in starts)
 
     top = fit.loglik
     grad = _level_gradient(fit, y)
     spread = float(np.sqrt(max(grad @ fit.covariance @ grad, 0.0)))
     spread = spread if np.isfinite(spread) and spread > 0 else abs(best) * 0.1 + 1e-12
+
+    def gap(v: float) -> float:
+        return top - profile(v) - drop
+
     ends = []
     for direction in (-1.0, 1.0):
-        state["start"] = np.array([fit.xi, np.log(fit.sigma)])
         inner, outer = best, best + direction * spread
-        while top - profile(outer) < drop and abs(outer - best) < 10.0 * spread:
+        while gap(outer) < 0.0 and abs(outer - best) < 10.0 * spread:
             inner, outer = outer, outer + direction * spread
-        if top - profile(outer) < drop:
+        if gap(outer) < 0.0 or gap(inner) >= 0.0:
             ends.append(float("nan"))
             continue
-        ends.append(
-            float(
-                optimize.brentq(lambda v: top - profile(v) - drop, inner, outer, xtol=1e-8 * spread)
-            )
-        )
+        ends.append(float(optimize.brentq(gap, inner, outer, xtol=1e-8 * spread)))
     return ends[0], ends[1]
 
 

@@ -475,6 +475,45 @@ def convergence_figure(labels, running, excess, margin: float) -> Figure:
     return fig
 
 
+def probability_figure(fits, exceedance: float, cycles: float) -> Figure:
+    """Per channel (a panel): the sweep's per-case maxima [kN] against the Gumbel reduced
+    variate −ln(−ln F) of their weighted plotting positions, the fitted GEV's quantile curve
+    out to the return period, and the return level with its interval at −ln(−ln q),
+    q = (1 − p)^(1/N) (docs/robustness.md). ``fits``: (channel, values, weights, fit, level,
+    low, high) per channel."""
+    from loadcalc.loads.extreme_value import check_fit, cycle_quantile
+
+    n = max(len(fits), 1)
+    cols = min(3, n)
+    rows = (n + cols - 1) // cols
+    fig = Figure(figsize=(4.0 * cols, 3.2 * rows), layout="constrained")
+    y_target = -np.log(-np.log(cycle_quantile(exceedance, cycles)))
+    for i, (name, x, w, fit, level, low, high) in enumerate(fits):
+        ax = fig.add_subplot(rows, cols, i + 1)
+        check = check_fit(fit, x, w)
+        yp = -np.log(-np.log(check.positions))
+        ax.plot(yp, check.sorted_x / 1e3, "o", ms=3, label="cases")
+        grid = np.linspace(min(yp.min(), 0.0), y_target, 200)
+        q = np.exp(-np.exp(-grid))
+        ax.plot(grid, fit.frozen.ppf(q) / 1e3, color="k", lw=1.0, label="GEV fit")
+        ax.errorbar(
+            [y_target],
+            [level / 1e3],
+            yerr=[[(level - low) / 1e3], [(high - level) / 1e3]],
+            fmt="s",
+            color="tab:red",
+            capsize=3,
+            label=f"return level ({exceedance:g} in {cycles:g})",
+        )
+        ax.set_title(name.removesuffix(".resultant"), fontsize=9)
+        ax.set_xlabel("−ln(−ln F)")
+        ax.set_ylabel("per-cycle maximum [kN]")
+        ax.grid(alpha=0.3)
+        if i == 0:
+            ax.legend(fontsize=7, loc="upper left")
+    return fig
+
+
 def reach_envelope_figure(
     model: NumericModel, envelope, grid_tips: np.ndarray, poses: list[np.ndarray], labels
 ) -> Figure:
