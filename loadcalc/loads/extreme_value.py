@@ -28,6 +28,8 @@ from scipy import optimize, stats
 
 TOO_FEW = 30  # effective cases below which a return level is not to be trusted
 POOR_PPCC = 0.97  # probability-plot correlation below which the fit is poor
+XI_MIN = -1.0  # below it the likelihood has no maximum (Smith 1985): ξ is held above it
+XI_REGULAR = -0.5  # above it the maximum-likelihood estimates are regular (Smith 1985)
 
 
 @dataclass(frozen=True)
@@ -74,6 +76,8 @@ def gev_logpdf(x: np.ndarray, xi: float, mu: float, sigma: float) -> np.ndarray:
 
 def _nll(theta, x, weight):
     xi, mu, log_sigma = theta
+    if xi < XI_MIN:
+        return 1e300
     logpdf = gev_logpdf(x, xi, mu, np.exp(log_sigma))
     if not np.all(np.isfinite(logpdf)):
         return 1e300
@@ -86,7 +90,7 @@ def _minimise(fun, start, args):
         start,
         args=args,
         method="Nelder-Mead",
-        options={"xatol": 1e-9, "fatol": 1e-11, "maxiter": 20000, "maxfev": 40000},
+        options={"xatol": 1e-9, "fatol": 1e-11, "maxiter": 4000, "maxfev": 8000},
     )
 
 
@@ -159,7 +163,10 @@ def profile_interval(
     period that the delta method's symmetric one is not): μ written through x_N,p, the
     log-likelihood maximised over (ξ, σ) at each x_N,p, the interval where it is within
     χ²₁(level)/2 of the maximum; nan at an end the likelihood does not close within ten
-    standard deviations of the estimate."""
+    standard deviations of the estimate, and at both ends where ξ̂ < −0.5 (the estimates are
+    not regular there, Smith 1985, and the χ² reading does not hold)."""
+    if fit.xi < XI_REGULAR:
+        return float("nan"), float("nan")
     x = np.asarray(x, float)
     p = _weights(x, w)
     weight = p / np.sum(p**2)
@@ -253,4 +260,11 @@ def trust(fit: GevFit, check: FitCheck) -> str:
         why.append(f"poor fit (probability-plot correlation {check.ppcc:.3f} < {POOR_PPCC})")
     if fit.xi > 0.5:
         why.append(f"a very heavy tail (ξ = {fit.xi:.2f} > 0.5)")
+    if fit.xi < XI_REGULAR:
+        end = fit.mu - fit.sigma / fit.xi
+        why.append(
+            f"a bounded tail (ξ = {fit.xi:.2f} < {XI_REGULAR}): the maxima sit against a limit "
+            f"(a relief, a stall) whose fitted end is {end:.6g}; the sweep's largest value is the "
+            "load, and the extrapolation adds nothing to it"
+        )
     return "; ".join(why)
