@@ -83,3 +83,16 @@ def test_the_profile_interval_holds_a_known_quantile_and_the_fit_check_passes():
     assert ev.trust(fit, check) == ""
     few = ev.fit_gev(x[:12])
     assert "too few cases" in ev.trust(few, ev.check_fit(few, x[:12]))
+
+
+def test_maxima_against_a_limit_are_a_bounded_tail_and_the_sweeps_largest_is_the_load():
+    """Per-cycle maxima of which a third stall at a relief (a hard cap at 80): the fit runs to
+    ξ ≤ −0.5, the return level stays at the cap within 1 %, no interval is given (the
+    estimates are not regular there) and the verdict says why."""
+    rng = np.random.default_rng(8)
+    x = np.minimum(stats.gumbel_r.rvs(loc=70.0, scale=10.0, size=300, random_state=rng), 80.0)
+    fit = ev.fit_gev(x)
+    assert fit.xi <= -0.5
+    assert ev.return_level(fit, 0.01, 1e6) == pytest.approx(80.0, rel=0.01)
+    assert all(math.isnan(v) for v in ev.profile_interval(fit, x, None, 0.01, 1e6))
+    assert "bounded tail" in ev.trust(fit, ev.check_fit(fit, x))
