@@ -206,6 +206,6 @@ def _print(result, output: Path) -> None:
     flagged = [w for w in result.worst if w.excess > result.margin]
     out.print(
         f"{len(flagged)} of {len(result.worst)} governing peaks beyond their nominal by more "
-        f"than {result.margin:.0%}; wrote {output / 'envelope.csv'} and the worst cases' "
+        f"than {result.margin:.0%}; wrote {output / 'worst_cases.csv'} and the worst cases' "
         f"histories in {output / 'stages' / 'worst'}"
     )

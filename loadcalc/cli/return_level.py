@@ -105,44 +105,34 @@ def return_level(
         lines, fits = [], []
         with status(f"fitting {len(rows)} channels"):
             for j, (c, k) in enumerate(rows):
-                x = values[:, j]
-                ok = np.isfinite(x)
-                fit = ev.fit_gev(x[ok], weights[ok])
-                check = ev.check_fit(fit, x[ok], weights[ok])
-                rl = ev.return_level(fit, exceedance, cycles)
-                lo, hi = ev.profile_interval(
-                    fit, x[ok], weights[ok], exceedance, cycles, level=level
-                )
-                se = fit.standard_errors()
-                why = ev.trust(fit, check)
-                fits.append((c, x[ok], weights[ok], fit, check, rl, lo, hi, why))
+                r = ev.channel_return_level(c, values[:, j], weights, exceedance, cycles, level)
+                fits.append(r)
+                se = r.fit.standard_errors()
                 lines.append(
                     [
                         c,
                         k,
                         channel_unit(c),
-                        int(ok.sum()),
-                        repr(fit.n_eff),
-                        repr(fit.xi),
-                        repr(fit.mu),
-                        repr(fit.sigma),
+                        r.values.size,
+                        repr(r.fit.n_eff),
+                        repr(r.fit.xi),
+                        repr(r.fit.mu),
+                        repr(r.fit.sigma),
                         *map(repr, se),
-                        repr(float(np.max(x[ok]))),
+                        repr(float(np.max(r.values))),
                         repr(cycles),
                         repr(exceedance),
-                        repr(rl),
-                        repr(lo),
-                        repr(hi),
+                        repr(r.level),
+                        repr(r.low),
+                        repr(r.high),
                         repr(level),
-                        repr(check.ppcc),
-                        repr(check.ks),
-                        why,
+                        repr(r.check.ppcc),
+                        repr(r.check.ks),
+                        r.why,
                     ]
                 )
         store.write_table(work, header, lines)
-        fig = probability_figure(
-            [(f[0], f[1], f[2], f[3], f[5], f[6], f[7]) for f in fits], exceedance, cycles
-        )
+        fig = probability_figure(fits, exceedance, cycles)
         store.write_figure(work / store.FIGURE, fig)
         complete(output, "return-level", [store.CSV, store.FIGURE], work)
     except LoadcalcError as exc:
@@ -163,15 +153,15 @@ def _print(fits, exceedance: float, cycles: float, output: Path) -> None:
     t = Table(title=f"load exceeded with probability {exceedance:g} in {cycles:g} cycles")
     for name in ("channel", "sweep max", "return level", "interval", "ξ", "trust"):
         t.add_column(escape(name))
-    for c, x, _w, fit, _check, rl, lo, hi, why in fits:
-        unit = channel_unit(c)
+    for r in fits:
+        unit = channel_unit(r.channel)
         t.add_row(
-            escape(c),
-            _scaled(float(np.max(x)), unit),
-            _scaled(rl, unit),
-            f"{_scaled(lo, unit)} … {_scaled(hi, unit)}",
-            f"{fit.xi:+.3f}",
-            escape(why or "ok"),
+            escape(r.channel),
+            _scaled(float(np.max(r.values)), unit),
+            _scaled(r.level, unit),
+            f"{_scaled(r.low, unit)} … {_scaled(r.high, unit)}",
+            f"{r.fit.xi:+.3f}",
+            escape(r.why or "ok"),
         )
     out.print(t)
     out.print(f"wrote {output / 'return_levels.csv'} and {output / 'probability.png'}")

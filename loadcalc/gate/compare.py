@@ -1,5 +1,5 @@
 """Compare two result sets (a run's peaks.csv, a sweep's extremes.csv and fatigue.csv, an
-envelope's worst cases envelope.csv) row by row: the CI gate on design loads.
+envelope's worst cases worst_cases.csv) row by row: the CI gate on design loads.
 
 A row *grew* when its magnitude rose by more than its tolerance: |cur| − |base| >
 tol·max(|base|, floor), the floor being 1 % of the largest baseline magnitude of the same unit
@@ -30,7 +30,7 @@ from loadcalc.gate.tolerances import DEFAULT, Tolerances
 from loadcalc.loads.channels import TOOL, channel_unit
 from loadcalc.store.output_dir import check_complete
 
-FILES = ("extremes.csv", "peaks.csv", "fatigue.csv", "envelope.csv")
+FILES = ("extremes.csv", "peaks.csv", "fatigue.csv", "worst_cases.csv")
 MAX_TABLE_BYTES = 64 << 20  # one row per channel and kind: a shipped table is under 200 kB
 FAILING = ("grew", "missing")  # the statuses that fail the gate
 MOTION = "moved"  # the status of a tool row that changed beyond its tolerance: passes

@@ -22,6 +22,7 @@ Pure: numbers in, numbers out.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from scipy import optimize, stats
@@ -268,3 +269,39 @@ def trust(fit: GevFit, check: FitCheck) -> str:
             "load, and the extrapolation adds nothing to it"
         )
     return "; ".join(why)
+
+
+class ReturnLevel(NamedTuple):
+    """One channel's return level (E2) and how far to trust it."""
+
+    channel: str
+    values: np.ndarray  # the per-case maxima fitted [the channel's unit]
+    weights: np.ndarray  # their probability weights
+    fit: GevFit
+    check: FitCheck
+    level: float  # x_N,p
+    low: float  # the profile interval's ends (nan: not given)
+    high: float
+    why: str  # why the extrapolation is not to be trusted ('' when nothing is against it)
+
+
+def channel_return_level(
+    channel: str, x, w, probability: float, cycles: float, level: float = 0.90
+) -> ReturnLevel:
+    """Fit, check and extrapolate one channel's per-case maxima (its finite values)."""
+    x, w = np.asarray(x, float), np.asarray(w, float)
+    ok = np.isfinite(x)
+    fit = fit_gev(x[ok], w[ok])
+    check = check_fit(fit, x[ok], w[ok])
+    low, high = profile_interval(fit, x[ok], w[ok], probability, cycles, level=level)
+    return ReturnLevel(
+        channel,
+        x[ok],
+        w[ok],
+        fit,
+        check,
+        return_level(fit, probability, cycles),
+        low,
+        high,
+        trust(fit, check),
+    )

@@ -605,7 +605,7 @@ def _robustness_blocks(folder: Path) -> list[Block]:
             if not rows
             else f"{len(rows)} of {verdict['governing_peaks']} governing peaks exceed their "
             f"nominal by more than {margin:.0%}: they are not robust design loads; the worst "
-            "cases are in robustness/ (envelope.csv, stages/worst)."
+            "cases are in robustness/ (worst_cases.csv, stages/worst)."
         )
     )
     blocks: list[Block] = [("h2", "Robustness over the tolerance bands"), ("p", text)]
@@ -625,7 +625,7 @@ def envelope_blocks(results: Path, figures: Path) -> list[Block]:
     from loadcalc.report.plotting import convergence_figure, envelope_bars_figure
 
     verdict = json.loads((results / "robustness.json").read_text(encoding="utf-8"))
-    with (results / "envelope.csv").open(encoding="utf-8", newline="") as fh:
+    with (results / "worst_cases.csv").open(encoding="utf-8", newline="") as fh:
         rows = list(csv.DictReader(fh))
     with (results / "evaluations.csv").open(encoding="utf-8", newline="") as fh:
         runs = list(csv.DictReader(fh))

@@ -479,18 +479,19 @@ def probability_figure(fits, exceedance: float, cycles: float) -> Figure:
     """Per channel (a panel): the sweep's per-case maxima [kN] against the Gumbel reduced
     variate −ln(−ln F) of their weighted plotting positions, the fitted GEV's quantile curve
     out to the return period, and the return level with its interval at −ln(−ln q),
-    q = (1 − p)^(1/N) (docs/robustness.md). ``fits``: (channel, values, weights, fit, level,
-    low, high) per channel."""
-    from loadcalc.loads.extreme_value import check_fit, cycle_quantile
+    q = (1 − p)^(1/N) (docs/robustness.md). ``fits``: a loads.extreme_value.ReturnLevel per
+    channel."""
+    from loadcalc.loads.extreme_value import cycle_quantile
 
     n = max(len(fits), 1)
     cols = min(3, n)
     rows = (n + cols - 1) // cols
     fig = Figure(figsize=(4.0 * cols, 3.2 * rows), layout="constrained")
     y_target = -np.log(-np.log(cycle_quantile(exceedance, cycles)))
-    for i, (name, x, w, fit, level, low, high) in enumerate(fits):
+    for i, r in enumerate(fits):
+        name, fit, level, low, high = r.channel, r.fit, r.level, r.low, r.high
         ax = fig.add_subplot(rows, cols, i + 1)
-        check = check_fit(fit, x, w)
+        check = r.check
         yp = -np.log(-np.log(check.positions))
         ax.plot(yp, check.sorted_x / 1e3, "o", ms=3, label="cases")
         grid = np.linspace(min(yp.min(), 0.0), y_target, 200)

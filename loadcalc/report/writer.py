@@ -113,7 +113,7 @@ def write_report(
     stage = output.parent / f".{output.name}.next"
     _finish_or_clear(stage, output.parent)
     figures = stage / f"{output.stem}_files"
-    if (results / "envelope.csv").exists():
+    if (results / "worst_cases.csv").exists():
         blocks = envelope_blocks(results, figures)
     elif (results / "extremes.h5").exists():
         blocks = sweep_blocks(results, figures, histories, top, stall)

@@ -1,7 +1,7 @@
 """The result store of ``loadcalc envelope`` (docs/robustness.md); every file is written
 atomically.
 
-    DIR/envelope.csv        one row per governing peak: its nominal value and its worst over
+    DIR/worst_cases.csv     one row per governing peak: its nominal value and its worst over
                             the bands (``value``: what the CI gate compares), the excess,
                             whether it is flagged, the drivers, the mechanism and the case at
                             the worst point, its results folder, each parameter's value there
@@ -33,7 +33,7 @@ from loadcalc.core.atomic import atomic_text
 if TYPE_CHECKING:  # the records come from the sweep stage above; only their types here
     from loadcalc.sweep.envelope import EnvelopeResult
 
-CSV = "envelope.csv"
+CSV = "worst_cases.csv"
 EVALUATIONS = "evaluations.csv"
 VERDICT = "robustness.json"
 STAGES = "stages"
@@ -61,7 +61,7 @@ def _relative(path, out_dir: Path) -> str:
 
 
 def envelope_rows(result: EnvelopeResult, out_dir: Path) -> tuple[list[str], list[list]]:
-    """The header and rows of envelope.csv (``history``: the worst point's results folder,
+    """The header and rows of worst_cases.csv (``history``: the worst point's results folder,
     relative to ``out_dir``)."""
     header = [
         "channel",
@@ -156,7 +156,7 @@ def verdict(result: EnvelopeResult, about: dict) -> dict:
 
 
 def write_tables(out_dir: Path, result: EnvelopeResult, about: dict) -> list[str]:
-    """envelope.csv, evaluations.csv and robustness.json; their names."""
+    """worst_cases.csv, evaluations.csv and robustness.json; their names."""
     header, rows = envelope_rows(result, out_dir)
     atomic_text(out_dir / CSV, _csv(header, rows))
     ev = result.evaluations

@@ -41,7 +41,7 @@ def envelope_dir(tmp_path_factory):
 
 
 def test_the_worst_pivot_load_is_at_the_mass_bands_end_and_reproduces(envelope_dir):
-    env = pd.read_csv(envelope_dir / "envelope.csv")
+    env = pd.read_csv(envelope_dir / "worst_cases.csv")
     row = env[(env.channel == "joint.J1.resultant") & (env.kind == "max")].iloc[0]
     assert row["at worst: machine.bodies.arm.mass"] == 1800.0 * 1.1
     assert "machine.bodies.arm.mass" in row["at_bound"]
@@ -66,7 +66,7 @@ def test_the_evaluations_record_the_convergence_and_the_verdict_reads(envelope_d
     assert ev.stage.iloc[0] == "nominal" and (ev.stage == "lhs_01").sum() == 8
     assert ev.stage.str.startswith("refine_").sum() > 0
     col = "joint.J1.resultant max [N]"
-    env = pd.read_csv(envelope_dir / "envelope.csv")
+    env = pd.read_csv(envelope_dir / "worst_cases.csv")
     worst = env[(env.channel == "joint.J1.resultant") & (env.kind == "max")].iloc[0]["value"]
     assert ev[col].max() == worst
     verdict = json.loads((envelope_dir / "robustness.json").read_text())
@@ -78,7 +78,7 @@ def test_the_evaluations_record_the_convergence_and_the_verdict_reads(envelope_d
 
 
 def test_export_takes_the_worst_cases_folder(envelope_dir, tmp_path):
-    env = pd.read_csv(envelope_dir / "envelope.csv")
+    env = pd.read_csv(envelope_dir / "worst_cases.csv")
     row = env[(env.channel == "joint.J1.resultant") & (env.kind == "max")].iloc[0]
     folder = envelope_dir / row["history"]
     csv = tmp_path / "arm.csv"
@@ -110,7 +110,7 @@ def test_the_gate_compares_worst_cases_and_reports_the_verdict(envelope_dir, tmp
     )
     assert res.exit_code == 0, res.output
     doc = json.loads(report.read_text())
-    assert doc["passed"] and any(r["file"] == "envelope.csv" for r in doc["rows"])
+    assert doc["passed"] and any(r["file"] == "worst_cases.csv" for r in doc["rows"])
     verdict = json.loads((envelope_dir / "robustness.json").read_text())
     assert doc["robustness"] == verdict
 
@@ -131,7 +131,7 @@ def test_the_report_of_an_envelope_states_the_verdict_and_the_worst_cases(envelo
         and "".join(t.find("caption").itertext()).startswith("Worst case of each governing")
     ]
     rows = [["".join(td.itertext()) for td in tr.findall("td")] for tr in table.find("tbody")]
-    env = pd.read_csv(envelope_dir / "envelope.csv")
+    env = pd.read_csv(envelope_dir / "worst_cases.csv")
     assert len(rows) == len(env)
     verdict = json.loads((envelope_dir / "robustness.json").read_text())
     flagged = {f"{f['channel']} {f['kind']}" for f in verdict["flagged"]}
