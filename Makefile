@@ -60,6 +60,7 @@ bench: $(STAMP)
 	$(BIN)/python bench/bench_loadcases.py
 	$(BIN)/python bench/bench_flexible.py
 	$(BIN)/python bench/bench_water.py
+	$(BIN)/python bench/bench_envelope.py
 
 ## bench-peer: loadcalc beside the Exudyn peer on the boom cycle and on a flexible arm's swing
 ## (installs the optional "bench" extra)
