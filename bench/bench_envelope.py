@@ -54,9 +54,8 @@ def main() -> None:
     for workers in (1, 2):
         runs, wall = measure(workers)
         rates[workers] = runs / wall
-        print(
-            f"{workers} worker{'s' if workers > 1 else ' '}{'':33s} {runs:5d} {wall:10.1f} {rates[workers]:8.2f}"
-        )
+        label = f"{workers} worker{'s' if workers > 1 else ''}"
+        print(f"{label:45s} {runs:5d} {wall:10.1f} {rates[workers]:8.2f}")
     print(f"speed-up 1 → 2 workers: {rates[2] / rates[1]:.2f}×")
 
 
