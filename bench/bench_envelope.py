@@ -1,7 +1,8 @@
 """What the robustness search costs (docs/robustness.md): a small envelope of the Table 1 dig
 cycle over its build tolerances (configs/tolerances/table1_build.yaml; 16 hypercube samples,
 2 compass batches), once on 1 worker and once on 2, the runs it took, the runs per second and
-the speed-up from 1 to 2 workers (the sweep pool's start-up per stage included). The shipped
+the speed-up from 1 to 2 workers (the sweep pool's start-up per stage included), and on a Dask
+LocalCluster of 2 workers against the local pool. The shipped
 study (64 samples, 8 batches: 2,070 runs) scales from these figures.
 
     python bench/bench_envelope.py
@@ -27,7 +28,7 @@ RUN = ROOT / "configs" / "runs" / "dig_table1.yaml"
 BANDS = ROOT / "configs" / "tolerances" / "table1_build.yaml"
 
 
-def measure(workers: int) -> tuple[int, float]:
+def measure(workers: int, scheduler: str | None = None) -> tuple[int, float]:
     loaded = load_run(RUN)
     bands = load_tolerances(BANDS)
     with tempfile.TemporaryDirectory() as tmp:
@@ -57,6 +58,16 @@ def main() -> None:
         label = f"{workers} worker{'s' if workers > 1 else ''}"
         print(f"{label:45s} {runs:5d} {wall:10.1f} {rates[workers]:8.2f}")
     print(f"speed-up 1 → 2 workers: {rates[2] / rates[1]:.2f}×")
+    try:
+        from distributed import LocalCluster
+    except ImportError:  # the cluster extra is not installed
+        return
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as c:
+        runs, wall = measure(1, c.scheduler_address)
+    print(f"{'Dask LocalCluster, 2 workers':45s} {runs:5d} {wall:10.1f} {runs / wall:8.2f}")
+    print(f"Dask against the local pool of 2: {runs / wall / rates[2]:.2f}×")
 
 
 if __name__ == "__main__":

@@ -169,3 +169,24 @@ def test_run_with_a_bad_tolerance_file_writes_nothing(tmp_path):
     res = runner.invoke(app, ["run", str(RUN), "-o", str(out), "--tolerances", str(bands)])
     assert res.exit_code == 2, res.output
     assert "must be below high" in res.output and not out.exists()
+
+
+def test_the_search_on_a_dask_cluster_finds_the_same_worst_cases(envelope_dir, tmp_path):
+    """The stages run on a Dask LocalCluster (the sweep engine's other path) give the same
+    worst_cases.csv values, bit for bit, as the in-process search."""
+    from distributed import LocalCluster
+
+    bands = tmp_path / "bands.yaml"
+    bands.write_text(BANDS)
+    out = tmp_path / "dask"
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as c:
+        args = ["envelope", str(RUN), "--tolerances", str(bands), "-o", str(out)]
+        args += ["--samples", "8", "--refine", "4", "--scheduler", c.scheduler_address]
+        res = runner.invoke(app, args)
+    assert res.exit_code == 0, res.output
+    here = pd.read_csv(envelope_dir / "worst_cases.csv")
+    there = pd.read_csv(out / "worst_cases.csv")
+    assert list(here["value"]) == list(there["value"])
+    assert list(here["case"].str[-8:]) == list(there["case"].str[-8:])
