@@ -31,6 +31,14 @@ def return_level(
         typer.Option("--channel", help="channels to fit ('*' allowed); default every pin's"),
     ] = None,
     level: Annotated[float, typer.Option(help="confidence level of the interval [-]")] = 0.90,
+    family: Annotated[
+        str | None,
+        typer.Option(
+            "--family",
+            help="fit each family apart: the cases sharing the value at this dotted path of "
+            "their run (e.g. soil.name)",
+        ),
+    ] = None,
     overwrite: Annotated[
         bool,
         typer.Option(
@@ -70,7 +78,7 @@ def return_level(
         if not rows:
             raise ConfigError([Issue("--channel", ", ".join(patterns), "matches no max row")])
         with status(f"reading the per-case maxima of {len(manifest['cases'])} cases"):
-            names, weights, values = store.case_maxima(results, rows)
+            names, weights, values, families = store.case_maxima(results, rows, family)
         work = claim(
             output,
             "return-level",
@@ -80,6 +88,7 @@ def return_level(
             field="--output",
         )
         header = [
+            "family",
             "channel",
             "kind",
             "unit",
@@ -103,34 +112,41 @@ def return_level(
             "not_trusted",
         ]
         lines, fits = [], []
-        with status(f"fitting {len(rows)} channels"):
-            for j, (c, k) in enumerate(rows):
-                r = ev.channel_return_level(c, values[:, j], weights, exceedance, cycles, level)
-                fits.append(r)
-                se = r.fit.standard_errors()
-                lines.append(
-                    [
-                        c,
-                        k,
-                        channel_unit(c),
-                        r.values.size,
-                        repr(r.fit.n_eff),
-                        repr(r.fit.xi),
-                        repr(r.fit.mu),
-                        repr(r.fit.sigma),
-                        *map(repr, se),
-                        repr(float(np.max(r.values))),
-                        repr(cycles),
-                        repr(exceedance),
-                        repr(r.level),
-                        repr(r.low),
-                        repr(r.high),
-                        repr(level),
-                        repr(r.check.ppcc),
-                        repr(r.check.ks),
-                        r.why,
-                    ]
-                )
+        groups = sorted(set(families))
+        with status(f"fitting {len(rows)} channels in {len(groups)} families"):
+            for group in groups:
+                member = np.array([f == group for f in families])
+                for j, (c, k) in enumerate(rows):
+                    label = f"{group}: {c}" if group else c
+                    r = ev.channel_return_level(
+                        label, values[member, j], weights[member], exceedance, cycles, level
+                    )
+                    fits.append(r)
+                    se = r.fit.standard_errors()
+                    lines.append(
+                        [
+                            group,
+                            c,
+                            k,
+                            channel_unit(c),
+                            r.values.size,
+                            repr(r.fit.n_eff),
+                            repr(r.fit.xi),
+                            repr(r.fit.mu),
+                            repr(r.fit.sigma),
+                            *map(repr, se),
+                            repr(float(np.max(r.values))),
+                            repr(cycles),
+                            repr(exceedance),
+                            repr(r.level),
+                            repr(r.low),
+                            repr(r.high),
+                            repr(level),
+                            repr(r.check.ppcc),
+                            repr(r.check.ks),
+                            r.why,
+                        ]
+                    )
         store.write_table(work, header, lines)
         fig = probability_figure(fits, exceedance, cycles)
         store.write_figure(work / store.FIGURE, fig)
@@ -154,7 +170,7 @@ def _print(fits, exceedance: float, cycles: float, output: Path) -> None:
     for name in ("channel", "sweep max", "return level", "interval", "ξ", "trust"):
         t.add_column(escape(name))
     for r in fits:
-        unit = channel_unit(r.channel)
+        unit = channel_unit(r.channel.rsplit(": ", 1)[-1])
         t.add_row(
             escape(r.channel),
             _scaled(float(np.max(r.values)), unit),

@@ -65,13 +65,14 @@ def gev_logpdf(x: np.ndarray, xi: float, mu: float, sigma: float) -> np.ndarray:
     """log f of E1 [−log of the data's unit] (−inf outside the support); ξ within 1e-9 of 0
     is the Gumbel limit."""
     z = (x - mu) / sigma
-    if abs(xi) < 1e-9:
-        return -np.log(sigma) - z - np.exp(-z)
-    t = 1.0 + xi * z
-    out = np.full(x.shape, -np.inf)
-    ok = t > 0.0
-    lt = np.log(t[ok])
-    out[ok] = -np.log(sigma) - (1.0 + 1.0 / xi) * lt - np.exp(-lt / xi)
+    with np.errstate(over="ignore", invalid="ignore"):  # far outside: −inf, a refused trial
+        if abs(xi) < 1e-9:
+            return -np.log(sigma) - z - np.exp(-z)
+        t = 1.0 + xi * z
+        out = np.full(x.shape, -np.inf)
+        ok = t > 0.0
+        lt = np.log(t[ok])
+        out[ok] = -np.log(sigma) - (1.0 + 1.0 / xi) * lt - np.exp(-lt / xi)
     return out
 
 
@@ -291,6 +292,23 @@ def channel_return_level(
     """Fit, check and extrapolate one channel's per-case maxima (its finite values)."""
     x, w = np.asarray(x, float), np.asarray(w, float)
     ok = np.isfinite(x)
+    if ok.sum() < 3 or np.ptp(x[ok]) <= 0.0:  # nothing to fit: the largest value is all
+        nan = float("nan")
+        fit = GevFit(nan, nan, nan, np.full((3, 3), nan), float(ok.sum()), nan)
+        empty = np.zeros(0)
+        check = FitCheck(nan, nan, empty, empty, empty)
+        top = float(np.max(x[ok])) if ok.any() else nan
+        return ReturnLevel(
+            channel,
+            x[ok],
+            w[ok],
+            fit,
+            check,
+            top,
+            nan,
+            nan,
+            "no spread to fit (fewer than 3 cases, or all alike): the largest value is the load",
+        )
     fit = fit_gev(x[ok], w[ok])
     check = check_fit(fit, x[ok], w[ok])
     low, high = profile_interval(fit, x[ok], w[ok], probability, cycles, level=level)

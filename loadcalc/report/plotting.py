@@ -492,6 +492,9 @@ def probability_figure(fits, exceedance: float, cycles: float) -> Figure:
         name, fit, level, low, high = r.channel, r.fit, r.level, r.low, r.high
         ax = fig.add_subplot(rows, cols, i + 1)
         check = r.check
+        if not check.positions.size:  # nothing was fitted
+            ax.set_title(f"{name.removesuffix('.resultant')}: not fitted", fontsize=9)
+            continue
         yp = -np.log(-np.log(check.positions))
         ax.plot(yp, check.sorted_x / 1e3, "o", ms=3, label="cases")
         grid = np.linspace(min(yp.min(), 0.0), y_target, 200)

@@ -24,24 +24,40 @@ CSV = "return_levels.csv"
 FIGURE = "probability.png"
 
 
-def case_maxima(sweep_dir: Path, rows: list[tuple[str, str]]):
-    """(case names, weights, values (n_case, n_row)) of a sweep's finished cases: each case's
-    value of every (channel, kind) row of its extreme table (nan where it has none)."""
+def case_maxima(sweep_dir: Path, rows: list[tuple[str, str]], family: str | None = None):
+    """(case names, weights, values (n_case, n_row), families) of a sweep's finished cases:
+    each case's value of every (channel, kind) row of its extreme table (nan where it has
+    none), and its value at the dotted path ``family`` of its resolved run (text; '' without
+    one)."""
+    import yaml
+
     manifest = read_manifest(sweep_dir)
     if manifest is None:
         raise ConfigError([Issue(str(sweep_dir), "", "no manifest.json: not a sweep's results")])
-    names, weights, values = [], [], []
+    names, weights, values, families = [], [], [], []
     for name, entry in manifest["cases"].items():
         if entry.get("status") != "done":
             continue
-        table = load_outcome(sweep_dir, name).extremes
+        outcome = load_outcome(sweep_dir, name)
+        table = outcome.extremes
+        if family:
+            node = yaml.safe_load(outcome.config) or {}
+            for key in family.split("."):
+                node = node.get(key) if isinstance(node, dict) else None
+            if node is None or isinstance(node, dict | list):
+                raise ConfigError(
+                    [Issue("--family", family, f"case {name} has no single value there")]
+                )
+            families.append(str(node))
+        else:
+            families.append("")
         index = {(c, k): i for i, (c, k) in enumerate(zip(table.channel, table.kind, strict=True))}
         names.append(name)
         weights.append(float(entry.get("weight", 1.0)))
         values.append([table.value[index[r]] if r in index else np.nan for r in rows])
     if not names:
         raise ConfigError([Issue(str(sweep_dir), "", "no finished case")])
-    return names, np.array(weights), np.array(values, float)
+    return names, np.array(weights), np.array(values, float), families
 
 
 def write_table(out_dir: Path, header: list[str], rows: list[list]) -> None:
