@@ -132,7 +132,7 @@ class Evaluator:
         self.objectives: list[Objective] = []
         self.stages: list[Stage] = []
         self.mechanism: dict[str, tuple[str, ...]] = {}
-        self.raw: dict[str, PeakTable] = {}
+        self.raw: dict[str, np.ndarray] = {}  # each case's extreme values (not its whole table)
 
     def assignments(self, u: np.ndarray | None) -> dict:
         """The case's overrides: the run's ``--set`` values, then the point's band values."""
@@ -188,7 +188,7 @@ class Evaluator:
         index = {(c, k): i for i, (c, k) in enumerate(zip(table.channel, table.kind, strict=True))}
         row = [index.get((o.channel, o.kind)) for o in self.objectives]
         self.mechanism[name] = tuple(table.mechanism[i] if i is not None else "" for i in row)
-        self.raw[name] = table
+        self.raw[name] = np.array(table.value, float)
         return np.array(
             [
                 o.sign * table.value[i] if i is not None else np.nan
@@ -369,7 +369,7 @@ def _rerun(ev: Evaluator, evaluations: wc.Evaluations, worst: list[WorstCase]):
         same = (
             table is not None
             and before is not None
-            and np.array_equal(np.asarray(before.value), np.asarray(table.value))
+            and np.array_equal(before, np.asarray(table.value, float))
         )
         reproduced[case] = bool(same)
         histories[case] = ev.stages[-1].folder / "results" / "cases" / name
