@@ -78,7 +78,8 @@ def return_level(
         if not rows:
             raise ConfigError([Issue("--channel", ", ".join(patterns), "matches no max row")])
         with status(f"reading the per-case maxima of {len(manifest['cases'])} cases"):
-            names, weights, values, families = store.case_maxima(results, rows, family)
+            maxima = store.case_maxima(results, rows, family)
+        weights, values, families = maxima.weights, maxima.values, maxima.families
         work = claim(
             output,
             "return-level",

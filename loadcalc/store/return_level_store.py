@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import io
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -24,7 +25,18 @@ CSV = "return_levels.csv"
 FIGURE = "probability.png"
 
 
-def case_maxima(sweep_dir: Path, rows: list[tuple[str, str]], family: str | None = None):
+class CaseMaxima(NamedTuple):
+    """A sweep's finished cases and their maxima."""
+
+    names: list[str]
+    weights: np.ndarray  # (n_case,) probability weights
+    values: np.ndarray  # (n_case, n_row) each case's value of each row (nan: none)
+    families: list[str]  # each case's family ('' without --family)
+
+
+def case_maxima(
+    sweep_dir: Path, rows: list[tuple[str, str]], family: str | None = None
+) -> CaseMaxima:
     """(case names, weights, values (n_case, n_row), families) of a sweep's finished cases:
     each case's value of every (channel, kind) row of its extreme table (nan where it has
     none), and its value at the dotted path ``family`` of its resolved run (text; '' without
@@ -57,7 +69,7 @@ def case_maxima(sweep_dir: Path, rows: list[tuple[str, str]], family: str | None
         values.append([table.value[index[r]] if r in index else np.nan for r in rows])
     if not names:
         raise ConfigError([Issue(str(sweep_dir), "", "no finished case")])
-    return names, np.array(weights), np.array(values, float), families
+    return CaseMaxima(names, np.array(weights), np.array(values, float), families)
 
 
 def write_table(out_dir: Path, header: list[str], rows: list[list]) -> None:
