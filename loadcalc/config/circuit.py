@@ -9,6 +9,17 @@ from pydantic import Field, NonNegativeFloat, PositiveFloat, model_validator
 from loadcalc.config.strict import Strict
 
 
+def check_valve_table(throw, area) -> None:
+    """A spool's area table: as long as its throws, two rows at least, throws increasing from
+    0 to 1 (raises ValueError saying which)."""
+    if len(throw) != len(area) or len(throw) < 2:
+        raise ValueError("valve_throw and valve_area need the same length, at least 2")
+    if any(b <= a for a, b in zip(throw, throw[1:], strict=False)):
+        raise ValueError("valve_throw must increase")
+    if throw[0] != 0.0 or throw[-1] != 1.0:
+        raise ValueError("valve_throw must run from 0 to 1")
+
+
 class Friction(Strict):
     """Cylinder seal friction, [H] eq (16): F_f = (F_c + μ_s·|F_hyd|)·tanh(v/v_s) + c_v·v,
     opposing motion; F_hyd = A_pis·P_pis − A_rod·P_rod, the hydraulic force ([W] 19), is the
@@ -173,12 +184,7 @@ class Function(Strict):
 
     @model_validator(mode="after")
     def _table(self) -> Function:
-        if len(self.valve_throw) != len(self.valve_area) or len(self.valve_throw) < 2:
-            raise ValueError("valve_throw and valve_area need the same length, at least 2")
-        if any(b <= a for a, b in zip(self.valve_throw, self.valve_throw[1:], strict=False)):
-            raise ValueError("valve_throw must increase")
-        if self.valve_throw[0] != 0.0 or self.valve_throw[-1] != 1.0:
-            raise ValueError("valve_throw must run from 0 to 1")
+        check_valve_table(self.valve_throw, self.valve_area)
         return self
 
 

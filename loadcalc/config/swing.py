@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from pydantic import Field, NonNegativeFloat, PositiveFloat, model_validator
 
+from loadcalc.config.circuit import check_valve_table
 from loadcalc.config.strict import Strict
 
 SWING_FUNCTION = "swing"
@@ -72,12 +73,7 @@ class SwingMotor(Strict):
 
     @model_validator(mode="after")
     def _table(self) -> SwingMotor:
-        if len(self.valve_throw) != len(self.valve_area) or len(self.valve_throw) < 2:
-            raise ValueError("valve_throw and valve_area need the same length, at least 2")
-        if any(b <= a for a, b in zip(self.valve_throw, self.valve_throw[1:], strict=False)):
-            raise ValueError("valve_throw must increase")
-        if self.valve_throw[0] != 0.0 or self.valve_throw[-1] != 1.0:
-            raise ValueError("valve_throw must run from 0 to 1")
+        check_valve_table(self.valve_throw, self.valve_area)
         return self
 
     def stiffness(self, bulk_modulus: float) -> float:

@@ -133,6 +133,7 @@ class Evaluator:
         self.stages: list[Stage] = []
         self.mechanism: dict[str, tuple[str, ...]] = {}
         self.raw: dict[str, np.ndarray] = {}  # each case's extreme values (not its whole table)
+        self.case_names: list[str] = []  # every evaluated case, in the order of the search
 
     def assignments(self, u: np.ndarray | None) -> dict:
         """The case's overrides: the run's ``--set`` values, then the point's band values."""
@@ -208,8 +209,6 @@ class Evaluator:
             return np.array([self.values(n, t) for n, t in zip(names, tables, strict=True)])
 
         return evaluate
-
-    case_names: list[str]
 
 
 @dataclass(frozen=True)
@@ -288,7 +287,6 @@ def search(
     if tables[0] is None:
         raise ConfigError([Issue(str(run_file), "", f"the nominal run failed: {errors[0]}")])
     ev.objectives = objectives(tables[0])
-    ev.case_names = []
     evaluations = wc.Evaluations()
     nominal_u = np.array([p.unit_of(p.nominal) for p in params])
     evaluations.add(nominal_u[None, :], ev.values(names[0], tables[0])[None, :], NOMINAL)
