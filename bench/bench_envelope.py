@@ -1,8 +1,8 @@
 """What the robustness search costs (docs/robustness.md): a small envelope of the Table 1 dig
 cycle over its build tolerances (configs/tolerances/table1_build.yaml; 16 hypercube samples,
 2 compass batches), once on 1 worker and once on 2, the runs it took, the runs per second and
-the speed-up from 1 to 2 workers (the sweep pool's start-up per stage included), and on a Dask
-LocalCluster of 2 workers against the local pool. The shipped
+the speed-up from 1 to 2 workers (one pool, or one Dask client, serves every stage of the
+search), and on a Dask LocalCluster of 2 workers against the local pool. The shipped
 study (64 samples, 8 batches: 2,070 runs) scales from these figures.
 
     python bench/bench_envelope.py
@@ -44,6 +44,7 @@ def measure(workers: int, scheduler: str | None = None) -> tuple[int, float]:
             samples=16,
             refine=2,
             workers=workers,
+            scheduler=scheduler,
         )
         wall = time.perf_counter() - start
     return len(result.case_names), wall
@@ -63,7 +64,7 @@ def main() -> None:
     except ImportError:  # the cluster extra is not installed
         return
     with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as c:
         runs, wall = measure(1, c.scheduler_address)
     print(f"{'Dask LocalCluster, 2 workers':45s} {runs:5d} {wall:10.1f} {runs / wall:8.2f}")

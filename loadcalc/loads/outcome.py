@@ -58,3 +58,5 @@ class Outcome:
     config: str = ""  # the resolved run (YAML): machine geometry for the FEA export
     peak_rss_mb: float = 0.0  # the worker process's peak resident memory so far [MB]
     suspect: tuple[str, ...] = ()  # channels no relief or stall force allows (loads.suspect)
+    inputs_sha256: str = ""  # of the resolved run (store.run_store.run_inputs_sha256)
+    machine: str = ""  # the machine's name

@@ -47,16 +47,43 @@ from loadcalc.store.run_store import (
 MANIFEST = "manifest.json"
 
 
+JOURNAL = "manifest.journal"
+"""One JSON line per case finished since the manifest was last rewritten ({"name", "entry"}):
+appending a line costs the same for the ten-thousandth case as for the first, where rewriting
+the manifest costs in proportion to the cases it holds. :func:`read_manifest` replays it."""
+
+
 def read_manifest(out_dir: Path) -> dict | None:
+    """The sweep's manifest, with the entries of its journal (the cases finished after its
+    last rewrite) replayed; a torn last line (a kill mid-write) is ignored."""
     path = out_dir / MANIFEST
     if not path.exists():
         return None
-    return json.loads(path.read_text(encoding="utf-8"))
+    manifest = json.loads(path.read_text(encoding="utf-8"))
+    journal = out_dir / JOURNAL
+    if journal.exists():
+        for line in journal.read_text(encoding="utf-8").splitlines():
+            try:
+                item = json.loads(line)
+            except ValueError:
+                continue
+            manifest.setdefault("cases", {})[item["name"]] = item["entry"]
+    return manifest
 
 
 def write_manifest(out_dir: Path, manifest: dict) -> None:
+    """Rewrite the manifest whole (atomically); the journal it now holds is removed."""
     text = json.dumps(manifest, indent=1, sort_keys=True)
     atomic_write(out_dir / MANIFEST, lambda p: p.write_text(text, encoding="utf-8"))
+    (out_dir / JOURNAL).unlink(missing_ok=True)
+
+
+def journal_case(out_dir: Path, name: str, entry: dict) -> None:
+    """Append a finished case's manifest entry to the journal (one line, flushed)."""
+    line = json.dumps({"name": name, "entry": entry}, sort_keys=True) + "\n"
+    with open(out_dir / JOURNAL, "a", encoding="utf-8") as f:
+        f.write(line)
+        f.flush()
 
 
 def _machine_of(config: str) -> str:
@@ -86,7 +113,12 @@ def save_outcome(
 
     def write(path: Path) -> None:
         with h5py.File(path, "w", libver=LIBVER) as f:
-            write_root_attrs(f, run_inputs_sha256(o.config), _machine_of(o.config), config=o.config)
+            write_root_attrs(
+                f,
+                o.inputs_sha256 or run_inputs_sha256(o.config),
+                o.machine or _machine_of(o.config),
+                config=o.config,
+            )
             f.attrs["case"] = o.name
             f.attrs["index"] = o.index
             f.attrs["wall_time"] = o.wall

@@ -21,6 +21,7 @@ from loadcalc.core.errors import ConfigError, Issue
 from loadcalc.loads.channels import channel_unit
 from loadcalc.loads.peaks import PeakTable
 from loadcalc.sweep import worst_case as wc
+from loadcalc.sweep.executor import Executor, open_executor
 from loadcalc.sweep.sensitivity import governing_rows, value_at
 
 NOMINAL = "nominal"
@@ -122,13 +123,12 @@ class Evaluator:
         out_dir: Path,
         run_sweep: Callable,
         *,
-        workers: int = 1,
-        scheduler: str | None = None,
+        executor: Executor | None = None,
         on_case: Callable | None = None,
     ):
         self.run_file, self.sets, self.params = run_file.resolve(), sets, params
         self.out_dir, self.run_sweep = out_dir, run_sweep
-        self.workers, self.scheduler, self.on_case = workers, scheduler, on_case
+        self.executor, self.on_case = executor, on_case
         self.objectives: list[Objective] = []
         self.stages: list[Stage] = []
         self.mechanism: dict[str, tuple[str, ...]] = {}
@@ -166,8 +166,7 @@ class Evaluator:
             spec,
             sweep_file,
             folder / "results",
-            workers=self.workers,
-            scheduler=self.scheduler,
+            executor=self.executor,
             check_first=False,
             on_case=self.on_case,
         )
@@ -271,18 +270,35 @@ def search(
 ) -> EnvelopeResult:
     """The nominal run, a Latin hypercube of ``samples`` points, a compass search of at most
     ``refine`` batches from the worst point of every pin resultant and of every peak beyond
-    ``margin``/2, then the worst points re-run with histories (docs/robustness.md)."""
+    ``margin``/2, then the worst points re-run with histories (docs/robustness.md). One
+    executor (a pool of ``workers``, or a client of ``scheduler``) serves every stage."""
     params = parameters(loaded, tolerances, tolerance_file)
-    ev = Evaluator(
-        run_file,
-        sets,
-        params,
-        out_dir,
-        run_sweep,
-        workers=workers,
-        scheduler=scheduler,
-        on_case=on_case,
-    )
+    with open_executor(workers, scheduler) as executor:
+        return _search(
+            params,
+            Evaluator(
+                run_file, sets, params, out_dir, run_sweep, executor=executor, on_case=on_case
+            ),
+            run_file,
+            samples=samples,
+            seed=seed,
+            margin=margin,
+            refine=refine,
+            min_step=min_step,
+        )
+
+
+def _search(
+    params: list[Parameter],
+    ev: Evaluator,
+    run_file: Path,
+    *,
+    samples: int,
+    seed: int,
+    margin: float,
+    refine: int,
+    min_step: float,
+) -> EnvelopeResult:
     names, tables, errors = ev.run(NOMINAL, [None])
     if tables[0] is None:
         raise ConfigError([Issue(str(run_file), "", f"the nominal run failed: {errors[0]}")])

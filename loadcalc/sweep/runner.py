@@ -1,7 +1,9 @@
 """Run a sweep: expand it, run the pending cases in parallel (a local process pool, or a Dask
 cluster), record each case as it finishes, and reduce the finished cases to the sweep tables.
 
-The manifest is rewritten atomically after every case, so an interrupted sweep resumes with
+Every finished case is recorded at once, as a line of the manifest's journal (the manifest
+itself is rewritten atomically every :data:`MANIFEST_PERIOD` and at the end, so recording stays
+as cheap for the ten-thousandth case as for the first), so an interrupted sweep resumes with
 ``resume=True`` without rerunning or losing finished cases (failed cases are finished too:
 their error is recorded and they are not retried).
 """
@@ -9,11 +11,9 @@ their error is recorded and they are not retried).
 from __future__ import annotations
 
 import hashlib
-import multiprocessing
 import os
-from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from concurrent.futures.process import BrokenProcessPool
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,8 +27,11 @@ from loadcalc.loads.fatigue import damage_equivalent_load, weighted_sums
 from loadcalc.loads.outcome import DelRow, Outcome
 from loadcalc.store import sweep_store as store
 from loadcalc.store.output_dir import claim, complete, working_dir
+from loadcalc.sweep.executor import Executor, open_executor
 from loadcalc.sweep.expand import Case, describe, expand
-from loadcalc.sweep.worker import Task, run_task, watch_parent
+from loadcalc.sweep.worker import Task
+
+MANIFEST_PERIOD = 2.0  # [s] between rewrites of the whole manifest (a journal line per case)
 
 
 @dataclass(frozen=True)
@@ -59,90 +62,6 @@ def inputs_hash(sweep_file: Path, base: Path, cases: list[Case]) -> str:
     return digest.hexdigest()
 
 
-_PRELOAD = ["numpy", "h5py", "loadcalc.pipeline.case", "loadcalc.sweep.worker"]
-
-
-def _context():
-    """Worker processes start from a server that has the heavy modules imported already
-    ("forkserver"; "spawn" where there is none): no fork of this process, whose threads (the
-    progress bar) must not be copied mid-lock."""
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(_PRELOAD)
-        return context
-    return multiprocessing.get_context("spawn")
-
-
-def _local(tasks: list[Task], workers: int, pool: bool) -> Iterator[Outcome]:
-    if not pool:
-        for task in tasks:
-            yield run_task(task)
-        return
-    context = _context()
-    pending = list(tasks)
-    tries: dict[int, int] = {}  # pool losses a case was part of, by id
-    while pending:
-        # a case lost with its pool twice runs alone: if its worker dies again, it is the one
-        suspects = [t for t in pending if tries.get(id(t), 0) >= 2]
-        batch = suspects[:1] or pending
-        lost: list[Task] = []
-        with ProcessPoolExecutor(
-            max_workers=1 if suspects else workers,
-            mp_context=context,
-            initializer=watch_parent,
-            initargs=(os.getpid(),),
-        ) as pool:
-            futures = {pool.submit(run_task, t): t for t in batch}
-            try:
-                for future in as_completed(futures):
-                    try:
-                        yield future.result()
-                    except BrokenProcessPool:  # a worker died (killed, out of memory, a crash)
-                        lost.append(futures[future])
-            except BaseException:  # interrupted: drop the queued cases, do not wait for them
-                pool.shutdown(wait=False, cancel_futures=True)
-                raise
-        ran = {id(t) for t in batch} - {id(t) for t in lost}
-        pending = [t for t in pending if id(t) not in ran]
-        for t in lost:
-            tries[id(t)] = tries.get(id(t), 0) + 1
-        if lost and suspects:
-            t = lost[0]
-            pending.remove(t)
-            yield Outcome(
-                t.case.name,
-                t.case.index,
-                False,
-                "its worker process died (killed, out of memory or crashed), also when run alone",
-                0.0,
-                None,
-                (),
-                None,
-                (),
-                None,
-            )
-
-
-def _dask(tasks: list[Task], address: str) -> Iterator[Outcome]:
-    try:
-        from distributed import Client
-        from distributed import as_completed as dask_completed
-    except ImportError:  # pragma: no cover - the cluster extra is not installed
-        raise ConfigError(
-            [
-                Issue(
-                    "--scheduler",
-                    address,
-                    "needs dask.distributed: pip install 'loadcalc[cluster]'",
-                )
-            ]
-        ) from None
-    with Client(address) as client:
-        futures = client.map(run_task, tasks, pure=False)
-        for future in dask_completed(futures):
-            yield future.result()
-
-
 def run_sweep(
     sweep: Sweep,
     sweep_file: str | Path,
@@ -155,6 +74,7 @@ def run_sweep(
     pool: bool | None = None,
     overwrite: bool = False,
     check_first: bool = True,
+    executor: Executor | None = None,
 ) -> SweepSummary:
     """Run every pending case of ``sweep`` and write the sweep tables into ``out_dir``.
 
@@ -163,7 +83,9 @@ def run_sweep(
     case the schema refuses is recorded as failed like any other.
 
     Local cases run in ``workers`` processes, or in this process when ``pool`` is False
-    (default: a pool only for more than one worker). ``out_dir`` must be new, empty or
+    (default: a pool only for more than one worker), or on the Dask ``scheduler``; an open
+    ``executor`` (sweep.executor.open_executor) serves instead, and stays open for the
+    caller's next sweep. ``out_dir`` must be new, empty or
     loadcalc's (``overwrite``: any directory; loadcalc still replaces only its own files)."""
     sweep_file = Path(sweep_file)
     base = (sweep_file.resolve().parent / sweep.base).resolve()
@@ -182,7 +104,14 @@ def run_sweep(
                 )
             ]
         )
-    tables = [store.MANIFEST, "extremes.csv", "extremes.h5", "envelope.csv", "fatigue.csv"]
+    tables = [
+        store.MANIFEST,
+        store.JOURNAL,
+        "extremes.csv",
+        "extremes.h5",
+        "envelope.csv",
+        "fatigue.csv",
+    ]
     files = tables + ["cases.csv"] + [f"cases/{c.name}.h5" for c in cases]
     if sweep.histories:
         files += [f"cases/{c.name}/{n}" for c in cases for n in ("results.h5", "peaks.csv")]
@@ -210,10 +139,30 @@ def run_sweep(
     store.write_manifest(work, manifest)
     hist = str(work / "cases") if sweep.histories else None
     tasks = [Task(str(base), c, sweep.fatigue, hist) for c in cases if c.name not in finished]
-    use_pool = workers > 1 if pool is None else pool
-    runner = _dask(tasks, scheduler) if scheduler else _local(tasks, workers, use_pool)
-    done = len(finished)
-    for outcome in runner:
+    if executor is None:
+        with open_executor(workers, scheduler, pool) as own:
+            _record(own, tasks, work, manifest, len(finished), len(cases), on_case)
+    else:
+        _record(executor, tasks, work, manifest, len(finished), len(cases), on_case)
+    summary = _tables(work, cases, manifest, len(tasks), sweep.fatigue)
+    complete(out_dir, "sweep", files, work)
+    return summary
+
+
+def _record(
+    executor: Executor,
+    tasks: list[Task],
+    work: Path,
+    manifest: dict,
+    done: int,
+    total: int,
+    on_case: Callable[[Outcome, int, int], None] | None,
+) -> None:
+    """Run the tasks on ``executor``, saving each case's outcome and its manifest entry as it
+    finishes."""
+    entries = manifest["cases"]
+    written = time.monotonic()
+    for outcome in executor.outcomes(tasks):
         if outcome.ok:
             store.save_outcome(work, outcome)
         e = entries[outcome.name]
@@ -227,13 +176,15 @@ def run_sweep(
             e["suspect"] = list(outcome.suspect)
         else:
             e.pop("suspect", None)
-        store.write_manifest(work, manifest)
+        if time.monotonic() - written > MANIFEST_PERIOD:
+            store.write_manifest(work, manifest)
+            written = time.monotonic()
+        else:
+            store.journal_case(work, outcome.name, e)
         done += 1
         if on_case is not None:
-            on_case(outcome, done, len(cases))
-    summary = _tables(work, cases, manifest, len(tasks), sweep.fatigue)
-    complete(out_dir, "sweep", files, work)
-    return summary
+            on_case(outcome, done, total)
+    store.write_manifest(work, manifest)
 
 
 def _done(manifest: dict | None) -> set[str]:

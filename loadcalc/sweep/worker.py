@@ -90,9 +90,9 @@ def run_task(task: Task) -> Outcome:
 
         dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
         config = yaml.dump(loaded.resolved, Dumper=dumper, sort_keys=False)
-        if task.histories_dir is not None:
-            from loadcalc.store.run_store import write_run
+        from loadcalc.store.run_store import run_inputs_sha256, write_run
 
+        if task.histories_dir is not None:
             write_run(Path(task.histories_dir) / case.name, result, config)
         return Outcome(
             case.name,
@@ -108,6 +108,8 @@ def run_task(task: Task) -> Outcome:
             config,
             _peak_rss(),
             tuple(str(s) for s in suspects(loaded.run.machine, ch)),
+            run_inputs_sha256(config),  # here, in the worker, not in the sweep's process
+            str(loaded.resolved["machine"]["name"]),
         )
     except LoadcalcError as exc:
         message = str(exc).replace("\n", "; ")

@@ -180,7 +180,7 @@ def test_the_search_on_a_dask_cluster_finds_the_same_worst_cases(envelope_dir, t
     bands.write_text(BANDS)
     out = tmp_path / "dask"
     with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as c:
         args = ["envelope", str(RUN), "--tolerances", str(bands), "-o", str(out)]
         args += ["--samples", "8", "--refine", "4", "--scheduler", c.scheduler_address]

@@ -19,6 +19,7 @@ from loadcalc.cli import app
 from loadcalc.config.loader import load_sweep
 from loadcalc.gate.compare import compare
 from loadcalc.store.read import read_table
+from loadcalc.store.sweep_store import read_manifest
 from loadcalc.sweep.runner import run_sweep
 from tests.conftest import DATA
 
@@ -76,23 +77,40 @@ def test_process_pool_and_dask_give_the_same_tables(swept, tmp_path):
     run_sweep(spec, SWEEP, tmp_path / "pool", workers=2)
     _same_tables(out, tmp_path / "pool")
     with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
     ) as c:
         run_sweep(spec, SWEEP, tmp_path / "dask", scheduler=c.scheduler_address)
     _same_tables(out, tmp_path / "dask")
+
+
+def test_one_pool_serves_several_sweeps(swept, tmp_path):
+    """An executor kept open across sweeps (the envelope's stages) runs them in the same
+    worker processes, started once, and writes the same tables as a sweep of its own."""
+    from loadcalc.sweep.executor import LocalPool
+
+    out, _ = swept
+    spec = load_sweep(SWEEP)
+    with LocalPool(2) as pool:
+        run_sweep(spec, SWEEP, tmp_path / "a", executor=pool)
+        first = pool.worker_pids()
+        run_sweep(spec, SWEEP, tmp_path / "b", executor=pool)
+        assert pool.worker_pids() == first and len(first) == 2
+        assert pool.pools_started == 1
+    assert pool.worker_pids() == frozenset()
+    _same_tables(out, tmp_path / "a")
+    _same_tables(out, tmp_path / "b")
 
 
 def test_a_killed_sweep_resumes_with_only_the_rest(swept, tmp_path):
     out, _ = swept
     cmd = [sys.executable, "-m", "loadcalc", "sweep", str(SWEEP), "-o", str(tmp_path)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    manifest = tmp_path / "manifest.json"
     deadline = time.time() + 300
     done = 0
     while time.time() < deadline and proc.poll() is None:
-        if manifest.exists():
-            entries = json.loads(manifest.read_text())["cases"].values()
-            done = sum(e["status"] == "done" for e in entries)
+        manifest = read_manifest(tmp_path)  # the manifest with its journal of finished cases
+        if manifest is not None:
+            done = sum(e["status"] == "done" for e in manifest["cases"].values())
             if done >= 2:
                 os.kill(proc.pid, signal.SIGKILL)
                 break
@@ -100,12 +118,12 @@ def test_a_killed_sweep_resumes_with_only_the_rest(swept, tmp_path):
     proc.wait()
     if done < 2 or done >= 4:
         pytest.skip(f"could not interrupt the sweep mid-way (done {done})")
-    first = json.loads(manifest.read_text())["cases"]
+    first = read_manifest(tmp_path)["cases"]
     finished = {n for n, e in first.items() if e["status"] == "done"}
     result = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert f"4 cases ({4 - len(finished)} run now)" in result.stdout
-    after = json.loads(manifest.read_text())["cases"]
+    after = read_manifest(tmp_path)["cases"]
     assert all(after[n]["session"] == 1 for n in finished)  # kept, not rerun
     assert all(after[n]["session"] == 2 for n in after if n not in finished)
     _same_tables(out, tmp_path)

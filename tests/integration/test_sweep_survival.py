@@ -15,6 +15,7 @@ import yaml
 
 from loadcalc.config.loader import load_sweep, read_yaml
 from loadcalc.config.sweep import Sweep
+from loadcalc.store.sweep_store import read_manifest
 from loadcalc.sweep.runner import run_sweep
 from tests.conftest import DATA, ROOT
 
@@ -106,17 +107,18 @@ def test_sigterm_stops_a_sweep_cleanly_and_resume_completes_it(tmp_path):
     deadline = time.time() + 120
     while time.time() < deadline:
         time.sleep(0.3)
-        manifest = out / "manifest.json"
-        if manifest.exists() and '"done"' in manifest.read_text():
+        manifest = read_manifest(out)  # the manifest with its journal of finished cases
+        if manifest is not None and any(e["status"] == "done" for e in manifest["cases"].values()):
             break
     proc.send_signal(signal.SIGTERM)
     start = time.time()
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == 130 and time.time() - start < 20
     assert "use --resume" in stderr and "Traceback" not in stderr
-    entries = json.loads((out / "manifest.json").read_text())["cases"]
+    entries = read_manifest(out)["cases"]
     assert 0 < sum(e["status"] == "done" for e in entries.values()) < 12
     done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    entries = json.loads((out / "manifest.json").read_text())["cases"]
+    entries = json.loads((out / "manifest.json").read_text())["cases"]  # rewritten at the end
+    assert not (out / "manifest.journal").exists()
     assert all(e["status"] == "done" for e in entries.values())
