@@ -8,6 +8,7 @@ else ``~/.cache/loadcalc``. Entries are written atomically (temporary file, then
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib.metadata
 import importlib.util
@@ -22,7 +23,7 @@ from loadcalc.core.atomic import atomic_text
 from loadcalc.core.jit import JIT, cache_dir, package_sources
 from loadcalc.mechanics.topology import Topology
 
-CODEGEN_VERSION = "2"  # bump when generated code changes meaning
+CODEGEN_VERSION = "3"  # bump when generated code changes meaning
 
 
 def _sympy_version() -> str:
@@ -41,20 +42,23 @@ class CompiledModel:
     derived: bool  # True when this call derived it (cache miss)
 
 
-MODEL_PACKAGES = ("core", "physics", "mechanics", "numeric")
-"""The packages the generated module's text is made from: the symbolic model (mechanics), the
-code generator and the spliced kernels (numeric) and what they call (physics, core)."""
+MODEL_PACKAGES = ("mechanics",)
+"""The package the generated module's text is derived in (the symbolic model); with the code
+generator (:mod:`loadcalc.numeric.codegen`) it is all that the text depends on. The kernels
+that call the generated functions are compiled apart, once per version of their sources
+(loadcalc.core.jit), so editing them re-derives no topology."""
 
 
-def _kernel_sources() -> str:
-    """Text of the packages the generated module is made from (:data:`MODEL_PACKAGES`): numba
-    does not notice when a called module changes, so they are part of the key."""
-    return "".join(p.read_text(encoding="utf-8") for p in package_sources(MODEL_PACKAGES))
+def _model_sources() -> str:
+    """Text of the sources the generated module is made from (:data:`MODEL_PACKAGES` and the
+    code generator): a change of any of them is a new key."""
+    paths = package_sources(MODEL_PACKAGES) + [Path(__file__).with_name("codegen.py")]
+    return "".join(p.read_text(encoding="utf-8") for p in paths)
 
 
 def cache_key(topo: Topology) -> str:
     """Hash of the topology and of everything that changes the generated code."""
-    parts = [topo.digest(), CODEGEN_VERSION, __version__, _sympy_version(), _kernel_sources()]
+    parts = [topo.digest(), CODEGEN_VERSION, __version__, _sympy_version(), _model_sources()]
     text = "|".join(parts)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
@@ -66,9 +70,35 @@ def _import(path: Path, key: str, jit: bool) -> ModuleType:
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     module.__dict__["_LOADCALC_JIT"] = jit
-    spec.loader.exec_module(module)
+    # registered before it runs: numba compiles the functions as the module is executed (their
+    # signatures are explicit) and its cache records, and later imports, the module by name
     sys.modules[name] = module
+    try:
+        with _numba_cache_in(path.parent / "numba"):
+            spec.loader.exec_module(module)
+    except BaseException:
+        del sys.modules[name]
+        raise
     return module
+
+
+@contextlib.contextmanager
+def _numba_cache_in(folder: Path):
+    """numba's cache folder (its config.CACHE_DIR, set from NUMBA_CACHE_DIR) pointed, while the
+    generated module is imported, into the topology's own folder: its compiled functions
+    depend on its text alone, and outlive an edit of the kernels (whose compiled code lives
+    in the folder keyed by their sources, loadcalc.core.jit)."""
+    if not JIT:
+        yield
+        return
+    from numba.core import config
+
+    before = config.CACHE_DIR
+    config.CACHE_DIR = str(folder)
+    try:
+        yield
+    finally:
+        config.CACHE_DIR = before
 
 
 def jit_default() -> bool:

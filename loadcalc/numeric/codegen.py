@@ -7,9 +7,6 @@ installed or ``LOADCALC_JIT=0``). No sympy is needed to run it.
 
 from __future__ import annotations
 
-import ast
-from importlib.resources import files
-
 import sympy as sm
 from sympy.printing.pycode import PythonCodePrinter
 
@@ -51,7 +48,6 @@ WET_THETA = np.array({wet_theta}, dtype=np.int64)
 '''
 
 
-KERNELS = "loadcalc.numeric.kernels"  # hand-written kernels spliced after the generated code
 VECTORS = frozenset({"phi", "f0", "angle", "omega", "alpha", "ao", "op", "xc"})
 
 
@@ -68,7 +64,10 @@ def function_source(
     """Source of one ``@njit`` function: unpack inputs, cse'd temporaries, fill output arrays.
 
     An output named in :data:`VECTORS` is a 1-D array (its matrix must be a column); every
-    other output is 2-D whatever its shape, so array shapes never depend on the machine.
+    other output is 2-D whatever its shape, so array shapes never depend on the machine. The
+    signature is explicit (any float arrays in, C-contiguous arrays out): numba compiles the
+    function when the module is imported and gives it one type whatever the topology, so the
+    kernels that take it (loadcalc.numeric.kernel_args.Generated) compile once for all.
     """
     printer = _Printer()
     flat: list[sm.Expr] = []
@@ -76,7 +75,15 @@ def function_source(
         flat.extend(mat)
     repl, reduced = sm.cse(flat, symbols=sm.numbered_symbols("t_"), order="none")
     used = set().union(*(e.free_symbols for _, e in repl), *(e.free_symbols for e in reduced))
-    lines = ["@njit(cache=True)", f"def {name}({', '.join(n for n, _ in inputs)}):"]
+    returns = ", ".join(
+        "float64[::1]" if out in VECTORS else "float64[:, ::1]" for out, _ in outputs
+    )
+    arguments = ", ".join("float64[:]" for _ in inputs)
+    signature = f"Tuple(({returns},))({arguments})"
+    lines = [
+        f'@njit("{signature}", cache=True)',
+        f"def {name}({', '.join(n for n, _ in inputs)}):",
+    ]
     for arr, syms in inputs:
         for k, s in enumerate(syms):
             if s in used:
@@ -111,8 +118,9 @@ def _col(items: list[sm.Expr]) -> sm.Matrix:
 
 
 def module_source(model: SymbolicModel, digest: str, version: str) -> str:
-    """The whole generated module: model functions plus the solver kernels of the template;
-    ``version`` is the code generator's version the cache key carries."""
+    """The whole generated module: the sizes and the six model functions of the topology (the
+    kernels that use them are compiled once, apart: loadcalc.numeric.kernels); ``version`` is
+    the code generator's version the cache key carries."""
     q = model.q_ind + model.q_dep
     u = model.u_ind + model.u_dep
     x = list(model.X)
@@ -191,34 +199,4 @@ def module_source(model: SymbolicModel, digest: str, version: str) -> str:
             [("xc", _col([a for a, _ in model.cm_pos])), ("jxc", model.cm_x_jac)],
         )
     )
-    parts.extend(kernel_source(name) for name in kernel_names())
     return "\n\n".join(parts)
-
-
-def kernel_names() -> tuple[str, ...]:
-    """The kernel modules, in splicing order (loadcalc.numeric.kernels.SOURCES)."""
-    from loadcalc.numeric.kernels import SOURCES
-
-    return SOURCES
-
-
-def kernel_source(name: str) -> str:
-    """Source of the kernel module ``name`` ready to follow the generated functions: its
-    docstring and its imports of the generated names and of the other kernels dropped (those
-    names are defined above it in the model module)."""
-    text = files(KERNELS).joinpath(f"{name}.py").read_text(encoding="utf-8")
-    lines = text.splitlines()
-    drop: set[int] = set()
-    tree = ast.parse(text)
-    for node in tree.body:
-        internal = isinstance(node, ast.ImportFrom) and (node.module or "").startswith(KERNELS)
-        docstring = (
-            node is tree.body[0]
-            and isinstance(node, ast.Expr)
-            and isinstance(node.value, ast.Constant)
-            and isinstance(node.value.value, str)
-        )
-        if internal or docstring:
-            drop.update(range(node.lineno - 1, node.end_lineno))
-    kept = [line for i, line in enumerate(lines) if i not in drop]
-    return f"# ---- kernels: {KERNELS}.{name} ----\n" + "\n".join(kept).strip() + "\n"

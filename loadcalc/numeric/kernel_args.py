@@ -216,3 +216,42 @@ def no_dig(n_cyl: int) -> Dig:
         np.zeros(L.N_DI, dtype=np.int64),
         np.zeros(L.N_DF),
     )
+
+
+class Generated(NamedTuple):
+    """The part of a model generated for its topology (loadcalc.numeric.codegen): its six
+    functions and its sizes. A kernel takes it as its first argument, ``g``.
+
+    Each function is compiled with a fixed signature and held as a first-class function of
+    that signature (loadcalc.numeric.kernel_set.FirstClass; a bare compiled function in a
+    NamedTuple is typed by its identity instead): every topology's functions then have the
+    same type, so each kernel compiles once for all machines."""
+
+    closure: object  # (q, prm) → Φ (n_dep,) [m], ∂Φ/∂q_dep, ∂Φ/∂q_ind
+    kane_mass_forcing: object  # (q, u, x, prm) → M (n_q, n_q), F0 (n_q,), B (n_q, n_load)
+    frames: object  # (q, u, prm) → ∂o/∂q, a_o at u' = 0, o: flexible then wet bodies' frames
+    body_kinematics: object  # (q, u, du, prm) → mass centres, angles, joints, tool points
+    tool_motion: object  # (q, u, prm) → tool points (n_tool, 2) [m], velocities [m/s]
+    mass_centre_x: object  # (q, prm) → x_c (n_body,) [m], ∂x_c/∂q (n_body, n_q)
+    n_ind: int  # independent coordinates: cylinder lengths [m], then the elastic ones
+    n_cyl: int  # cylinders
+    n_el: int  # elastic coordinates of the flexible bodies (n_ind − n_cyl)
+    n_dep: int  # dependent coordinates: body angles, cylinder axis angles [rad]
+    n_q: int  # n_ind + n_dep
+    n_body: int  # moving bodies (rigid bodies, cylinder barrels and rods)
+    n_joint: int  # revolute joints
+    n_tool: int  # tool points: cutting edge, payload centre
+    n_load: int  # load channels: gravity, one force per cylinder, external loads
+    n_flex: int  # flexible bodies; per flexible body (int64 arrays, mechanics.kane):
+    flex_theta: np.ndarray  # the index of its frame angle in q
+    flex_eta: np.ndarray  # the index of its first elastic coordinate in q
+    flex_nq: np.ndarray  # its elastic coordinates
+    flex_prm: np.ndarray  # the index of its particle block in the parameters
+    flex_npart: np.ndarray  # its particles
+    n_wet: int  # bodies under water (their frames follow the flexible bodies' in frames)
+    wet_theta: np.ndarray  # per wet body, the index of its angle in q
+
+
+GENERATED_FUNCTIONS = Generated._fields[:6]
+"""The names of the generated functions (the rest of :class:`Generated` are sizes, read from
+the generated module's constants of the same name in capitals)."""

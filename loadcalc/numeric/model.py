@@ -22,6 +22,7 @@ from loadcalc.mechanics.stop_geometry import StopGeometry, stop_geometry, with_m
 from loadcalc.mechanics.topology import Topology, build_topology
 from loadcalc.numeric.cache import CompiledModel, load_or_derive
 from loadcalc.numeric.kernel_args import Linkage
+from loadcalc.numeric.kernel_set import bind, generated
 
 
 def parameter_vector(
@@ -149,7 +150,10 @@ class NumericModel:
         self.machine = machine
         self.topology: Topology = build_topology(machine, loads, wet)
         self.compiled = compiled or load_or_derive(self.topology, jit=jit)
-        self.k = self.compiled.module
+        self.g = generated(self.compiled.module)
+        """The topology's generated functions and sizes (the kernels' first argument)."""
+        self.k = bind(self.g, self.compiled.jit)
+        """The kernels with ``g`` bound, and the generated functions (numeric.kernel_set)."""
         self.members = {
             f.body: machine_member(machine, f.body, loads) for f in self.topology.flexible
         }

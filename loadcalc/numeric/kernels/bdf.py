@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from loadcalc.core.dense import lu_factor, lu_solve
+from loadcalc.core.jit import inline_kernel, kernel
 from loadcalc.numeric.events import crossed
 from loadcalc.numeric.kernel_results import (
     STATUS_EVENT,
@@ -31,7 +32,6 @@ from loadcalc.numeric.kernel_results import (
     Integration,
 )
 from loadcalc.numeric.kernels.case import case_observe, case_rhs
-from loadcalc.numeric.kernels.generated import njit
 
 MAX_ORDER = 5
 NEWTON_MAXITER = 4
@@ -44,12 +44,12 @@ ALPHA = (1.0 - KAPPA) * GAMMA
 ERROR_CONST = KAPPA * GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
 
 
-@njit(cache=True)
+@kernel
 def _rms(x):
     return math.sqrt(np.sum(x * x) / x.size)
 
 
-@njit(cache=True)
+@kernel
 def _compute_r(order, factor):
     """The matrix that rescales the differences to a step ``factor`` times the current."""
     m = np.zeros((order + 1, order + 1))
@@ -63,7 +63,7 @@ def _compute_r(order, factor):
     return m
 
 
-@njit(cache=True)
+@kernel
 def _change_d(d, order, factor):
     """Rescale the backward differences d (in place) to a new step size."""
     r, u = _compute_r(order, factor), _compute_r(order, 1.0)
@@ -80,7 +80,7 @@ def _change_d(d, order, factor):
             d[j] += ru[i, j] * old[i]
 
 
-@njit(cache=True)
+@kernel
 def _dense(t, t_new, h, order, d):
     """The step's interpolating polynomial at t (h signed, d after the step)."""
     y = d[0].copy()
@@ -91,8 +91,8 @@ def _dense(t, t_new, h, order, d):
     return y
 
 
-@njit(cache=True)
-def _jacobian(t, y, f, qd, case, atol, rtol):
+@kernel
+def _jacobian(g, t, y, f, qd, case, atol, rtol):
     """∂f/∂y by forward differences (one right-hand side per state)."""
     n = y.size
     jac = np.empty((n, n))
@@ -101,28 +101,28 @@ def _jacobian(t, y, f, qd, case, atol, rtol):
         yp = y.copy()
         yp[j] += step
         step = yp[j] - y[j]
-        jac[:, j] = (case_rhs(t, yp, qd, case) - f) / step
+        jac[:, j] = (case_rhs(g, t, yp, qd, case) - f) / step
     return jac
 
 
-@njit(cache=True)
-def _events(t, y, qd, case, ev):
+@kernel
+def _events(g, t, y, qd, case, ev):
     """Event functions at (t, y): observables minus thresholds, then t − the time event."""
-    g = np.empty(ev.observable.size + 1)
+    val = np.empty(ev.observable.size + 1)
     if ev.observable.size > 0:
-        obs = case_observe(t, y, qd, case)
+        obs = case_observe(g, t, y, qd, case)
         for i in range(ev.observable.size):
-            g[i] = obs[ev.observable[i]] - ev.threshold[i]
-    g[ev.observable.size] = t - ev.time
-    return g
+            val[i] = obs[ev.observable[i]] - ev.threshold[i]
+    val[ev.observable.size] = t - ev.time
+    return val
 
 
-@njit(cache=True)
-def _locate(i, t_old, t_new, h, order, d, qd, case, ev):
+@kernel
+def _locate(g, i, t_old, t_new, h, order, d, qd, case, ev):
     """Time of event i's crossing within the step, on the interpolant (Illinois method)."""
     a, b = t_old, t_new
-    ga = _events(a, _dense(a, t_new, h, order, d), qd, case, ev)[i]
-    gb = _events(b, _dense(b, t_new, h, order, d), qd, case, ev)[i]
+    ga = _events(g, a, _dense(a, t_new, h, order, d), qd, case, ev)[i]
+    gb = _events(g, b, _dense(b, t_new, h, order, d), qd, case, ev)[i]
     if ga == 0.0:
         return t_old
     if ga * gb > 0.0:  # the interpolant does not bracket the crossing: the step's end
@@ -130,7 +130,7 @@ def _locate(i, t_old, t_new, h, order, d, qd, case, ev):
     side = 0
     for _ in range(200):
         c = b - gb * (b - a) / (gb - ga)
-        gc = _events(c, _dense(c, t_new, h, order, d), qd, case, ev)[i]
+        gc = _events(g, c, _dense(c, t_new, h, order, d), qd, case, ev)[i]
         if gc == 0.0 or abs(b - a) < 1e-10:
             return c
         if gc * gb < 0.0:
@@ -144,14 +144,14 @@ def _locate(i, t_old, t_new, h, order, d, qd, case, ev):
     return b if ga * gb != 0.0 else c
 
 
-@njit(cache=True, inline="always")
-def _initial_step(t, y, f, qd, case, atol, rtol, interval, max_step, count):
+@inline_kernel
+def _initial_step(g, t, y, f, qd, case, atol, rtol, interval, max_step, count):
     """First step size (Hairer, Nørsett & Wanner, as scipy's select_initial_step, order 1)."""
     scale = atol + rtol * np.abs(y)
     d0, d1 = _rms(y / scale), _rms(f / scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, interval)
-    f1 = case_rhs(t + h0, y + h0 * f, qd, case)
+    f1 = case_rhs(g, t + h0, y + h0 * f, qd, case)
     count[0] += 1
     d2 = _rms((f1 - f) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
@@ -161,7 +161,7 @@ def _initial_step(t, y, f, qd, case, atol, rtol, interval, max_step, count):
     return min(100.0 * h0, h1, interval, max_step)
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _predict(d, order):
     """The predictor Σ d_j (j ≤ order) and ψ = Σ γ_j·d_j / α_order (j ≥ 1) of the NDF step."""
     n = d.shape[1]
@@ -175,7 +175,7 @@ def _predict(d, order):
     return y_pred, psi
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _update_differences(d, dd, order):
     """The backward differences after an accepted step with correction dd (in place):
     d^{j+1} y_n = d^j y_n − d^j y_{n−1}."""
@@ -185,7 +185,7 @@ def _update_differences(d, dd, order):
         d[j] += d[j + 1]
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _new_order(d, order, max_order, error_norm, scale, safety):
     """(order change −1, 0 or +1, step factor) from the error estimates of the orders around
     the current one, after order + 1 steps of equal size."""
@@ -204,21 +204,21 @@ def _new_order(d, order, max_order, error_norm, scale, safety):
     return delta, min(MAX_FACTOR, safety * best)
 
 
-@njit(cache=True, inline="always")
-def _first_event(g_old, g_new, t_old, t, h, order, d, qd, case, ev):
+@inline_kernel
+def _first_event(g, g_old, g_new, t_old, t, h, order, d, qd, case, ev):
     """(index, time) of the earliest event crossed in the step from t_old to t, located on
     the step's interpolant; (−1, t) when none was."""
     hit, t_stop = -1, t
     for i in range(g_new.size):
         direction = ev.direction[i] if i < ev.observable.size else 1
         if crossed(g_old[i], g_new[i], direction):
-            ti = _locate(i, t_old, t, h, order, d, qd, case, ev)
+            ti = _locate(g, i, t_old, t, h, order, d, qd, case, ev)
             if hit < 0 or ti < t_stop:
                 hit, t_stop = i, ti
     return hit, t_stop
 
 
-@njit(cache=True, inline="always")
+@inline_kernel
 def _fill(out, k_out, t_eval, t_until, t, h, order, d):
     """Samples of the interpolant at every t_eval up to t_until; returns the rows filled."""
     while k_out < t_eval.size and t_eval[k_out] <= t_until:
@@ -227,8 +227,8 @@ def _fill(out, k_out, t_eval, t_until, t, h, order, d):
     return k_out
 
 
-@njit(cache=True)
-def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
+@kernel
+def integrate_case(g, t0, y0, t_end, t_eval, opts, qd, case, ev):
     """Integrate case_rhs from (t0, y0) to t_end or the first terminal event.
 
     t_eval: sample times (ascending; those in [t0, stop] are filled); ``opts`` a
@@ -250,19 +250,19 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
         k_out += 1
     t = t0
     y = y0.copy()
-    f = case_rhs(t, y, qd, case)
+    f = case_rhs(g, t, y, qd, case)
     count[0] += 1
     if not np.all(np.isfinite(f)):
         return Integration(out, k_out, STATUS_NOT_FINITE, -1, t, y, count)
-    g_old = _events(t, y, qd, case, ev)
-    h_abs = _initial_step(t, y, f, qd, case, atol, rtol, t_end - t0, max_step, count)
+    g_old = _events(g, t, y, qd, case, ev)
+    h_abs = _initial_step(g, t, y, f, qd, case, atol, rtol, t_end - t0, max_step, count)
     newton_tol = max(10.0 * EPS / rtol, min(0.03, rtol**0.5))
     d = np.zeros((MAX_ORDER + 3, n))
     d[0] = y
     d[1] = f * h_abs
     order = 1
     n_equal = 0
-    jac = _jacobian(t, y, f, qd, case, atol, rtol)
+    jac = _jacobian(g, t, y, f, qd, case, atol, rtol)
     count[0] += n
     count[1] += 1
     lu = np.empty((n, n))
@@ -316,7 +316,7 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
                 n_iter = 0
                 for it in range(NEWTON_MAXITER):
                     n_iter = it + 1
-                    fk = case_rhs(t_new, y_new, qd, case)
+                    fk = case_rhs(g, t_new, y_new, qd, case)
                     count[0] += 1
                     if not np.all(np.isfinite(fk)):
                         break
@@ -347,11 +347,11 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
                     eta = 1.0
                     if current_jac:
                         break
-                    fp = case_rhs(t_new, y_pred, qd, case)
+                    fp = case_rhs(g, t_new, y_pred, qd, case)
                     count[0] += 1
                     if not np.all(np.isfinite(fp)):
                         break
-                    jac = _jacobian(t_new, y_pred, fp, qd, case, atol, rtol)
+                    jac = _jacobian(g, t_new, y_pred, fp, qd, case, atol, rtol)
                     count[0] += n
                     count[1] += 1
                     lu_ok = False
@@ -390,8 +390,10 @@ def integrate_case(t0, y0, t_end, t_eval, opts, qd, case, ev):
             h_step, order_step = h_abs, order
             d_step = d[: order + 1].copy()
         # events on the accepted states, located on the interpolant
-        g_new = _events(t, y, qd, case, ev)
-        hit, t_stop = _first_event(g_old, g_new, t_old, t, h_step, order_step, d_step, qd, case, ev)
+        g_new = _events(g, t, y, qd, case, ev)
+        hit, t_stop = _first_event(
+            g, g_old, g_new, t_old, t, h_step, order_step, d_step, qd, case, ev
+        )
         g_old = g_new
         k_out = _fill(out, k_out, t_eval, t_stop, t, h_step, order_step, d_step)
         if not np.all(np.isfinite(y)):

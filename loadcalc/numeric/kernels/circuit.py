@@ -5,6 +5,7 @@ N_CYL cylinders in topology order); the structures are those of loadcalc.numeric
 
 import numpy as np
 
+from loadcalc.core.jit import inline_kernel, kernel
 from loadcalc.numeric.circuit_layout import (
     FP_AP,
     FP_AR,
@@ -48,7 +49,6 @@ from loadcalc.numeric.circuit_layout import (
     SP_REF,
     SP_SIGN,
 )
-from loadcalc.numeric.kernels.generated import N_CYL, N_LOAD, njit
 from loadcalc.numeric.state_layout import LENGTH, P_PISTON, P_ROD, RATE, block, start
 from loadcalc.physics.contact import cylinder_stop_force, hunt_crossley_force, pad_penetration
 from loadcalc.physics.hydraulics.chamber import (
@@ -71,32 +71,32 @@ from loadcalc.physics.hydraulics.valves import (
 )
 
 
-@njit(cache=True)
-def lever_throws(t, levers):
+@kernel
+def lever_throws(g, t, levers):
     """Lever throw of every cylinder's function at time t [s] (piecewise linear tables)."""
-    throw = np.zeros(N_CYL)
-    for i in range(N_CYL):
+    throw = np.zeros(g.n_cyl)
+    for i in range(g.n_cyl):
         k = levers.n[i]
         if k > 0:
             throw[i] = np.interp(t, levers.time[i, :k], levers.throw[i, :k])
     return throw
 
 
-@njit(cache=True)
-def lever_table(ts, levers):
+@kernel
+def lever_table(g, ts, levers):
     """Lever throws at every sample time (ns, N_CYL)."""
-    out = np.empty((ts.shape[0], N_CYL))
+    out = np.empty((ts.shape[0], g.n_cyl))
     for s in range(ts.shape[0]):
-        out[s] = lever_throws(ts[s], levers)
+        out[s] = lever_throws(g, ts[s], levers)
     return out
 
 
-@njit(cache=True, inline="always")
-def _supply(throw, p_pis, p_rod, circuit, fed_other):
+@inline_kernel
+def _supply(g, throw, p_pis, p_rod, circuit, fed_other):
     """(open area of every valve [m²], leakage included; the load-sensing supply pressure
     [Pa]) at the lever throws; ``fed_other`` is the signal of a valve besides the cylinders'
     (the swing's; −inf: none)."""
-    n = N_CYL
+    n = g.n_cyl
     fpar, gpar = circuit.fpar, circuit.gpar
     vt, va, nv = circuit.valve_throw, circuit.valve_area, circuit.valve_n
     area = np.zeros(n)
@@ -108,12 +108,12 @@ def _supply(throw, p_pis, p_rod, circuit, fed_other):
     return area, supply_pressure(highest, gpar[GP_MARGIN], gpar[GP_RELIEF], gpar[GP_STANDBY])
 
 
-@njit(cache=True, inline="always")
-def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
+@inline_kernel
+def _valve_flows(g, throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
     """The valves' flows of every cylinder ([W] 15–16, through its cushion throttles g_pis,
     g_rod), the pump's flow shared when the functions draw more than it delivers: (q_pis into
     the piston chambers, q_rod out of the rod chambers, g_pis, g_rod)."""
-    n = N_CYL
+    n = g.n_cyl
     p_tank = gpar[GP_PT]
     qv_pis = np.zeros(n)
     qv_rod = np.zeros(n)
@@ -153,12 +153,12 @@ def _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar):
     return qv_pis, qv_rod, g_pis, g_rod
 
 
-@njit(cache=True, inline="always")
-def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar):
+@inline_kernel
+def _net_flows(g, throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar):
     """The chambers' net flows: the valves' plus the port reliefs (through the cushion
     throttle, to what the valve connects the chamber to) and the make-up valves (q_pis into
     the piston chambers, q_rod out of the rod chambers) [m³/s]."""
-    n = N_CYL
+    n = g.n_cyl
     p_tank = gpar[GP_PT]
     q_pis = np.zeros(n)
     q_rod = np.zeros(n)
@@ -199,11 +199,11 @@ def _net_flows(throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar
     return q_pis, q_rod
 
 
-@njit(cache=True, inline="always")
-def _forces(lengths, rates, p_pis, p_rod, fpar):
+@inline_kernel
+def _forces(g, lengths, rates, p_pis, p_rod, fpar):
     """Axial force of every cylinder [N]: A_pis·P_pis − A_rod·P_rod ([W] 19) minus seal
     friction ([H] 16) plus the stroke-end contact."""
-    n = N_CYL
+    n = g.n_cyl
     force = np.zeros(n)
     for i in range(n):
         length, vel = lengths[i], rates[i]
@@ -226,8 +226,8 @@ def _forces(lengths, rates, p_pis, p_rod, fpar):
     return force
 
 
-@njit(cache=True)
-def circuit_state(throw, y, circuit, fed_other):
+@kernel
+def circuit_state(g, throw, y, circuit, fed_other):
     """Supply pressure, net chamber flows and cylinder axial forces at state y and lever throws.
 
     Returns (throw, p_supply, q_valve_pis, q_valve_rod, q_pis_net, q_rod_net, force) where the
@@ -236,22 +236,24 @@ def circuit_state(throw, y, circuit, fed_other):
     ([W] 19) minus seal friction plus the end-stop contact force, all cylinders of a function.
     ``fed_other``: the load-sensing signal of the swing valve (−inf: none) [Pa].
     """
-    n = N_CYL
+    n = g.n_cyl
     fpar, gpar = circuit.fpar, circuit.gpar
     lengths, rates = block(y, LENGTH, n), block(y, RATE, n)
     p_pis, p_rod = block(y, P_PISTON, n), block(y, P_ROD, n)
-    area, ps = _supply(throw, p_pis, p_rod, circuit, fed_other)
-    qv_pis, qv_rod, g_pis, g_rod = _valve_flows(throw, lengths, p_pis, p_rod, area, ps, fpar, gpar)
-    q_pis, q_rod = _net_flows(
-        throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar
+    area, ps = _supply(g, throw, p_pis, p_rod, circuit, fed_other)
+    qv_pis, qv_rod, g_pis, g_rod = _valve_flows(
+        g, throw, lengths, p_pis, p_rod, area, ps, fpar, gpar
     )
-    return throw, ps, qv_pis, qv_rod, q_pis, q_rod, _forces(lengths, rates, p_pis, p_rod, fpar)
+    q_pis, q_rod = _net_flows(
+        g, throw, p_pis, p_rod, area, ps, qv_pis, qv_rod, g_pis, g_rod, fpar, gpar
+    )
+    return throw, ps, qv_pis, qv_rod, q_pis, q_rod, _forces(g, lengths, rates, p_pis, p_rod, fpar)
 
 
-@njit(cache=True)
-def chamber_volumes(y, fpar):
+@kernel
+def chamber_volumes(g, y, fpar):
     """Piston and rod chamber volumes [m³] of every cylinder (loadcalc/hydraulics/chamber.py)."""
-    n = N_CYL
+    n = g.n_cyl
     v_pis = np.empty(n)
     v_rod = np.empty(n)
     for i in range(n):
@@ -262,8 +264,8 @@ def chamber_volumes(y, fpar):
     return v_pis, v_rod
 
 
-@njit(cache=True)
-def stop_rotation(k, q, u, circuit):
+@kernel
+def stop_rotation(g, k, q, u, circuit):
     """Stop k's rotation φ of its body relative to its carrier from the design pose [rad] and
     its rate [rad/s]: the frame angles' difference, plus the rotation of a flexible side's
     section at the hinge, Σ turn·η (loadcalc/mechanics/stop_geometry.py)."""
@@ -274,43 +276,43 @@ def stop_rotation(k, q, u, circuit):
         rel -= q[sidx[k, 1]]
         rate -= u[sidx[k, 1]]
     for j in range(turn.shape[1]):  # none on a rigid machine
-        rel += turn[k, j] * q[N_CYL + j]
-        rate += turn[k, j] * u[N_CYL + j]
+        rel += turn[k, j] * q[g.n_cyl + j]
+        rate += turn[k, j] * u[g.n_cyl + j]
     return rel, rate
 
 
-@njit(cache=True)
-def load_channels(throw, y, q, u, circuit, ext, fed_other):
+@kernel
+def load_channels(g, throw, y, q, u, circuit, ext, fed_other):
     """Load-channel vector: gravity, cylinder forces, external loads, then the stop blocks'
     pad forces (loadcalc/mechanics/stop_geometry.py: relative rotation of body sidx[k, 0] to its
     carrier sidx[k, 1] (-1: ground) past contact, penetration r·sin, Hunt-Crossley law);
     ``fed_other`` the swing valve's load-sensing signal (−inf: none) [Pa]."""
-    n = N_CYL
-    throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(throw, y, circuit, fed_other)
+    n = g.n_cyl
+    throw, ps, qv_pis, qv_rod, q_pis, q_rod, force = circuit_state(g, throw, y, circuit, fed_other)
     sidx, spar = circuit.stop_index, circuit.stop_par
-    lam = np.zeros(N_LOAD)
+    lam = np.zeros(g.n_load)
     lam[0] = circuit.gpar[GP_G]
     lam[1 : 1 + n] = force
     lam[1 + n :] = ext
     n_stop = sidx.shape[0]
     for k in range(n_stop):
-        rel, rate = stop_rotation(k, q, u, circuit)
+        rel, rate = stop_rotation(g, k, q, u, circuit)
         depth, depth_rate = pad_penetration(
             rel, rate, spar[k, SP_LIM], spar[k, SP_SIGN], spar[k, SP_R]
         )
         if depth > 0.0:
-            lam[N_LOAD - n_stop + k] = hunt_crossley_force(
+            lam[g.n_load - n_stop + k] = hunt_crossley_force(
                 depth, depth_rate, spar[k, SP_K], spar[k, SP_N], spar[k, SP_ALPHA]
             )
     return lam, throw, ps, qv_pis, qv_rod, q_pis, q_rod, force
 
 
-@njit(cache=True)
-def chamber_rates(y, du, q_pis, q_rod, fpar, gpar, dy):
+@kernel
+def chamber_rates(g, y, du, q_pis, q_rod, fpar, gpar, dy):
     """Fill the four blocks of dy (loadcalc.numeric.state_layout): dL/dt, d²L/dt² (from Kane)
     and the chamber pressure rates ([W] 17-18)."""
-    n = N_CYL
-    v_pis, v_rod = chamber_volumes(y, fpar)
+    n = g.n_cyl
+    v_pis, v_rod = chamber_volumes(g, y, fpar)
     beta = gpar[GP_BETA]
     rates = block(y, RATE, n)
     dl, dv = block(dy, LENGTH, n), block(dy, RATE, n)

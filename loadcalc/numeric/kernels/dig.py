@@ -9,6 +9,7 @@ is a loadcalc.numeric.kernel_args.Case.
 
 import numpy as np
 
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.dig_layout import (
     DF_ALPHA0,
     DF_BAND_HI,
@@ -30,7 +31,6 @@ from loadcalc.numeric.dig_layout import (
     DI_MZ,
 )
 from loadcalc.numeric.kernels.circuit import lever_throws
-from loadcalc.numeric.kernels.generated import N_CYL, njit, tool_motion
 from loadcalc.numeric.state_layout import payload_index, travel_index
 from loadcalc.physics.soil.cutting import (
     DP_WEDGE_END,
@@ -48,7 +48,7 @@ from loadcalc.physics.soil.cutting import (
 from loadcalc.physics.soil.phases import FILLING_PAYLOAD, HOLDING_PAYLOAD
 
 
-@njit(cache=True)
+@kernel
 def payload_parameters(prm, payload, digi, digf):
     """prm with the payload point mass [kg] merged into the bucket: mass, mass centre and
     central inertia (parallel-axis theorem), so Kane's mass matrix carries its weight and
@@ -70,12 +70,12 @@ def payload_parameters(prm, payload, digi, digf):
     return out
 
 
-@njit(cache=True)
-def edge_at(y, q, u, prm, phase, dig, dp):
+@kernel
+def edge_at(g, y, q, u, prm, phase, dig, dp):
     """Soil state (loadcalc.physics.soil.cutting OUT_NAMES) at the linkage state (q, u)."""
-    n = N_CYL
+    n = g.n_cyl
     digi, digf = dig.digi, dig.digf
-    tp, tv = tool_motion(q, u, prm)
+    tp, tv = g.tool_motion(q, u, prm)
     alpha = q[digi[DI_BUCKET]] + digf[DF_ALPHA0]
     return edge_state(
         phase,
@@ -93,30 +93,30 @@ def edge_at(y, q, u, prm, phase, dig, dp):
     )
 
 
-@njit(cache=True)
-def geometry_at(y, q, u, prm, dig, dp):
+@kernel
+def geometry_at(g, y, q, u, prm, dig, dp):
     """(depth, rake, ρ_w, wedge area, engaged length) of the edge at the linkage state
     (loadcalc.physics.soil.cutting.edge_geometry: no loads, no vehicle-speed root)."""
-    n = N_CYL
-    tp, tv = tool_motion(q, u, prm)
+    n = g.n_cyl
+    tp, tv = g.tool_motion(q, u, prm)
     alpha = q[dig.digi[DI_BUCKET]] + dig.digf[DF_ALPHA0]
     return edge_geometry(y[travel_index(n)], tp[0, 0], tp[0, 1], alpha, dig.sp, dp)
 
 
-@njit(cache=True)
-def dig_inputs(t, y, q, u, case, levers, phase, dp, digf, n_ext):
+@kernel
+def dig_inputs(g, t, y, q, u, case, levers, phase, dp, digf, n_ext):
     """Soil state, lever throws, payload-augmented prm, external loads and payload mass.
 
     ``levers``, ``phase``, ``dp`` and ``digf`` are the phase's (those of ``case`` in a
     right-hand side; per sample when histories are rebuilt)."""
-    n = N_CYL
+    n = g.n_cyl
     dig, prm = case.dig, case.linkage.prm
-    o = edge_at(y, q, u, prm, phase, dig, dp)
+    o = edge_at(g, y, q, u, prm, phase, dig, dp)
     if HOLDING_PAYLOAD[phase]:  # the last wedge joins the payload gradually
         transfer = dp[DP_WEDGE_END] * wedge_transfer(t, dp)
         o[O_PAYLOAD_AREA] = max(o[O_PAYLOAD_AREA] - transfer, 0.0)
     payload = dig.sp[SP_GAMMA] * dp[DP_WIDTH] * o[O_PAYLOAD_AREA]
-    throw = lever_throws(t - digf[DF_T0], levers)
+    throw = lever_throws(g, t - digf[DF_T0], levers)
     if FILLING_PAYLOAD[phase]:
         v = o[O_VEHICLE_SPEED]
         err = 0.0

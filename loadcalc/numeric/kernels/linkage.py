@@ -4,25 +4,12 @@ accelerations ([W] 11–14 and the Kane equations of the generated module)."""
 import numpy as np
 
 from loadcalc.core.dense import lu_factor, lu_solve, lu_solve_matrix, solve
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.kernel_results import PositionSolve
-from loadcalc.numeric.kernels.generated import (
-    FLEX_ETA,
-    FLEX_NPART,
-    FLEX_NQ,
-    FLEX_PRM,
-    FLEX_THETA,
-    N_FLEX,
-    N_IND,
-    N_Q,
-    closure,
-    frames,
-    kane_mass_forcing,
-    njit,
-)
 
 
-@njit(cache=True)
-def member_inertia(q, u, x, prm, mm, f0):
+@kernel
+def member_inertia(g, q, u, x, prm, mm, f0):
     """Add the flexible members' inertia to Kane's rows (the first N_IND) of the mass matrix
     ``mm`` and the velocity forcing ``f0``, in place (docs/flexible.md eq F5). Each member is
     its particles k, of mass m, at r_k = o + R(θ)·p_k, p_k = P_k·[1; η] (the parameters'
@@ -35,17 +22,17 @@ def member_inertia(q, u, x, prm, mm, f0):
 
     Numbers, not symbols: the particles never enter the symbolic derivation, whose size stays
     that of the rigid machine."""
-    jo, ao, _ = frames(q, u, prm)
-    n_dep = N_Q - N_IND
-    jk = np.zeros((2, N_Q))
-    jr = np.zeros((2, N_IND))
-    for b in range(N_FLEX):
-        ith, e0, nq, p0 = FLEX_THETA[b], FLEX_ETA[b], FLEX_NQ[b], FLEX_PRM[b]
+    jo, ao, _ = g.frames(q, u, prm)
+    n_dep = g.n_q - g.n_ind
+    jk = np.zeros((2, g.n_q))
+    jr = np.zeros((2, g.n_ind))
+    for b in range(g.n_flex):
+        ith, e0, nq, p0 = g.flex_theta[b], g.flex_eta[b], g.flex_nq[b], g.flex_prm[b]
         nz = nq + 1
         c, s = np.cos(q[ith]), np.sin(q[ith])
         w = u[ith]
         m = prm[p0]
-        for k in range(FLEX_NPART[b]):
+        for k in range(g.flex_npart[b]):
             base = p0 + 1 + 2 * nz * k
             px, py = prm[base], prm[base + nz]
             vx, vy = 0.0, 0.0
@@ -65,32 +52,32 @@ def member_inertia(q, u, x, prm, mm, f0):
                 jk[0, e0 + j] += c * sx - s * sy
                 jk[1, e0 + j] += s * sx + c * sy
             for a in range(2):
-                for r in range(N_IND):
+                for r in range(g.n_ind):
                     acc = jk[a, r]
                     for d in range(n_dep):
-                        acc -= jk[a, N_IND + d] * x[d * N_IND + r]
+                        acc -= jk[a, g.n_ind + d] * x[d * g.n_ind + r]
                     jr[a, r] = acc
             a0x = ao[2 * b] - w * w * rpx - 2.0 * w * rvy
             a0y = ao[2 * b + 1] - w * w * rpy + 2.0 * w * rvx
-            for r in range(N_IND):
+            for r in range(g.n_ind):
                 f0[r] -= m * (jr[0, r] * a0x + jr[1, r] * a0y)
-                for col in range(N_Q):
+                for col in range(g.n_q):
                     mm[r, col] += m * (jr[0, r] * jk[0, col] + jr[1, r] * jk[1, col])
 
 
-@njit(cache=True)
-def mass_forcing(q, u, x, prm):
+@kernel
+def mass_forcing(g, q, u, x, prm):
     """Kane's mass matrix (N_Q, N_Q), velocity forcing F0 (N_Q,) and load matrix B
     (N_Q, N_LOAD), M·u' = F0 + B·λ, x being ∂q_dep/∂q_ind flattened: the generated equations
     and, of a flexible machine, its members' inertia (:func:`member_inertia`)."""
-    mm, f0, b = kane_mass_forcing(q, u, x, prm)
-    if N_FLEX > 0:
-        member_inertia(q, u, x, prm, mm, f0)
+    mm, f0, b = g.kane_mass_forcing(q, u, x, prm)
+    if g.n_flex > 0:
+        member_inertia(g, q, u, x, prm, mm, f0)
     return mm, f0, b
 
 
-@njit(cache=True)
-def newton_closure(q_ind, qd_guess, prm, tol, max_iter):
+@kernel
+def newton_closure(g, q_ind, qd_guess, prm, tol, max_iter):
     """Newton on the loop closures for the dependent coordinates, warm-started at qd_guess.
 
     After convergence one extra correction is taken, so the result is smooth in q_ind (a
@@ -98,64 +85,64 @@ def newton_closure(q_ind, qd_guess, prm, tol, max_iter):
     Returns (q, converged, iterations, last step size, and the LU factors of ∂Φ/∂q_dep and
     ∂Φ/∂q_ind of the last correction, at q to within ``tol``).
     """
-    q = np.empty(N_Q)
-    q[:N_IND] = q_ind
-    q[N_IND:] = qd_guess
+    q = np.empty(g.n_q)
+    q[: g.n_ind] = q_ind
+    q[g.n_ind :] = qd_guess
     step = np.inf
-    lu, piv = lu_factor(np.eye(N_Q - N_IND))
-    ji = np.zeros((N_Q - N_IND, N_IND))
+    lu, piv = lu_factor(np.eye(g.n_q - g.n_ind))
+    ji = np.zeros((g.n_q - g.n_ind, g.n_ind))
     for it in range(max_iter):
-        phi, jd, ji = closure(q, prm)
+        phi, jd, ji = g.closure(q, prm)
         lu, piv = lu_factor(jd)
         dq = lu_solve(lu, piv, -phi)
-        q[N_IND:] += dq
+        q[g.n_ind :] += dq
         step = np.max(np.abs(dq))
         if step < tol:
-            phi, jd, ji = closure(q, prm)
+            phi, jd, ji = g.closure(q, prm)
             lu, piv = lu_factor(jd)
-            q[N_IND:] += lu_solve(lu, piv, -phi)
+            q[g.n_ind :] += lu_solve(lu, piv, -phi)
             return q, True, it + 1, step, lu, piv, ji
     return q, False, max_iter, step, lu, piv, ji
 
 
-@njit(cache=True)
-def solve_positions(q_ind, qd_guess, prm, tol, max_iter):
+@kernel
+def solve_positions(g, q_ind, qd_guess, prm, tol, max_iter):
     """The assembled pose at q_ind (a :class:`~loadcalc.numeric.kernel_results.PositionSolve`)."""
-    q, ok, it, step, lu, piv, ji = newton_closure(q_ind, qd_guess, prm, tol, max_iter)
+    q, ok, it, step, lu, piv, ji = newton_closure(g, q_ind, qd_guess, prm, tol, max_iter)
     return PositionSolve(q, ok, it, step)
 
 
-@njit(cache=True)
-def speeds_from(x, u_ind):
+@kernel
+def speeds_from(g, x, u_ind):
     """u = [u_ind, −X·u_ind] ([W] 11–14) for X = ∂q_dep/∂q_ind written as A_d⁻¹·A_i."""
-    u = np.empty(N_Q)
-    u[:N_IND] = u_ind
-    for i in range(N_Q - N_IND):
-        u[N_IND + i] = 0.0
-        for j in range(N_IND):
-            u[N_IND + i] -= x[i, j] * u_ind[j]
+    u = np.empty(g.n_q)
+    u[: g.n_ind] = u_ind
+    for i in range(g.n_q - g.n_ind):
+        u[g.n_ind + i] = 0.0
+        for j in range(g.n_ind):
+            u[g.n_ind + i] -= x[i, j] * u_ind[j]
     return u
 
 
-@njit(cache=True)
-def dependent_speeds(q, u_ind, prm):
+@kernel
+def dependent_speeds(g, q, u_ind, prm):
     """All speeds from the independent ones: u_dep = -A_d⁻¹·A_i·u_ind ([W] 11–14); also X."""
-    phi, jd, ji = closure(q, prm)
+    phi, jd, ji = g.closure(q, prm)
     lu, piv = lu_factor(jd)
     x = lu_solve_matrix(lu, piv, ji)
-    return speeds_from(x, u_ind), x
+    return speeds_from(g, x, u_ind), x
 
 
-@njit(cache=True)
-def positions_speeds(q_ind, u_ind, qd_guess, prm, tol, max_iter):
+@kernel
+def positions_speeds(g, q_ind, u_ind, qd_guess, prm, tol, max_iter):
     """Position solve and dependent speeds in one: (q, u, X, converged). X comes from the
     closure Jacobians of Newton's last correction (at q to within ``tol``)."""
-    q, ok, it, step, lu, piv, ji = newton_closure(q_ind, qd_guess, prm, tol, max_iter)
+    q, ok, it, step, lu, piv, ji = newton_closure(g, q_ind, qd_guess, prm, tol, max_iter)
     x = lu_solve_matrix(lu, piv, ji)
-    return q, speeds_from(x, u_ind), x, ok
+    return q, speeds_from(g, x, u_ind), x, ok
 
 
-@njit(cache=True)
+@kernel
 def forcing(f0, b, lam):
     """Right-hand side of Kane's equations M·u' = F0 + B·λ."""
     out = f0.copy()
@@ -165,17 +152,17 @@ def forcing(f0, b, lam):
     return out
 
 
-@njit(cache=True)
-def accelerations(q, u_ind, prm, lam):
+@kernel
+def accelerations(g, q, u_ind, prm, lam):
     """All speed derivatives from Kane's equations with the load channels lam; also u."""
-    u, x = dependent_speeds(q, u_ind, prm)
-    mm, f0, b = mass_forcing(q, u, x.ravel(), prm)
+    u, x = dependent_speeds(g, q, u_ind, prm)
+    mm, f0, b = mass_forcing(g, q, u, x.ravel(), prm)
     return solve(mm, forcing(f0, b, lam)), u
 
 
-@njit(cache=True)
-def mechanics_rhs(q_ind, u_ind, qd_guess, prm, lam, tol, max_iter):
+@kernel
+def mechanics_rhs(g, q_ind, u_ind, qd_guess, prm, lam, tol, max_iter):
     """Position solve, dependent speeds, mass matrix and forcing: one right-hand-side call."""
-    pos = solve_positions(q_ind, qd_guess, prm, tol, max_iter)
-    du, u = accelerations(pos.q, u_ind, prm, lam)
+    pos = solve_positions(g, q_ind, qd_guess, prm, tol, max_iter)
+    du, u = accelerations(g, pos.q, u_ind, prm, lam)
     return du, pos.q, u, pos.converged

@@ -5,10 +5,10 @@ into the external-load vector at the load's channels Fx_<name>, Fy_<name>, Mz_<n
 
 import numpy as np
 
-from loadcalc.numeric.kernels.generated import njit
+from loadcalc.core.jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def prescribed_loads(t, q, loads, ext):
     """A copy of ``ext`` (external-load channels [N, N·m]) with every prescribed load set at
     time t [s] and pose q (the body angle for body-frame loads): fx, fy in the ground frame."""

@@ -4,9 +4,9 @@ loadcalc.numeric.seabed_layout). The loads go into the edge's channels Fx_edge, 
 
 import numpy as np
 
+from loadcalc.core.jit import kernel
 from loadcalc.core.smooth import smoothstep
 from loadcalc.numeric.kernels.dig import payload_parameters
-from loadcalc.numeric.kernels.generated import N_CYL, njit, tool_motion
 from loadcalc.numeric.seabed_layout import (
     BLADE_ANGLE,
     CUT_DEPTH,
@@ -43,14 +43,14 @@ from loadcalc.physics.soil.miedema import (
 )
 
 
-@njit(cache=True)
+@kernel
 def seabed_payload(prm, volume, seabed):
     """prm with the bank volume cut so far [m³] (its mass at the bed's saturated density)
     merged into the tool body (loadcalc.numeric.kernels.dig.payload_parameters)."""
     return payload_parameters(prm, seabed.par[SB_DENSITY] * volume, seabed.digi, seabed.digf)
 
 
-@njit(cache=True)
+@kernel
 def surface_tangent(x, xs, ys):
     """The unit tangent (+x) of the piecewise-linear surface through (xs, ys) at x (level
     beyond its ends)."""
@@ -62,8 +62,8 @@ def surface_tangent(x, xs, ys):
     return 1.0 / norm, slope / norm
 
 
-@njit(cache=True)
-def seabed_loads(q, u, prm, seabed, lam):
+@kernel
+def seabed_loads(g, q, u, prm, seabed, lam):
     """(λ with the cut's force on the cutting edge added to Fx_edge, Fy_edge; the cut's state,
     seabed_layout.SEABED_OUT). The edge at (x, y) cuts the layer between it and the surface
     above it, h_i = y_s(x) − y, along the bed: d is the surface's tangent there, turned the
@@ -77,7 +77,7 @@ def seabed_loads(q, u, prm, seabed, lam):
     res = np.zeros(N_SEABED_OUT)
     res[CUT_VOLUME] = np.nan  # the state's (the caller's): not known here
     p = seabed.par
-    tp, tv = tool_motion(q, u, prm)
+    tp, tv = g.tool_motion(q, u, prm)
     x, y = tp[0, 0], tp[0, 1]
     vx, vy = tv[0, 0], tv[0, 1]
     hi = np.interp(x, seabed.x, seabed.y) - y
@@ -100,19 +100,19 @@ def seabed_loads(q, u, prm, seabed, lam):
     cosine = -(lx * dx + ly * dy) / np.hypot(lx, ly)
     alpha = np.arccos(min(max(cosine, -1.0), 1.0)) + p[SB_OFFSET]
     alpha = min(max(alpha, 0.2), 2.0)  # 11°…115°: a blade, not a sledge or a plough
-    g = lam[0]
+    grav = lam[0]
     kind = p[SB_KIND]
     rho_w = p[SB_WATER_DENSITY]
     strength = p[SB_STRENGTH]
     if kind == SAND:
-        strength = cavitation_pressure(rho_w, g, p[SB_WATER_LEVEL] - y)
+        strength = cavitation_pressure(rho_w, grav, p[SB_WATER_LEVEL] - y)
     soil = LayerSoil(
         kind,
         p[SB_PHI],
         p[SB_DELTA],
         strength,
         p[SB_ADHESION],
-        (p[SB_DENSITY] - rho_w) * g,
+        (p[SB_DENSITY] - rho_w) * grav,
         p[SB_DENSITY] * speed * speed,
     )
     hb = wetted_blade_height(hi, p[SB_BLADE], alpha)
@@ -121,7 +121,7 @@ def seabed_loads(q, u, prm, seabed, lam):
     nx, ny = -dy, dx  # normal to the bed, turned to point into it
     if ny > 0.0:
         nx, ny = -nx, -ny
-    i = 1 + N_CYL + seabed.idx[SI_SLOT]
+    i = 1 + g.n_cyl + seabed.idx[SI_SLOT]
     out[i] += -fh * dx + fv * nx
     out[i + 1] += -fh * dy + fv * ny
     res[BLADE_ANGLE] = alpha

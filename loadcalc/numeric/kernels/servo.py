@@ -7,18 +7,18 @@ of the circuit when ``servo.active`` is 1."""
 
 import numpy as np
 
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.circuit_layout import FP_AS, FP_KS, FP_LMAX, FP_LMIN, FP_NS
-from loadcalc.numeric.kernels.generated import N_CYL, njit
 from loadcalc.numeric.state_layout import LENGTH, RATE, block
 from loadcalc.physics.contact import cylinder_stop_force
 
 
-@njit(cache=True)
-def servo_forces(t, y, servo, fpar):
+@kernel
+def servo_forces(g, t, y, servo, fpar):
     """Axial force of every cylinder [N] (+ pushes the pins apart) at time t [s] and state y
     (its LENGTH [m] and RATE [m/s] blocks, loadcalc.numeric.state_layout); ``fpar`` the
     circuit's cylinder table (its stroke ends and their contact law)."""
-    n = N_CYL
+    n = g.n_cyl
     lengths, rates = block(y, LENGTH, n), block(y, RATE, n)
     force = np.empty(n)
     for i in range(n):

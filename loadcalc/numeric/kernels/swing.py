@@ -10,8 +10,8 @@ volume (eqs S4–S5): the valve, relief and make-up laws of loadcalc.physics.hyd
 
 import numpy as np
 
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.circuit_layout import GP_BETA, GP_PLAM, GP_PT, GP_RHO
-from loadcalc.numeric.kernels.generated import N_BODY, N_IND, N_Q, mass_centre_x, njit, tool_motion
 from loadcalc.numeric.swing_layout import (
     N_SWING_OUT,
     N_SWING_STATES,
@@ -57,51 +57,51 @@ from loadcalc.physics.hydraulics.valves import (
 )
 
 
-@njit(cache=True)
+@kernel
 def swing_start(y, n_el):
     """Index of the slew angle ψ in y: the four swing states sit before the elastic block."""
     return y.shape[0] - 2 * n_el - N_SWING_STATES
 
 
-@njit(cache=True)
-def yaw_inertia(q, u, prm, swing):
+@kernel
+def yaw_inertia(g, q, u, prm, swing):
     """Eq S1: the yaw inertia about the slew axis J(q) = J_0 + Σ_b m_b·(x_b − x_s)² +
     d_bᵀ·I_b·d_b [kg·m²], d_b = (sin θ_b, cos θ_b) the vertical in body b's frame and I_b its
     in-plane inertia tensor (I_xx, I_yy, I_xy); its gradient ∂J/∂q (N_Q,) and its rate
     J' = ∂J/∂q·u."""
-    xc, jxc = mass_centre_x(q, prm)
+    xc, jxc = g.mass_centre_x(q, prm)
     xs = swing.par[SW_AXIS]
     j = swing.par[SW_J0]
-    dj = np.zeros(N_Q)
-    for b in range(N_BODY):
+    dj = np.zeros(g.n_q)
+    for b in range(g.n_body):
         m, r = swing.mass[b], xc[b] - xs
         ith = swing.angle[b]
         c, s = np.cos(q[ith]), np.sin(q[ith])
         ixx, iyy, ixy = swing.tensor[b, 0], swing.tensor[b, 1], swing.tensor[b, 2]
         j += m * r * r + ixx * s * s + iyy * c * c + 2.0 * ixy * s * c
-        for col in range(N_Q):
+        for col in range(g.n_q):
             dj[col] += 2.0 * m * r * jxc[b, col]
         dj[ith] += 2.0 * (ixx - iyy) * s * c + 2.0 * ixy * (c * c - s * s)
     jdot = 0.0
-    for col in range(N_Q):
+    for col in range(g.n_q):
         jdot += dj[col] * u[col]
     return j, dj, jdot
 
 
-@njit(cache=True)
-def add_centrifugal(f0, x, rate, dj):
+@kernel
+def add_centrifugal(g, f0, x, rate, dj):
     """Eq S2: the centrifugal generalised force ½·ω²·∂J/∂q reduced onto the independent speeds
     (u_dep = −X·u_ind), added to Kane's rows of the forcing f0 in place."""
-    n_dep = N_Q - N_IND
+    n_dep = g.n_q - g.n_ind
     half = 0.5 * rate * rate
-    for r in range(N_IND):
-        g = dj[r]
+    for r in range(g.n_ind):
+        jr = dj[r]
         for d in range(n_dep):
-            g -= dj[N_IND + d] * x[d * N_IND + r]
-        f0[r] += half * g
+            jr -= dj[g.n_ind + d] * x[d * g.n_ind + r]
+        f0[r] += half * jr
 
 
-@njit(cache=True)
+@kernel
 def swing_throw(t, swing):
     """The swing lever's throw at time t [-] (0: no lever)."""
     k = swing.lever_n
@@ -110,7 +110,7 @@ def swing_throw(t, swing):
     return np.interp(t, swing.lever_time[:k], swing.lever_throw[:k])
 
 
-@njit(cache=True)
+@kernel
 def swing_fed_pressure(t, y, n_el, swing):
     """The load-sensing signal of the swing valve [Pa] (−inf while it is closed), joining the
     cylinders' for the pump's supply pressure."""
@@ -122,20 +122,20 @@ def swing_fed_pressure(t, y, n_el, swing):
     return fed_pressure(throw, area, y[k + ST_PA], y[k + ST_PB])
 
 
-@njit(cache=True)
+@kernel
 def _valve_area(throw, swing):
     n = swing.valve_throw.shape[0]
     return np.interp(abs(throw), swing.valve_throw[:n], swing.valve_area[:n]) + swing.par[SW_LEAK]
 
 
-@njit(cache=True)
-def lateral_torque(t, q, u, prm, swing):
+@kernel
+def lateral_torque(g, t, q, u, prm, swing):
     """The moment of the lateral loads about the slew axis [N·m]: each F_s·(x_p − x_s), x_p
     the load's point (its tool-point row ``lat_tool``)."""
     out = 0.0
     if swing.lat_n.shape[0] == 0:
         return out
-    tool_x = tool_motion(q, u, prm)[0][:, 0]
+    tool_x = g.tool_motion(q, u, prm)[0][:, 0]
     xs = swing.par[SW_AXIS]
     for m in range(swing.lat_n.shape[0]):
         k = swing.lat_n[m]
@@ -144,15 +144,15 @@ def lateral_torque(t, q, u, prm, swing):
     return out
 
 
-@njit(cache=True)
-def swing_rates(t, y, n_el, q, u, prm, ps, gpar, swing):
+@kernel
+def swing_rates(g, t, y, n_el, q, u, prm, ps, gpar, swing):
     """The swing states' rates (ψ' = ω; eq S3 for ω'; eqs S4–S5 for the lines), ∂J/∂q and
     the swing's outputs at this instant (swing_layout.SWING_OUT)."""
     k = swing_start(y, n_el)
     psi, w = y[k + ST_ANGLE], y[k + ST_RATE]
     pa, pb = y[k + ST_PA], y[k + ST_PB]
     p = swing.par
-    j, dj, jdot = yaw_inertia(q, u, prm, swing)
+    j, dj, jdot = yaw_inertia(g, q, u, prm, swing)
     out = np.zeros(N_SWING_OUT)
     d = p[SW_D]
     throw = swing_throw(t, swing)
@@ -186,7 +186,7 @@ def swing_rates(t, y, n_el, q, u, prm, ps, gpar, swing):
         beta = gpar[GP_BETA]
         dpa = piston_pressure_rate(beta, qa_net, d, w, p[SW_VA])
         dpb = rod_pressure_rate(beta, qb_net, d, w, p[SW_VB])
-    load = lateral_torque(t, q, u, prm, swing)
+    load = lateral_torque(g, t, q, u, prm, swing)
     acc = (torque + load - jdot * w) / j
     rates = np.empty(N_SWING_STATES)
     rates[ST_ANGLE], rates[ST_RATE], rates[ST_PA], rates[ST_PB] = w, acc, dpa, dpb

@@ -9,7 +9,7 @@ The added mass is not a force lagging the motion: it is linear in the accelerati
 
 import numpy as np
 
-from loadcalc.numeric.kernels.generated import N_CYL, N_FLEX, N_Q, frames, njit
+from loadcalc.core.jit import kernel
 from loadcalc.numeric.water_layout import (
     WG_DENSITY,
     WG_LEVEL,
@@ -37,8 +37,8 @@ from loadcalc.physics.water import (
 )
 
 
-@njit(cache=True)
-def water_loads(q, u, prm, water, lam):
+@kernel
+def water_loads(g, q, u, prm, water, lam):
     """The water loads at (q, u) without their part in u': (λ with every member's drag,
     buoyancy and added-mass velocity terms added to its channels, C (3·n_member, N_Q) with
     λ_water = λ_v − C·u', the components (n_member, 3, 3): drag, inertia, buoyancy, each
@@ -52,15 +52,15 @@ def water_loads(q, u, prm, water, lam):
     (through the volume's centre, parallel to A→B, as long)."""
     n_m = water.mint.shape[0]
     out = lam.copy()
-    cm = np.zeros((3 * n_m, N_Q))
+    cm = np.zeros((3 * n_m, g.n_q))
     comp = np.zeros((n_m, 3, 3))
     if n_m == 0:
         return out, cm, comp
-    jo, ao, op = frames(q, u, prm)
+    jo, ao, op = g.frames(q, u, prm)
     level, rho = water.gpar[WG_LEVEL], water.gpar[WG_DENSITY]
-    g = lam[0]
+    grav = lam[0]
     for m in range(n_m):
-        f = N_FLEX + water.mint[m, WI_FRAME]
+        f = g.n_flex + water.mint[m, WI_FRAME]
         ith = water.mint[m, WI_THETA]
         ns = water.mint[m, WI_STRIPS]
         p = water.mpar[m]
@@ -68,7 +68,7 @@ def water_loads(q, u, prm, water, lam):
         w = u[ith]
         ox, oy = op[2 * f], op[2 * f + 1]
         vox, voy = 0.0, 0.0
-        for col in range(N_Q):
+        for col in range(g.n_q):
             vox += jo[2 * f, col] * u[col]
             voy += jo[2 * f + 1, col] * u[col]
         dxb, dyb = p[WP_BX] - p[WP_AX], p[WP_BY] - p[WP_AY]
@@ -99,7 +99,7 @@ def water_loads(q, u, prm, water, lam):
             comp[m, 1, 0] -= mk * a0n * nx
             comp[m, 1, 1] -= mk * a0n * ny
             comp[m, 1, 2] -= mk * a0n * arm_n
-            for col in range(N_Q):
+            for col in range(g.n_q):
                 jn = nx * jo[2 * f, col] + ny * jo[2 * f + 1, col]
                 if col == ith:
                     jn += -nx * rpy + ny * rpx
@@ -114,37 +114,37 @@ def water_loads(q, u, prm, water, lam):
             if s1 > s0:
                 sc = 0.5 * (s0 + s1)
                 cx = ox + c * (bax + sc * dxb) - s * (bay + sc * dyb)
-                fb = rho * g * p[WP_VOLUME] * (s1 - s0)
+                fb = rho * grav * p[WP_VOLUME] * (s1 - s0)
                 comp[m, 2, 1] += fb
                 comp[m, 2, 2] += (cx - rax) * fb
-        i = 1 + N_CYL + water.mint[m, WI_SLOT]
+        i = 1 + g.n_cyl + water.mint[m, WI_SLOT]
         for a in range(3):
             out[i + a] += comp[m, 0, a] + comp[m, 1, a] + comp[m, 2, a]
     return out, cm, comp
 
 
-@njit(cache=True)
-def add_added_mass(mm, b, cm, water):
+@kernel
+def add_added_mass(g, mm, b, cm, water):
     """Eq W4: M += B·C over the members' channels, in place (C from :func:`water_loads`)."""
     for m in range(water.mint.shape[0]):
-        i = 1 + N_CYL + water.mint[m, WI_SLOT]
+        i = 1 + g.n_cyl + water.mint[m, WI_SLOT]
         for a in range(3):
-            for r in range(N_Q):
+            for r in range(g.n_q):
                 br = b[r, i + a]
                 if br != 0.0:
-                    for col in range(N_Q):
+                    for col in range(g.n_q):
                         mm[r, col] += br * cm[3 * m + a, col]
 
 
-@njit(cache=True)
-def complete_inertia(cm, du, water, lam, comp):
+@kernel
+def complete_inertia(g, cm, du, water, lam, comp):
     """The added-mass forces' part in the solved u': λ_water −= C·u' and the inertia
     component with it, in place."""
     for m in range(water.mint.shape[0]):
-        i = 1 + N_CYL + water.mint[m, WI_SLOT]
+        i = 1 + g.n_cyl + water.mint[m, WI_SLOT]
         for a in range(3):
             acc = 0.0
-            for col in range(N_Q):
+            for col in range(g.n_q):
                 acc += cm[3 * m + a, col] * du[col]
             lam[i + a] -= acc
             comp[m, 1, a] -= acc
