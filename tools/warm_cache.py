@@ -1,10 +1,13 @@
-"""Compile every model topology the shipped and test run files use, two at a time.
+"""Compile the kernels, then every model topology the shipped and test run files use, two at a
+time.
 
-The first run of a topology derives its equations and compiles its kernels (40–70 s each, one
-core). ``make test`` calls this before the suite so that the topologies compile in parallel on
-the machine's cores instead of one after another inside the tests. Each topology is warmed by
-one of its run files, simulated for a few milliseconds (the kernels a longer run calls are the
-same: numba compiles per signature, not per duration).
+The kernels compile once for every machine (about 1.5 min on one core, the first time a
+version of loadcalc runs: docs/solver.md); a topology then derives its equations and compiles
+its own six generated functions (5–10 s). ``make test`` calls this before the suite. The first
+topology runs alone, so that it compiles the kernels once rather than once per worker; the
+rest then compile in parallel on the machine's cores instead of one after another inside the
+tests. Each topology is warmed by its run files, simulated for a few milliseconds (the kernels
+a longer run calls are the same: numba compiles per signature, not per duration).
 
     python tools/warm_cache.py [--workers N]
 """
@@ -62,6 +65,11 @@ def _warm(paths: list[str]) -> tuple[str, float, str]:
     return names, time.perf_counter() - start, "; ".join(notes)
 
 
+def _report(result: tuple[str, float, str]) -> None:
+    names, wall, note = result
+    print(f"warm {names}: {wall:.1f} s" + (f" ({note})" if note else ""), flush=True)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2)
@@ -70,8 +78,9 @@ def main() -> int:
     groups = _candidates()
     groups.sort(key=len, reverse=True)  # the topologies run in more ways first
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        for names, wall, note in pool.map(_warm, groups):
-            print(f"warm {names}: {wall:.1f} s" + (f" ({note})" if note else ""), flush=True)
+        _report(pool.submit(_warm, groups[0]).result())  # the kernels, compiled once
+        for result in pool.map(_warm, groups[1:]):
+            _report(result)
     print(f"{len(groups)} topologies warmed in {time.perf_counter() - start:.1f} s")
     return 0
 

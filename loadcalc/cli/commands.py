@@ -18,7 +18,16 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from loadcalc.cli.common import case_progress, detail, err, fail, out, plausibility, status
+from loadcalc.cli.common import (
+    case_progress,
+    detail,
+    err,
+    fail,
+    model_status,
+    out,
+    plausibility,
+    status,
+)
 from loadcalc.core.atomic import atomic_write
 from loadcalc.core.errors import AssemblyError, ConfigError, Issue, LoadcalcError
 
@@ -30,9 +39,10 @@ def _model(path: Path):
 
 
 def _model_of(machine):
+    from loadcalc.mechanics.topology import build_topology
     from loadcalc.numeric.model import NumericModel
 
-    with status("loading equations of motion (derived once per topology, then cached)"):
+    with model_status(build_topology(machine)):
         return NumericModel(machine)
 
 
@@ -378,7 +388,7 @@ def run(
     from loadcalc import api
     from loadcalc.analysis.tool_motion import UnreachableError
     from loadcalc.simulation.integrate import SimulationError
-    from loadcalc.simulation.prepare import InitialStateError, run_model
+    from loadcalc.simulation.prepare import InitialStateError, run_model, run_topology
     from loadcalc.store.output_dir import claim
     from loadcalc.store.run_store import PEAKS, RESULTS
 
@@ -398,7 +408,7 @@ def run(
         for key, file in loaded.files.items():
             detail(f"{key} file: {file}")
         detail(f"output directory: {Path(out_dir).resolve()}")
-        with status("loading equations of motion (derived once per topology, then cached)"):
+        with model_status(run_topology(loaded.run)):
             model = run_model(loaded.run)
         machine = loaded.files.get("machine", "")
         api.check_assembly(run_file, model, machine_file=machine)
@@ -483,12 +493,17 @@ def _check_run_file(run_file: Path, grid: int) -> list[Issue]:
     its initial state (raises LoadcalcError naming the run file); returns the plausibility
     warnings of its machine and soil."""
     from loadcalc import api
-    from loadcalc.simulation.prepare import InitialStateError, initial_state, run_model
+    from loadcalc.simulation.prepare import (
+        InitialStateError,
+        initial_state,
+        run_model,
+        run_topology,
+    )
 
     with status(f"reading {run_file} and the files it names"):
         loaded = api.load(run_file)
     run = loaded.run
-    with status("loading equations of motion (derived once per topology, then cached)"):
+    with model_status(run_topology(run)):
         model = run_model(run)
     try:
         initial_state(model, run)

@@ -159,6 +159,30 @@ def status(message: str):
     detail(f"{message}: {_since(start)}")
 
 
+@contextlib.contextmanager
+def model_status(topology):
+    """:func:`status` for building a numeric model. It says first, on a terminal (in a log,
+    with ``-v``), what the model's first use will cost: compiling the kernels (once per
+    version of loadcalc) and deriving and compiling a topology (once per topology). With
+    ``-v`` it says afterwards where the model came from."""
+    from loadcalc.numeric.cache import compile_state
+
+    state = compile_state(topology)
+    say = err.print if err.is_terminal else detail  # a log keeps its one line per error
+    if not state.kernels_cached:
+        say(
+            "compiling loadcalc's kernels (once per version of loadcalc, about 1.5 min on one "
+            "core; every later run and machine reuses them)"
+        )
+    if not state.topology_cached:
+        say("deriving and compiling the equations of this machine's topology (once, 5–15 s)")
+    with status("loading equations of motion"):
+        yield
+    source = "from the cache" if state.topology_cached else "derived and compiled now"
+    kernels = "from the cache" if state.kernels_cached else "compiled now"
+    detail(f"equations of motion: {source}; kernels: {kernels}")
+
+
 class Interrupts:
     """SIGINT and SIGTERM during a long command: the first is remembered and acted on at the
     next case boundary (``check()`` raises ``KeyboardInterrupt`` there), a second one at once.

@@ -10,8 +10,9 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from loadcalc.cli.common import fail, out, status
+from loadcalc.cli.common import fail, model_status, out
 from loadcalc.core.errors import ConfigError, LoadcalcError
+from loadcalc.mechanics.topology import build_topology
 
 
 def breakout(
@@ -33,7 +34,7 @@ def breakout(
     try:
         machine = load_machine(machine_file)
         rigid_machine(machine, machine_file)
-        with status("loading equations of motion (derived once per topology, then cached)"):
+        with model_status(build_topology(machine)):
             model = NumericModel(machine)
         results = [solve(model, lift, c, offset=offset) for c in CIRCUITS]
     except LoadcalcError as exc:
@@ -100,7 +101,7 @@ def tipping(machine_file: Path):
     try:
         machine = load_machine(machine_file)
         rigid_machine(machine, machine_file)
-        with status("loading equations of motion (derived once per topology, then cached)"):
+        with model_status(build_topology(machine)):
             model = NumericModel(machine)
         tip = tipping_load(model, tipping_pose(model))
         cap = lift_capacity(model)

@@ -67,6 +67,11 @@ def source_digest() -> str:
     return h.hexdigest()[:16]
 
 
+def kernel_cache() -> Path:
+    """Where numba keeps loadcalc's compiled kernels (``NUMBA_CACHE_DIR``)."""
+    return Path(os.environ.get("NUMBA_CACHE_DIR") or cache_dir() / f"numba-{source_digest()}")
+
+
 if JIT:
     if "NUMBA_CACHE_DIR" not in os.environ:
         os.environ["NUMBA_CACHE_DIR"] = str(cache_dir() / f"numba-{source_digest()}")

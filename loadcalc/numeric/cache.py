@@ -101,6 +101,30 @@ def _numba_cache_in(folder: Path):
         config.CACHE_DIR = before
 
 
+@dataclass(frozen=True)
+class CompileState:
+    """What the first use of a topology in this process will have to do."""
+
+    topology_cached: bool  # its equations derived and its functions compiled before
+    kernels_cached: bool  # the kernels compiled for this version of their sources
+
+
+def compile_state(topo: Topology) -> CompileState:
+    """Whether ``topo``'s generated module is in the cache (its text and its compiled
+    functions), and whether the kernels are (numba's index of the integrator, whose compile
+    takes every kernel with it: loadcalc.numeric.kernels.bdf)."""
+    key = cache_key(topo)
+    folder = cache_dir() / key
+    compiled = folder / "numba"
+    topology = (folder / "meta.json").exists() and (
+        not JIT or (compiled.is_dir() and any(compiled.rglob("*.nbi")))
+    )
+    from loadcalc.core.jit import kernel_cache
+
+    kernels = not JIT or any(kernel_cache().glob("kernels_*/bdf.integrate_case-*.nbi"))
+    return CompileState(topology, kernels)
+
+
 def jit_default() -> bool:
     """Compile with numba unless LOADCALC_JIT=0 or numba is not installed (the one switch,
     :data:`loadcalc.core.jit.JIT`)."""

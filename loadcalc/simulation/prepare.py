@@ -42,6 +42,13 @@ class PreparedCase:
     dig: DigArrays | None  # a dig cycle's soil, pile, bucket and phase tables, else None
 
 
+def run_topology(run: Run):
+    """The topology of the model a run needs (:func:`run_model`), without building it."""
+    from loadcalc.mechanics.topology import build_topology
+
+    return build_topology(run.machine, run.load_points(), run.wet_bodies())
+
+
 def run_model(run: Run) -> NumericModel:
     """The numeric model a run needs: its machine, with its prescribed loads' points and, in
     water, its hydrodynamic members' points and bodies."""
