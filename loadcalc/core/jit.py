@@ -36,10 +36,11 @@ def cache_dir() -> Path:
 
 COMPILED_PACKAGES = ("core", "physics", "numeric")
 """The packages of loadcalc whose source compiled code is made from: every kernel lives in
-them (the physics laws, the dense solves, the generated model's spliced kernels, the
-reactions' solve) and a module of theirs that defines or splices kernels imports from them
-alone (a test checks both), so no compiled function can call or read a module outside them;
-editing any other package keeps the compiled code."""
+them (the physics laws, the dense solves, the kernels of numeric.kernels, the reactions'
+solve) and a module of theirs that defines kernels imports from them alone (a test checks
+both), so no compiled function can call or read a module outside them; editing any other
+package keeps the compiled code. The generated modules of the topologies are compiled apart,
+into their own folders (numeric.cache)."""
 
 
 def package_sources(packages: tuple[str, ...]) -> list[Path]:

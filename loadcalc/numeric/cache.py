@@ -63,8 +63,12 @@ def cache_key(topo: Topology) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
+def _module_name(key: str, jit: bool) -> str:
+    return f"loadcalc_generated_{key}_{'jit' if jit else 'py'}"
+
+
 def _import(path: Path, key: str, jit: bool) -> ModuleType:
-    name = f"loadcalc_generated_{key}_{'jit' if jit else 'py'}"
+    name = _module_name(key, jit)
     if name in sys.modules:
         return sys.modules[name]
     spec = importlib.util.spec_from_file_location(name, path)
@@ -116,8 +120,9 @@ def compile_state(topo: Topology) -> CompileState:
     key = cache_key(topo)
     folder = cache_dir() / key
     compiled = folder / "numba"
+    loaded = _module_name(key, JIT) in sys.modules  # imported by this process already
     topology = (folder / "meta.json").exists() and (
-        not JIT or (compiled.is_dir() and any(compiled.rglob("*.nbi")))
+        not JIT or loaded or (compiled.is_dir() and any(compiled.rglob("*.nbi")))
     )
     from loadcalc.core.jit import kernel_cache
 

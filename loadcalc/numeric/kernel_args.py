@@ -242,16 +242,15 @@ class Generated(NamedTuple):
     n_joint: int  # revolute joints
     n_tool: int  # tool points: cutting edge, payload centre
     n_load: int  # load channels: gravity, one force per cylinder, external loads
-    n_flex: int  # flexible bodies; per flexible body (int64 arrays, mechanics.kane):
-    flex_theta: np.ndarray  # the index of its frame angle in q
-    flex_eta: np.ndarray  # the index of its first elastic coordinate in q
-    flex_nq: np.ndarray  # its elastic coordinates
-    flex_prm: np.ndarray  # the index of its particle block in the parameters
-    flex_npart: np.ndarray  # its particles
+    n_flex: int  # flexible bodies
     n_wet: int  # bodies under water (their frames follow the flexible bodies' in frames)
-    wet_theta: np.ndarray  # per wet body, the index of its angle in q
+    flex: np.ndarray  # (n_flex, 5) int64, per flexible body (mechanics.kane.FlexibleFrame):
+    # the index of its frame angle in q, of its first elastic coordinate, its elastic
+    # coordinates, the index of its particle block in the parameters, its particles. One array
+    # of them, not five: every array a kernel's argument carries costs at every call
 
 
-GENERATED_FUNCTIONS = Generated._fields[:6]
+GENERATED_FUNCTIONS = GENERATED_FUNCTIONS = Generated._fields[:6]
 """The names of the generated functions (the rest of :class:`Generated` are sizes, read from
-the generated module's constants of the same name in capitals)."""
+the generated module's constants of the same name in capitals, and ``flex``)."""
+FLEX_THETA, FLEX_ETA, FLEX_NQ, FLEX_PRM, FLEX_NPART = range(5)  # the columns of Generated.flex

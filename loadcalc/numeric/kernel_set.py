@@ -19,6 +19,8 @@ import types
 import warnings
 from importlib.resources import files
 
+import numpy as np
+
 from loadcalc.core.jit import JIT
 from loadcalc.numeric.kernel_args import GENERATED_FUNCTIONS, Generated
 from loadcalc.numeric.kernels import SOURCES
@@ -126,9 +128,11 @@ def generated(module: types.ModuleType) -> Generated:
     its numba type is worked out once: :func:`_register_typeof`)."""
     wrap = FirstClass if module._LOADCALC_JIT else (lambda f: f)
     values = {name: wrap(getattr(module, name)) for name in GENERATED_FUNCTIONS}
-    for name in Generated._fields[len(GENERATED_FUNCTIONS) :]:
+    for name in Generated._fields[len(GENERATED_FUNCTIONS) : -1]:
         values[name] = getattr(module, name.upper())
-    return Generated(**values)
+    columns = ("FLEX_THETA", "FLEX_ETA", "FLEX_NQ", "FLEX_PRM", "FLEX_NPART")
+    flex = np.array([getattr(module, c) for c in columns], dtype=np.int64).reshape(5, -1)
+    return Generated(**values, flex=np.ascontiguousarray(flex.T))
 
 
 def bind(g: Generated, jit: bool) -> types.SimpleNamespace:

@@ -49,7 +49,7 @@ def _unpackings(path: Path, root: Path = ROOT) -> list[str]:
 
 
 def test_no_tuple_of_more_than_three_is_unpacked_by_position():
-    spliced = ROOT / "numeric" / "kernels"  # compiled as one module: every function a kernel
+    spliced = ROOT / "numeric" / "kernels"  # numba kernels, whose results are plain tuples
     found = []
     for path in sorted(ROOT.rglob("*.py")):
         if spliced not in path.parents:

@@ -84,3 +84,59 @@ def test_the_compiled_code_hash_covers_every_module_compiled_code_can_reach():
             for mod in mods:
                 inside = mod.split(".")[1] if mod.startswith("loadcalc.") else None
                 assert inside is None or inside in COMPILED_PACKAGES, f"{path} imports {mod}"
+
+
+def test_kernels_compile_once_for_every_topology(model):
+    """Two machines of different topologies (a loader, the pendulum) give their generated
+    parts one numba type, so the same compiled kernel serves both: no second overload is
+    compiled, and each gets its own machine's accelerations."""
+    from numba import typeof
+
+    from loadcalc.numeric.kernels.linkage import accelerations
+
+    other = (
+        "powerllel"
+        if model.machine.name != load_machine(MACHINES["powerllel"]).name
+        else "pendulum"
+    )
+    loader = NumericModel(load_machine(MACHINES[other]))
+    assert loader.topology.digest() != model.topology.digest()
+    assert typeof(loader.g) == typeof(model.g)
+    compiled = []
+    for m in (model, loader):
+        q = m.assemble(m.design_pose()[: m.n_ind])
+        m.accelerations(q, np.zeros(m.n_ind), m.loads())
+        compiled.append(len(accelerations.signatures))
+    assert compiled[1] == compiled[0]  # the second machine compiled no overload of its own
+    q = loader.assemble(loader.design_pose()[: loader.n_ind])
+    du, _ = loader.accelerations(q, np.zeros(loader.n_ind), loader.loads())
+    du_py, _ = NumericModel(loader.machine, jit=False).accelerations(
+        q, np.zeros(loader.n_ind), loader.loads()
+    )
+    assert np.allclose(du, du_py, rtol=1e-12, atol=1e-12 * np.max(np.abs(du)))
+
+
+def test_a_kernel_edit_re_derives_no_topology():
+    """The model cache key follows what the generated text is made from (the symbolic model
+    and the code generator), not the kernels, whose compiled code is cached apart."""
+    from pathlib import Path
+
+    import loadcalc
+    from loadcalc.core.jit import package_sources
+    from loadcalc.numeric.cache import MODEL_PACKAGES
+
+    root = Path(loadcalc.__file__).parent
+    keyed = set(package_sources(MODEL_PACKAGES))
+    assert root / "mechanics/kane.py" in keyed
+    assert not any("numeric/kernels" in str(p) for p in keyed)
+
+
+def test_compile_state_says_what_a_first_use_compiles(tmp_path, monkeypatch):
+    """A topology not yet derived is reported as such, and as cached once it is."""
+    from loadcalc.numeric.cache import compile_state
+
+    monkeypatch.setenv("LOADCALC_CACHE_DIR", str(tmp_path))
+    topo = build_topology(load_machine(MACHINES["pendulum"]))
+    assert not compile_state(topo).topology_cached
+    load_or_derive(topo)
+    assert compile_state(topo).topology_cached

@@ -5,6 +5,7 @@ import numpy as np
 
 from loadcalc.core.dense import lu_factor, lu_solve, lu_solve_matrix, solve
 from loadcalc.core.jit import kernel
+from loadcalc.numeric.kernel_args import FLEX_ETA, FLEX_NPART, FLEX_NQ, FLEX_PRM, FLEX_THETA
 from loadcalc.numeric.kernel_results import PositionSolve
 
 
@@ -27,12 +28,17 @@ def member_inertia(g, q, u, x, prm, mm, f0):
     jk = np.zeros((2, g.n_q))
     jr = np.zeros((2, g.n_ind))
     for b in range(g.n_flex):
-        ith, e0, nq, p0 = g.flex_theta[b], g.flex_eta[b], g.flex_nq[b], g.flex_prm[b]
+        ith, e0, nq, p0 = (
+            g.flex[b, FLEX_THETA],
+            g.flex[b, FLEX_ETA],
+            g.flex[b, FLEX_NQ],
+            g.flex[b, FLEX_PRM],
+        )
         nz = nq + 1
         c, s = np.cos(q[ith]), np.sin(q[ith])
         w = u[ith]
         m = prm[p0]
-        for k in range(g.flex_npart[b]):
+        for k in range(g.flex[b, FLEX_NPART]):
             base = p0 + 1 + 2 * nz * k
             px, py = prm[base], prm[base + nz]
             vx, vy = 0.0, 0.0
