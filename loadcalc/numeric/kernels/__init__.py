@@ -1,4 +1,4 @@
-"""Hand-written kernels: the compiled right-hand side, integrator and sample loops.
+"""Hand-written kernels, compiled once for every machine.
 
 Ordinary modules compiled by numba once per version of their sources (loadcalc.core.jit) and
 cached, for every machine: a kernel that needs the model of a topology takes its generated
@@ -8,6 +8,7 @@ six generated functions. ``SOURCES`` lists the modules; each may use the ones be
 :mod:`loadcalc.numeric.kernel_set` binds them to a model (and gives their plain-Python copies
 for a model run without numba).
 
+Role: the compiled right-hand side, integrator and sample loops.
 May import: numeric, physics, core.
 """
 
