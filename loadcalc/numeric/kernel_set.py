@@ -28,8 +28,8 @@ from loadcalc.numeric.kernels import SOURCES
 PACKAGE = "loadcalc.numeric.kernels"
 _PYTHON = "loadcalc_python_kernels"  # where the plain-Python copies are registered
 # numba marks the typing of a function passed as a value (what ``g`` carries) experimental,
-# with a warning at every call that passes one; the feature is what makes kernels compile
-# once (docs/solver.md), and its use here is covered by the tests
+# with a warning where it unifies such types; the feature is what makes kernels compile once
+# (docs/solver.md), and its use here is covered by the tests
 warnings.filterwarnings("ignore", message="First-class function type feature is experimental")
 
 _DECORATORS = re.compile(r"^from loadcalc\.core\.jit import .*$", re.MULTILINE)
@@ -54,8 +54,9 @@ def _python_modules() -> list[types.ModuleType]:
 
 
 def _register_typeof() -> None:
-    """numba types a kernel's arguments at every call from Python; for ``g`` that means its 23
-    fields and six function unifications, some 0.4 ms a call, more than a position solve.
+    """numba types a kernel's arguments at every call from Python; for ``g`` that means its 18
+    fields, six of them functions (0.4 ms a call in a first version, more than a position
+    solve).
     The type of each :class:`Generated` (one per model module, :func:`generated`) is kept
     instead, the same type numba works out (numba's documented extension point, typeof_impl).
     """
