@@ -93,8 +93,10 @@ def _time_rhs(model) -> None:
     t_eom = _per_call(lambda: k.accelerations(q, ui, prm, lam), n)
     label = "numba" if model.compiled.jit else "pure Python"
     print(
-        f"RHS per call ({label}): positions + speeds + Kane {t_rhs * 1e6:8.1f} µs;"
-        f" Kane solve alone {t_eom * 1e6:8.1f} µs"
+        f"RHS called from Python ({label}): positions + speeds + Kane {t_rhs * 1e6:8.1f} µs;"
+        f" Kane solve alone {t_eom * 1e6:8.1f} µs (each call includes handing the model's"
+        " generated part to the kernel; inside the integrator a right-hand side costs what"
+        " bench_run.py prints per call)"
     )
 
 
