@@ -1,7 +1,7 @@
 """The hydraulic circuit at one state: lever throws, valve and relief flows, cylinder forces,
 load channels and chamber pressure rates ([W] 15–19 through loadcalc.physics.hydraulics, the stop
 law of loadcalc.physics.contact). The state y is laid out by loadcalc.numeric.state_layout (n =
-N_CYL cylinders in topology order); the structures are those of loadcalc.numeric.kernel_args."""
+n_cyl cylinders in topology order); the structures are those of loadcalc.numeric.kernel_args."""
 
 import numpy as np
 
@@ -84,7 +84,7 @@ def lever_throws(g, t, levers):
 
 @kernel
 def lever_table(g, ts, levers):
-    """Lever throws at every sample time (ns, N_CYL)."""
+    """Lever throws at every sample time (ns, n_cyl)."""
     out = np.empty((ts.shape[0], g.n_cyl))
     for s in range(ts.shape[0]):
         out[s] = lever_throws(g, ts[s], levers)

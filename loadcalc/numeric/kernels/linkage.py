@@ -11,7 +11,7 @@ from loadcalc.numeric.kernel_results import PositionSolve
 
 @kernel
 def member_inertia(g, q, u, x, prm, mm, f0):
-    """Add the flexible members' inertia to Kane's rows (the first N_IND) of the mass matrix
+    """Add the flexible members' inertia to Kane's rows (the first n_ind) of the mass matrix
     ``mm`` and the velocity forcing ``f0``, in place (docs/flexible.md eq F5). Each member is
     its particles k, of mass m, at r_k = o + R(θ)·p_k, p_k = P_k·[1; η] (the parameters'
     particle block): with the velocity Jacobian J_k = ∂r_k/∂q (the frame origin's, from the
@@ -73,8 +73,8 @@ def member_inertia(g, q, u, x, prm, mm, f0):
 
 @kernel
 def mass_forcing(g, q, u, x, prm):
-    """Kane's mass matrix (N_Q, N_Q), velocity forcing F0 (N_Q,) and load matrix B
-    (N_Q, N_LOAD), M·u' = F0 + B·λ, x being ∂q_dep/∂q_ind flattened: the generated equations
+    """Kane's mass matrix (n_q, n_q), velocity forcing F0 (n_q,) and load matrix B
+    (n_q, n_load), M·u' = F0 + B·λ, x being ∂q_dep/∂q_ind flattened: the generated equations
     and, of a flexible machine, its members' inertia (:func:`member_inertia`)."""
     mm, f0, b = g.kane_mass_forcing(q, u, x, prm)
     if g.n_flex > 0:

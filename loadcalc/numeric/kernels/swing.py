@@ -67,7 +67,7 @@ def swing_start(y, n_el):
 def yaw_inertia(g, q, u, prm, swing):
     """Eq S1: the yaw inertia about the slew axis J(q) = J_0 + Σ_b m_b·(x_b − x_s)² +
     d_bᵀ·I_b·d_b [kg·m²], d_b = (sin θ_b, cos θ_b) the vertical in body b's frame and I_b its
-    in-plane inertia tensor (I_xx, I_yy, I_xy); its gradient ∂J/∂q (N_Q,) and its rate
+    in-plane inertia tensor (I_xx, I_yy, I_xy); its gradient ∂J/∂q (n_q,) and its rate
     J' = ∂J/∂q·u."""
     xc, jxc = g.mass_centre_x(q, prm)
     xs = swing.par[SW_AXIS]

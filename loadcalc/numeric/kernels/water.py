@@ -40,7 +40,7 @@ from loadcalc.physics.water import (
 @kernel
 def water_loads(g, q, u, prm, water, lam):
     """The water loads at (q, u) without their part in u': (λ with every member's drag,
-    buoyancy and added-mass velocity terms added to its channels, C (3·n_member, N_Q) with
+    buoyancy and added-mass velocity terms added to its channels, C (3·n_member, n_q) with
     λ_water = λ_v − C·u', the components (n_member, 3, 3): drag, inertia, buoyancy, each
     fx, fy [N] at end A and mz [N·m]; water_layout.WATER_COMPONENTS).
 
