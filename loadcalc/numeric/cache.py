@@ -9,6 +9,7 @@ else ``~/.cache/loadcalc``. Entries are written atomically (temporary file, then
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import importlib.metadata
 import importlib.util
@@ -49,9 +50,11 @@ that call the generated functions are compiled apart, once per version of their 
 (loadcalc.core.jit), so editing them re-derives no topology."""
 
 
+@functools.cache
 def _model_sources() -> str:
     """Text of the sources the generated module is made from (:data:`MODEL_PACKAGES` and the
-    code generator): a change of any of them is a new key."""
+    code generator): a change of any of them is a new key. Read once per process (a command
+    asks for the key twice: compile_state, then load_or_derive)."""
     paths = package_sources(MODEL_PACKAGES) + [Path(__file__).with_name("codegen.py")]
     return "".join(p.read_text(encoding="utf-8") for p in paths)
 
